@@ -207,8 +207,10 @@ pub struct SectionReport {
     pub start_m: f64,
     /// End, m.
     pub end_m: f64,
-    /// Current asked for, A (0 for braking).
+    /// Current asked for at the start, A (0 for braking).
     pub current_a: f64,
+    /// Current asked for at the end, A (equal to `current_a` unless the section ramps).
+    pub current_end_a: f64,
     /// Speed at the start, km/h (when simulated with a trace).
     pub speed_start_kmh: Option<f64>,
     /// Speed at the end, km/h (when simulated with a trace).
@@ -708,10 +710,11 @@ impl Simulator {
                 continue;
             }
             let a = self.track.node_at(start);
-            let (b, ctl) = match *sec {
+            let (b, ctl, ramp) = match *sec {
                 Section::Motor {
                     length_m,
                     current_a,
+                    current_end_a,
                     ..
                 } => {
                     let end = if length_m.is_finite() {
@@ -719,18 +722,22 @@ impl Simulator {
                     } else {
                         start
                     };
-                    let cur = if current_a.is_finite() {
-                        current_a.clamp(0.0, 1.0e4)
-                    } else {
-                        0.0
+                    let clean = |i: f64| {
+                        if i.is_finite() {
+                            i.clamp(0.0, 1.0e4)
+                        } else {
+                            0.0
+                        }
                     };
-                    (self.track.node_at(end), Ctl::Motor(cur))
+                    let cur = clean(current_a);
+                    let ramp = current_end_a.map(|e| clean(e) - cur).filter(|d| *d != 0.0);
+                    (self.track.node_at(end), Ctl::Motor(cur), ramp)
                 }
                 Section::Brake { start_m } => {
                     let stop =
                         self.track
                             .node_at(next_stop(start_m, self.track.length_m, &self.stops_m));
-                    (stop, Ctl::Brake(stop))
+                    (stop, Ctl::Brake(stop), None)
                 }
             };
             let a = if a < taken_until {
@@ -745,8 +752,19 @@ impl Simulator {
             } else {
                 a
             };
-            for c in self.ctl.iter_mut().take(b.min(n)).skip(a) {
-                *c = ctl;
+            match (ctl, ramp) {
+                (Ctl::Motor(i0), Some(di)) if b > a => {
+                    // Linear in distance, each step at its midpoint.
+                    let span = (b - a) as f64;
+                    for (j, c) in self.ctl.iter_mut().take(b.min(n)).skip(a).enumerate() {
+                        *c = Ctl::Motor(i0 + di * (j as f64 + 0.5) / span);
+                    }
+                }
+                _ => {
+                    for c in self.ctl.iter_mut().take(b.min(n)).skip(a) {
+                        *c = ctl;
+                    }
+                }
             }
             if b > taken_until {
                 taken_until = b;
@@ -1200,9 +1218,13 @@ impl Simulator {
             .map(|(k, sec)| {
                 let start = sec.start_m();
                 let end = s.end_m(k, self.track.length_m, &self.stops_m);
-                let (kind, current_a) = match *sec {
-                    Section::Motor { current_a, .. } => ("motor", current_a),
-                    Section::Brake { .. } => ("brake", 0.0),
+                let (kind, current_a, current_end_a) = match *sec {
+                    Section::Motor {
+                        current_a,
+                        current_end_a,
+                        ..
+                    } => ("motor", current_a, current_end_a.unwrap_or(current_a)),
+                    Section::Brake { .. } => ("brake", 0.0, 0.0),
                 };
                 SectionReport {
                     index: k + 1,
@@ -1210,6 +1232,7 @@ impl Simulator {
                     start_m: start,
                     end_m: end,
                     current_a,
+                    current_end_a,
                     speed_start_kmh: at(speed, start),
                     speed_end_kmh: at(speed, end),
                     time_start_s: at(time, start),

@@ -1,6 +1,8 @@
 //! The Adaptive Sections driving strategy (MODEL.md §10, the seed's 4.8–4.12): a list of
-//! active sections along the lap. A motoring section drives the motor at a constant DC
-//! current over its length; a braking section starts at a position and brakes the car to
+//! active sections along the lap. A motoring section drives the motor at a DC current
+//! over its length, constant as in the seed or ramping linearly from its start current to
+//! an end current (the optimiser's default: one more number per section, and the shape
+//! the dynamic-programming optimum takes at the start and on climbs); a braking section starts at a position and brakes the car to
 //! rest exactly at the next stop (mechanically, or by regeneration where the design
 //! enables it). Between sections the car freewheels. Positions are metres from the lap
 //! line (whole metres when an optimiser searches them).
@@ -18,8 +20,14 @@ pub enum Section {
         start_m: f64,
         /// Length, m.
         length_m: f64,
-        /// Motor DC current, A (limited by the motor's current and voltage limits).
+        /// Motor DC current, A (limited by the motor's current and voltage limits); at
+        /// the section's start when it ramps.
         current_a: f64,
+        /// Motor DC current at the section's end, A, when the current ramps linearly in
+        /// distance from `current_a` (each 1 m step takes the value at its midpoint);
+        /// absent for a constant current (the seed's form).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        current_end_a: Option<f64>,
     },
     /// Brake from `start_m` to rest at the next stop.
     Brake {
@@ -29,6 +37,16 @@ pub enum Section {
 }
 
 impl Section {
+    /// A motoring section at a constant current.
+    pub fn motor(start_m: f64, length_m: f64, current_a: f64) -> Section {
+        Section::Motor {
+            start_m,
+            length_m,
+            current_a,
+            current_end_a: None,
+        }
+    }
+
     /// Start, m.
     pub fn start_m(&self) -> f64 {
         match *self {
@@ -68,11 +86,7 @@ impl Strategy {
     pub fn starter(lap_length_m: f64) -> Strategy {
         Strategy {
             sections: vec![
-                Section::Motor {
-                    start_m: 0.0,
-                    length_m: (lap_length_m * 0.15).round(),
-                    current_a: 30.0,
-                },
+                Section::motor(0.0, (lap_length_m * 0.15).round(), 30.0),
                 Section::Brake {
                     start_m: (lap_length_m - 20.0).round().max(0.0),
                 },
@@ -119,14 +133,8 @@ impl Strategy {
             return false;
         }
         let at = self.sections.partition_point(|s| s.start_m() < start);
-        self.sections.insert(
-            at,
-            Section::Motor {
-                start_m: start,
-                length_m: length,
-                current_a,
-            },
-        );
+        self.sections
+            .insert(at, Section::motor(start, length, current_a));
         true
     }
 
@@ -162,6 +170,7 @@ impl Strategy {
                 length_m,
                 current_a,
                 start_m,
+                current_end_a,
             } = *s
             {
                 if !(length_m.is_finite()
@@ -185,6 +194,16 @@ impl Strategy {
                         current_a,
                         format!("(0, {max_current_a}] A (the motor's peak current)"),
                     ));
+                }
+                if let Some(end) = current_end_a {
+                    if !(end.is_finite() && end > 0.0 && end <= max_current_a) {
+                        return Err(range(
+                            k + 1,
+                            "current_end_a",
+                            end,
+                            format!("(0, {max_current_a}] A (the motor's peak current)"),
+                        ));
+                    }
                 }
             }
         }

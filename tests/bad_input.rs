@@ -248,16 +248,8 @@ fn overlapping_sections() {
     let mut sim = Simulator::new(&d, &t).unwrap();
     let s = Strategy {
         sections: vec![
-            Section::Motor {
-                start_m: 0.0,
-                length_m: 300.0,
-                current_a: 30.0,
-            },
-            Section::Motor {
-                start_m: 250.0,
-                length_m: 300.0,
-                current_a: 30.0,
-            },
+            Section::motor(0.0, 300.0, 30.0),
+            Section::motor(250.0, 300.0, 30.0),
             Section::Brake { start_m: 2150.0 },
         ],
     };
@@ -291,11 +283,7 @@ fn strategy_that_stalls_on_the_bridge() {
     // Only a start: the car coasts into the bridge climb (691.8–891.8 m) and stops on it.
     let s = Strategy {
         sections: vec![
-            Section::Motor {
-                start_m: 0.0,
-                length_m: 250.0,
-                current_a: 25.0,
-            },
+            Section::motor(0.0, 250.0, 25.0),
             Section::Brake { start_m: 2190.0 },
         ],
     };
@@ -326,11 +314,7 @@ fn strategy_out_of_range_values() {
     let t = Track::builtin(DEFAULT_TRACK).unwrap();
     let sim = Simulator::new(&d, &t).unwrap();
     let s = Strategy {
-        sections: vec![Section::Motor {
-            start_m: 0.0,
-            length_m: 100.0,
-            current_a: 500.0,
-        }],
+        sections: vec![Section::motor(0.0, 100.0, 500.0)],
     };
     match sim.check_strategy(&s) {
         Err(StrategyError::OutOfRange {
@@ -361,11 +345,7 @@ fn no_start_section_cannot_start() {
     let mut sim = Simulator::new(&d, &t).unwrap();
     let s = Strategy {
         sections: vec![
-            Section::Motor {
-                start_m: 10.0,
-                length_m: 100.0,
-                current_a: 30.0,
-            },
+            Section::motor(10.0, 100.0, 30.0),
             Section::Brake { start_m: 2150.0 },
         ],
     };

@@ -212,6 +212,30 @@ fn dp_matches_brute_force_on_a_tiny_track() {
 
 /// The simulator's one-step physics, through its public surface: simulate a one-section
 /// strategy is too coarse here, so recompute as the DP does.
+#[test]
+fn default_ga_is_within_two_percent_of_the_bound_on_the_default_design() {
+    // The quality target, with the default settings (ramping sections).
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut o = Optimizer::new(&d, &t, GaSettings::default()).unwrap();
+    o.step(usize::MAX);
+    let ga = o.best().unwrap().result;
+    assert!(ga.feasible && ga.lap_time_s <= 322.5);
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    let b = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
+    let g = bound::gap(ga.energy_j.hydrogen, b.hydrogen_j, b.approximate);
+    assert!(g.gap_pct < 2.0, "{}", g.text);
+    // With the seed's constant currents the same budget stays further away.
+    let constant = GaSettings {
+        ramps: false,
+        ..Default::default()
+    };
+    let mut o = Optimizer::new(&d, &t, constant).unwrap();
+    o.step(usize::MAX);
+    let flat = o.best().unwrap().result.energy_j.hydrogen;
+    assert!(flat > ga.energy_j.hydrogen);
+}
+
 fn probe(sim: &Simulator, i: usize, v: f64, current: Option<f64>) -> Option<(f64, bool, f64)> {
     mileage_studio::optimize::bound::probe_step(sim, i, v, current)
 }

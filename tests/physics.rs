@@ -10,11 +10,7 @@ use mileage_studio::strategy::{Section, Strategy};
 use mileage_studio::Simulator;
 
 fn motor(start_m: f64, length_m: f64, current_a: f64) -> Section {
-    Section::Motor {
-        start_m,
-        length_m,
-        current_a,
-    }
+    Section::motor(start_m, length_m, current_a)
 }
 
 /// On a long flat straight at a constant current the car settles at the speed where the

@@ -49,13 +49,18 @@ fn finite_json(v: &serde_json::Value, path: &str) -> Result<(), String> {
 
 fn section() -> impl Strategy<Value = Section> {
     prop_oneof![
-        (-100.0f64..2400.0, -50.0f64..800.0, -20.0f64..200.0).prop_map(|(s, l, c)| {
-            Section::Motor {
+        (
+            -100.0f64..2400.0,
+            -50.0f64..800.0,
+            -20.0f64..200.0,
+            proptest::option::of(-20.0f64..200.0)
+        )
+            .prop_map(|(s, l, c, e)| Section::Motor {
                 start_m: s,
                 length_m: l,
                 current_a: c,
-            }
-        }),
+                current_end_a: e,
+            }),
         (-100.0f64..2400.0).prop_map(|s| Section::Brake { start_m: s }),
     ]
 }
@@ -119,7 +124,7 @@ proptest! {
         let opts = TrackOptions { closure_tolerance_m: 1.0e9, ..TrackOptions::default() };
         if let Ok(t) = Track::from_text("p", &text, &opts) {
             let mut sim = Simulator::new(&Design::default_design(), &t).unwrap();
-            let s = Plan { sections: vec![Section::Motor { start_m: 0.0, length_m: t.length_m * 0.5, current_a: current }, Section::Brake { start_m: t.length_m * 0.9 }] };
+            let s = Plan { sections: vec![Section::motor(0.0, t.length_m * 0.5, current), Section::Brake { start_m: t.length_m * 0.9 }] };
             let r = sim.simulate(&s, false);
             finite_json(&serde_json::to_value(&r).unwrap(), "result").map_err(TestCaseError::fail)?;
         }

@@ -16,6 +16,7 @@ fn motors(s: &Strategy) -> Vec<(f64, f64, f64)> {
                 start_m,
                 length_m,
                 current_a,
+                ..
             } => Some((start_m, length_m, current_a)),
             Section::Brake { .. } => None,
         })
@@ -58,4 +59,96 @@ fn starter_strategy_fits_any_lap() {
     let s = Strategy::starter(t.length_m);
     sim.check_strategy(&s).unwrap();
     assert_eq!(s.sections.len(), 2);
+}
+
+#[test]
+fn a_ramping_section_is_its_current_at_each_step_midpoint() {
+    // A ramp from 30 A to 10 A over 200 m equals 200 one-metre sections at the currents
+    // of their midpoints, bit for bit.
+    let d = common::design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    let step = t.step_m;
+    let n = 200usize;
+    let length = n as f64 * step;
+    let brake = Section::Brake { start_m: 2190.0 };
+    let ramp = Strategy {
+        sections: vec![
+            Section::Motor {
+                start_m: 0.0,
+                length_m: length,
+                current_a: 30.0,
+                current_end_a: Some(10.0),
+            },
+            brake,
+        ],
+    };
+    let mut pieces: Vec<Section> = (0..n)
+        .map(|j| {
+            Section::motor(
+                j as f64 * step,
+                step,
+                30.0 - 20.0 * (j as f64 + 0.5) / n as f64,
+            )
+        })
+        .collect();
+    pieces.push(brake);
+    let a = sim.simulate(&ramp, false);
+    let b = sim.simulate(&Strategy { sections: pieces }, false);
+    assert_eq!(a.energy_j.hydrogen, b.energy_j.hydrogen);
+    assert_eq!(a.lap_time_s, b.lap_time_s);
+    // And it differs from the constant current at either end.
+    let flat = sim.simulate(
+        &Strategy {
+            sections: vec![Section::motor(0.0, length, 30.0), brake],
+        },
+        false,
+    );
+    assert!(flat.energy_j.motor_input > a.energy_j.motor_input);
+    // The report carries both currents.
+    let r = sim.simulate(&ramp, true);
+    assert_eq!(
+        (r.sections[0].current_a, r.sections[0].current_end_a),
+        (30.0, 10.0)
+    );
+}
+
+#[test]
+fn a_file_without_end_currents_reads_as_constant_and_round_trips() {
+    let text = r#"[{"kind":"motor","start_m":0,"length_m":100,"current_a":20},{"kind":"brake","start_m":2190}]"#;
+    let s = Strategy::from_json(text).unwrap();
+    assert_eq!(s.sections[0], Section::motor(0.0, 100.0, 20.0));
+    // Written back without the optional field.
+    let back = serde_json::to_string(&s).unwrap();
+    assert!(!back.contains("current_end_a"), "{back}");
+    let ramp = r#"[{"kind":"motor","start_m":0,"length_m":100,"current_a":20,"current_end_a":5}]"#;
+    let r = Strategy::from_json(ramp).unwrap();
+    assert_eq!(
+        Strategy::from_json(&serde_json::to_string(&r).unwrap()).unwrap(),
+        r
+    );
+}
+
+#[test]
+fn an_end_current_out_of_range_names_the_field() {
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let sim = Simulator::new(&common::design(), &t).unwrap();
+    for bad in [0.0, -3.0, f64::NAN, 1.0e4] {
+        let s = Strategy {
+            sections: vec![
+                Section::Motor {
+                    start_m: 0.0,
+                    length_m: 100.0,
+                    current_a: 20.0,
+                    current_end_a: Some(bad),
+                },
+                Section::Brake { start_m: 2190.0 },
+            ],
+        };
+        let e = sim.check_strategy(&s).unwrap_err().to_string();
+        assert!(
+            e.contains("section 1") && e.contains("current_end_a"),
+            "{e}"
+        );
+    }
 }

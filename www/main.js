@@ -383,7 +383,7 @@ worker.onmessage = (e) => {
     $('opt-run').disabled = false; $('opt-cancel').disabled = true; $('opt-apply').disabled = !m.best;
     $('opt-progress').textContent += m.cancelled ? ' — cancelled (best so far kept)' : ' — finished';
   } else if (m.type === 'bound') {
-    $('opt-progress').textContent += ` · bound ${m.bound.km_per_m3.toFixed(1)} km/m³${m.bound.approximate ? ' (approximate, hybrid)' : ''}, gap ${m.gap_pct.toFixed(2)} %`;
+    $('opt-progress').textContent += ` · bound ${m.bound.km_per_m3.toFixed(1)} km/m³${m.bound.approximate ? ' (approximate, hybrid)' : ''}, the best uses ${m.bound.gap.text}`;
   } else if (m.type === 'study-progress') {
     $('study-progress').textContent = `point ${m.done} of ${m.total}`;
   } else if (m.type === 'study-done') {

@@ -39,8 +39,8 @@ onmessage = async (e) => {
     postMessage({ type: 'done', best, cancelled: cancel });
     // The DP bound: the least hydrogen any strategy could reach, and the gap to it.
     if (best) {
-      const bound = solveBound(m.design, m.trackName, m.trackText);
-      postMessage({ type: 'bound', bound, gap_pct: 100 * (best.result.energy_j.hydrogen - bound.hydrogen_j) / bound.hydrogen_j });
+      const bound = solveBound(m.design, m.trackName, m.trackText, best.result.energy_j.hydrogen);
+      postMessage({ type: 'bound', bound });
     }
   } catch (err) {
     postMessage({ type: 'error', message: String(err.message ?? err) });

@@ -146,6 +146,9 @@ mod cli {
         /// Population.
         #[arg(long)]
         population: Option<usize>,
+        /// One constant current per section (the seed's form) instead of a linear ramp.
+        #[arg(long)]
+        constant_current: bool,
     }
 
     impl GaArgs {
@@ -156,6 +159,7 @@ mod cli {
                 seed: self.seed,
                 generations: self.generations.unwrap_or(d.generations),
                 population: self.population.unwrap_or(d.population),
+                ramps: !self.constant_current,
                 ..d
             }
         }
@@ -300,13 +304,17 @@ mod cli {
         );
         println!("sections");
         for s in &r.sections {
+            let current = if s.current_end_a == s.current_a {
+                format!("{:>5.1} A      ", s.current_a)
+            } else {
+                format!("{:>5.1}→{:<5.1} A", s.current_a, s.current_end_a)
+            };
             println!(
-                "  {} {:<5} {:>7.0}–{:<7.0} m {:>5.1} A  {:>5.1} → {:>5.1} km/h  at {:>6.1} s",
+                "  {} {:<5} {:>7.0}–{:<7.0} m {current}  {:>5.1} → {:>5.1} km/h  at {:>6.1} s",
                 s.index,
                 s.kind,
                 s.start_m,
                 s.end_m,
-                s.current_a,
                 s.speed_start_kmh.unwrap_or(f64::NAN),
                 s.speed_end_kmh.unwrap_or(f64::NAN),
                 s.time_start_s.unwrap_or(f64::NAN)
@@ -430,9 +438,9 @@ mod cli {
                             .map_err(|e| e.to_string())?,
                     )
                 };
-                let gap = bound
-                    .as_ref()
-                    .map(|b| 100.0 * (best.result.energy_j.hydrogen - b.hydrogen_j) / b.hydrogen_j);
+                let gap = bound.as_ref().map(|b| {
+                    bound::gap(best.result.energy_j.hydrogen, b.hydrogen_j, b.approximate)
+                });
                 d.strategy = best.strategy.clone();
                 if search_motor {
                     d.motor = mileage_studio::design::Component::Catalogue(best.motor.clone());
@@ -472,7 +480,8 @@ mod cli {
                             "speed_step_mps": b.settings.speed_step_mps,
                             "current_step_a": b.settings.current_step_a,
                         })),
-                        "gap_to_bound_pct": gap,
+                        "gap_to_bound_pct": gap.as_ref().map(|g| g.gap_pct),
+                        "gap_to_bound": gap.as_ref().map(|g| g.text.clone()),
                     });
                     println!(
                         "{}",
@@ -490,12 +499,17 @@ mod cli {
                         }
                     );
                     println!("best: gear {:.2}:1, motor {}", best.gear_ratio, best.motor);
-                    if let (Some(b), Some(g)) = (&bound, gap) {
+                    if let (Some(b), Some(g)) = (&bound, &gap) {
                         println!(
-                            "bound: {:.1} km/m³ ({:.0} J hydrogen{}); the GA's best is {g:.2} % above it",
+                            "bound: {:.1} km/m³ ({:.0} J hydrogen{}); the GA's best uses {}",
                             b.result.km_per_m3,
                             b.hydrogen_j,
-                            if b.approximate { ", approximate for the hybrid" } else { "" }
+                            if b.approximate {
+                                ", approximate for the hybrid"
+                            } else {
+                                ""
+                            },
+                            g.text
                         );
                     }
                     print_summary(&d, &tr, &best.result);

@@ -98,6 +98,48 @@ pub struct Bound {
     pub settings: BoundSettings,
 }
 
+/// How far a strategy's hydrogen is from a bound.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Gap {
+    /// (strategy − bound) / bound, % (negative: the strategy uses less than the bound).
+    pub gap_pct: f64,
+    /// Whether the bound is the hybrid's approximate one.
+    pub approximate: bool,
+    /// One sentence for a report.
+    pub text: String,
+}
+
+/// The gap of a strategy's hydrogen (J) to a bound. Below an exact bound only the
+/// discretisation can put a strategy; below the hybrid's approximate bound a strategy
+/// can also go by cycling less energy through the supercapacitor, which the bound's
+/// motor-energy objective does not see.
+pub fn gap(hydrogen_j: f64, bound_hydrogen_j: f64, approximate: bool) -> Gap {
+    let gap_pct = 100.0 * (hydrogen_j - bound_hydrogen_j) / bound_hydrogen_j;
+    let kind = if approximate {
+        "the approximate (hybrid) bound"
+    } else {
+        "the bound"
+    };
+    let text = if gap_pct >= 0.0 {
+        format!("{gap_pct:.2} % more hydrogen than {kind}")
+    } else if approximate {
+        format!(
+            "{:.2} % less hydrogen than {kind}: the bound minimises motor energy and leaves out the supercapacitor's losses, which this strategy keeps lower",
+            -gap_pct
+        )
+    } else {
+        format!(
+            "{:.2} % less hydrogen than {kind}, within its discretisation",
+            -gap_pct
+        )
+    };
+    Gap {
+        gap_pct,
+        approximate,
+        text,
+    }
+}
+
 /// The bound, and the same on a grid twice as fine.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RefinedBound {
@@ -322,11 +364,11 @@ pub fn controls_to_strategy(controls: &[Control], step_m: f64) -> Strategy {
                 while k < controls.len() && controls[k] == Control::Motor(a) {
                     k += 1;
                 }
-                sections.push(Section::Motor {
-                    start_m: start as f64 * step_m,
-                    length_m: (k - start) as f64 * step_m,
-                    current_a: a,
-                });
+                sections.push(Section::motor(
+                    start as f64 * step_m,
+                    (k - start) as f64 * step_m,
+                    a,
+                ));
             }
         }
     }

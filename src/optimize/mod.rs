@@ -6,9 +6,13 @@
 //! ## The genetic algorithm
 //!
 //! An individual with `N` active sections (`N − 1` motoring, the last braking to the
-//! stop) carries the genes `[x_2…x_{N−1}, x_N, d_1…d_{N−1}, I_1…I_{N−1}]` (section 1 starts
-//! at the standing start), plus a gear-ratio gene and a motor-index gene when those are
-//! searched. Positions and lengths are whole metres, currents are stepped finely
+//! stop) carries the genes `[x_2…x_{N−1}, x_N, d_1…d_{N−1}, I_1…I_{N−1}, J_1…J_{N−1}]`
+//! (section 1 starts at the standing start; `J` are the end currents of sections that ramp
+//! linearly from `I` to `J`, left out with `ramps: false` for the seed's constant
+//! currents), plus a gear-ratio gene and a motor-index gene when those are searched.
+//! Ramps are the default because the DP optimum ramps: it starts hard and eases off, and
+//! builds the current up the climb; constant sections cannot follow it and stayed 2.4–3.4 %
+//! from the bound on the default design, ramps come within about 1 %. Positions and lengths are whole metres, currents are stepped finely
 //! (`current_step_a`), the motor index is an integer; the ratio is stepped too.
 //!
 //! - **Repair** keeps every individual inside the lap and the sections in order without
@@ -69,6 +73,9 @@ pub struct GaSettings {
     pub polish_evaluations: usize,
     /// Current resolution, A (0 for continuous).
     pub current_step_a: f64,
+    /// Let each motoring section ramp its current linearly from start to end (one more
+    /// gene per section); `false` keeps the seed's constant current per section.
+    pub ramps: bool,
     /// Shortest motoring section, m.
     pub min_section_m: f64,
     /// Shortest braking section, m.
@@ -107,6 +114,7 @@ impl Default for GaSettings {
             elitism: 2,
             polish_evaluations: 3000,
             current_step_a: 0.1,
+            ramps: true,
             min_section_m: 5.0,
             min_brake_m: 5.0,
             gear_ratio: None,
@@ -344,7 +352,9 @@ impl Optimizer {
                 step: 1.0,
             });
         }
-        for _ in 0..m {
+        // Currents at the starts of the sections, then (with ramps) at their ends.
+        let current_genes = if settings.ramps { 2 * m } else { m };
+        for _ in 0..current_genes {
             genes.push(Gene {
                 lo: 1.0,
                 hi: i_max,
@@ -410,6 +420,16 @@ impl Optimizer {
         self.settings.sections - 1
     }
 
+    /// Number of strategy genes: starts, lengths, currents and (with ramps) end currents;
+    /// the powertrain genes follow.
+    fn strategy_genes(&self) -> usize {
+        if self.settings.ramps {
+            4 * self.m()
+        } else {
+            3 * self.m()
+        }
+    }
+
     /// Seed the population: sections spread over the lap with random lengths and
     /// currents (the first at the standing start), plus one individual from the design's
     /// own strategy when it has the same number of sections.
@@ -429,8 +449,16 @@ impl Optimizer {
             for j in 0..m {
                 g[m + j] = 20.0 + self.uniform() * lap / (2.0 * m as f64);
                 g[2 * m + j] = 5.0 + self.uniform() * 40.0;
+                if self.settings.ramps {
+                    // Half the population starts constant, half ramping either way.
+                    g[3 * m + j] = if k % 2 == 0 {
+                        g[2 * m + j]
+                    } else {
+                        g[2 * m + j] * (0.4 + 1.2 * self.uniform())
+                    };
+                }
             }
-            let mut extra = 3 * m;
+            let mut extra = self.strategy_genes();
             if let Some(gr) = self.settings.gear_ratio {
                 g[extra] = gr.min + self.uniform() * (gr.max - gr.min);
                 extra += 1;
@@ -457,10 +485,11 @@ impl Optimizer {
         self.sort_and_track();
     }
 
-    /// Strategy genes (first `3m`) from a strategy with the right number of sections.
+    /// Strategy genes from a strategy with the right number of sections (a ramping
+    /// section seeds constant-current genes with its start current).
     fn genes_from(&self, s: &Strategy) -> Option<Vec<f64>> {
         let m = self.m();
-        let motors: Vec<(f64, f64, f64)> = s
+        let motors: Vec<(f64, f64, f64, f64)> = s
             .sections
             .iter()
             .filter_map(|x| match *x {
@@ -468,7 +497,13 @@ impl Optimizer {
                     start_m,
                     length_m,
                     current_a,
-                } => Some((start_m, length_m, current_a)),
+                    current_end_a,
+                } => Some((
+                    start_m,
+                    length_m,
+                    current_a,
+                    current_end_a.unwrap_or(current_a),
+                )),
                 Section::Brake { .. } => None,
             })
             .collect();
@@ -479,7 +514,7 @@ impl Optimizer {
         if motors.len() != m {
             return None;
         }
-        let mut g = vec![0.0; 3 * m];
+        let mut g = vec![0.0; self.strategy_genes()];
         for j in 1..m {
             g[j - 1] = motors[j].0;
         }
@@ -487,6 +522,9 @@ impl Optimizer {
         for j in 0..m {
             g[m + j] = motors[j].1;
             g[2 * m + j] = motors[j].2;
+            if self.settings.ramps {
+                g[3 * m + j] = motors[j].3;
+            }
         }
         Some(g)
     }
@@ -509,9 +547,18 @@ impl Optimizer {
         }
         let m = self.m();
         let min_len = self.settings.min_section_m;
-        // Sections as (start, length, current), sorted by start (section 1 stays first).
-        let mut secs: Vec<(f64, f64, f64)> = (0..m)
-            .map(|j| (if j == 0 { 0.0 } else { g[j - 1] }, g[m + j], g[2 * m + j]))
+        let ramps = self.settings.ramps;
+        // Sections as (start, length, current, end current), sorted by start (section 1
+        // stays first).
+        let mut secs: Vec<(f64, f64, f64, f64)> = (0..m)
+            .map(|j| {
+                (
+                    if j == 0 { 0.0 } else { g[j - 1] },
+                    g[m + j],
+                    g[2 * m + j],
+                    if ramps { g[3 * m + j] } else { 0.0 },
+                )
+            })
             .collect();
         secs[1..].sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut brake = g[m - 1];
@@ -546,6 +593,9 @@ impl Optimizer {
             }
             g[m + j] = s.1.round().max(1.0);
             g[2 * m + j] = s.2;
+            if ramps {
+                g[3 * m + j] = s.3;
+            }
         }
         g[m - 1] = brake.round();
     }
@@ -556,14 +606,21 @@ impl Optimizer {
         let mut sections = Vec::with_capacity(m + 1);
         for j in 0..m {
             let start_m = if j == 0 { 0.0 } else { g[j - 1] };
+            let current_a = g[2 * m + j];
+            let current_end_a = self
+                .settings
+                .ramps
+                .then(|| g[3 * m + j])
+                .filter(|&e| e != current_a);
             sections.push(Section::Motor {
                 start_m,
                 length_m: g[m + j],
-                current_a: g[2 * m + j],
+                current_a,
+                current_end_a,
             });
         }
         sections.push(Section::Brake { start_m: g[m - 1] });
-        let mut k = 3 * m;
+        let mut k = self.strategy_genes();
         let ratio = self.settings.gear_ratio.map(|_| {
             k += 1;
             g[k - 1]

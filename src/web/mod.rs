@@ -294,12 +294,15 @@ impl OptimizerHandle {
 }
 
 /// Exported to JavaScript: the DP bound for a design on a track (a built-in name, or a
-/// file's text) on the default grid: `{hydrogen_j, km_per_m3, approximate, lap_time_s}`.
+/// file's text) on the default grid: `{hydrogen_j, km_per_m3, approximate, lap_time_s,
+/// gap}`, where `gap` (`{gap_pct, approximate, text}`) compares `ga_hydrogen_j` (an
+/// optimiser's best, J) with the bound when it is given.
 #[wasm_bindgen(js_name = solveBound)]
 pub fn solve_bound(
     design_json: &str,
     track_name: &str,
     track_text: &str,
+    ga_hydrogen_j: Option<f64>,
 ) -> Result<JsValue, JsError> {
     let d = Design::from_json(design_json).map_err(err)?;
     let t = track_from(track_name, track_text)?;
@@ -312,6 +315,7 @@ pub fn solve_bound(
         "km_per_m3": b.result.km_per_m3,
         "approximate": b.approximate,
         "lap_time_s": b.result.lap_time_s,
+        "gap": ga_hydrogen_j.map(|h| crate::optimize::bound::gap(h, b.hydrogen_j, b.approximate)),
     }))
 }
 
