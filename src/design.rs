@@ -1,8 +1,19 @@
-//! The design file: one versioned JSON document (`"schema": 1`) holding the vehicle,
+//! The design file: one versioned JSON document (`"schema": 2`) holding the vehicle,
 //! tyres, motor (catalogue reference or inline), transmission, powertrain, fuel cell,
-//! environment, event rules, a track reference and a strategy. Loading rejects unknown
-//! fields and out-of-range values with a message naming the field, the value and the
-//! valid range.
+//! environment, event rules, a track reference, a strategy and where each value comes
+//! from. Loading rejects unknown fields and out-of-range values with a message naming the
+//! field, the value and the valid range.
+//!
+//! ## Schemas and migration
+//!
+//! - **1**: the first release. Motoring sections at a constant current only.
+//! - **2**: motoring sections may ramp (`current_end_a`), and the design records each
+//!   value's provenance (`provenance`: field path → source). A schema-1 build refuses a
+//!   schema-2 file (unknown fields), hence the new number.
+//!
+//! [`migrate`] brings an older file up to [`SCHEMA`] step by step, saying what it did; a
+//! file from a newer build is refused with the reason, since its fields may mean what
+//! this build cannot know.
 
 use crate::error::{DesignError, Error};
 use crate::fuel_cell::{self, FuelCellSpec};
@@ -14,8 +25,90 @@ use crate::transmission::TransmissionSpec;
 use crate::vehicle::{TyreSpec, VehicleSpec};
 use serde::{Deserialize, Serialize};
 
-/// The schema version this build reads and writes.
-pub const SCHEMA: u64 = 1;
+/// The schema version this build writes (it reads this one and every older one).
+pub const SCHEMA: u64 = 2;
+
+/// Oldest schema this build can migrate.
+pub const OLDEST_SCHEMA: u64 = 1;
+
+/// What [`migrate`] did to a file.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Migration {
+    /// The file's schema.
+    pub from: u64,
+    /// The schema it now has ([`SCHEMA`]).
+    pub to: u64,
+    /// One line per step.
+    pub notes: Vec<String>,
+}
+
+/// Bring a design document up to [`SCHEMA`]: `Ok(None)` if it already is, the steps taken
+/// if it was older, an error saying why if it is newer, missing its schema, or of a
+/// schema this build never had.
+pub fn migrate(v: &mut serde_json::Value) -> Result<Option<Migration>, DesignError> {
+    let found = match v.get("schema") {
+        Some(s) => s.as_u64().ok_or_else(|| DesignError::Invalid {
+            field: "schema".into(),
+            message: format!(
+                "`{s}` is not a whole number: this build reads schemas {OLDEST_SCHEMA}–{SCHEMA}"
+            ),
+        })?,
+        None => {
+            return Err(DesignError::Invalid {
+                field: "schema".into(),
+                message: format!(
+                    "missing: a design file starts with `\"schema\": {SCHEMA}` (this build reads schemas {OLDEST_SCHEMA}–{SCHEMA})"
+                ),
+            })
+        }
+    };
+    if found == SCHEMA {
+        return Ok(None);
+    }
+    if found > SCHEMA {
+        return Err(DesignError::Schema {
+            found,
+            why: format!(
+                "this file was written by a newer Mileage Studio; this build reads schemas {OLDEST_SCHEMA}–{SCHEMA} and cannot know what the newer fields mean, so it will not guess. Open it in the newer studio, or update this one"
+            ),
+        });
+    }
+    if found < OLDEST_SCHEMA {
+        return Err(DesignError::Schema {
+            found,
+            why: format!(
+                "no Mileage Studio wrote this schema; this build reads schemas {OLDEST_SCHEMA}–{SCHEMA}"
+            ),
+        });
+    }
+    let mut notes = Vec::new();
+    let mut at = found;
+    while at < SCHEMA {
+        match at {
+            1 => {
+                // 1 → 2: nothing to convert (a schema-1 strategy is all constant currents,
+                // which schema 2 reads as they are); provenance starts unknown.
+                let obj = v.as_object_mut().ok_or_else(|| DesignError::Invalid {
+                    field: "schema".into(),
+                    message: "a design file is a JSON object".into(),
+                })?;
+                obj.insert("schema".into(), 2.into());
+                obj.entry("provenance")
+                    .or_insert_with(|| serde_json::Value::Object(Default::default()));
+                notes.push(
+                    "schema 1 → 2: sections kept at their constant currents; no field provenance was recorded in schema 1".into(),
+                );
+            }
+            _ => unreachable!("every schema below SCHEMA has a step"),
+        }
+        at += 1;
+    }
+    Ok(Some(Migration {
+        from: found,
+        to: SCHEMA,
+        notes,
+    }))
+}
 
 /// A component taken from a catalogue by id, or given inline.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -114,6 +207,11 @@ pub struct Design {
     pub track: String,
     /// The driving strategy.
     pub strategy: Strategy,
+    /// Where values come from, by field path (`vehicle.vehicle_mass_kg` → `seed Table
+    /// 4.1`); fields not listed have no recorded source. The page marks a field it edits
+    /// as `edited`.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub provenance: std::collections::BTreeMap<String, String>,
 }
 
 /// The seed's car on the default track (`assets/designs/seed_urban_concept.json`).
@@ -149,31 +247,32 @@ fn r(field: &str, value: f64) -> Range<'_> {
 }
 
 impl Design {
-    /// Parse and validate a design file.
+    /// Parse and validate a design file (migrating an older schema).
     pub fn from_json(text: &str) -> Result<Design, Error> {
+        Self::from_json_migrating(text).map(|(d, _)| d)
+    }
+
+    /// Parse and validate a design file, and say whether it was migrated from an older
+    /// schema.
+    pub fn from_json_migrating(text: &str) -> Result<(Design, Option<Migration>), Error> {
         // Read the schema first so an old or new file gets the right message.
-        let v: serde_json::Value =
+        let mut v: serde_json::Value =
             serde_json::from_str(text).map_err(|e| DesignError::Parse(e.to_string()))?;
-        match v.get("schema").and_then(|s| s.as_u64()) {
-            Some(SCHEMA) => {}
-            Some(found) => {
-                return Err(DesignError::Schema {
-                    found,
-                    supported: SCHEMA,
-                }
-                .into())
-            }
-            None => {
-                return Err(DesignError::Invalid {
-                    field: "schema".into(),
-                    message: format!(
-                        "missing or not a whole number: this build reads schema {SCHEMA}"
-                    ),
-                }
-                .into())
-            }
-        }
+        let migration = migrate(&mut v)?;
+        let d = Self::from_value(v)?;
+        Ok((d, migration))
+    }
+
+    /// From a JSON value of the current schema, validated.
+    pub fn from_value(v: serde_json::Value) -> Result<Design, Error> {
         let d: Design = serde_json::from_value(v).map_err(|e| DesignError::Parse(e.to_string()))?;
+        if d.schema != SCHEMA {
+            return Err(DesignError::Schema {
+                found: d.schema,
+                why: format!("expected {SCHEMA} here (after migration)"),
+            }
+            .into());
+        }
         d.validate()?;
         Ok(d)
     }

@@ -163,12 +163,12 @@ pub enum DesignError {
     #[error("{0}")]
     Parse(String),
     /// A schema version this build does not read.
-    #[error("`schema` = {found}: this build reads schema {supported}")]
+    #[error("`schema` = {found}: {why}")]
     Schema {
         /// The version in the file.
         found: u64,
-        /// The version this build reads.
-        supported: u64,
+        /// Why it cannot be read, and what to do.
+        why: String,
     },
     /// A value outside its valid range.
     #[error("`{field}` = {value}: valid range is {valid}")]

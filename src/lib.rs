@@ -25,7 +25,8 @@
 //! - [`strategy`]: the Adaptive Sections driving strategy.
 //! - [`study`]: the design studies (sections, gear, regen, sensitivity, breakdown,
 //!   supercap, traction, time-limit), each point re-optimised.
-//! - [`design`]: the versioned design file (JSON, `"schema": 1`) and its validation.
+//! - [`design`]: the versioned design file (JSON, `"schema": 2`, older schemas migrated) and its validation.
+//! - [`fields`]: the editor's view of a design: grouped fields in user units with provenance.
 //! - [`sim`]: the lap simulation, its violations, trace and energy ledger.
 //! - [`selfcheck`]: a fixed workload printed bit for bit (native vs wasm comparison).
 //! - `web` (wasm32-unknown-unknown only): the wasm-bindgen face for the page.
@@ -64,6 +65,7 @@
 pub mod cornering;
 pub mod design;
 pub mod error;
+pub mod fields;
 pub mod fuel_cell;
 pub mod hydrogen;
 pub mod math;

@@ -55,6 +55,18 @@ impl Section {
     }
 }
 
+/// The part of a section a pointer holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Part {
+    /// Its start: dragging resizes it, the end stays.
+    Start,
+    /// Its end (motoring sections): dragging resizes it, the start stays.
+    End,
+    /// Inside it: dragging moves it whole.
+    Body,
+}
+
 /// A strategy: sections in lap order. Serialised as a plain JSON list.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(transparent)]
@@ -136,6 +148,104 @@ impl Strategy {
         self.sections
             .insert(at, Section::motor(start, length, current_a));
         true
+    }
+
+    /// The section and part at `x_m` (m from the lap line) within `tolerance_m` of an
+    /// edge, edges first (the nearest one), else the section `x_m` is inside.
+    pub fn hit(
+        &self,
+        x_m: f64,
+        tolerance_m: f64,
+        lap_length_m: f64,
+        stops_m: &[f64],
+    ) -> Option<(usize, Part)> {
+        if !(x_m.is_finite() && tolerance_m.is_finite()) {
+            return None;
+        }
+        let mut edge: Option<(f64, usize, Part)> = None;
+        let mut body = None;
+        for k in 0..self.sections.len() {
+            let (a, b) = (
+                self.sections[k].start_m(),
+                self.end_m(k, lap_length_m, stops_m),
+            );
+            let mut consider = |d: f64, part: Part| {
+                if d <= tolerance_m && edge.is_none_or(|(e, _, _)| d < e) {
+                    edge = Some((d, k, part));
+                }
+            };
+            consider((x_m - a).abs(), Part::Start);
+            if matches!(self.sections[k], Section::Motor { .. }) {
+                consider((x_m - b).abs(), Part::End);
+            }
+            if x_m > a && x_m < b {
+                body = Some((k, Part::Body));
+            }
+        }
+        edge.map(|(_, k, p)| (k, p)).or(body)
+    }
+
+    /// This strategy with section `k`'s `part` dragged from `grab_m` to `now_m`, in whole
+    /// metres, held between its neighbours so nothing overlaps and no motoring section
+    /// gets shorter than `min_length_m` (a braking section keeps `min_length_m` before
+    /// its stop). Sections keep their currents. An index out of range changes nothing.
+    #[allow(clippy::too_many_arguments)] // one drag: what, where from, where to, and the lap
+    pub fn dragged(
+        &self,
+        k: usize,
+        part: Part,
+        grab_m: f64,
+        now_m: f64,
+        lap_length_m: f64,
+        stops_m: &[f64],
+        min_length_m: f64,
+    ) -> Strategy {
+        let mut out = self.clone();
+        if k >= self.sections.len() || !(grab_m.is_finite() && now_m.is_finite()) {
+            return out;
+        }
+        let prev_end = if k == 0 {
+            0.0
+        } else {
+            self.end_m(k - 1, lap_length_m, stops_m)
+        };
+        let next_start = self
+            .sections
+            .get(k + 1)
+            .map_or(lap_length_m, Section::start_m);
+        let (start, end) = (
+            self.sections[k].start_m(),
+            self.end_m(k, lap_length_m, stops_m),
+        );
+        let delta = (now_m - grab_m).round();
+        let clamp = |x: f64, lo: f64, hi: f64| if hi < lo { lo } else { x.clamp(lo, hi) };
+        match &mut out.sections[k] {
+            Section::Motor {
+                start_m, length_m, ..
+            } => match part {
+                Part::Start => {
+                    let a = clamp(now_m.round(), prev_end, end - min_length_m);
+                    *start_m = a;
+                    *length_m = end - a;
+                }
+                Part::End => {
+                    let b = clamp(now_m.round(), start + min_length_m, next_start);
+                    *length_m = b - start;
+                }
+                Part::Body => {
+                    *start_m = clamp(start + delta, prev_end, next_start - (end - start));
+                }
+            },
+            Section::Brake { start_m } => {
+                let to = match part {
+                    Part::Start => now_m.round(),
+                    Part::Body => start + delta,
+                    Part::End => start,
+                };
+                *start_m = clamp(to, prev_end, end - min_length_m);
+            }
+        }
+        out
     }
 
     /// Check the shape: values in range, sections in order and not overlapping, inside

@@ -5,6 +5,7 @@
 mod common;
 
 use common::{design, shared_track};
+use mileage_studio::design::DEFAULT_DESIGN_JSON;
 use mileage_studio::error::{DesignError, Error, StrategyError, TrackError};
 use mileage_studio::sim::Violation;
 use mileage_studio::strategy::{Section, Strategy};
@@ -229,16 +230,48 @@ fn unknown_motor() {
 fn unknown_field_and_wrong_schema() {
     let e = design_with(|v| v["vehicle"]["colour"] = "red".into()).unwrap_err();
     assert!(e.to_string().contains("unknown field `colour`"), "{e}");
-    let e = design_with(|v| v["schema"] = 2.into()).unwrap_err();
-    assert!(matches!(
-        e,
-        Error::Design(DesignError::Schema {
-            found: 2,
-            supported: 1
-        })
-    ));
+    // A newer schema is refused with the reason; one no build wrote, too.
+    for (n, why) in [
+        (3u64, "newer Mileage Studio"),
+        (0, "no Mileage Studio wrote"),
+    ] {
+        let e = design_with(|v| v["schema"] = n.into()).unwrap_err();
+        assert!(
+            matches!(&e, Error::Design(DesignError::Schema { found, .. }) if *found == n),
+            "{e}"
+        );
+        assert!(e.to_string().contains(why), "{e}");
+    }
+    let e = design_with(|v| v["schema"] = "two".into()).unwrap_err();
+    assert!(e.to_string().contains("not a whole number"), "{e}");
     let e = design_with(|v| v["strategy"][0]["amps"] = 3.into()).unwrap_err();
     assert!(e.to_string().contains("amps"), "{e}");
+}
+
+#[test]
+fn a_schema_1_file_migrates_and_says_so() {
+    // A schema-1 file as the first release wrote it: no provenance, constant currents.
+    let mut v: serde_json::Value = serde_json::from_str(DEFAULT_DESIGN_JSON).unwrap();
+    v["schema"] = 1.into();
+    v.as_object_mut().unwrap().remove("provenance");
+    let (d, m) = Design::from_json_migrating(&v.to_string()).unwrap();
+    let m = m.expect("migrated");
+    assert_eq!((m.from, m.to), (1, 2));
+    assert!(m.notes[0].contains("schema 1 → 2"), "{:?}", m.notes);
+    assert_eq!(d.schema, 2);
+    assert!(d.provenance.is_empty());
+    // Everything else reads as before: the same lap.
+    let base = Design::default_design();
+    assert_eq!(d.vehicle, base.vehicle);
+    assert_eq!(d.strategy, base.strategy);
+    // Written back, it is a schema-2 file that loads without migration.
+    let (_, again) = Design::from_json_migrating(&d.to_json()).unwrap();
+    assert!(again.is_none());
+    // The current schema needs no migration.
+    assert!(Design::from_json_migrating(DEFAULT_DESIGN_JSON)
+        .unwrap()
+        .1
+        .is_none());
 }
 
 #[test]

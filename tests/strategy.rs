@@ -152,3 +152,48 @@ fn an_end_current_out_of_range_names_the_field() {
         );
     }
 }
+
+#[test]
+fn dragging_an_edge_or_a_body_stays_between_the_neighbours() {
+    use mileage_studio::strategy::Part;
+    let d = common::design();
+    let lap = 2204.7;
+    let s = d.strategy.clone(); // motors 0–250, 560–895, 1485–1830; brake 2190
+                                // Hit tests: edges first, within the tolerance, else the body.
+    assert_eq!(s.hit(562.0, 5.0, lap, &[0.0]), Some((1, Part::Start)));
+    assert_eq!(s.hit(893.0, 5.0, lap, &[0.0]), Some((1, Part::End)));
+    assert_eq!(s.hit(700.0, 5.0, lap, &[0.0]), Some((1, Part::Body)));
+    assert_eq!(s.hit(1000.0, 5.0, lap, &[0.0]), None);
+    assert_eq!(s.hit(2195.0, 10.0, lap, &[0.0]), Some((3, Part::Start)));
+    // The end of section 2 dragged far: stops at section 3's start.
+    let t = s.dragged(1, Part::End, 895.0, 1700.0, lap, &[0.0], 5.0);
+    assert_eq!(motors(&t)[1], (560.0, 925.0, 34.0));
+    // Its start dragged back past section 1: stops at section 1's end.
+    let t = s.dragged(1, Part::Start, 560.0, 100.0, lap, &[0.0], 5.0);
+    assert_eq!(motors(&t)[1], (250.0, 645.0, 34.0));
+    // Its start dragged past its own end: keeps 5 m.
+    let t = s.dragged(1, Part::Start, 560.0, 2000.0, lap, &[0.0], 5.0);
+    assert_eq!(motors(&t)[1], (890.0, 5.0, 34.0));
+    // Moved whole by +700 m: stops so its end meets section 3; length kept.
+    let t = s.dragged(1, Part::Body, 700.0, 1400.0, lap, &[0.0], 5.0);
+    assert_eq!(motors(&t)[1], (1150.0, 335.0, 34.0));
+    // Moved by a fraction: whole metres.
+    let t = s.dragged(1, Part::Body, 700.0, 712.4, lap, &[0.0], 5.0);
+    assert_eq!(motors(&t)[1], (572.0, 335.0, 34.0));
+    // The brake: between section 3's end and 5 m before the stop.
+    let t = s.dragged(3, Part::Start, 2190.0, 1000.0, lap, &[0.0], 5.0);
+    assert_eq!(t.sections[3], Section::Brake { start_m: 1830.0 });
+    let t = s.dragged(3, Part::Start, 2190.0, 2204.0, lap, &[0.0], 5.0);
+    assert_eq!(t.sections[3], Section::Brake { start_m: 2199.7 });
+    // Every result is a valid strategy.
+    let t_ = Track::builtin(DEFAULT_TRACK).unwrap();
+    let sim = Simulator::new(&d, &t_).unwrap();
+    for (k, part, to) in [
+        (0, Part::End, 5000.0),
+        (2, Part::Body, -800.0),
+        (1, Part::Start, f64::NAN),
+    ] {
+        let t = s.dragged(k, part, 600.0, to, lap, &[0.0], 5.0);
+        sim.check_strategy(&t).unwrap();
+    }
+}

@@ -79,3 +79,50 @@ fn same_results_as_native_bit_for_bit() {
     }
     assert_eq!(wasm.lines().count(), native.lines().count());
 }
+
+#[wasm_bindgen_test]
+fn fields_in_user_units_and_a_refused_value_keeps_the_design() {
+    let mut s = Studio::new(&default_design_json()).unwrap();
+    let before = get(&s.simulate().unwrap(), "hydrogen_kg").as_f64().unwrap();
+    let fields = js_sys::Array::from(&s.field_views().unwrap());
+    let dcdc = fields
+        .iter()
+        .find(|f| get(f, "key").as_string().as_deref() == Some("powertrain.dcdc_efficiency"))
+        .unwrap();
+    assert_eq!(get(&dcdc, "unit").as_string().as_deref(), Some("%"));
+    assert!((get(&dcdc, "value").as_f64().unwrap() - 90.0).abs() < 1e-9);
+    let e = s.set_field("powertrain.dcdc_efficiency", 120.0);
+    assert!(e.is_err());
+    let same = get(&s.simulate().unwrap(), "hydrogen_kg").as_f64().unwrap();
+    assert_eq!(before.to_bits(), same.to_bits());
+    s.set_field("powertrain.dcdc_efficiency", 80.0).unwrap();
+    let worse = get(&s.simulate().unwrap(), "hydrogen_kg").as_f64().unwrap();
+    assert!(worse > before);
+}
+
+#[wasm_bindgen_test]
+fn dragging_a_section_end_resizes_it_without_overlap() {
+    let mut s = Studio::new(&default_design_json()).unwrap();
+    // Section 2 runs 560–895 m; section 3 starts at 1485 m.
+    let h = s.grab(895.0, 5.0).unwrap();
+    assert_eq!(get(&h, "part").as_string().as_deref(), Some("end"));
+    assert!(s.drag_to(2000.0));
+    s.end_drag();
+    let d: serde_json::Value = serde_json::from_str(&s.design_json()).unwrap();
+    assert_eq!(d["strategy"][1]["length_m"].as_f64(), Some(925.0));
+    // Empty track: a new section is drawn there.
+    assert!(s.grab(2000.0, 5.0).unwrap().is_null());
+}
+
+#[wasm_bindgen_test]
+fn a_schema_1_design_is_migrated_and_reported() {
+    let mut v: serde_json::Value = serde_json::from_str(&default_design_json()).unwrap();
+    v["schema"] = 1.into();
+    v.as_object_mut().unwrap().remove("provenance");
+    let mut s = Studio::new(&default_design_json()).unwrap();
+    assert!(s.migration().unwrap().is_null());
+    let m = s.set_design(&v.to_string()).unwrap();
+    assert_eq!(get(&m, "from").as_f64(), Some(1.0));
+    v["schema"] = 9.into();
+    assert!(s.set_design(&v.to_string()).is_err());
+}

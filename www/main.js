@@ -38,29 +38,51 @@ function save() {
   try { localStorage.setItem(KEY, JSON.stringify({ design: designText, track })); } catch { /* storage full or off */ }
 }
 
-// ---- design editor: one input per numeric field, grouped by section of the design ----
-const GROUPS = [
-  ['vehicle', 'Mass, geometry and aero'], ['tyres', 'Tyres'], ['powertrain', 'Powertrain, supercapacitor and converters'],
-  ['environment', 'Environment'], ['event', 'Event rules'],
-];
+// ---- design editor: the core's field views (grouped, in user units, with provenance) ----
+// What the user typed into a field the core refused is kept (and survives a reload) until
+// it is corrected.
+const DRAFTS = 'mileage-studio/v1/drafts';
+const drafts = (() => { try { return JSON.parse(localStorage.getItem(DRAFTS) || '{}'); } catch { return {}; } })();
+function saveDrafts() { try { localStorage.setItem(DRAFTS, JSON.stringify(drafts)); } catch { /* storage off */ } }
 function buildFields() {
   const root = $('fields');
   root.replaceChildren();
-  for (const [key, title] of GROUPS) {
-    const fs = document.createElement('fieldset');
-    const lg = document.createElement('legend');
-    lg.textContent = title;
-    fs.append(lg);
-    addLeaves(fs, design[key], [key]);
-    root.append(fs);
+  const groups = new Map();
+  for (const f of studio.fieldViews()) {
+    if (!groups.has(f.group)) groups.set(f.group, []);
+    groups.get(f.group).push(f);
   }
-  root.append(componentFieldset('motor', 'Motor', motorCatalogue()));
-  root.append(componentFieldset('fuel_cell', 'Fuel cell', fuelCellCatalogue()));
-  const fs = document.createElement('fieldset');
-  fs.innerHTML = '<legend>Transmission</legend>';
-  design.transmission.stages.forEach((st, i) => addLeaves(fs, st, ['transmission', 'stages', i]));
-  addLeaves(fs, { inertia_kgm2: design.transmission.inertia_kgm2 }, ['transmission']);
-  root.append(fs);
+  const order = ['Mass and geometry', 'Aerodynamics', 'Tyres', 'Transmission', 'Motor', 'Fuel cell', 'Supercapacitor and converters', 'Environment', 'Event rules'];
+  for (const title of order) {
+    let fs;
+    if (title === 'Motor') fs = componentFieldset('motor', 'Motor', motorCatalogue());
+    else if (title === 'Fuel cell') fs = componentFieldset('fuel_cell', 'Fuel cell', fuelCellCatalogue());
+    else { fs = document.createElement('fieldset'); const lg = document.createElement('legend'); lg.textContent = title; fs.append(lg); }
+    for (const f of groups.get(title) ?? []) fs.append(fieldInput(f));
+    if (fs.childElementCount > 1) root.append(fs);
+  }
+  const bad = Object.keys(drafts);
+  if (bad.length) $('design-error').textContent = `unsaved entries refused by the core: ${bad.map((k) => `${k} = ${drafts[k]}`).join(', ')} (the last valid design is running)`;
+}
+function fieldInput(f) {
+  const label = document.createElement('label');
+  label.className = 'field';
+  const id = 'f-' + f.key.replaceAll('.', '-');
+  label.htmlFor = id;
+  label.textContent = f.unit ? `${f.label} (${f.unit})` : f.label;
+  const input = document.createElement('input');
+  input.type = 'number'; input.step = f.integer ? '1' : 'any'; input.id = id;
+  input.value = String(f.value);
+  input.dataset.key = f.key;
+  if (f.key in drafts) { input.value = drafts[f.key]; input.classList.add('invalid'); }
+  input.addEventListener('change', onField);
+  label.append(input);
+  const prov = document.createElement('small');
+  prov.className = 'prov';
+  prov.textContent = f.provenance ?? '';
+  label.title = f.provenance ? `source: ${f.provenance}` : 'no recorded source';
+  label.append(prov);
+  return label;
 }
 // A catalogue component: pick an entry (its provenance shown), or customise a copy whose
 // fields (and, for a fuel cell, its curve table) become editable.
@@ -90,74 +112,46 @@ function componentFieldset(key, title, catalogue) {
   prov.className = 'muted';
   prov.textContent = entry ? `provenance: ${entry.provenance}` : '';
   fs.append(prov);
-  if (entry?.field_sources) {
-    const src = document.createElement('p');
-    src.className = 'muted';
-    src.textContent = 'field sources: ' + Object.entries(entry.field_sources).map(([f, s]) => `${f.replaceAll('_', ' ')}: ${s}`).join('; ');
-    fs.append(src);
-  }
   const btn = document.createElement('button');
   btn.textContent = `Customise this ${title.toLowerCase()}`;
   btn.addEventListener('click', () => { if (entry) applyDesign({ ...design, [key]: { custom: structuredClone(entry) } }, sel); });
   fs.append(btn);
   sel.addEventListener('change', () => { if (sel.value) applyDesign({ ...design, [key]: { catalogue: sel.value } }, sel); });
-  if (current.custom) addLeaves(fs, current.custom, [key, 'custom']);
   return fs;
 }
 function applyDesign(next, field) {
   const text = JSON.stringify(next);
   try {
     studio.setDesign(text);
-    design = next; designText = text;
+    syncFromCore();
     $('design-error').textContent = '';
-    save(); buildFields(); run();
+    buildFields(); run();
   } catch (e) {
     field?.classList.add('invalid');
     $('design-error').textContent = String(e.message ?? e);
   }
 }
-function addLeaves(parent, obj, path) {
-  if (Array.isArray(obj)) {
-    obj.forEach((item, i) => addLeaves(parent, item, [...path, i]));
-    return;
-  }
-  for (const [k, v] of Object.entries(obj)) {
-    if (Array.isArray(v)) { addLeaves(parent, v, [...path, k]); continue; }
-    if (typeof v === 'number') {
-      const label = document.createElement('label');
-      const id = 'f-' + [...path, k].join('-');
-      label.htmlFor = id;
-      label.textContent = k.replaceAll('_', ' ');
-      const input = document.createElement('input');
-      input.type = 'number'; input.step = 'any'; input.id = id; input.value = v;
-      input.dataset.path = JSON.stringify([...path, k]);
-      input.addEventListener('change', onField);
-      label.append(input);
-      parent.append(label);
-    } else if (v && typeof v === 'object' && !Array.isArray(v)) {
-      addLeaves(parent, v, [...path, k]);
-    }
-  }
-}
 function onField(ev) {
   const input = ev.target;
-  const path = JSON.parse(input.dataset.path);
-  const next = structuredClone(design);
-  let o = next;
-  for (const p of path.slice(0, -1)) o = o[p];
-  o[path.at(-1)] = input.value === '' ? NaN : Number(input.value);
-  const text = JSON.stringify(next);
+  const key = input.dataset.key;
   try {
-    studio.setDesign(text);
-    design = next; designText = text;
+    studio.setField(key, input.value === '' ? NaN : Number(input.value));
+    delete drafts[key]; saveDrafts();
     input.classList.remove('invalid');
     $('design-error').textContent = '';
-    save();
+    syncFromCore();
+    const f = studio.fieldViews().find((x) => x.key === key);
+    if (f) { input.parentElement.querySelector('.prov').textContent = f.provenance ?? ''; input.parentElement.title = `source: ${f.provenance}`; }
     run();
   } catch (e) {
+    drafts[key] = input.value; saveDrafts();
     input.classList.add('invalid');
     $('design-error').textContent = String(e.message ?? e);
   }
+}
+function showMigration() {
+  const m = studio.migration();
+  $('design-note').textContent = m ? `This design file was schema ${m.from} and has been migrated to schema ${m.to}: ${m.notes.join('; ')}` : '';
 }
 
 // ---- track ----
@@ -256,25 +250,61 @@ function drawStrip() {
   const c = $('strip'), g = c.getContext('2d'), L = studio.trackSummary().length_m;
   g.clearRect(0, 0, c.width, c.height);
   g.fillStyle = '#e5e7eb'; g.fillRect(0, 12, c.width, 16);
-  for (const s of design.strategy) {
+  g.font = '10px system-ui';
+  design.strategy.forEach((s, k) => {
     const x = s.start_m / L * c.width;
-    if (s.kind === 'motor') { g.fillStyle = '#ff8c00'; g.fillRect(x, 10, s.length_m / L * c.width, 20); } else { g.fillStyle = '#c62828'; g.fillRect(x, 10, c.width - x, 20); }
-  }
+    const w = s.kind === 'motor' ? s.length_m / L * c.width : c.width - x;
+    g.fillStyle = s.kind === 'motor' ? '#ff8c00' : '#c62828';
+    g.fillRect(x, 10, w, 20);
+    // Handles at the edges that can be dragged.
+    g.fillStyle = '#1b1f24';
+    g.fillRect(x - 1, 8, 2, 24);
+    if (s.kind === 'motor') g.fillRect(x + w - 1, 8, 2, 24);
+    const text = s.kind === 'motor' ? `${k + 1}: ${s.current_a}${s.current_end_a !== undefined ? `→${s.current_end_a}` : ''} A` : `${k + 1}: brake`;
+    if (g.measureText(text).width < w - 4) g.fillText(text, x + 3, 24);
+  });
+  g.fillStyle = '#1b1f24'; g.fillText('0 m', 1, 40); g.fillText(`${L.toFixed(0)} m`, c.width - 40, 40);
 }
 function toPosition(ev) {
   const c = $('map'), r = c.getBoundingClientRect();
   const px = (ev.clientX - r.left) * c.width / r.width, py = (ev.clientY - r.top) * c.height / r.height;
   return studio.nearestPositionM(mapTx.x0 + (px - 10) / mapTx.s, mapTx.y1 - (py - 10) / mapTx.s);
 }
-let dragStart = null;
-$('map').addEventListener('pointerdown', (ev) => { dragStart = toPosition(ev); $('map').setPointerCapture(ev.pointerId); });
-$('map').addEventListener('pointerup', (ev) => {
-  if (dragStart === null) return;
-  const a = Math.round(Math.min(dragStart, toPosition(ev))), b = Math.round(Math.max(dragStart, toPosition(ev)));
-  dragStart = null;
-  if (b - a < 5) return;
-  addSection(a, b - a);
-});
+// Dragging on the map or the strip: grab a section's start or end to resize it, its
+// middle to move it, or empty track to draw a new one. The core keeps the sections apart
+// and in whole metres; the lap is re-simulated and redrawn once per frame while dragging.
+const EDGE_PX = 8;
+let dragging = false, framePending = false;
+function mapTolerance() { return EDGE_PX / mapTx.s; }
+function stripPosition(ev) {
+  const c = $('strip'), r = c.getBoundingClientRect();
+  return (ev.clientX - r.left) / r.width * studio.trackSummary().length_m;
+}
+function stripTolerance() { return EDGE_PX * studio.trackSummary().length_m / $('strip').getBoundingClientRect().width; }
+function redrawSoon() {
+  if (framePending) return;
+  framePending = true;
+  requestAnimationFrame(() => { framePending = false; syncFromCore(false); run(); });
+}
+const CURSORS = { start: 'ew-resize', end: 'ew-resize', body: 'grab' };
+for (const [id, pos, tol] of [['map', toPosition, mapTolerance], ['strip', stripPosition, stripTolerance]]) {
+  const el = $(id);
+  el.addEventListener('pointerdown', (ev) => {
+    const x = pos(ev);
+    if (studio.grab(x, tol()) === null) studio.beginNewSection(x, Number($('add-current').value) || 25);
+    dragging = true;
+    el.setPointerCapture(ev.pointerId);
+  });
+  el.addEventListener('pointermove', (ev) => {
+    const x = pos(ev);
+    if (dragging) { if (studio.dragTo(x)) redrawSoon(); return; }
+    const h = studio.hitSection(x, tol());
+    el.style.cursor = h ? CURSORS[h.part] : 'crosshair';
+  });
+  const finish = () => { if (!dragging) return; dragging = false; studio.endDrag(); syncFromCore(); run(); };
+  el.addEventListener('pointerup', finish);
+  el.addEventListener('pointercancel', finish);
+}
 // The core clips the new section so it overlaps nothing (and refuses what would not fit).
 function addSection(start, length, current = 25) {
   try {
@@ -282,10 +312,10 @@ function addSection(start, length, current = 25) {
     $('strategy-error').textContent = '';
   } catch (e) { $('strategy-error').textContent = String(e.message ?? e); }
 }
-function syncFromCore() {
+function syncFromCore(persist = true) {
   designText = studio.designJson();
   design = JSON.parse(designText);
-  save();
+  if (persist) save();
 }
 $('add-section').addEventListener('submit', (ev) => {
   ev.preventDefault();
@@ -300,28 +330,46 @@ function setStrategy(list) {
     run();
   } catch (e) { $('strategy-error').textContent = String(e.message ?? e); }
 }
+// The sections as a table: every number editable from the keyboard (an empty end current
+// keeps the current constant; a value makes it ramp along the section).
 function drawSections() {
   const tb = $('sections').tBodies[0];
   tb.replaceChildren();
+  const edit = (k, field, value) => {
+    const list = structuredClone(design.strategy);
+    if (value === '' && field === 'current_end_a') delete list[k][field]; else list[k][field] = Number(value);
+    setStrategy(list);
+  };
+  const cell = (k, field, value, label, step) => {
+    const inp = document.createElement('input');
+    inp.type = 'number'; inp.step = step; inp.value = value ?? ''; inp.setAttribute('aria-label', `${label} of section ${k + 1}`);
+    if (field === 'current_end_a') inp.placeholder = 'constant';
+    inp.addEventListener('change', () => edit(k, field, inp.value));
+    return inp;
+  };
   design.strategy.forEach((s, k) => {
     const tr = document.createElement('tr');
-    tr.innerHTML = `<td>${s.kind}</td><td>${s.start_m}</td><td>${s.kind === 'motor' ? s.length_m : '→ stop'}</td><td></td><td></td>`;
+    for (let i = 0; i < 6; i++) tr.append(document.createElement('td'));
+    tr.cells[0].textContent = `${k + 1} ${s.kind}`;
+    tr.cells[1].append(cell(k, 'start_m', s.start_m, 'start, m', '1'));
     if (s.kind === 'motor') {
-      const inp = document.createElement('input');
-      inp.type = 'number'; inp.step = '0.5'; inp.value = s.current_a; inp.setAttribute('aria-label', `current of section ${k + 1}, A`);
-      inp.addEventListener('change', () => { const list = structuredClone(design.strategy); list[k].current_a = Number(inp.value); setStrategy(list); });
-      tr.cells[3].append(inp);
-      const del = document.createElement('button');
-      del.textContent = 'Delete'; del.setAttribute('aria-label', `delete section ${k + 1}`);
-      del.addEventListener('click', () => setStrategy(design.strategy.filter((_, j) => j !== k)));
-      tr.cells[4].append(del);
+      tr.cells[2].append(cell(k, 'length_m', s.length_m, 'length, m', '1'));
+      tr.cells[3].append(cell(k, 'current_a', s.current_a, 'current, A', '0.5'));
+      tr.cells[4].append(cell(k, 'current_end_a', s.current_end_a, 'end current, A', '0.5'));
+    } else {
+      tr.cells[2].textContent = '→ stop';
     }
+    const del = document.createElement('button');
+    del.textContent = 'Delete'; del.setAttribute('aria-label', `delete section ${k + 1}`);
+    del.addEventListener('click', () => setStrategy(design.strategy.filter((_, j) => j !== k)));
+    tr.cells[5].append(del);
     tb.append(tr);
   });
 }
 
 // ---- lap, results and traces ----
 function run() {
+  if (window.studioTest) window.studioTest.runs++;
   lastResult = studio.simulate();
   const r = lastResult;
   const rows = [
@@ -332,54 +380,111 @@ function run() {
     ['fuel-cell cycles', String(r.power_cycles)], ['feasible', r.feasible ? 'yes' : 'no'],
   ];
   $('results').replaceChildren(...rows.flatMap(([k, v, big]) => { const a = document.createElement('span'); a.textContent = k; const b = document.createElement('span'); b.textContent = v; if (big) b.className = 'big'; b.dataset.key = k; return [a, b]; }));
-  $('violations').replaceChildren(...r.violations.map((v) => {
+  const words = studio.violationMessages();
+  $('violations').replaceChildren(...r.violations.map((v, k) => {
     const li = document.createElement('li');
     li.className = 'error';
     const where = v.at_m ?? v.from_m;
     const b = document.createElement('button');
-    b.textContent = `${v.kind.replaceAll('_', ' ')}${where !== undefined ? ` at ${where.toFixed(0)} m` : ''}: ${JSON.stringify(v)}`;
+    b.textContent = words[k] + (where !== undefined ? ' (show on the map)' : '');
     if (where !== undefined) b.addEventListener('click', () => mark(where));
     li.append(b);
     return li;
   }));
   drawMap(); drawSections(); drawTraces();
 }
+// Traces against distance or time: speed; motor and fuel-cell power; supercapacitor
+// energy. While the optimiser runs, its best strategy so far is drawn dashed over them.
+let optimiserTraces = null;
+const PANELS = [
+  [['speed_kmh', '#0f3d5e']], 'speed, km/h',
+  [['motor_power_w', '#ff8c00'], ['fuel_cell_power_w', '#6a1b9a']], 'motor (orange) and fuel-cell (purple) power, W',
+  [['supercap_energy_j', '#2e7d32']], 'supercap energy, J',
+];
 function drawTraces() {
   const c = $('traces'), g = c.getContext('2d');
   g.clearRect(0, 0, c.width, c.height);
-  const x = studio.traceColumn('position_m');
-  const panels = [['speed_kmh', 'speed, km/h', '#0f3d5e'], ['motor_power_w', 'motor power, W', '#ff8c00'], ['supercap_energy_j', 'supercap energy, J', '#2e7d32']];
-  const h = c.height / panels.length, L = x[x.length - 1] || 1;
-  panels.forEach(([col, label, colour], k) => {
-    const y = studio.traceColumn(col);
-    let lo = Math.min(...y), hi = Math.max(...y); if (hi - lo < 1e-9) { hi = lo + 1; }
-    g.strokeStyle = colour; g.lineWidth = 1.2; g.beginPath();
-    for (let i = 0; i < y.length; i++) { const px = x[i] / L * c.width, py = k * h + h - 4 - (y[i] - lo) / (hi - lo) * (h - 16); if (i === 0) g.moveTo(px, py); else g.lineTo(px, py); }
-    g.stroke();
+  const xName = $('trace-x').value;
+  const x = studio.traceColumn(xName);
+  const ox = optimiserTraces?.[xName];
+  const X = Math.max(x[x.length - 1], ox ? ox[ox.length - 1] : 0) || 1;
+  const n = PANELS.length / 2, h = (c.height - 14) / n;
+  for (let k = 0; k < n; k++) {
+    const lines = PANELS[2 * k], label = PANELS[2 * k + 1];
+    const cols = lines.map(([col]) => studio.traceColumn(col));
+    const over = ox ? lines.map(([col]) => optimiserTraces[col]) : [];
+    let lo = Infinity, hi = -Infinity;
+    for (const y of [...cols, ...over]) for (const v of y) { if (v < lo) lo = v; if (v > hi) hi = v; }
+    if (!(hi - lo > 1e-9)) hi = lo + 1;
+    const py = (v) => k * h + h - 4 - (v - lo) / (hi - lo) * (h - 16);
+    const line = (xs, y, colour, dashed) => {
+      g.strokeStyle = colour; g.lineWidth = dashed ? 1 : 1.3; g.setLineDash(dashed ? [4, 3] : []);
+      g.beginPath();
+      for (let i = 0; i < y.length; i++) { const px = xs[i] / X * c.width; if (i === 0) g.moveTo(px, py(y[i])); else g.lineTo(px, py(y[i])); }
+      g.stroke();
+    };
+    lines.forEach(([, colour], j) => line(x, cols[j], colour, false));
+    over.forEach((y, j) => line(ox, y, lines[j][1], true));
+    g.setLineDash([]);
     g.fillStyle = '#1b1f24'; g.font = '11px system-ui'; g.fillText(`${label} (${lo.toFixed(0)} … ${hi.toFixed(0)})`, 4, k * h + 11);
-  });
+  }
+  g.fillText(`${xName === 'time_s' ? 'time, s' : 'distance, m'}: 0 … ${X.toFixed(0)}${ox ? '   dashed: optimiser best so far' : ''}`, 4, c.height - 3);
+  drawEfficiencyMap();
+}
+$('trace-x').addEventListener('change', () => drawTraces());
+
+// The motor's efficiency map at the bus voltage, with this lap's operating points.
+let effMap = null, effMapFor = '';
+function drawEfficiencyMap() {
+  const c = $('effmap'), g = c.getContext('2d');
+  const key = JSON.stringify([design.motor, design.powertrain.bus_voltage_v]);
+  if (effMapFor !== key) { effMap = studio.efficiencyMap(64, 48); effMapFor = key; }
+  const m = effMap, ns = m.speeds_rpm.length, nt = m.torques_nm.length;
+  const L = 36, B = 18, W = c.width - L - 6, H = c.height - B - 6;
+  const sMax = m.speeds_rpm[ns - 1], tMax = m.torques_nm[nt - 1];
+  g.clearRect(0, 0, c.width, c.height);
+  const cw = W / ns, ch = H / nt;
+  for (let i = 0; i < ns; i++) for (let j = 0; j < nt; j++) {
+    const e = m.efficiency[i][j];
+    if (e === null || e === undefined) continue;
+    const t = Math.max(0, Math.min(1, (e - 0.5) / 0.45));
+    g.fillStyle = `hsl(${240 - 240 * t}, 65%, ${55 - 10 * t}%)`;
+    g.fillRect(L + i * cw, 6 + H - (j + 1) * ch, cw + 0.5, ch + 0.5);
+  }
+  const rpm = studio.traceColumn('motor_speed_rpm'), tq = studio.traceColumn('motor_torque_nm');
+  g.fillStyle = 'rgba(0,0,0,0.55)';
+  for (let i = 0; i < rpm.length; i += 2) {
+    if (!(tq[i] > 0)) continue;
+    g.fillRect(L + rpm[i] / sMax * W - 1, 6 + H - tq[i] / tMax * H - 1, 2.5, 2.5);
+  }
+  g.fillStyle = '#1b1f24'; g.font = '10px system-ui';
+  g.fillText(`${tMax.toFixed(1)} N·m`, 0, 12); g.fillText('0', L - 10, 6 + H);
+  g.fillText(`motor speed 0 … ${sMax.toFixed(0)} rpm; colour: efficiency 50 % (blue) … 95 % (red); dots: this lap`, L, c.height - 4);
 }
 
+// Hover read-out on the traces (the core finds the node under the pointer), marked on the map.
 $('traces').addEventListener('pointermove', (ev) => {
   if (!lastResult) return;
   const c = $('traces'), r = c.getBoundingClientRect();
-  const x = studio.traceColumn('position_m');
-  const i = Math.max(0, Math.min(x.length - 1, Math.round((ev.clientX - r.left) / r.width * (x.length - 1))));
+  const xName = $('trace-x').value, xs = studio.traceColumn(xName);
+  const i = studio.traceIndexAt(xName, (ev.clientX - r.left) / r.width * xs[xs.length - 1]);
   const v = (col) => studio.traceColumn(col)[i];
-  $('readout').textContent = `${x[i].toFixed(0)} m, ${v('time_s').toFixed(1)} s: ${v('speed_kmh').toFixed(1)} km/h, motor ${v('motor_power_w').toFixed(0)} W at ${v('motor_current_a').toFixed(1)} A, supercap ${v('supercap_energy_j').toFixed(0)} J`;
-  mark(x[i]);
+  $('readout').textContent = `${v('position_m').toFixed(0)} m, ${v('time_s').toFixed(1)} s: ${v('speed_kmh').toFixed(1)} km/h, motor ${v('motor_power_w').toFixed(0)} W at ${v('motor_current_a').toFixed(1)} A, ${v('motor_speed_rpm').toFixed(0)} rpm, ${v('motor_torque_nm').toFixed(2)} N·m, η ${(100 * v('motor_efficiency')).toFixed(1)} %, fuel cell ${v('fuel_cell_power_w').toFixed(0)} W, supercap ${v('supercap_energy_j').toFixed(0)} J`;
+  mark(v('position_m'));
 });
 
 // ---- optimiser in a module worker ----
 const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
 worker.onmessage = (e) => {
   const m = e.data;
-  if (m.type === 'progress') {
+  if (m.type === 'best-traces') {
+    optimiserTraces = m.traces; drawTraces();
+  } else if (m.type === 'progress') {
     const p = m.progress;
     memorySamples.push([p.generation, m.memory_bytes]);
     $('opt-progress').textContent = `generation ${p.generation}: ` + (p.best_km_per_m3 ? `best ${p.best_km_per_m3.toFixed(1)} km/m³` : 'no feasible strategy yet') + `, ${(p.feasible_share * 100).toFixed(0)} % feasible`;
   } else if (m.type === 'done') {
-    optimiserBest = m.best;
+    optimiserBest = m.best; optimiserTraces = null; drawTraces();
     $('opt-run').disabled = false; $('opt-cancel').disabled = true; $('opt-apply').disabled = !m.best;
     $('opt-progress').textContent += m.cancelled ? ' — cancelled (best so far kept)' : ' — finished';
   } else if (m.type === 'bound') {
@@ -488,9 +593,9 @@ $('design-file').addEventListener('change', async (e) => {
   const text = await f.text();
   try {
     studio.setDesign(text);
-    design = JSON.parse(text); designText = text;
+    syncFromCore();
     $('design-error').textContent = '';
-    save(); buildFields(); run();
+    showMigration(); buildFields(); run();
   } catch (err) { $('design-error').textContent = `${f.name}: ${err.message ?? err} (the current design is kept)`; }
 });
 $('share').addEventListener('click', () => {
@@ -503,6 +608,21 @@ $('share').addEventListener('click', () => {
   if (track.text) $('share-link').title = 'an imported track is not carried by the link: import it again where you open it';
 });
 
+// For the end-to-end tests: page pixels of a lap position, the strategy, and counters.
+window.studioTest = {
+  runs: 0,
+  pixel(id, x_m) {
+    const c = $(id);
+    c.scrollIntoView({ block: 'center' });
+    const r = c.getBoundingClientRect();
+    if (id === 'strip') return { x: r.left + x_m / studio.trackSummary().length_m * r.width, y: r.top + r.height * 0.45 };
+    const [px, py] = mapTx.toPx(studio.traceIndexAt('position_m', x_m));
+    return { x: r.left + px * r.width / c.width, y: r.top + py * r.height / c.height };
+  },
+  strategy: () => JSON.parse(studio.designJson()).strategy,
+  designJson: () => studio.designJson(),
+  optimiserOverlay: () => optimiserTraces !== null,
+};
 // For the browser benchmark: the page's own lap and redraw, timed from outside.
 window.studioBench = { lap: () => studio.simulate(), lapAndRedraw: () => run(), optimise: startOptimiser, memorySamples };
 
@@ -511,6 +631,7 @@ let frames = 0;
 (function tick() { frames++; $('frames').textContent = `frames drawn: ${frames}`; requestAnimationFrame(tick); })();
 
 buildFields();
+showMigration();
 showSummary();
 run();
 window.studioReady = true;

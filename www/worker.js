@@ -29,10 +29,15 @@ onmessage = async (e) => {
   cancel = false;
   try {
     const o = new OptimizerHandle(m.design, m.trackName, m.trackText, JSON.stringify(m.settings ?? {}));
-    let p;
+    let p, shown = null;
     do {
       p = o.step(1);
       postMessage({ type: 'progress', progress: p, memory_bytes: wasm ? wasm.memory.buffer.byteLength : 0 });
+      // The best strategy's traces, each time it improves, for the page to draw.
+      if (p.best_feasible_hydrogen_j !== null && p.best_feasible_hydrogen_j !== shown) {
+        shown = p.best_feasible_hydrogen_j;
+        postMessage({ type: 'best-traces', traces: o.bestTraces() });
+      }
       await new Promise((r) => setTimeout(r, 0));
     } while (!p.finished && !cancel);
     const best = o.best();

@@ -37,7 +37,7 @@ mod cli {
     enum Command {
         /// Simulate one lap of a design and print the result.
         Simulate {
-            /// Design file (JSON, schema 1). Without it: the shipped seed design.
+            /// Design file (JSON, schema 2; schema 1 is migrated). Without it: the shipped seed design.
             #[arg(long)]
             design: Option<PathBuf>,
             /// Track file or built-in track name; overrides the design's track.
@@ -124,7 +124,7 @@ mod cli {
 
     #[derive(clap::Args)]
     struct Common {
-        /// Design file (JSON, schema 1). Without it: the shipped seed design.
+        /// Design file (JSON, schema 2; schema 1 is migrated). Without it: the shipped seed design.
         #[arg(long)]
         design: Option<PathBuf>,
         /// Track file or built-in track name; overrides the design's track.

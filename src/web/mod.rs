@@ -6,7 +6,7 @@
 use crate::design::Design;
 use crate::optimize::{GaSettings, Optimizer};
 use crate::sim::{LapResult, Simulator, TRACE_COLUMNS};
-use crate::strategy::Strategy;
+use crate::strategy::{Part, Strategy};
 use crate::track::{Track, TrackOptions, BUILTIN_TRACKS, DEFAULT_TRACK};
 use js_sys::Float64Array;
 use serde::Serialize;
@@ -74,6 +74,38 @@ pub fn trace_columns() -> Vec<String> {
     TRACE_COLUMNS.iter().map(|s| s.to_string()).collect()
 }
 
+/// A drag in progress on the map or the strip.
+#[derive(Debug, Clone)]
+enum Drag {
+    /// Section `index`'s `part`, grabbed at `grab_m`, of the strategy as it was.
+    Section {
+        origin: Strategy,
+        index: usize,
+        part: Part,
+        grab_m: f64,
+    },
+    /// A new motoring section from `from_m` at `current_a`, added to the strategy as it
+    /// was.
+    New {
+        origin: Strategy,
+        from_m: f64,
+        current_a: f64,
+    },
+}
+
+/// The trace columns the page draws live.
+const LIVE_COLUMNS: [&str; 6] = [
+    "position_m",
+    "time_s",
+    "speed_kmh",
+    "motor_power_w",
+    "fuel_cell_power_w",
+    "supercap_energy_j",
+];
+
+/// Shortest section the page lets a drag make, m.
+const MIN_SECTION_M: f64 = 5.0;
+
 /// A design, a track and a simulator for them, with the last lap.
 #[wasm_bindgen]
 pub struct Studio {
@@ -81,6 +113,8 @@ pub struct Studio {
     track: Track,
     sim: Simulator,
     last: Option<LapResult>,
+    drag: Option<Drag>,
+    migration: Option<crate::design::Migration>,
 }
 
 impl Studio {
@@ -106,7 +140,7 @@ impl Studio {
     /// names a file the page has not loaded).
     #[wasm_bindgen(constructor)]
     pub fn new(design_json: &str) -> Result<Studio, JsError> {
-        let design = Design::from_json(design_json).map_err(err)?;
+        let (design, migration) = Design::from_json_migrating(design_json).map_err(err)?;
         let name = if BUILTIN_TRACKS.iter().any(|(n, _)| *n == design.track) {
             design.track.clone()
         } else {
@@ -119,15 +153,117 @@ impl Studio {
             track,
             sim,
             last: None,
+            drag: None,
+            migration,
         })
     }
 
-    /// Replace the design; on error the previous design stays.
+    /// Replace the design; on error the previous design stays. Returns what migrating an
+    /// older schema did (`{from, to, notes}`), or null.
     #[wasm_bindgen(js_name = setDesign)]
-    pub fn set_design(&mut self, design_json: &str) -> Result<(), JsError> {
-        let d = Design::from_json(design_json).map_err(err)?;
+    pub fn set_design(&mut self, design_json: &str) -> Result<JsValue, JsError> {
+        let (d, m) = Design::from_json_migrating(design_json).map_err(err)?;
+        let t = self.track.clone();
+        self.rebuild(d, t)?;
+        self.migration = m;
+        to_js(&self.migration)
+    }
+
+    /// What migrating the last loaded design did (`{from, to, notes}`), or null.
+    pub fn migration(&self) -> Result<JsValue, JsError> {
+        to_js(&self.migration)
+    }
+
+    /// The editor's fields: `[{key, group, label, unit, value, integer, provenance, …}]`,
+    /// values in the units shown.
+    #[wasm_bindgen(js_name = fieldViews)]
+    pub fn field_views(&self) -> Result<JsValue, JsError> {
+        to_js(&crate::fields::field_views(&self.design))
+    }
+
+    /// Set one field (by key) from a value in the unit shown; on error (which names the
+    /// field, the value and what is valid) the design is unchanged.
+    #[wasm_bindgen(js_name = setField)]
+    pub fn set_field(&mut self, key: &str, value: f64) -> Result<(), JsError> {
+        let d = crate::fields::set_field(&self.design, key, value).map_err(err)?;
         let t = self.track.clone();
         self.rebuild(d, t)
+    }
+
+    /// The section and part (`{index, part}`, part `start`, `end` or `body`) at a lap
+    /// position within `tolerance_m` of an edge, or null.
+    #[wasm_bindgen(js_name = hitSection)]
+    pub fn hit_section(&self, x_m: f64, tolerance_m: f64) -> Result<JsValue, JsError> {
+        let h = self
+            .design
+            .strategy
+            .hit(x_m, tolerance_m, self.track.length_m, self.sim.stops_m());
+        to_js(&h.map(|(index, part)| serde_json::json!({ "index": index, "part": part })))
+    }
+
+    /// Start dragging what is at `x_m` (see `hitSection`); returns it, or null (nothing
+    /// there: then `beginNewSection` draws a new one).
+    pub fn grab(&mut self, x_m: f64, tolerance_m: f64) -> Result<JsValue, JsError> {
+        let h = self
+            .design
+            .strategy
+            .hit(x_m, tolerance_m, self.track.length_m, self.sim.stops_m());
+        self.drag = h.map(|(index, part)| Drag::Section {
+            origin: self.design.strategy.clone(),
+            index,
+            part,
+            grab_m: x_m,
+        });
+        self.hit_section(x_m, tolerance_m)
+    }
+
+    /// Start drawing a new motoring section at `x_m` with `current_a`.
+    #[wasm_bindgen(js_name = beginNewSection)]
+    pub fn begin_new_section(&mut self, x_m: f64, current_a: f64) {
+        self.drag = Some(Drag::New {
+            origin: self.design.strategy.clone(),
+            from_m: x_m,
+            current_a,
+        });
+    }
+
+    /// Move the drag to `x_m`: the strategy follows, kept free of overlaps. Returns
+    /// whether the strategy changed (then simulate and redraw).
+    #[wasm_bindgen(js_name = dragTo)]
+    pub fn drag_to(&mut self, x_m: f64) -> bool {
+        let (lap, stops) = (self.track.length_m, self.sim.stops_m());
+        let next = match &self.drag {
+            None => return false,
+            Some(Drag::Section {
+                origin,
+                index,
+                part,
+                grab_m,
+            }) => origin.dragged(*index, *part, *grab_m, x_m, lap, stops, MIN_SECTION_M),
+            Some(Drag::New {
+                origin,
+                from_m,
+                current_a,
+            }) => {
+                let (a, b) = (from_m.min(x_m).round(), from_m.max(x_m).round());
+                let mut s = origin.clone();
+                if !s.add_motor_section(a, b - a, *current_a, lap, stops, MIN_SECTION_M) {
+                    s = origin.clone();
+                }
+                s
+            }
+        };
+        if next == self.design.strategy || self.sim.check_strategy(&next).is_err() {
+            return false;
+        }
+        self.design.strategy = next;
+        true
+    }
+
+    /// End the drag (the strategy stays as dragged).
+    #[wasm_bindgen(js_name = endDrag)]
+    pub fn end_drag(&mut self) {
+        self.drag = None;
     }
 
     /// The design as JSON.
@@ -237,21 +373,71 @@ impl Studio {
         Ok(v)
     }
 
+    /// Each violated constraint of the last lap, in words (in the order of
+    /// `simulate().violations`).
+    #[wasm_bindgen(js_name = violationMessages)]
+    pub fn violation_messages(&self) -> Vec<String> {
+        self.last
+            .as_ref()
+            .map(|r| r.violations.iter().map(|v| v.to_string()).collect())
+            .unwrap_or_default()
+    }
+
+    /// The motor's efficiency map at the design's bus voltage (`{speeds_rpm, torques_nm,
+    /// efficiency[speed][torque], max_torque_nm}`), for drawing the lap's operating points
+    /// (`motor_speed_rpm`, `motor_torque_nm`) on it.
+    #[wasm_bindgen(js_name = efficiencyMap)]
+    pub fn efficiency_map(
+        &self,
+        speed_points: usize,
+        torque_points: usize,
+    ) -> Result<JsValue, JsError> {
+        let n = speed_points.clamp(2, 400);
+        let m = torque_points.clamp(2, 400);
+        to_js(
+            &self
+                .sim
+                .motor()
+                .efficiency_map(self.design.powertrain.bus_voltage_v, n, m),
+        )
+    }
+
+    /// The node of the last lap whose `column` value (a rising one: `position_m`,
+    /// `time_s`) is nearest to `value`: what the pointer is over on the traces.
+    #[wasm_bindgen(js_name = traceIndexAt)]
+    pub fn trace_index_at(&self, column: &str, value: f64) -> Result<usize, JsError> {
+        let c = self.trace_column_slice(column)?;
+        if c.is_empty() || !value.is_finite() {
+            return Ok(0);
+        }
+        let k = c.partition_point(|&v| v < value).min(c.len() - 1);
+        Ok(if k > 0 && (value - c[k - 1]) < (c[k] - value) {
+            k - 1
+        } else {
+            k
+        })
+    }
+
     /// A trace column of the last lap (see `traceColumns`), one value per node.
     #[wasm_bindgen(js_name = traceColumn)]
     pub fn trace_column(&self, name: &str) -> Result<Float64Array, JsError> {
+        Ok(Float64Array::from(self.trace_column_slice(name)?))
+    }
+}
+
+impl Studio {
+    fn trace_column_slice(&self, name: &str) -> Result<&[f64], JsError> {
         let t = self
             .last
             .as_ref()
             .and_then(|r| r.trace.as_ref())
             .ok_or_else(|| JsError::new("no lap simulated yet"))?;
-        let c = t.column(name).ok_or_else(|| {
+        t.column(name).ok_or_else(|| {
             JsError::new(&format!(
                 "no trace column `{name}`; columns: {}",
                 TRACE_COLUMNS.join(", ")
             ))
-        })?;
-        Ok(Float64Array::from(c))
+        })
     }
 }
 
@@ -280,6 +466,24 @@ impl OptimizerHandle {
     /// Run up to `generations` more generations; returns the progress.
     pub fn step(&mut self, generations: usize) -> Result<JsValue, JsError> {
         to_js(&self.0.step(generations))
+    }
+
+    /// The best feasible strategy's traces so far (`{position_m, time_s, speed_kmh,
+    /// motor_power_w, fuel_cell_power_w, supercap_energy_j}`, one value per node), or null
+    /// if none is feasible yet: the page draws them over the current lap while the GA runs.
+    #[wasm_bindgen(js_name = bestTraces)]
+    pub fn best_traces(&mut self) -> Result<JsValue, JsError> {
+        let Some(b) = self.0.best() else {
+            return Ok(JsValue::NULL);
+        };
+        let Some(t) = b.result.trace.as_ref() else {
+            return Ok(JsValue::NULL);
+        };
+        let mut m = serde_json::Map::new();
+        for c in LIVE_COLUMNS {
+            m.insert(c.to_string(), serde_json::json!(t.column(c).unwrap_or(&[])));
+        }
+        to_js(&m)
     }
 
     /// The best feasible strategy and its lap, or null if none was found.

@@ -62,21 +62,109 @@ test('loads with no console error, shows the lap, and a mass change changes it',
   await ctx.close();
 });
 
+// Page pixel of a lap position on the map or the strip (from the page's own transform).
+const at = (page, id, x_m) => page.evaluate(([id, x]) => window.studioTest.pixel(id, x), [id, x_m]);
+const strategy = (page) => page.evaluate(() => window.studioTest.strategy());
+async function drag(page, from, to, steps = 8, pauseMs = 0) {
+  await page.mouse.move(from.x, from.y); await page.mouse.down();
+  for (let k = 1; k <= steps; k++) {
+    await page.mouse.move(from.x + (to.x - from.x) * k / steps, from.y + (to.y - from.y) * k / steps);
+    if (pauseMs) await page.waitForTimeout(pauseMs);
+  }
+  await page.mouse.up();
+}
+
 test('dragging along the map adds a section and the lap changes', async () => {
   const ctx = await browser.newContext();
-  const { page } = await open(ctx);
-  const rows = await page.locator('#sections tbody tr').count();
+  const { page, errors } = await open(ctx);
   const before = await score(page);
-  // Drag between two points of the lap: find pixel positions of nodes from the core.
-  const [a, b] = await page.evaluate(() => {
-    const c = document.getElementById('map');
-    const r = c.getBoundingClientRect();
-    return [0.62, 0.66].map((f) => ({ x: r.left + r.width * f, y: r.top + r.height * 0.5 }));
-  });
-  await page.mouse.move(a.x, a.y); await page.mouse.down(); await page.mouse.move(b.x, b.y); await page.mouse.up();
-  const after = await page.locator('#sections tbody tr').count();
-  assert.ok(after >= rows, `sections ${rows} → ${after}`);
-  if (after > rows) assert.notEqual(await score(page), before);
+  // Free lap between 895 m and 1485 m on the default strategy.
+  await drag(page, await at(page, 'map', 1000), await at(page, 'map', 1100));
+  const s = await strategy(page);
+  assert.equal(s.length, 5);
+  const added = s[2];
+  assert.equal(added.kind, 'motor');
+  assert.ok(Math.abs(added.start_m - 1000) <= 3 && Math.abs(added.length_m - 100) <= 6, JSON.stringify(added));
+  assert.notEqual(await score(page), before);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
+
+test('dragging a section end on the strip resizes it, its middle moves it, and nothing overlaps', async () => {
+  const ctx = await browser.newContext();
+  const { page, errors } = await open(ctx);
+  const s0 = await strategy(page); // motors 0–250, 560–895, 1485–1830
+  const before = await score(page);
+  // Count redraws while dragging: the traces follow the pointer, not only the release.
+  await page.evaluate(() => { window.studioTest.runs = 0; });
+  await drag(page, await at(page, 'strip', 895), await at(page, 'strip', 1000), 12, 40);
+  const runs = await page.evaluate(() => window.studioTest.runs);
+  assert.ok(runs >= 3, `lap re-simulated ${runs} times during one drag`);
+  let s = await strategy(page);
+  assert.equal(s[1].start_m, 560);
+  assert.ok(Math.abs(s[1].length_m - 440) <= 6, JSON.stringify(s[1]));
+  assert.notEqual(await score(page), before);
+  // Past the next section: it stops where section 3 starts.
+  await drag(page, await at(page, 'strip', 560 + s[1].length_m), await at(page, 'strip', 1700));
+  s = await strategy(page);
+  assert.equal(s[1].start_m + s[1].length_m, 1485);
+  // Its middle dragged back moves it whole, stopping at section 1's end.
+  await drag(page, await at(page, 'strip', 900), await at(page, 'strip', 300));
+  s = await strategy(page);
+  assert.equal(s[1].start_m, 250);
+  assert.equal(s[1].length_m, 925);
+  assert.equal(s.length, s0.length);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
+
+test('fields show user units and provenance; a refused value is kept across a reload', async () => {
+  const ctx = await browser.newContext();
+  const { page, errors } = await open(ctx);
+  const f = '#f-powertrain-dcdc_efficiency';
+  assert.equal(await page.inputValue(f), '90');
+  assert.match(await page.locator(f).locator('xpath=..').textContent(), /dcdc efficiency \(%\).*seed Table 4\.1/);
+  assert.equal(await page.inputValue('#f-environment-hydrogen-reference_pressure_pa'), '101.325');
+  const before = await score(page);
+  await page.fill(f, '80'); await page.dispatchEvent(f, 'change');
+  const worse = await score(page);
+  assert.notEqual(worse, before);
+  assert.match(await page.locator(f).locator('xpath=..').textContent(), /edited/);
+  await page.fill(f, '120'); await page.dispatchEvent(f, 'change');
+  assert.match(await page.textContent('#design-error'), /dcdc efficiency = 120 %.*valid range/);
+  assert.equal(await score(page), worse);
+  await page.reload();
+  await page.waitForFunction(() => window.studioReady === true);
+  assert.equal(await page.inputValue(f), '120');
+  assert.match(await page.getAttribute(f, 'class'), /invalid/);
+  assert.equal(await score(page), worse);
+  await page.fill(f, '85'); await page.dispatchEvent(f, 'change');
+  assert.equal(await page.textContent('#design-error'), '');
+  // Traces against time, and the efficiency map with the lap's operating points.
+  await page.selectOption('#trace-x', 'time_s');
+  await page.hover('#traces');
+  assert.match(await page.textContent('#readout'), / s: .*km\/h/);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
+
+test('a schema-1 design file is migrated on import and says so', async () => {
+  const ctx = await browser.newContext();
+  const { page, errors } = await open(ctx);
+  const text = await page.evaluate(() => window.studioTest.designJson());
+  const d = JSON.parse(text);
+  d.schema = 1; delete d.provenance; d.vehicle.vehicle_mass_kg = 120;
+  const dir = mkdtempSync(join(tmpdir(), 'mileage-e2e-'));
+  writeFileSync(join(dir, 'old.json'), JSON.stringify(d));
+  d.schema = 7;
+  writeFileSync(join(dir, 'future.json'), JSON.stringify(d));
+  await page.setInputFiles('#design-file', join(dir, 'old.json'));
+  await page.waitForFunction(() => /schema 1 .*migrated to schema 2/.test(document.getElementById('design-note').textContent));
+  assert.equal(await page.inputValue('#f-vehicle-vehicle_mass_kg'), '120');
+  await page.setInputFiles('#design-file', join(dir, 'future.json'));
+  await page.waitForFunction(() => /newer Mileage Studio/.test(document.getElementById('design-error').textContent));
+  assert.equal(await page.inputValue('#f-vehicle-vehicle_mass_kg'), '120');
+  assert.deepEqual(errors, []);
   await ctx.close();
 });
 
@@ -104,6 +192,8 @@ test('the optimiser runs in a worker while frames keep coming, cancels and appli
   const { page, errors } = await open(ctx);
   await page.click('#opt-run');
   await page.waitForFunction(() => /generation [1-9]/.test(document.getElementById('opt-progress').textContent), null, { timeout: 30000 });
+  // The best strategy so far is drawn over the traces while it runs.
+  await page.waitForFunction(() => window.studioTest.optimiserOverlay(), null, { timeout: 30000 });
   const f0 = await page.evaluate(() => Number(document.getElementById('frames').textContent.match(/\d+/)[0]));
   await page.waitForTimeout(500);
   const f1 = await page.evaluate(() => Number(document.getElementById('frames').textContent.match(/\d+/)[0]));

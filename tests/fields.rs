@@ -1,0 +1,123 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! The editor's view of a design: user units, provenance, and setting a field.
+
+use mileage_studio::design::Component;
+use mileage_studio::fields::{field_views, set_field};
+use mileage_studio::Design;
+
+fn view(d: &Design, key: &str) -> mileage_studio::fields::FieldView {
+    field_views(d)
+        .into_iter()
+        .find(|f| f.key == key)
+        .unwrap_or_else(|| panic!("no field {key}"))
+}
+
+#[test]
+fn fields_are_grouped_in_user_units_with_provenance() {
+    let d = Design::default_design();
+    let e = view(&d, "powertrain.dcdc_efficiency");
+    assert_eq!(
+        (e.group, e.unit, e.label.as_str()),
+        ("Supercapacitor and converters", "%", "dcdc efficiency")
+    );
+    assert!((e.value - 90.0).abs() < 1e-9);
+    assert_eq!(e.provenance.as_deref(), Some("seed Table 4.1"));
+    let m = view(&d, "vehicle.vehicle_mass_kg");
+    assert_eq!(
+        (m.group, m.unit, m.value),
+        ("Mass and geometry", "kg", 100.0)
+    );
+    assert_eq!(view(&d, "vehicle.drag_coefficient").group, "Aerodynamics");
+    let p = view(&d, "environment.hydrogen.reference_pressure_pa");
+    assert_eq!(p.unit, "kPa");
+    assert!((p.value - 101.325).abs() < 1e-9);
+    let t = view(&d, "transmission.stages.1.driven_teeth");
+    assert!(t.integer && t.label.starts_with("stage 2"), "{t:?}");
+    // Every numeric leaf of the groups is there, once.
+    let all = field_views(&d);
+    let mut keys: Vec<&str> = all.iter().map(|f| f.key.as_str()).collect();
+    keys.sort_unstable();
+    let n = keys.len();
+    keys.dedup();
+    assert_eq!(keys.len(), n);
+    // A customised motor shows its fields, inductance in mH, with the catalogue's sources.
+    let mut c = d.clone();
+    c.motor = Component::Custom(d.motor_spec().unwrap());
+    let l = view(&c, "motor.custom.terminal_inductance_h");
+    assert_eq!(l.unit, "mH");
+    assert!((l.value - 0.04).abs() < 1e-12);
+    assert_eq!(l.provenance.as_deref(), Some("estimated"));
+    let fc = Design {
+        fuel_cell: Component::Custom(d.fuel_cell_spec().unwrap()),
+        ..d.clone()
+    };
+    let k = view(&fc, "fuel_cell.custom.curve.3.efficiency");
+    assert!(k.label.starts_with("curve 4") && k.unit == "%", "{k:?}");
+}
+
+#[test]
+fn setting_a_field_converts_validates_and_marks_it_edited() {
+    let d = Design::default_design();
+    let n = set_field(&d, "powertrain.dcdc_efficiency", 85.0).unwrap();
+    assert!((n.powertrain.dcdc_efficiency - 0.85).abs() < 1e-15);
+    assert_eq!(n.provenance["powertrain.dcdc_efficiency"], "edited");
+    let n = set_field(&d, "event.speed_limit_kmh", 40.0).unwrap();
+    assert_eq!(n.event.speed_limit_kmh, 40.0);
+    // Refused: the message names the field as typed and the file's own range.
+    let e = set_field(&d, "powertrain.dcdc_efficiency", 120.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("dcdc efficiency = 120 %") && e.contains("valid range"),
+        "{e}"
+    );
+    let e = set_field(&d, "vehicle.vehicle_mass_kg", -5.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("vehicle mass = -5 kg") && e.contains("(0, 2000] kg"),
+        "{e}"
+    );
+    let e = set_field(&d, "vehicle.vehicle_mass_kg", f64::NAN)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not a number"), "{e}");
+    let e = set_field(&d, "transmission.stages.1.driven_teeth", 15.5)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("whole number"), "{e}");
+    let e = set_field(&d, "vehicle.colour", 1.0)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no such editable field"), "{e}");
+}
+
+#[test]
+fn every_field_set_to_its_shown_value_gives_the_same_design() {
+    let d = Design::default_design();
+    for f in field_views(&d) {
+        let n = set_field(&d, &f.key, f.value).unwrap_or_else(|e| panic!("{}: {e}", f.key));
+        let back = view(&n, &f.key).value;
+        assert!(
+            (back - f.value).abs() <= 1e-12 * f.value.abs().max(1.0),
+            "{}",
+            f.key
+        );
+    }
+}
+
+#[test]
+fn converted_values_show_as_typed_and_lists_are_named() {
+    let d = Design::default_design();
+    let h = view(&d, "environment.hydrogen.lower_heating_value_j_per_kg");
+    assert_eq!((h.value, h.unit), (119.93, "MJ/kg"));
+    let s = view(&d, "event.stops_m.0");
+    assert_eq!((s.label.as_str(), s.unit), ("stop 1", "m"));
+    let n = set_field(
+        &d,
+        "environment.hydrogen.lower_heating_value_j_per_kg",
+        120.0,
+    )
+    .unwrap();
+    assert!((n.environment.hydrogen.lower_heating_value_j_per_kg - 1.2e8).abs() < 1e-6);
+}
