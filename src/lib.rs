@@ -26,6 +26,7 @@
 //! - [`study`]: the design studies (sections, gear, regen, sensitivity, breakdown,
 //!   supercap, traction, time-limit), each point re-optimised.
 //! - [`design`]: the versioned design file (JSON, `"schema": 2`, older schemas migrated) and its validation.
+//! - [`plot`]: the charts (studies, Sankey diagram, efficiency map), drawn with plotters.
 //! - [`fields`]: the editor's view of a design: grouped fields in user units with provenance.
 //! - [`sim`]: the lap simulation, its violations, trace and energy ledger.
 //! - [`selfcheck`]: a fixed workload printed bit for bit (native vs wasm comparison).
@@ -71,6 +72,7 @@ pub mod hydrogen;
 pub mod math;
 pub mod motor;
 pub mod optimize;
+pub mod plot;
 pub mod powertrain;
 pub mod selfcheck;
 pub mod sim;

@@ -434,29 +434,7 @@ impl Study {
                 let mut labels = Vec::new();
                 if let Some(l) = results.first().and_then(lap) {
                     let e = &l.energy_j;
-                    let shaft = e.motor_input - e.motor_loss;
-                    let wheel = shaft - e.transmission_loss;
-                    let links: Vec<(&str, &str, f64)> = vec![
-                        ("hydrogen", "fuel-cell loss", e.fuel_cell_loss),
-                        (
-                            "hydrogen",
-                            "fuel-cell output",
-                            e.hydrogen - e.fuel_cell_loss,
-                        ),
-                        ("fuel-cell output", "DC-DC loss", e.dcdc_loss),
-                        ("fuel-cell output", "supercapacitor loss", e.supercap_loss),
-                        ("fuel-cell output", "motor input", e.motor_input),
-                        ("motor input", "motor loss", e.motor_loss),
-                        ("motor input", "transmission loss", e.transmission_loss),
-                        ("motor input", "wheel", wheel),
-                        ("wheel", "aerodynamic drag", e.aero),
-                        ("wheel", "rolling resistance", e.rolling),
-                        ("wheel", "cornering drag", e.cornering),
-                        ("wheel", "compensation drag", e.compensation),
-                        ("wheel", "mechanical braking", e.mechanical_braking),
-                        ("wheel", "grade (net)", e.grade),
-                        ("wheel", "rotor freewheel", e.rotor_freewheel),
-                    ];
+                    let links = sankey_links(e);
                     for (from, to, j) in links {
                         labels.push(format!("{from} → {to}"));
                         rows.push(vec![Some(j), Some(100.0 * j / e.hydrogen)]);
@@ -584,4 +562,33 @@ pub fn run_points(
             run_point(p, track)
         })
         .collect()
+}
+
+/// A lap's energy as Sankey links (from, to, J): hydrogen through the fuel cell, the
+/// converters and the supercapacitor, the motor and the transmission to the wheel, and
+/// there into each resistance (the seed's Figure 4.7).
+pub fn sankey_links(e: &crate::sim::EnergyLedger) -> Vec<(&'static str, &'static str, f64)> {
+    let shaft = e.motor_input - e.motor_loss;
+    let wheel = shaft - e.transmission_loss;
+    vec![
+        ("hydrogen", "fuel-cell loss", e.fuel_cell_loss),
+        (
+            "hydrogen",
+            "fuel-cell output",
+            e.hydrogen - e.fuel_cell_loss,
+        ),
+        ("fuel-cell output", "DC-DC loss", e.dcdc_loss),
+        ("fuel-cell output", "supercapacitor loss", e.supercap_loss),
+        ("fuel-cell output", "motor input", e.motor_input),
+        ("motor input", "motor loss", e.motor_loss),
+        ("motor input", "transmission loss", e.transmission_loss),
+        ("motor input", "wheel", wheel),
+        ("wheel", "aerodynamic drag", e.aero),
+        ("wheel", "rolling resistance", e.rolling),
+        ("wheel", "cornering drag", e.cornering),
+        ("wheel", "compensation drag", e.compensation),
+        ("wheel", "mechanical braking", e.mechanical_braking),
+        ("wheel", "grade (net)", e.grade),
+        ("wheel", "rotor freewheel", e.rotor_freewheel),
+    ]
 }

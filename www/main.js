@@ -1,6 +1,6 @@
 // Mileage Studio page: wires the DOM to the wasm core. Every number shown is computed in
 // Rust; this file only moves values between inputs, the core and the canvases.
-import init, { Studio, defaultDesignJson, builtinTracks, motorCatalogue, fuelCellCatalogue } from './pkg/mileage_studio.js';
+import init, { Studio, defaultDesignJson, builtinTracks, motorCatalogue, fuelCellCatalogue, drawStudy as drawStudyCore, studySvg } from './pkg/mileage_studio.js';
 
 await init();
 const KEY = 'mileage-studio/v1';
@@ -181,6 +181,7 @@ for (const id of ['map', 'track-panel']) {
   $(id).addEventListener('drop', (e) => { e.preventDefault(); if (e.dataTransfer.files[0]) importFile(e.dataTransfer.files[0]); });
 }
 function afterTrack() {
+  trackCache = null;
   // The core keeps the strategy if it fits the new track, else starts a fresh one.
   syncFromCore();
   showSummary();
@@ -194,10 +195,16 @@ function showSummary() {
 }
 
 // ---- map and strategy drawing ----
+// The track's arrays and summary, fetched from the core once per track.
+let trackCache = null;
+function trackData() {
+  if (!trackCache) trackCache = { summary: studio.trackSummary(), east: studio.trackEast(), north: studio.trackNorth(), elevation: studio.trackElevation() };
+  return trackCache;
+}
 let mapTx = null;
 function drawMap() {
   const c = $('map'), g = c.getContext('2d');
-  const e = studio.trackEast(), n = studio.trackNorth();
+  const { east: e, north: n } = trackData();
   let [x0, x1, y0, y1] = [Infinity, -Infinity, Infinity, -Infinity];
   for (let i = 0; i < e.length; i++) { x0 = Math.min(x0, e[i]); x1 = Math.max(x1, e[i]); y0 = Math.min(y0, n[i]); y1 = Math.max(y1, n[i]); }
   const s = Math.min((c.width - 20) / (x1 - x0 || 1), (c.height - 20) / (y1 - y0 || 1));
@@ -206,15 +213,18 @@ function drawMap() {
   const col = lastResult ? studio.traceColumn($('colour-by').value) : null;
   let lo = col ? Math.min(...col) : 0, hi = col ? Math.max(...col) : 1;
   if (hi - lo < 1e-9) hi = lo + 1;
-  g.lineWidth = 4;
+  // One path per colour band (32 bands): a few strokes instead of one per metre.
+  g.lineWidth = 4; g.lineCap = 'round';
+  const BANDS = 32, paths = Array.from({ length: BANDS }, () => new Path2D());
   for (let i = 0; i + 1 < e.length; i++) {
     const v = col && i < col.length ? (col[i] - lo) / (hi - lo) : 0.5;
-    g.strokeStyle = `hsl(${240 - 240 * v}, 70%, 45%)`;
+    const k = Math.min(BANDS - 1, Math.max(0, Math.floor(v * BANDS)));
     const [a, b] = mapTx.toPx(i), [p, q] = mapTx.toPx(i + 1);
-    g.beginPath(); g.moveTo(a, b); g.lineTo(p, q); g.stroke();
+    paths[k].moveTo(a, b); paths[k].lineTo(p, q);
   }
+  paths.forEach((path, k) => { g.strokeStyle = `hsl(${240 - 240 * (k + 0.5) / BANDS}, 70%, 45%)`; g.stroke(path); });
   // Motoring sections on top, the lap line and the stop.
-  const step = studio.trackSummary().step_m;
+  const step = trackData().summary.step_m;
   g.lineWidth = 9; g.strokeStyle = 'rgba(255,140,0,0.55)';
   for (const sec of design.strategy) {
     if (sec.kind !== 'motor') continue;
@@ -237,7 +247,7 @@ function drawMap() {
 let marker = null;
 function mark(x_m) { marker = x_m; drawMap(); }
 function drawProfile() {
-  const c = $('profile'), g = c.getContext('2d'), z = studio.trackElevation();
+  const c = $('profile'), g = c.getContext('2d'), z = trackData().elevation;
   g.clearRect(0, 0, c.width, c.height);
   const lo = Math.min(...z), hi = Math.max(...z) + 1e-9;
   g.strokeStyle = '#6b4f2a'; g.beginPath();
@@ -247,7 +257,7 @@ function drawProfile() {
 }
 $('colour-by').addEventListener('change', () => drawMap());
 function drawStrip() {
-  const c = $('strip'), g = c.getContext('2d'), L = studio.trackSummary().length_m;
+  const c = $('strip'), g = c.getContext('2d'), L = trackData().summary.length_m;
   g.clearRect(0, 0, c.width, c.height);
   g.fillStyle = '#e5e7eb'; g.fillRect(0, 12, c.width, 16);
   g.font = '10px system-ui';
@@ -278,9 +288,9 @@ let dragging = false, framePending = false;
 function mapTolerance() { return EDGE_PX / mapTx.s; }
 function stripPosition(ev) {
   const c = $('strip'), r = c.getBoundingClientRect();
-  return (ev.clientX - r.left) / r.width * studio.trackSummary().length_m;
+  return (ev.clientX - r.left) / r.width * trackData().summary.length_m;
 }
-function stripTolerance() { return EDGE_PX * studio.trackSummary().length_m / $('strip').getBoundingClientRect().width; }
+function stripTolerance() { return EDGE_PX * trackData().summary.length_m / $('strip').getBoundingClientRect().width; }
 function redrawSoon() {
   if (framePending) return;
   framePending = true;
@@ -433,34 +443,18 @@ function drawTraces() {
 }
 $('trace-x').addEventListener('change', () => drawTraces());
 
-// The motor's efficiency map at the bus voltage, with this lap's operating points.
-let effMap = null, effMapFor = '';
+// The motor's efficiency map with this lap's operating points, and the lap's energy as a
+// Sankey diagram: both drawn by the core (plotters) on their canvases.
+let effMapFor = '';
 function drawEfficiencyMap() {
-  const c = $('effmap'), g = c.getContext('2d');
   const key = JSON.stringify([design.motor, design.powertrain.bus_voltage_v]);
-  if (effMapFor !== key) { effMap = studio.efficiencyMap(64, 48); effMapFor = key; }
-  const m = effMap, ns = m.speeds_rpm.length, nt = m.torques_nm.length;
-  const L = 36, B = 18, W = c.width - L - 6, H = c.height - B - 6;
-  const sMax = m.speeds_rpm[ns - 1], tMax = m.torques_nm[nt - 1];
-  g.clearRect(0, 0, c.width, c.height);
-  const cw = W / ns, ch = H / nt;
-  for (let i = 0; i < ns; i++) for (let j = 0; j < nt; j++) {
-    const e = m.efficiency[i][j];
-    if (e === null || e === undefined) continue;
-    const t = Math.max(0, Math.min(1, (e - 0.5) / 0.45));
-    g.fillStyle = `hsl(${240 - 240 * t}, 65%, ${55 - 10 * t}%)`;
-    g.fillRect(L + i * cw, 6 + H - (j + 1) * ch, cw + 0.5, ch + 0.5);
-  }
-  const rpm = studio.traceColumn('motor_speed_rpm'), tq = studio.traceColumn('motor_torque_nm');
-  g.fillStyle = 'rgba(0,0,0,0.55)';
-  for (let i = 0; i < rpm.length; i += 2) {
-    if (!(tq[i] > 0)) continue;
-    g.fillRect(L + rpm[i] / sMax * W - 1, 6 + H - tq[i] / tMax * H - 1, 2.5, 2.5);
-  }
-  g.fillStyle = '#1b1f24'; g.font = '10px system-ui';
-  g.fillText(`${tMax.toFixed(1)} N·m`, 0, 12); g.fillText('0', L - 10, 6 + H);
-  g.fillText(`motor speed 0 … ${sMax.toFixed(0)} rpm; colour: efficiency 50 % (blue) … 95 % (red); dots: this lap`, L, c.height - 4);
+  const pts = $('effmap-points');
+  pts.getContext('2d').clearRect(0, 0, pts.width, pts.height);
+  studio.drawEfficiencyMap('effmap', 'effmap-points', effMapFor !== key);
+  effMapFor = key;
+  studio.drawBreakdown('sankey');
 }
+$('sankey-svg').addEventListener('click', () => download('breakdown.svg', new Blob([studio.breakdownSvg(640, 340)], { type: 'image/svg+xml' })));
 
 // Hover read-out on the traces (the core finds the node under the pointer), marked on the map.
 $('traces').addEventListener('pointermove', (ev) => {
@@ -522,45 +516,8 @@ $('study-run').addEventListener('click', () => {
   const settings = $('study-quick').checked ? { population: 40, generations: 60, polish_evaluations: 500 } : {};
   worker.postMessage({ type: 'study', name: $('study-name').value, design: designText, trackName: track.name, trackText: track.text, settings });
 });
-// Series to draw: [name, [[x, y], ...]] with x the first column and y hydrogen (g), grouped
-// by label prefix for the gear study (one curve per motor and configuration).
-function studySeries(t) {
-  const yCol = t.columns.indexOf('hydrogen_g');
-  if (yCol < 0) {
-    const e = t.columns.indexOf('energy_j');
-    return e < 0 ? [] : [['energy, J', t.rows.map((r, i) => [i, r[e]])]];
-  }
-  const groups = new Map();
-  t.rows.forEach((r, i) => {
-    const label = t.labels[i];
-    const key = t.study === 'gear' ? label.split(' ').slice(0, -1).join(' ') : t.study === 'sensitivity' ? label.split(' = ')[0] : t.study;
-    if (!groups.has(key)) groups.set(key, []);
-    const x = t.study === 'sensitivity' ? r[1] : r[0];
-    if (r[yCol] !== null && x !== null) groups.get(key).push([x, r[yCol]]);
-  });
-  return [...groups.entries()];
-}
-const PALETTE = ['#0f3d5e', '#ff8c00', '#2e7d32', '#c62828', '#6a1b9a', '#00838f', '#6b4f2a'];
-function drawStudy() {
-  const c = $('study-plot'), g = c.getContext('2d');
-  g.clearRect(0, 0, c.width, c.height);
-  const series = studySeries(studyTable).filter(([, pts]) => pts.length);
-  const all = series.flatMap(([, p]) => p);
-  if (!all.length) { g.fillText('no feasible points', 10, 20); return; }
-  const [x0, x1] = [Math.min(...all.map((p) => p[0])), Math.max(...all.map((p) => p[0])) + 1e-9];
-  const [y0, y1] = [Math.min(...all.map((p) => p[1])), Math.max(...all.map((p) => p[1])) + 1e-9];
-  const px = (x) => 40 + (x - x0) / (x1 - x0) * (c.width - 50), py = (y) => c.height - 20 - (y - y0) / (y1 - y0) * (c.height - 40);
-  g.font = '11px system-ui';
-  series.forEach(([name, pts], k) => {
-    g.strokeStyle = g.fillStyle = PALETTE[k % PALETTE.length];
-    g.beginPath(); pts.forEach(([x, y], i) => (i ? g.lineTo(px(x), py(y)) : g.moveTo(px(x), py(y)))); g.stroke();
-    pts.forEach(([x, y]) => g.fillRect(px(x) - 2, py(y) - 2, 4, 4));
-    g.fillText(name, 44, 14 + 12 * k);
-  });
-  g.fillStyle = '#1b1f24';
-  const xName = studyTable.study === 'sensitivity' ? 'parameter value' : studyTable.columns[0].replaceAll('_', ' ');
-  g.fillText(`y: ${studyTable.columns.includes('hydrogen_g') ? 'hydrogen, g/lap' : 'energy, J'} ${y0.toFixed(3)} … ${y1.toFixed(3)}   x: ${xName} ${x0.toFixed(1)} … ${x1.toFixed(1)}`, 40, c.height - 4);
-}
+// The study's chart is drawn by the core from its table (plotters), here and as SVG.
+function drawStudy() { drawStudyCore('study-plot', studyTable); }
 function download(name, blob) {
   const a = document.createElement('a');
   a.href = URL.createObjectURL(blob); a.download = name; a.click();
@@ -570,13 +527,7 @@ $('study-csv').addEventListener('click', () => download(`${studyTable.study}.csv
 $('study-png').addEventListener('click', () => $('study-plot').toBlob((b) => download(`${studyTable.study}.png`, b)));
 $('study-svg').addEventListener('click', () => {
   const c = $('study-plot');
-  const series = studySeries(studyTable).filter(([, p]) => p.length);
-  const all = series.flatMap(([, p]) => p);
-  const [x0, x1] = [Math.min(...all.map((p) => p[0])), Math.max(...all.map((p) => p[0])) + 1e-9];
-  const [y0, y1] = [Math.min(...all.map((p) => p[1])), Math.max(...all.map((p) => p[1])) + 1e-9];
-  const px = (x) => 40 + (x - x0) / (x1 - x0) * (c.width - 50), py = (y) => c.height - 20 - (y - y0) / (y1 - y0) * (c.height - 40);
-  const lines = series.map(([name, pts], k) => `<polyline fill="none" stroke="${PALETTE[k % PALETTE.length]}" points="${pts.map(([x, y]) => `${px(x).toFixed(1)},${py(y).toFixed(1)}`).join(' ')}"><title>${name}</title></polyline>`).join('');
-  download(`${studyTable.study}.svg`, new Blob([`<svg xmlns="http://www.w3.org/2000/svg" width="${c.width}" height="${c.height}">${lines}</svg>`], { type: 'image/svg+xml' }));
+  download(`${studyTable.study}.svg`, new Blob([studySvg(studyTable, c.width, c.height)], { type: 'image/svg+xml' }));
 });
 
 // ---- design file: export, import, share ----
@@ -615,16 +566,21 @@ window.studioTest = {
     const c = $(id);
     c.scrollIntoView({ block: 'center' });
     const r = c.getBoundingClientRect();
-    if (id === 'strip') return { x: r.left + x_m / studio.trackSummary().length_m * r.width, y: r.top + r.height * 0.45 };
+    if (id === 'strip') return { x: r.left + x_m / trackData().summary.length_m * r.width, y: r.top + r.height * 0.45 };
     const [px, py] = mapTx.toPx(studio.traceIndexAt('position_m', x_m));
     return { x: r.left + px * r.width / c.width, y: r.top + py * r.height / c.height };
   },
   strategy: () => JSON.parse(studio.designJson()).strategy,
   designJson: () => studio.designJson(),
   optimiserOverlay: () => optimiserTraces !== null,
+  // Milliseconds per call of each part of a redraw (for finding what a frame costs).
+  timings() {
+    const t = (f, n = 20) => { f(); const t0 = performance.now(); for (let i = 0; i < n; i++) f(); return (performance.now() - t0) / n; };
+    return { simulate: t(() => { lastResult = studio.simulate(); }), map: t(drawMap), sections: t(drawSections), efficiency_map_and_sankey: t(drawEfficiencyMap), traces_with_charts: t(drawTraces), run: t(run) };
+  },
 };
 // For the browser benchmark: the page's own lap and redraw, timed from outside.
-window.studioBench = { lap: () => studio.simulate(), lapAndRedraw: () => run(), optimise: startOptimiser, memorySamples };
+window.studioBench = { lap: () => studio.simulate(), laps: (n, trace) => studio.benchLaps(n, trace), lapAndRedraw: () => run(), optimise: startOptimiser, memorySamples };
 
 // Frames keep coming while the optimiser runs (shown so a test and a user can see it).
 let frames = 0;

@@ -373,6 +373,81 @@ impl Studio {
         Ok(v)
     }
 
+    /// Draw the last lap's energy breakdown as a Sankey diagram on the canvas `canvas_id`.
+    #[wasm_bindgen(js_name = drawBreakdown)]
+    pub fn draw_breakdown(&self, canvas_id: &str) -> Result<(), JsError> {
+        let root = canvas_area(canvas_id)?;
+        crate::plot::sankey(&root, "This lap's energy, J", &self.breakdown_links()?)
+            .map_err(|e| JsError::new(&e))?;
+        root.present().map_err(err)
+    }
+
+    /// The last lap's energy breakdown as an SVG document.
+    #[wasm_bindgen(js_name = breakdownSvg)]
+    pub fn breakdown_svg(&self, width: u32, height: u32) -> Result<String, JsError> {
+        crate::plot::sankey_svg(
+            "This lap's energy, J",
+            &self.breakdown_links()?,
+            width.clamp(100, 4000),
+            height.clamp(100, 4000),
+        )
+        .map_err(|e| JsError::new(&e))
+    }
+
+    /// Draw the motor's efficiency map on the canvas `map_canvas_id` (when `with_map`: it
+    /// changes only with the motor and the bus voltage) and the last lap's operating
+    /// points on the transparent canvas `points_canvas_id` laid over it (the page clears
+    /// that one first).
+    #[wasm_bindgen(js_name = drawEfficiencyMap)]
+    pub fn draw_efficiency_map(
+        &self,
+        map_canvas_id: &str,
+        points_canvas_id: &str,
+        with_map: bool,
+    ) -> Result<(), JsError> {
+        use crate::plot::Layers;
+        let map = self
+            .sim
+            .motor()
+            .efficiency_map(self.design.powertrain.bus_voltage_v, 48, 36);
+        if with_map {
+            let root = canvas_area(map_canvas_id)?;
+            crate::plot::efficiency_map(&root, &map, &[], Layers::Map)
+                .map_err(|e| JsError::new(&e))?;
+            root.present().map_err(err)?;
+        }
+        let (rpm, tq) = (
+            self.trace_column_slice("motor_speed_rpm")?,
+            self.trace_column_slice("motor_torque_nm")?,
+        );
+        // Every other metre is enough for the eye.
+        let points: Vec<(f64, f64)> = rpm
+            .iter()
+            .copied()
+            .zip(tq.iter().copied())
+            .step_by(2)
+            .collect();
+        let root = canvas_area(points_canvas_id)?;
+        crate::plot::efficiency_map(&root, &map, &points, Layers::Points)
+            .map_err(|e| JsError::new(&e))?;
+        root.present().map_err(err)
+    }
+
+    /// For the browser benchmark: simulate the lap `n` times (with or without its trace)
+    /// inside wasm, without building a JS result; returns the total hydrogen, J (so the
+    /// work cannot be skipped). JavaScript times the call.
+    #[wasm_bindgen(js_name = benchLaps)]
+    pub fn bench_laps(&mut self, n: u32, trace: bool) -> f64 {
+        (0..n)
+            .map(|_| {
+                self.sim
+                    .simulate(&self.design.strategy, trace)
+                    .energy_j
+                    .hydrogen
+            })
+            .sum()
+    }
+
     /// Each violated constraint of the last lap, in words (in the order of
     /// `simulate().violations`).
     #[wasm_bindgen(js_name = violationMessages)]
@@ -426,6 +501,17 @@ impl Studio {
 }
 
 impl Studio {
+    fn breakdown_links(&self) -> Result<Vec<(String, String, f64)>, JsError> {
+        let r = self
+            .last
+            .as_ref()
+            .ok_or_else(|| JsError::new("no lap simulated yet"))?;
+        Ok(crate::study::sankey_links(&r.energy_j)
+            .into_iter()
+            .map(|(a, b, j)| (a.to_string(), b.to_string(), j))
+            .collect())
+    }
+
     fn trace_column_slice(&self, name: &str) -> Result<&[f64], JsError> {
         let t = self
             .last
@@ -521,6 +607,37 @@ pub fn solve_bound(
         "lap_time_s": b.result.lap_time_s,
         "gap": ga_hydrogen_j.map(|h| crate::optimize::bound::gap(h, b.hydrogen_j, b.approximate)),
     }))
+}
+
+/// A plotters drawing area on the page's canvas `canvas_id` (main thread only).
+fn canvas_area(
+    canvas_id: &str,
+) -> Result<
+    plotters::drawing::DrawingArea<plotters_canvas::CanvasBackend, plotters::coord::Shift>,
+    JsError,
+> {
+    use plotters::prelude::IntoDrawingArea;
+    plotters_canvas::CanvasBackend::new(canvas_id)
+        .map(IntoDrawingArea::into_drawing_area)
+        .ok_or_else(|| JsError::new(&format!("no canvas with id `{canvas_id}`")))
+}
+
+/// Exported to JavaScript: draw a study table (as `StudyHandle.table()` returns it) on
+/// the canvas `canvas_id`.
+#[wasm_bindgen(js_name = drawStudy)]
+pub fn draw_study(canvas_id: &str, table: JsValue) -> Result<(), JsError> {
+    let t: crate::plot::TableView = serde_wasm_bindgen::from_value(table).map_err(err)?;
+    let root = canvas_area(canvas_id)?;
+    crate::plot::study(&root, &t).map_err(|e| JsError::new(&e))?;
+    root.present().map_err(err)
+}
+
+/// Exported to JavaScript: a study table's chart as an SVG document.
+#[wasm_bindgen(js_name = studySvg)]
+pub fn study_svg(table: JsValue, width: u32, height: u32) -> Result<String, JsError> {
+    let t: crate::plot::TableView = serde_wasm_bindgen::from_value(table).map_err(err)?;
+    crate::plot::study_svg(&t, width.clamp(100, 4000), height.clamp(100, 4000))
+        .map_err(|e| JsError::new(&e))
 }
 
 /// A design study, one point at a time (for the worker).

@@ -17,6 +17,9 @@ await page.waitForFunction(() => window.studioReady === true, null, { timeout: 3
 const fig = await page.evaluate(async () => {
   const time = (f, n) => { for (let i = 0; i < 5; i++) f(); const t0 = performance.now(); for (let i = 0; i < n; i++) f(); return (performance.now() - t0) / n; };
   const lap = time(window.studioBench.lap, 200);
+  // The lap alone inside wasm (no JS result object), without and with its trace.
+  const inWasm = (trace) => { window.studioBench.laps(20, trace); const t0 = performance.now(); window.studioBench.laps(500, trace); return (performance.now() - t0) / 500; };
+  const lap_in_wasm_ms = inWasm(false), lap_with_trace_in_wasm_ms = inWasm(true);
   const redraw = time(window.studioBench.lapAndRedraw, 50);
   const t0 = performance.now();
   document.getElementById('opt-run').click();
@@ -27,7 +30,7 @@ const fig = await page.evaluate(async () => {
   await new Promise((resolve) => { const id = setInterval(() => { if (/finished|cancelled/.test(document.getElementById('opt-progress').textContent) && window.studioBench.memorySamples.length > 1900) { clearInterval(id); resolve(); } }, 50); });
   const m = window.studioBench.memorySamples;
   const at = (g) => m.find(([gen]) => gen >= g)?.[1];
-  return { lap_ms: lap, simulate_and_redraw_ms: redraw, optimisation_s, wasm_memory_bytes_at_generation: { 10: at(10), 100: at(100), 1000: at(1000), 2000: at(2000) } };
+  return { lap_in_wasm_ms, lap_with_trace_in_wasm_ms, lap_with_trace_and_js_result_ms: lap, simulate_and_redraw_ms: redraw, optimisation_s, wasm_memory_bytes_at_generation: { 10: at(10), 100: at(100), 1000: at(1000), 2000: at(2000) } };
 });
 await browser.close();
 server.kill();

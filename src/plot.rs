@@ -1,0 +1,582 @@
+//! The studio's charts, drawn by the core with plotters on any backend: the page's canvas
+//! in the browser (`plotters-canvas`, main thread: text is measured through the DOM) and
+//! SVG for export and for native tests. Each chart takes the core's own numbers (a study
+//! table, a lap's energy ledger, a motor efficiency map), so what is drawn is what was
+//! computed.
+//!
+//! - [`study`]: one chart per study: score against gear ratio per motor and
+//!   configuration; hydrogen and power cycles against the number of sections; sensitivity
+//!   bars; hydrogen against the lap-time limit; the breakdown as a Sankey diagram; bars
+//!   for the rest.
+//! - [`sankey`]: energy from hydrogen to the road, every loss a band of its width.
+//! - [`efficiency_map`]: motor efficiency over speed and torque with operating points.
+
+use crate::motor::EfficiencyMap;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// A study table as the charts read it (the [`crate::study::Table`] a study returns, or
+/// the same sent back from the page).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TableView {
+    /// Study name (`gear`, `sections`, …).
+    pub study: String,
+    /// Column names, with units.
+    pub columns: Vec<String>,
+    /// Rows (null where a point has no feasible optimum).
+    pub rows: Vec<Vec<Option<f64>>>,
+    /// Row labels.
+    pub labels: Vec<String>,
+}
+
+impl From<&crate::study::Table> for TableView {
+    fn from(t: &crate::study::Table) -> Self {
+        TableView {
+            study: t.study.to_string(),
+            columns: t.columns.clone(),
+            rows: t.rows.clone(),
+            labels: t.labels.clone(),
+        }
+    }
+}
+
+impl TableView {
+    fn col(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// (x, y) of the rows where both columns have values.
+    fn xy(&self, x: usize, y: usize, rows: &[usize]) -> Vec<(f64, f64)> {
+        rows.iter()
+            .filter_map(|&r| {
+                let row = &self.rows[r];
+                match (row.get(x).copied().flatten(), row.get(y).copied().flatten()) {
+                    (Some(a), Some(b)) if a.is_finite() && b.is_finite() => Some((a, b)),
+                    _ => None,
+                }
+            })
+            .collect()
+    }
+}
+
+/// A chart failed to draw (a backend error).
+pub type PlotResult = Result<(), String>;
+
+fn e<E: std::fmt::Display>(x: E) -> String {
+    x.to_string()
+}
+
+/// Series colours (colour-blind-safe order).
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(15, 61, 94),
+    RGBColor(255, 140, 0),
+    RGBColor(46, 125, 50),
+    RGBColor(198, 40, 40),
+    RGBColor(106, 27, 154),
+    RGBColor(0, 131, 143),
+    RGBColor(107, 79, 42),
+    RGBColor(120, 120, 120),
+];
+
+const FONT: &str = "sans-serif";
+
+/// A padded range around values (a flat series gets ±1).
+fn range(v: impl Iterator<Item = f64>, include_zero: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    if include_zero {
+        lo = lo.min(0.0);
+        hi = hi.max(0.0);
+    }
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 {
+        return (lo - 1.0, hi + 1.0);
+    }
+    let pad = 0.06 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+/// Lines with markers, one per named series.
+fn lines<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> PlotResult {
+    let all = || series.iter().flat_map(|(_, p)| p.iter());
+    if all().next().is_none() {
+        return message(root, &format!("{title}: no feasible points"));
+    }
+    let (x0, x1) = range(all().map(|p| p.0), false);
+    let (y0, y1) = range(all().map(|p| p.1), false);
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, 14))
+        .margin(8)
+        .x_label_area_size(34)
+        .y_label_area_size(56)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((FONT, 11))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(e)?;
+    for (k, (name, pts)) in series.iter().enumerate() {
+        let c = PALETTE[k % PALETTE.len()];
+        chart
+            .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
+            .map_err(e)?
+            .label(name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
+        chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
+            .map_err(e)?;
+    }
+    if series.len() > 1 {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(200, 200, 200))
+            .label_font((FONT, 11))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Horizontal bars with their labels and values.
+fn bars<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    x_desc: &str,
+    items: &[(String, f64)],
+) -> PlotResult {
+    let items: Vec<&(String, f64)> = items.iter().filter(|(_, v)| v.is_finite()).collect();
+    if items.is_empty() {
+        return message(root, &format!("{title}: nothing to draw"));
+    }
+    let n = items.len();
+    let (x0, x1) = range(items.iter().map(|(_, v)| *v), true);
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, (FONT, 14))
+        .margin(8)
+        .x_label_area_size(34)
+        .y_label_area_size(8)
+        .build_cartesian_2d(x0..x1, 0f64..n as f64)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .disable_y_mesh()
+        .y_labels(0)
+        .x_desc(x_desc)
+        .label_style((FONT, 11))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(e)?;
+    chart
+        .draw_series(items.iter().enumerate().map(|(i, (_, v))| {
+            let top = (n - 1 - i) as f64;
+            let c = if *v < 0.0 { PALETTE[2] } else { PALETTE[1] };
+            Rectangle::new([(0.0, top + 0.18), (*v, top + 0.82)], c.mix(0.55).filled())
+        }))
+        .map_err(e)?;
+    chart
+        .draw_series(items.iter().enumerate().map(|(i, (l, v))| {
+            let top = (n - 1 - i) as f64;
+            Text::new(
+                format!("{l}: {}", short(*v)),
+                (x0 + 0.01 * (x1 - x0), top + 0.72),
+                (FONT, 11).into_font(),
+            )
+        }))
+        .map_err(e)?;
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, 0.0), (0.0, n as f64)],
+            BLACK.stroke_width(1),
+        )))
+        .map_err(e)?;
+    Ok(())
+}
+
+/// A number to three or four significant figures.
+fn short(v: f64) -> String {
+    let a = v.abs();
+    if a >= 1000.0 {
+        format!("{v:.0}")
+    } else if a >= 10.0 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+fn message<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, text: &str) -> PlotResult {
+    root.draw(&Text::new(
+        text.to_string(),
+        (10, 20),
+        (FONT, 13).into_font(),
+    ))
+    .map_err(e)
+}
+
+/// The chart of a study table on `root` (cleared first).
+pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -> PlotResult {
+    root.fill(&WHITE).map_err(e)?;
+    let all: Vec<usize> = (0..t.rows.len()).collect();
+    let col = |n: &str| {
+        t.col(n)
+            .ok_or_else(|| format!("{} table has no `{n}`", t.study))
+    };
+    match t.study.as_str() {
+        "gear" => {
+            // One curve per motor and configuration (the label without its ratio).
+            let (x, y) = (col("gear_ratio")?, col("km_per_m3")?);
+            let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+            for (r, l) in t.labels.iter().enumerate() {
+                let key = l
+                    .rsplit_once(' ')
+                    .map_or(l.as_str(), |(a, _)| a)
+                    .to_string();
+                match groups.iter_mut().find(|(k, _)| *k == key) {
+                    Some((_, v)) => v.push(r),
+                    None => groups.push((key, vec![r])),
+                }
+            }
+            let series: Vec<(String, Vec<(f64, f64)>)> = groups
+                .into_iter()
+                .map(|(k, rows)| (k, t.xy(x, y, &rows)))
+                .filter(|(_, p)| !p.is_empty())
+                .collect();
+            lines(
+                root,
+                "Score against overall gear ratio (each point re-optimised)",
+                "gear ratio (motor turns per wheel turn)",
+                "km/m³",
+                &series,
+            )
+        }
+        "sections" => {
+            let (upper, lower) = root.split_vertically(root.dim_in_pixel().1 * 3 / 5);
+            let x = col("sections")?;
+            lines(
+                &upper,
+                "Hydrogen against the number of active sections",
+                "",
+                "hydrogen, g/lap",
+                &[("hydrogen".into(), t.xy(x, col("hydrogen_g")?, &all))],
+            )?;
+            lines(
+                &lower,
+                "",
+                "active sections (including the braking one)",
+                "fuel-cell power cycles",
+                &[("power cycles".into(), t.xy(x, col("power_cycles")?, &all))],
+            )
+        }
+        "sensitivity" => {
+            let y = col("hydrogen_change_pct")?;
+            let items: Vec<(String, f64)> = t
+                .labels
+                .iter()
+                .zip(&t.rows)
+                .filter(|(l, _)| l.as_str() != "baseline")
+                .filter_map(|(l, r)| r.get(y).copied().flatten().map(|v| (l.clone(), v)))
+                .collect();
+            bars(
+                root,
+                "Sensitivity: change in hydrogen from the baseline",
+                "hydrogen change, %",
+                &items,
+            )
+        }
+        "time-limit" => {
+            let (x, y) = (col("lap_time_limit_s")?, col("hydrogen_g")?);
+            lines(
+                root,
+                "Hydrogen against the lap-time limit",
+                "lap-time limit, s",
+                "hydrogen, g/lap",
+                &[("hydrogen".into(), t.xy(x, y, &all))],
+            )
+        }
+        "breakdown" => {
+            let j = col("energy_j")?;
+            let links: Vec<(String, String, f64)> = t
+                .labels
+                .iter()
+                .zip(&t.rows)
+                .filter_map(|(l, r)| {
+                    let (a, b) = l.split_once(" → ")?;
+                    Some((a.to_string(), b.to_string(), r.get(j).copied().flatten()?))
+                })
+                .collect();
+            sankey(root, "Energy breakdown of the optimum, J per lap", &links)
+        }
+        _ => {
+            // One bar per (row, column) for small tables (regen, supercap, traction).
+            let mut items = Vec::new();
+            for (l, r) in t.labels.iter().zip(&t.rows) {
+                for (c, v) in t.columns.iter().zip(r) {
+                    if let Some(v) = v {
+                        items.push((format!("{l} · {}", c.replace('_', " ")), *v));
+                    }
+                }
+            }
+            bars(
+                root,
+                &format!("{} study", t.study),
+                "value (unit in each label)",
+                &items,
+            )
+        }
+    }
+}
+
+/// A Sankey diagram of energy links (from, to, J) on `root`: sources on the left, each
+/// node a bar as tall as the energy through it, each link a band of its energy.
+/// Non-positive links are left out.
+pub fn sankey<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    links: &[(String, String, f64)],
+) -> PlotResult {
+    root.fill(&WHITE).map_err(e)?;
+    let links: Vec<&(String, String, f64)> = links
+        .iter()
+        .filter(|l| l.2.is_finite() && l.2 > 0.0)
+        .collect();
+    if links.is_empty() {
+        return message(root, "no energy to draw");
+    }
+    // Nodes in order of first appearance, with depth = longest path from a source.
+    let mut names: Vec<&str> = Vec::new();
+    for l in &links {
+        for n in [l.0.as_str(), l.1.as_str()] {
+            if !names.contains(&n) {
+                names.push(n);
+            }
+        }
+    }
+    let idx = |n: &str| names.iter().position(|x| *x == n).unwrap_or(0);
+    let mut depth = vec![0usize; names.len()];
+    for _ in 0..names.len() {
+        for l in &links {
+            let (a, b) = (idx(&l.0), idx(&l.1));
+            depth[b] = depth[b].max(depth[a] + 1);
+        }
+    }
+    let inflow = |k: usize| -> f64 { links.iter().filter(|l| idx(&l.1) == k).map(|l| l.2).sum() };
+    let outflow = |k: usize| -> f64 { links.iter().filter(|l| idx(&l.0) == k).map(|l| l.2).sum() };
+    let value: Vec<f64> = (0..names.len())
+        .map(|k| inflow(k).max(outflow(k)))
+        .collect();
+    let source_total: f64 = (0..names.len())
+        .filter(|&k| depth[k] == 0)
+        .map(|k| value[k])
+        .sum();
+    let columns = depth.iter().copied().max().unwrap_or(0) + 1;
+    let (w, h) = root.dim_in_pixel();
+    let (w, h) = (w as f64, h as f64);
+    let (top, bottom, left, label_w) = (26.0, 8.0, 8.0, 200.0);
+    let gap = 6.0;
+    let col_x = |d: usize| left + d as f64 * (w - left - label_w) / (columns - 1).max(1) as f64;
+    // Scale: the fullest column fits the height.
+    let scale = (0..columns)
+        .map(|d| {
+            let n = (0..names.len()).filter(|&k| depth[k] == d).count() as f64;
+            let total: f64 = (0..names.len())
+                .filter(|&k| depth[k] == d)
+                .map(|k| value[k])
+                .sum();
+            (h - top - bottom - gap * (n - 1.0).max(0.0)) / total.max(1e-9)
+        })
+        .fold(f64::INFINITY, f64::min);
+    let mut y = vec![0.0; names.len()];
+    for d in 0..columns {
+        let mut at = top;
+        for k in (0..names.len()).filter(|&k| depth[k] == d) {
+            y[k] = at;
+            at += value[k] * scale + gap;
+        }
+    }
+    root.draw(&Text::new(
+        title.to_string(),
+        (8, 6),
+        (FONT, 14).into_font(),
+    ))
+    .map_err(e)?;
+    // Bands.
+    let mut out_at = y.clone();
+    let mut in_at = y.clone();
+    let node_w = 10.0;
+    for (i, l) in links.iter().enumerate() {
+        let (a, b) = (idx(&l.0), idx(&l.1));
+        let th = l.2 * scale;
+        let (x0, x1) = (col_x(depth[a]) + node_w, col_x(depth[b]));
+        let (s0, t0) = (out_at[a], in_at[b]);
+        out_at[a] += th;
+        in_at[b] += th;
+        let steps = 24;
+        let curve = |ya: f64, yb: f64| -> Vec<(i32, i32)> {
+            (0..=steps)
+                .map(|s| {
+                    let u = s as f64 / steps as f64;
+                    let f = u * u * (3.0 - 2.0 * u);
+                    ((x0 + (x1 - x0) * u) as i32, (ya + (yb - ya) * f) as i32)
+                })
+                .collect()
+        };
+        let mut pts = curve(s0, t0);
+        let mut lower = curve(s0 + th, t0 + th);
+        lower.reverse();
+        pts.extend(lower);
+        let c = PALETTE[(i + 1) % PALETTE.len()];
+        root.draw(&Polygon::new(pts, c.mix(0.35).filled()))
+            .map_err(e)?;
+    }
+    // Nodes and labels.
+    for k in 0..names.len() {
+        let x = col_x(depth[k]);
+        let y0 = y[k];
+        let y1 = y0 + (value[k] * scale).max(1.0);
+        root.draw(&Rectangle::new(
+            [(x as i32, y0 as i32), ((x + node_w) as i32, y1 as i32)],
+            PALETTE[0].filled(),
+        ))
+        .map_err(e)?;
+        let share = 100.0 * value[k] / source_total.max(1e-9);
+        root.draw(&Text::new(
+            format!("{} {:.0} J ({share:.1} %)", names[k], value[k]),
+            (
+                (x + node_w + 3.0) as i32,
+                (0.5 * (y0 + y1) - 6.0).max(top) as i32,
+            ),
+            (FONT, 11).into_font(),
+        ))
+        .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Which layers of the efficiency-map chart to draw: the map changes only with the motor
+/// and the bus voltage, the operating points with every lap, so the page draws the points
+/// on a transparent canvas over the map and redraws only them while dragging. Both layers
+/// use the same layout, so they line up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layers {
+    /// The map, its axes and the torque limit.
+    Map,
+    /// The operating points only (on a cleared, transparent area).
+    Points,
+    /// Both (for SVG and tests).
+    Both,
+}
+
+/// The motor's efficiency over speed and torque (colour: 50 % blue … 95 % red; blank out
+/// of reach) with operating points (rpm, N·m) on top.
+pub fn efficiency_map<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    map: &EfficiencyMap,
+    points: &[(f64, f64)],
+    layers: Layers,
+) -> PlotResult {
+    let ns = map.speeds_rpm.len();
+    let nt = map.torques_nm.len();
+    let draw_map = layers != Layers::Points;
+    if draw_map {
+        root.fill(&WHITE).map_err(e)?;
+    }
+    if ns < 2 || nt < 2 {
+        return message(root, "no efficiency map");
+    }
+    let s_max = map.speeds_rpm[ns - 1];
+    let t_max = map.torques_nm[nt - 1];
+    let mut chart = ChartBuilder::on(root)
+        .margin(6)
+        .x_label_area_size(30)
+        .y_label_area_size(44)
+        .build_cartesian_2d(0f64..s_max, 0f64..t_max)
+        .map_err(e)?;
+    if draw_map {
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("motor speed, rpm")
+            .y_desc("torque, N·m")
+            .label_style((FONT, 10))
+            .draw()
+            .map_err(e)?;
+        let ds = s_max / (ns - 1) as f64;
+        let dt = t_max / (nt - 1) as f64;
+        let cells = (0..ns)
+            .flat_map(|i| (0..nt).map(move |j| (i, j)))
+            .filter_map(|(i, j)| {
+                let eff = map.efficiency.get(i)?.get(j).copied().flatten()?;
+                let u = ((eff - 0.5) / 0.45).clamp(0.0, 1.0);
+                let c = HSLColor((240.0 - 240.0 * u) / 360.0, 0.65, 0.55 - 0.1 * u);
+                let (s, t) = (map.speeds_rpm[i], map.torques_nm[j]);
+                Some(Rectangle::new(
+                    [(s - 0.5 * ds, t - 0.5 * dt), (s + 0.5 * ds, t + 0.5 * dt)],
+                    c.filled(),
+                ))
+            });
+        chart.draw_series(cells).map_err(e)?;
+        chart
+            .draw_series(LineSeries::new(
+                map.speeds_rpm
+                    .iter()
+                    .zip(&map.max_torque_nm)
+                    .map(|(&s, &t)| (s, t.min(t_max))),
+                BLACK.stroke_width(1),
+            ))
+            .map_err(e)?;
+    }
+    if layers != Layers::Map {
+        chart
+            .draw_series(
+                points
+                    .iter()
+                    .filter(|(s, t)| s.is_finite() && t.is_finite() && *t > 0.0)
+                    .map(|&p| Circle::new(p, 2, BLACK.mix(0.6).filled())),
+            )
+            .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// A study's chart as an SVG document.
+pub fn study_svg(t: &TableView, width: u32, height: u32) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        study(&root, t)?;
+        root.present().map_err(e)?;
+    }
+    Ok(out)
+}
+
+/// A Sankey diagram as an SVG document.
+pub fn sankey_svg(
+    title: &str,
+    links: &[(String, String, f64)],
+    width: u32,
+    height: u32,
+) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        sankey(&root, title, links)?;
+        root.present().map_err(e)?;
+    }
+    Ok(out)
+}
