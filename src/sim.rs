@@ -793,6 +793,9 @@ impl Simulator {
 
         let mut led = EnergyLedger::default();
         let (mut v, mut t) = (0.0f64, 0.0f64);
+        // v², carried as state beside v: a coasting step on a straight then needs no square
+        // root on the step-to-step dependency chain (the root is still taken, off it).
+        let mut vv = 0.0f64;
         let mut completed = true;
         let mut steps_done = n;
         let mut vmax = 0.0f64;
@@ -820,7 +823,7 @@ impl Simulator {
             let x = i as f64 * ds;
             let (sin, cos) = (sin_t[i], cos_t[i]);
             let kappa = curvature[i];
-            let aero = c.rho_cda_half * v * v;
+            let aero = c.rho_cda_half * vv;
             let roll = c.fr * c.weight * cos;
             let grade = c.weight * sin;
             let corner = self.cmap.drag_n(v, kappa);
@@ -874,7 +877,7 @@ impl Simulator {
                 Ctl::Brake(stop) => {
                     let d = (stop.saturating_sub(i)) as f64 * ds;
                     let need = if d > 0.0 {
-                        c.m_coast * v * v / (2.0 * d) - res
+                        c.m_coast * vv / (2.0 * d) - res
                     } else {
                         0.0
                     };
@@ -895,7 +898,7 @@ impl Simulator {
                     (-res - fb - f_regen) * c.inv_m_coast
                 }
             };
-            let v2 = v * v + 2.0 * a * ds;
+            let v2 = vv + 2.0 * a * ds;
             let arrives_at_stop = matches!(ctl[i], Ctl::Brake(s) if s == i + 1);
             let v_next = if arrives_at_stop {
                 0.0
@@ -905,7 +908,7 @@ impl Simulator {
                 steps_done = i;
                 break;
             } else if v2 <= 0.0 {
-                let at = if a < 0.0 { x + v * v / (-2.0 * a) } else { x };
+                let at = if a < 0.0 { x + vv / (-2.0 * a) } else { x };
                 violations.push(Violation::Stall { at_m: at });
                 completed = false;
                 steps_done = i;
@@ -913,6 +916,7 @@ impl Simulator {
             } else {
                 v2.sqrt()
             };
+            let vv_next = if arrives_at_stop { 0.0 } else { v2 };
             let dt = if a.abs() < 1e-9 {
                 ds / v.max(1e-9)
             } else {
@@ -936,7 +940,7 @@ impl Simulator {
             }
             if engaged {
                 led.transmission_loss += fx * ds * (1.0 / c.eta_t - 1.0);
-                led.rotor_freewheel += 0.5 * (c.m_drive - c.m_coast) * (v_next * v_next - v * v);
+                led.rotor_freewheel += 0.5 * (c.m_drive - c.m_coast) * (vv_next - vv);
             }
             if f_regen > 0.0 {
                 led.regen_at_wheel += f_regen * ds;
@@ -1037,6 +1041,7 @@ impl Simulator {
             vmax = vmax.max(v_next);
             t += dt;
             v = v_next;
+            vv = vv_next;
         }
         // Close open spans.
         if let Some(s) = sp_speed.close() {

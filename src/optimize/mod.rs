@@ -740,9 +740,32 @@ impl Optimizer {
                 hydrogen_j: f64::INFINITY,
             });
         }
+        // A child whose repaired genes equal an individual's of this or the last
+        // generation gets that individual's result instead of a second, identical lap
+        // (the simulation is deterministic, so nothing changes but the time).
+        let key = |g: &[f64]| g.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+        let mut known: std::collections::HashMap<Vec<u64>, (f64, bool, f64)> = self
+            .pop
+            .iter()
+            .map(|x| (key(&x.genes), (x.fitness, x.feasible, x.hydrogen_j)))
+            .collect();
         self.pop = next;
         for i in self.settings.elitism..self.pop.len() {
-            self.evaluate_at(i);
+            let mut g = std::mem::take(&mut self.pop[i].genes);
+            self.repair(&mut g);
+            let k = key(&g);
+            self.pop[i].genes = g;
+            match known.get(&k) {
+                Some(&(fitness, feasible, hydrogen_j)) => {
+                    let ind = &mut self.pop[i];
+                    (ind.fitness, ind.feasible, ind.hydrogen_j) = (fitness, feasible, hydrogen_j);
+                }
+                None => {
+                    self.evaluate_at(i);
+                    let x = &self.pop[i];
+                    known.insert(k, (x.fitness, x.feasible, x.hydrogen_j));
+                }
+            }
         }
         self.sort_and_track();
         self.generation += 1;
