@@ -554,6 +554,137 @@ pub fn efficiency_map<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Left edge of the traces' plotting area, px (margin + y-label area): the page maps the
+/// pointer to the lap with [`trace_x_at_pixel`], which uses the same layout.
+pub const TRACE_LEFT_PX: u32 = 6 + 52;
+/// Right margin of the traces' plotting area, px.
+pub const TRACE_RIGHT_PX: u32 = 10;
+
+/// The x value (distance or time) under a pointer at `px` on a traces chart `width_px`
+/// wide whose x axis runs from 0 to `x_max`.
+pub fn trace_x_at_pixel(px: f64, width_px: f64, x_max: f64) -> f64 {
+    let w = (width_px - (TRACE_LEFT_PX + TRACE_RIGHT_PX) as f64).max(1.0);
+    ((px - TRACE_LEFT_PX as f64) / w).clamp(0.0, 1.0) * x_max
+}
+
+/// Columns of one lap for the traces chart, by name (a lap's trace, or the optimiser's
+/// best so far).
+pub trait Columns {
+    /// A column by name, if present.
+    fn get(&self, name: &str) -> Option<&[f64]>;
+}
+
+impl Columns for crate::sim::Trace {
+    fn get(&self, name: &str) -> Option<&[f64]> {
+        self.column(name)
+    }
+}
+
+impl Columns for std::collections::BTreeMap<String, Vec<f64>> {
+    fn get(&self, name: &str) -> Option<&[f64]> {
+        std::collections::BTreeMap::get(self, name).map(Vec::as_slice)
+    }
+}
+
+/// The live traces: speed; motor and fuel-cell power; supercapacitor energy, against
+/// `x` (`position_m` or `time_s`), with `overlay` (the optimiser's best so far) dashed.
+pub fn traces<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    lap: &dyn Columns,
+    x: &str,
+    overlay: Option<&dyn Columns>,
+) -> PlotResult {
+    root.fill(&WHITE).map_err(e)?;
+    let panels: [(&str, &[(&str, RGBColor)]); 3] = [
+        ("speed, km/h", &[("speed_kmh", PALETTE[0])]),
+        (
+            "power, W: motor, fuel cell",
+            &[
+                ("motor_power_w", PALETTE[1]),
+                ("fuel_cell_power_w", PALETTE[4]),
+            ],
+        ),
+        ("supercap energy, J", &[("supercap_energy_j", PALETTE[2])]),
+    ];
+    let xs = lap.get(x).ok_or_else(|| format!("no trace column `{x}`"))?;
+    let ox = overlay.and_then(|o| o.get(x));
+    let x_max = xs
+        .last()
+        .copied()
+        .unwrap_or(1.0)
+        .max(ox.and_then(|o| o.last().copied()).unwrap_or(0.0))
+        .max(1e-9);
+    let (_, h) = root.dim_in_pixel();
+    let axis = 32;
+    let each = (h.saturating_sub(axis)) / 3;
+    let (a, rest) = root.split_vertically(each);
+    let (b, c) = rest.split_vertically(each);
+    for (k, (area, (label, lines))) in [a, b, c].iter().zip(panels).enumerate() {
+        let last = k == 2;
+        let ys: Vec<&[f64]> = lines.iter().filter_map(|(n, _)| lap.get(n)).collect();
+        let os: Vec<&[f64]> = lines
+            .iter()
+            .filter_map(|(n, _)| overlay.and_then(|o| o.get(n)))
+            .collect();
+        let (y0, y1) = range(ys.iter().chain(&os).flat_map(|c| c.iter().copied()), false);
+        let mut chart = ChartBuilder::on(area)
+            .margin_left(6)
+            .margin_right(TRACE_RIGHT_PX)
+            .margin_top(4)
+            .x_label_area_size(if last { axis } else { 0 })
+            .y_label_area_size(TRACE_LEFT_PX - 6)
+            .build_cartesian_2d(0.0..x_max, y0..y1)
+            .map_err(e)?;
+        let mut mesh = chart.configure_mesh();
+        mesh.y_labels(4)
+            .x_labels(8)
+            .label_style((FONT, 10))
+            .light_line_style(RGBColor(240, 240, 240));
+        if last {
+            mesh.x_desc(if x == "time_s" {
+                "time, s"
+            } else {
+                "distance, m"
+            });
+        } else {
+            mesh.x_label_formatter(&|_| String::new());
+        }
+        mesh.draw().map_err(e)?;
+        for ((_, colour), y) in lines.iter().zip(&ys) {
+            chart
+                .draw_series(LineSeries::new(
+                    xs.iter().copied().zip(y.iter().copied()),
+                    colour.stroke_width(1),
+                ))
+                .map_err(e)?;
+        }
+        if let Some(ox) = ox {
+            for ((_, colour), y) in lines.iter().zip(&os) {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        ox.iter().copied().zip(y.iter().copied()).step_by(3),
+                        4,
+                        3,
+                        colour.mix(0.8).stroke_width(1),
+                    ))
+                    .map_err(e)?;
+            }
+        }
+        let text = if k == 0 && ox.is_some() {
+            format!("{label} (dashed: the optimiser's best so far)")
+        } else {
+            label.to_string()
+        };
+        area.draw(&Text::new(
+            text,
+            ((TRACE_LEFT_PX + 4) as i32, 6),
+            (FONT, 11).into_font(),
+        ))
+        .map_err(e)?;
+    }
+    Ok(())
+}
+
 /// A study's chart as an SVG document.
 pub fn study_svg(t: &TableView, width: u32, height: u32) -> Result<String, String> {
     let mut out = String::new();

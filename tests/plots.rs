@@ -160,3 +160,73 @@ fn the_points_layer_draws_only_the_points() {
     assert_eq!(count(&out, "circle"), 1);
     assert_eq!(count(&out, "rect"), 0);
 }
+
+#[test]
+fn traces_draw_four_lines_and_the_overlay_dashed() {
+    use plotters::prelude::*;
+    use std::collections::BTreeMap;
+    let d = Design::default_design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    let r = sim.simulate(&d.strategy, true);
+    let trace = r.trace.as_ref().unwrap();
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (520, 314)).into_drawing_area();
+        plot::traces(&root, trace, "time_s", None).unwrap();
+        root.present().unwrap();
+    }
+    save("traces.svg", &out);
+    // Four long lines (one per column drawn); the rest are the axes' grid.
+    let long = out
+        .split("<polyline")
+        .skip(1)
+        .filter(|p| {
+            p.split("points=\"")
+                .nth(1)
+                .is_some_and(|q| q.split(' ').count() > 1000)
+        })
+        .count();
+    assert_eq!(long, 4);
+    assert!(out.contains("time, s") && out.contains("speed, km/h"));
+    // The optimiser's best so far, dashed: many short segments, and the label says so.
+    let overlay: BTreeMap<String, Vec<f64>> = [
+        "time_s",
+        "speed_kmh",
+        "motor_power_w",
+        "fuel_cell_power_w",
+        "supercap_energy_j",
+    ]
+    .iter()
+    .map(|c| {
+        (
+            c.to_string(),
+            trace.column(c).unwrap().iter().map(|v| v * 1.01).collect(),
+        )
+    })
+    .collect();
+    let mut with = String::new();
+    {
+        let root = SVGBackend::with_string(&mut with, (520, 314)).into_drawing_area();
+        plot::traces(&root, trace, "time_s", Some(&overlay)).unwrap();
+        root.present().unwrap();
+    }
+    assert!(
+        with.len() > out.len() + 10_000,
+        "{} vs {}",
+        with.len(),
+        out.len()
+    );
+    assert!(with.contains("dashed: the optimiser"));
+    // The pointer maps across the plotting area.
+    let w = 520.0;
+    assert_eq!(
+        plot::trace_x_at_pixel(plot::TRACE_LEFT_PX as f64, w, 300.0),
+        0.0
+    );
+    assert_eq!(
+        plot::trace_x_at_pixel(w - plot::TRACE_RIGHT_PX as f64, w, 300.0),
+        300.0
+    );
+    assert_eq!(plot::trace_x_at_pixel(-5.0, w, 300.0), 0.0);
+}

@@ -403,42 +403,10 @@ function run() {
   }));
   drawMap(); drawSections(); drawTraces();
 }
-// Traces against distance or time: speed; motor and fuel-cell power; supercapacitor
-// energy. While the optimiser runs, its best strategy so far is drawn dashed over them.
-let optimiserTraces = null;
-const PANELS = [
-  [['speed_kmh', '#0f3d5e']], 'speed, km/h',
-  [['motor_power_w', '#ff8c00'], ['fuel_cell_power_w', '#6a1b9a']], 'motor (orange) and fuel-cell (purple) power, W',
-  [['supercap_energy_j', '#2e7d32']], 'supercap energy, J',
-];
+// Traces against distance or time (speed; motor and fuel-cell power; supercapacitor
+// energy), drawn by the core; while the optimiser runs, its best so far is dashed over them.
 function drawTraces() {
-  const c = $('traces'), g = c.getContext('2d');
-  g.clearRect(0, 0, c.width, c.height);
-  const xName = $('trace-x').value;
-  const x = studio.traceColumn(xName);
-  const ox = optimiserTraces?.[xName];
-  const X = Math.max(x[x.length - 1], ox ? ox[ox.length - 1] : 0) || 1;
-  const n = PANELS.length / 2, h = (c.height - 14) / n;
-  for (let k = 0; k < n; k++) {
-    const lines = PANELS[2 * k], label = PANELS[2 * k + 1];
-    const cols = lines.map(([col]) => studio.traceColumn(col));
-    const over = ox ? lines.map(([col]) => optimiserTraces[col]) : [];
-    let lo = Infinity, hi = -Infinity;
-    for (const y of [...cols, ...over]) for (const v of y) { if (v < lo) lo = v; if (v > hi) hi = v; }
-    if (!(hi - lo > 1e-9)) hi = lo + 1;
-    const py = (v) => k * h + h - 4 - (v - lo) / (hi - lo) * (h - 16);
-    const line = (xs, y, colour, dashed) => {
-      g.strokeStyle = colour; g.lineWidth = dashed ? 1 : 1.3; g.setLineDash(dashed ? [4, 3] : []);
-      g.beginPath();
-      for (let i = 0; i < y.length; i++) { const px = xs[i] / X * c.width; if (i === 0) g.moveTo(px, py(y[i])); else g.lineTo(px, py(y[i])); }
-      g.stroke();
-    };
-    lines.forEach(([, colour], j) => line(x, cols[j], colour, false));
-    over.forEach((y, j) => line(ox, y, lines[j][1], true));
-    g.setLineDash([]);
-    g.fillStyle = '#1b1f24'; g.font = '11px system-ui'; g.fillText(`${label} (${lo.toFixed(0)} … ${hi.toFixed(0)})`, 4, k * h + 11);
-  }
-  g.fillText(`${xName === 'time_s' ? 'time, s' : 'distance, m'}: 0 … ${X.toFixed(0)}${ox ? '   dashed: optimiser best so far' : ''}`, 4, c.height - 3);
+  studio.drawTraces('traces', $('trace-x').value);
   drawEfficiencyMap();
 }
 $('trace-x').addEventListener('change', () => drawTraces());
@@ -460,8 +428,7 @@ $('sankey-svg').addEventListener('click', () => download('breakdown.svg', new Bl
 $('traces').addEventListener('pointermove', (ev) => {
   if (!lastResult) return;
   const c = $('traces'), r = c.getBoundingClientRect();
-  const xName = $('trace-x').value, xs = studio.traceColumn(xName);
-  const i = studio.traceIndexAt(xName, (ev.clientX - r.left) / r.width * xs[xs.length - 1]);
+  const i = studio.traceIndexAtPixel($('trace-x').value, (ev.clientX - r.left) * c.width / r.width, c.width);
   const v = (col) => studio.traceColumn(col)[i];
   $('readout').textContent = `${v('position_m').toFixed(0)} m, ${v('time_s').toFixed(1)} s: ${v('speed_kmh').toFixed(1)} km/h, motor ${v('motor_power_w').toFixed(0)} W at ${v('motor_current_a').toFixed(1)} A, ${v('motor_speed_rpm').toFixed(0)} rpm, ${v('motor_torque_nm').toFixed(2)} N·m, η ${(100 * v('motor_efficiency')).toFixed(1)} %, fuel cell ${v('fuel_cell_power_w').toFixed(0)} W, supercap ${v('supercap_energy_j').toFixed(0)} J`;
   mark(v('position_m'));
@@ -472,13 +439,13 @@ const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'modu
 worker.onmessage = (e) => {
   const m = e.data;
   if (m.type === 'best-traces') {
-    optimiserTraces = m.traces; drawTraces();
+    studio.setOverlay(m.traces); drawTraces();
   } else if (m.type === 'progress') {
     const p = m.progress;
     memorySamples.push([p.generation, m.memory_bytes]);
     $('opt-progress').textContent = `generation ${p.generation}: ` + (p.best_km_per_m3 ? `best ${p.best_km_per_m3.toFixed(1)} km/m³` : 'no feasible strategy yet') + `, ${(p.feasible_share * 100).toFixed(0)} % feasible`;
   } else if (m.type === 'done') {
-    optimiserBest = m.best; optimiserTraces = null; drawTraces();
+    optimiserBest = m.best; studio.setOverlay(null); drawTraces();
     $('opt-run').disabled = false; $('opt-cancel').disabled = true; $('opt-apply').disabled = !m.best;
     $('opt-progress').textContent += m.cancelled ? ' — cancelled (best so far kept)' : ' — finished';
   } else if (m.type === 'bound') {
@@ -572,7 +539,7 @@ window.studioTest = {
   },
   strategy: () => JSON.parse(studio.designJson()).strategy,
   designJson: () => studio.designJson(),
-  optimiserOverlay: () => optimiserTraces !== null,
+  optimiserOverlay: () => studio.hasOverlay(),
   // Milliseconds per call of each part of a redraw (for finding what a frame costs).
   timings() {
     const t = (f, n = 20) => { f(); const t0 = performance.now(); for (let i = 0; i < n; i++) f(); return (performance.now() - t0) / n; };

@@ -115,6 +115,8 @@ pub struct Studio {
     last: Option<LapResult>,
     drag: Option<Drag>,
     migration: Option<crate::design::Migration>,
+    /// The optimiser's best so far (its `bestTraces`), drawn dashed over the lap.
+    overlay: Option<std::collections::BTreeMap<String, Vec<f64>>>,
 }
 
 impl Studio {
@@ -155,6 +157,7 @@ impl Studio {
             last: None,
             drag: None,
             migration,
+            overlay: None,
         })
     }
 
@@ -431,6 +434,62 @@ impl Studio {
         crate::plot::efficiency_map(&root, &map, &points, Layers::Points)
             .map_err(|e| JsError::new(&e))?;
         root.present().map_err(err)
+    }
+
+    /// Set (an `OptimizerHandle.bestTraces()` object) or clear (null) the traces drawn
+    /// dashed over the lap.
+    #[wasm_bindgen(js_name = setOverlay)]
+    pub fn set_overlay(&mut self, traces: JsValue) -> Result<(), JsError> {
+        self.overlay = if traces.is_null() || traces.is_undefined() {
+            None
+        } else {
+            Some(serde_wasm_bindgen::from_value(traces).map_err(err)?)
+        };
+        Ok(())
+    }
+
+    /// Whether an overlay is set.
+    #[wasm_bindgen(js_name = hasOverlay)]
+    pub fn has_overlay(&self) -> bool {
+        self.overlay.is_some()
+    }
+
+    /// Draw the last lap's traces against `x_column` (`position_m` or `time_s`) on the
+    /// canvas `canvas_id`, with the overlay dashed.
+    #[wasm_bindgen(js_name = drawTraces)]
+    pub fn draw_traces(&self, canvas_id: &str, x_column: &str) -> Result<(), JsError> {
+        let t = self
+            .last
+            .as_ref()
+            .and_then(|r| r.trace.as_ref())
+            .ok_or_else(|| JsError::new("no lap simulated yet"))?;
+        let root = canvas_area(canvas_id)?;
+        let overlay = self
+            .overlay
+            .as_ref()
+            .map(|o| o as &dyn crate::plot::Columns);
+        crate::plot::traces(&root, t, x_column, overlay).map_err(|e| JsError::new(&e))?;
+        root.present().map_err(err)
+    }
+
+    /// The node of the last lap under a pointer at `px` on a traces canvas `width_px`
+    /// wide drawn against `x_column` (the same layout as `drawTraces`).
+    #[wasm_bindgen(js_name = traceIndexAtPixel)]
+    pub fn trace_index_at_pixel(
+        &self,
+        x_column: &str,
+        px: f64,
+        width_px: f64,
+    ) -> Result<usize, JsError> {
+        let xs = self.trace_column_slice(x_column)?;
+        let x_max = xs.last().copied().unwrap_or(1.0).max(
+            self.overlay
+                .as_ref()
+                .and_then(|o| o.get(x_column))
+                .and_then(|c| c.last().copied())
+                .unwrap_or(0.0),
+        );
+        self.trace_index_at(x_column, crate::plot::trace_x_at_pixel(px, width_px, x_max))
     }
 
     /// For the browser benchmark: simulate the lap `n` times (with or without its trace)
