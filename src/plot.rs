@@ -567,6 +567,15 @@ pub fn trace_x_at_pixel(px: f64, width_px: f64, x_max: f64) -> f64 {
     ((px - TRACE_LEFT_PX as f64) / w).clamp(0.0, 1.0) * x_max
 }
 
+/// The end of the traces' x axis: the lap's last `x` value, or the overlay's if longer.
+pub fn trace_x_max(lap: &dyn Columns, x: &str, overlay: Option<&dyn Columns>) -> f64 {
+    let last = |c: Option<&[f64]>| c.and_then(|c| c.last().copied());
+    last(lap.get(x))
+        .unwrap_or(1.0)
+        .max(last(overlay.and_then(|o| o.get(x))).unwrap_or(0.0))
+        .max(1e-9)
+}
+
 /// Columns of one lap for the traces chart, by name (a lap's trace, or the optimiser's
 /// best so far).
 pub trait Columns {
@@ -608,12 +617,7 @@ pub fn traces<DB: DrawingBackend>(
     ];
     let xs = lap.get(x).ok_or_else(|| format!("no trace column `{x}`"))?;
     let ox = overlay.and_then(|o| o.get(x));
-    let x_max = xs
-        .last()
-        .copied()
-        .unwrap_or(1.0)
-        .max(ox.and_then(|o| o.last().copied()).unwrap_or(0.0))
-        .max(1e-9);
+    let x_max = trace_x_max(lap, x, overlay);
     let (_, h) = root.dim_in_pixel();
     let axis = 32;
     let each = (h.saturating_sub(axis)) / 3;
@@ -685,15 +689,24 @@ pub fn traces<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A study's chart as an SVG document.
-pub fn study_svg(t: &TableView, width: u32, height: u32) -> Result<String, String> {
+/// Draw on an SVG document `width × height` and return it.
+fn svg(
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> PlotResult,
+) -> Result<String, String> {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
-        study(&root, t)?;
+        draw(&root)?;
         root.present().map_err(e)?;
     }
     Ok(out)
+}
+
+/// A study's chart as an SVG document.
+pub fn study_svg(t: &TableView, width: u32, height: u32) -> Result<String, String> {
+    svg(width, height, |root| study(root, t))
 }
 
 /// A Sankey diagram as an SVG document.
@@ -703,11 +716,5 @@ pub fn sankey_svg(
     width: u32,
     height: u32,
 ) -> Result<String, String> {
-    let mut out = String::new();
-    {
-        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
-        sankey(&root, title, links)?;
-        root.present().map_err(e)?;
-    }
-    Ok(out)
+    svg(width, height, |root| sankey(root, title, links))
 }

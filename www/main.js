@@ -1,8 +1,9 @@
 // Mileage Studio page: wires the DOM to the wasm core. Every number shown is computed in
 // Rust; this file only moves values between inputs, the core and the canvases.
-import init, { Studio, defaultDesignJson, builtinTracks, motorCatalogue, fuelCellCatalogue, drawStudy as drawStudyCore, studySvg } from './pkg/mileage_studio.js';
+import init, { Studio, defaultDesignJson, builtinTracks, motorCatalogue, fuelCellCatalogue, drawStudy as drawStudyCore, studySvg, traceColumns } from './pkg/mileage_studio.js';
 
 await init();
+const TRACE_COLUMNS = traceColumns();
 const KEY = 'mileage-studio/v1';
 const $ = (id) => document.getElementById(id);
 const saved = (() => { try { return JSON.parse(localStorage.getItem(KEY) || 'null'); } catch { return null; } })();
@@ -247,9 +248,10 @@ function drawMap() {
 let marker = null;
 function mark(x_m) { marker = x_m; drawMap(); }
 function drawProfile() {
-  const c = $('profile'), g = c.getContext('2d'), z = trackData().elevation;
+  const c = $('profile'), g = c.getContext('2d'), { elevation: z, summary } = trackData();
   g.clearRect(0, 0, c.width, c.height);
-  const lo = Math.min(...z), hi = Math.max(...z) + 1e-9;
+  // The range is the core's (the track summary), the same as the import summary shows.
+  const lo = summary.elevation_min_m, hi = Math.max(summary.elevation_max_m, lo + 1e-9);
   g.strokeStyle = '#6b4f2a'; g.beginPath();
   for (let i = 0; i < z.length; i++) { const px = i / (z.length - 1) * c.width, py = c.height - 6 - (z[i] - lo) / (hi - lo) * (c.height - 20); if (i) g.lineTo(px, py); else g.moveTo(px, py); }
   g.stroke();
@@ -401,25 +403,19 @@ function run() {
     li.append(b);
     return li;
   }));
-  drawMap(); drawSections(); drawTraces();
+  drawMap(); drawSections(); drawTraces(); drawLapCharts();
 }
 // Traces against distance or time (speed; motor and fuel-cell power; supercapacitor
 // energy), drawn by the core; while the optimiser runs, its best so far is dashed over them.
-function drawTraces() {
-  studio.drawTraces('traces', $('trace-x').value);
-  drawEfficiencyMap();
-}
+function drawTraces() { studio.drawTraces('traces', $('trace-x').value); }
 $('trace-x').addEventListener('change', () => drawTraces());
 
 // The motor's efficiency map with this lap's operating points, and the lap's energy as a
 // Sankey diagram: both drawn by the core (plotters) on their canvases.
-let effMapFor = '';
-function drawEfficiencyMap() {
-  const key = JSON.stringify([design.motor, design.powertrain.bus_voltage_v]);
+function drawLapCharts() {
   const pts = $('effmap-points');
   pts.getContext('2d').clearRect(0, 0, pts.width, pts.height);
-  studio.drawEfficiencyMap('effmap', 'effmap-points', effMapFor !== key);
-  effMapFor = key;
+  studio.drawEfficiencyMap('effmap', 'effmap-points');
   studio.drawBreakdown('sankey');
 }
 $('sankey-svg').addEventListener('click', () => download('breakdown.svg', new Blob([studio.breakdownSvg(640, 340)], { type: 'image/svg+xml' })));
@@ -429,7 +425,7 @@ $('traces').addEventListener('pointermove', (ev) => {
   if (!lastResult) return;
   const c = $('traces'), r = c.getBoundingClientRect();
   const i = studio.traceIndexAtPixel($('trace-x').value, (ev.clientX - r.left) * c.width / r.width, c.width);
-  const v = (col) => studio.traceColumn(col)[i];
+  const row = studio.traceAt(i), v = (col) => row[TRACE_COLUMNS.indexOf(col)];
   $('readout').textContent = `${v('position_m').toFixed(0)} m, ${v('time_s').toFixed(1)} s: ${v('speed_kmh').toFixed(1)} km/h, motor ${v('motor_power_w').toFixed(0)} W at ${v('motor_current_a').toFixed(1)} A, ${v('motor_speed_rpm').toFixed(0)} rpm, ${v('motor_torque_nm').toFixed(2)} N·m, η ${(100 * v('motor_efficiency')).toFixed(1)} %, fuel cell ${v('fuel_cell_power_w').toFixed(0)} W, supercap ${v('supercap_energy_j').toFixed(0)} J`;
   mark(v('position_m'));
 });
@@ -543,7 +539,7 @@ window.studioTest = {
   // Milliseconds per call of each part of a redraw (for finding what a frame costs).
   timings() {
     const t = (f, n = 20) => { f(); const t0 = performance.now(); for (let i = 0; i < n; i++) f(); return (performance.now() - t0) / n; };
-    return { simulate: t(() => { lastResult = studio.simulate(); }), map: t(drawMap), sections: t(drawSections), efficiency_map_and_sankey: t(drawEfficiencyMap), traces_with_charts: t(drawTraces), run: t(run) };
+    return { simulate: t(() => { lastResult = studio.simulate(); }), map: t(drawMap), sections: t(drawSections), efficiency_map_and_sankey: t(drawLapCharts), traces: t(drawTraces), run: t(run) };
   },
 };
 // For the browser benchmark: the page's own lap and redraw, timed from outside.

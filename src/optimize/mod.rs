@@ -642,9 +642,17 @@ impl Optimizer {
         self.sim.simulate(&s, trace)
     }
 
+    /// Repair individual `i`'s genes, then simulate it.
     fn evaluate_at(&mut self, i: usize) {
         let mut g = std::mem::take(&mut self.pop[i].genes);
         self.repair(&mut g);
+        self.pop[i].genes = g;
+        self.evaluate_repaired(i);
+    }
+
+    /// Simulate individual `i`, whose genes are already repaired.
+    fn evaluate_repaired(&mut self, i: usize) {
+        let g = std::mem::take(&mut self.pop[i].genes);
         let r = self.simulate_genes(&g, false);
         let pen = penalty_j(&r);
         let ind = &mut self.pop[i];
@@ -761,7 +769,7 @@ impl Optimizer {
                     (ind.fitness, ind.feasible, ind.hydrogen_j) = (fitness, feasible, hydrogen_j);
                 }
                 None => {
-                    self.evaluate_at(i);
+                    self.evaluate_repaired(i);
                     let x = &self.pop[i];
                     known.insert(k, (x.fitness, x.feasible, x.hydrogen_j));
                 }

@@ -117,6 +117,8 @@ pub struct Studio {
     migration: Option<crate::design::Migration>,
     /// The optimiser's best so far (its `bestTraces`), drawn dashed over the lap.
     overlay: Option<std::collections::BTreeMap<String, Vec<f64>>>,
+    /// The motor's efficiency map as last drawn (None after any design change).
+    efficiency: Option<crate::motor::EfficiencyMap>,
 }
 
 impl Studio {
@@ -131,6 +133,7 @@ impl Studio {
         self.track = track;
         self.sim = sim;
         self.last = None;
+        self.efficiency = None;
         Ok(())
     }
 }
@@ -158,6 +161,7 @@ impl Studio {
             drag: None,
             migration,
             overlay: None,
+            efficiency: None,
         })
     }
 
@@ -197,27 +201,20 @@ impl Studio {
     /// position within `tolerance_m` of an edge, or null.
     #[wasm_bindgen(js_name = hitSection)]
     pub fn hit_section(&self, x_m: f64, tolerance_m: f64) -> Result<JsValue, JsError> {
-        let h = self
-            .design
-            .strategy
-            .hit(x_m, tolerance_m, self.track.length_m, self.sim.stops_m());
-        to_js(&h.map(|(index, part)| serde_json::json!({ "index": index, "part": part })))
+        hit_js(self.hit(x_m, tolerance_m))
     }
 
     /// Start dragging what is at `x_m` (see `hitSection`); returns it, or null (nothing
     /// there: then `beginNewSection` draws a new one).
     pub fn grab(&mut self, x_m: f64, tolerance_m: f64) -> Result<JsValue, JsError> {
-        let h = self
-            .design
-            .strategy
-            .hit(x_m, tolerance_m, self.track.length_m, self.sim.stops_m());
+        let h = self.hit(x_m, tolerance_m);
         self.drag = h.map(|(index, part)| Drag::Section {
             origin: self.design.strategy.clone(),
             index,
             part,
             grab_m: x_m,
         });
-        self.hit_section(x_m, tolerance_m)
+        hit_js(h)
     }
 
     /// Start drawing a new motoring section at `x_m` with `current_a`.
@@ -397,28 +394,32 @@ impl Studio {
         .map_err(|e| JsError::new(&e))
     }
 
-    /// Draw the motor's efficiency map on the canvas `map_canvas_id` (when `with_map`: it
-    /// changes only with the motor and the bus voltage) and the last lap's operating
-    /// points on the transparent canvas `points_canvas_id` laid over it (the page clears
-    /// that one first).
+    /// Draw the last lap's operating points on the transparent canvas `points_canvas_id`
+    /// (the page clears it first), laid over the motor's efficiency map on
+    /// `map_canvas_id`. The map is computed and drawn only when the design has changed
+    /// since the last call (it depends on the motor and the bus voltage only).
     #[wasm_bindgen(js_name = drawEfficiencyMap)]
     pub fn draw_efficiency_map(
-        &self,
+        &mut self,
         map_canvas_id: &str,
         points_canvas_id: &str,
-        with_map: bool,
     ) -> Result<(), JsError> {
         use crate::plot::Layers;
-        let map = self
-            .sim
-            .motor()
-            .efficiency_map(self.design.powertrain.bus_voltage_v, 48, 36);
-        if with_map {
+        if self.efficiency.is_none() {
+            let map = self
+                .sim
+                .motor()
+                .efficiency_map(self.design.powertrain.bus_voltage_v, 48, 36);
             let root = canvas_area(map_canvas_id)?;
             crate::plot::efficiency_map(&root, &map, &[], Layers::Map)
                 .map_err(|e| JsError::new(&e))?;
             root.present().map_err(err)?;
+            self.efficiency = Some(map);
         }
+        let map = self
+            .efficiency
+            .as_ref()
+            .ok_or_else(|| JsError::new("no efficiency map"))?;
         let (rpm, tq) = (
             self.trace_column_slice("motor_speed_rpm")?,
             self.trace_column_slice("motor_torque_nm")?,
@@ -431,7 +432,7 @@ impl Studio {
             .step_by(2)
             .collect();
         let root = canvas_area(points_canvas_id)?;
-        crate::plot::efficiency_map(&root, &map, &points, Layers::Points)
+        crate::plot::efficiency_map(&root, map, &points, Layers::Points)
             .map_err(|e| JsError::new(&e))?;
         root.present().map_err(err)
     }
@@ -481,14 +482,16 @@ impl Studio {
         px: f64,
         width_px: f64,
     ) -> Result<usize, JsError> {
-        let xs = self.trace_column_slice(x_column)?;
-        let x_max = xs.last().copied().unwrap_or(1.0).max(
-            self.overlay
-                .as_ref()
-                .and_then(|o| o.get(x_column))
-                .and_then(|c| c.last().copied())
-                .unwrap_or(0.0),
-        );
+        let t = self
+            .last
+            .as_ref()
+            .and_then(|r| r.trace.as_ref())
+            .ok_or_else(|| JsError::new("no lap simulated yet"))?;
+        let overlay = self
+            .overlay
+            .as_ref()
+            .map(|o| o as &dyn crate::plot::Columns);
+        let x_max = crate::plot::trace_x_max(t, x_column, overlay);
         self.trace_index_at(x_column, crate::plot::trace_x_at_pixel(px, width_px, x_max))
     }
 
@@ -517,23 +520,24 @@ impl Studio {
             .unwrap_or_default()
     }
 
-    /// The motor's efficiency map at the design's bus voltage (`{speeds_rpm, torques_nm,
-    /// efficiency[speed][torque], max_torque_nm}`), for drawing the lap's operating points
-    /// (`motor_speed_rpm`, `motor_torque_nm`) on it.
-    #[wasm_bindgen(js_name = efficiencyMap)]
-    pub fn efficiency_map(
-        &self,
-        speed_points: usize,
-        torque_points: usize,
-    ) -> Result<JsValue, JsError> {
-        let n = speed_points.clamp(2, 400);
-        let m = torque_points.clamp(2, 400);
-        to_js(
-            &self
-                .sim
-                .motor()
-                .efficiency_map(self.design.powertrain.bus_voltage_v, n, m),
-        )
+    /// Every trace column's value at node `index` of the last lap, in the order of
+    /// `traceColumns()`: the hover read-out.
+    #[wasm_bindgen(js_name = traceAt)]
+    pub fn trace_at(&self, index: usize) -> Result<Float64Array, JsError> {
+        let t = self
+            .last
+            .as_ref()
+            .and_then(|r| r.trace.as_ref())
+            .ok_or_else(|| JsError::new("no lap simulated yet"))?;
+        let row: Vec<f64> = TRACE_COLUMNS
+            .iter()
+            .map(|c| {
+                t.column(c)
+                    .and_then(|col| col.get(index).copied())
+                    .unwrap_or(f64::NAN)
+            })
+            .collect();
+        Ok(Float64Array::from(row.as_slice()))
     }
 
     /// The node of the last lap whose `column` value (a rising one: `position_m`,
@@ -559,7 +563,18 @@ impl Studio {
     }
 }
 
+/// A hit as `{index, part}`, or null.
+fn hit_js(h: Option<(usize, Part)>) -> Result<JsValue, JsError> {
+    to_js(&h.map(|(index, part)| serde_json::json!({ "index": index, "part": part })))
+}
+
 impl Studio {
+    fn hit(&self, x_m: f64, tolerance_m: f64) -> Option<(usize, Part)> {
+        self.design
+            .strategy
+            .hit(x_m, tolerance_m, self.track.length_m, self.sim.stops_m())
+    }
+
     fn breakdown_links(&self) -> Result<Vec<(String, String, f64)>, JsError> {
         let r = self
             .last
