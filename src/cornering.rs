@@ -1,4 +1,4 @@
-//! Cornering tyre drag from the steady-state single-track (bicycle) model (MODEL.md §4),
+//! Cornering tyre drag from the steady-state single-track (bicycle) model (docs/model.md#cornering-drag),
 //! its pre-computed (speed, curvature) map, and the one-driven-wheel compensation drag
 //! (4.13).
 //!

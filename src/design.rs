@@ -364,6 +364,10 @@ impl Design {
         )
         .within(0.0, 1.0, true, "")?;
         r("powertrain.bus_voltage_v", p.bus_voltage_v).within(0.0, 1000.0, true, "V")?;
+        if let EnergyManager::Optimal { start_cost_j } = p.energy_manager {
+            r("powertrain.energy_manager.start_cost_j", start_cost_j)
+                .within(0.0, 1.0e6, false, "J")?;
+        }
         if let EnergyManager::OnOff { band_j } = p.energy_manager {
             r("powertrain.energy_manager.band_j", band_j).within(0.0, 1.0e7, false, "J")?;
         }

@@ -83,6 +83,27 @@ pub enum TrackError {
         /// The value read.
         value: f64,
     },
+    /// A finite sample value far outside anything a lap has (it would overflow the
+    /// resampling and smoothing into NaN or infinity).
+    #[error("row {row}, {column}: {value} is out of range; valid range is {valid}")]
+    SampleOutOfRange {
+        /// 1-based line number (or point number for GPX).
+        row: usize,
+        /// Which quantity: `elevation`, `plan coordinate` or `curvature`.
+        column: String,
+        /// The value read (after any projection to metres).
+        value: f64,
+        /// The valid range.
+        valid: String,
+    },
+    /// A lap longer than the studio simulates (each metre is a step in memory).
+    #[error("the lap is {length_m} m long: at most {max_m} m is supported (check the distances' units and the last row)")]
+    TooLong {
+        /// The lap length read, m.
+        length_m: f64,
+        /// The longest lap accepted, m.
+        max_m: f64,
+    },
     /// Distances that do not increase.
     #[error("row {row}: distance {distance_m} m is not greater than the previous row's {previous_m} m; distances must increase strictly")]
     DistanceNotIncreasing {

@@ -68,6 +68,130 @@ pub struct FuelCell {
     pub best_power_w: f64,
     /// Best efficiency.
     pub best_efficiency: f64,
+    hull: HydrogenHull,
+}
+
+/// The lower convex hull of the hydrogen power `h(p) = p/η_FC(p)` over the fuel cell's
+/// running range `[min_power_w, rated_power_w]`, sampled at the efficiency table's
+/// resolution. The optimal energy manager places its two thresholds on it: for a price
+/// `c` of electrical energy (J of hydrogen per J), the running power that minimises
+/// `h(p) − c·p` is the hull vertex where the hull's slope crosses `c`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HydrogenHull {
+    /// Vertices: net electrical power, W, increasing.
+    pub power_w: Vec<f64>,
+    /// Vertices: hydrogen power, W.
+    pub hydrogen_w: Vec<f64>,
+    /// Slope of segment `k` (vertex `k` to `k + 1`), W/W, increasing.
+    pub slope: Vec<f64>,
+    /// Largest gap between the curve and its hull over the samples, as a fraction of the
+    /// curve: 0 for a convex curve (the catalogue's h1000xp-class has ≈ 0).
+    pub max_gap: f64,
+    /// The hull on the efficiency table's uniform grid (`k·dp`, W), for a lookup
+    /// without search.
+    table: Vec<f64>,
+    dp: f64,
+}
+
+impl HydrogenHull {
+    fn of(fc: &FuelCell) -> HydrogenHull {
+        let (lo, hi) = (fc.spec.min_power_w, fc.spec.rated_power_w);
+        let mut ps = vec![lo];
+        let first = (lo / fc.dp).floor() as usize + 1;
+        let mut k = first;
+        while (k as f64) * fc.dp < hi - 1e-9 {
+            ps.push(k as f64 * fc.dp);
+            k += 1;
+        }
+        ps.push(hi);
+        let hs: Vec<f64> = ps.iter().map(|&p| fc.hydrogen_power_w(p)).collect();
+        // Andrew's monotone chain, lower half.
+        let mut v: Vec<usize> = Vec::with_capacity(ps.len());
+        for j in 0..ps.len() {
+            while v.len() >= 2 {
+                let (a, b) = (v[v.len() - 2], v[v.len() - 1]);
+                let cross = (ps[b] - ps[a]) * (hs[j] - hs[a]) - (hs[b] - hs[a]) * (ps[j] - ps[a]);
+                if cross <= 0.0 {
+                    v.pop();
+                } else {
+                    break;
+                }
+            }
+            v.push(j);
+        }
+        let power_w: Vec<f64> = v.iter().map(|&j| ps[j]).collect();
+        let hydrogen_w: Vec<f64> = v.iter().map(|&j| hs[j]).collect();
+        let slope: Vec<f64> = power_w
+            .windows(2)
+            .zip(hydrogen_w.windows(2))
+            .map(|(p, h)| (h[1] - h[0]) / (p[1] - p[0]))
+            .collect();
+        let mut hull = HydrogenHull {
+            power_w,
+            hydrogen_w,
+            slope,
+            max_gap: 0.0,
+            table: Vec::new(),
+            dp: fc.dp,
+        };
+        hull.table = (0..fc.table.len())
+            .map(|k| hull.interpolate(k as f64 * fc.dp))
+            .collect();
+        hull.max_gap = ps
+            .iter()
+            .zip(&hs)
+            .map(|(&p, &h)| (h - hull.interpolate(p)) / h)
+            .fold(0.0, f64::max);
+        hull
+    }
+
+    /// The hull at `p` by search over its vertices (clamped to the running range), W.
+    fn interpolate(&self, p: f64) -> f64 {
+        let k = self.power_w.partition_point(|x| *x <= p);
+        if k == 0 {
+            return self.hydrogen_w[0];
+        }
+        if k >= self.power_w.len() {
+            return self.hydrogen_w[self.hydrogen_w.len() - 1];
+        }
+        let t = (p - self.power_w[k - 1]) / (self.power_w[k] - self.power_w[k - 1]);
+        self.hydrogen_w[k - 1] + t * (self.hydrogen_w[k] - self.hydrogen_w[k - 1])
+    }
+
+    /// The most efficient running point's hydrogen per electrical energy, W/W
+    /// (`min h(p)/p` over the hull's vertices, i.e. 1/η at the best efficiency).
+    pub fn min_ratio(&self) -> f64 {
+        self.power_w
+            .iter()
+            .zip(&self.hydrogen_w)
+            .map(|(p, h)| h / p)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The vertex minimising `h(p) − c·p`: (power W, hydrogen power W).
+    #[inline]
+    pub fn argmin_linear(&self, c: f64) -> (f64, f64) {
+        let k = self.slope.partition_point(|s| *s < c);
+        (self.power_w[k], self.hydrogen_w[k])
+    }
+
+    /// The hull's value at `p` within the running range (linear between the table's
+    /// grid points, which for `p` between two vertices is the hull itself), W.
+    #[inline]
+    pub fn at(&self, p: f64) -> f64 {
+        let f = (p / self.dp).max(0.0);
+        let i = f as usize;
+        if i + 1 >= self.table.len() {
+            return self.table[self.table.len() - 1];
+        }
+        let t = f - i as f64;
+        self.table[i] + t * (self.table[i + 1] - self.table[i])
+    }
+
+    /// The largest slope, W/W.
+    pub fn max_slope(&self) -> f64 {
+        self.slope.last().copied().unwrap_or(0.0)
+    }
 }
 
 impl FuelCell {
@@ -141,13 +265,28 @@ impl FuelCell {
                 best_power_w = p;
             }
         }
-        Ok(Self {
+        let mut fc = Self {
             spec,
             table,
             dp,
             best_power_w,
             best_efficiency,
-        })
+            hull: HydrogenHull::default(),
+        };
+        fc.hull = HydrogenHull::of(&fc);
+        Ok(fc)
+    }
+
+    /// Hydrogen power (LHV) drawn at net electrical power `p`, W: `p / η_FC(p)`.
+    #[inline]
+    pub fn hydrogen_power_w(&self, p: f64) -> f64 {
+        p / self.efficiency(p)
+    }
+
+    /// The lower convex hull of the hydrogen power over the running range
+    /// `[min_power_w, rated_power_w]` (docs/model.md#optimal-energy-manager).
+    pub fn hydrogen_hull(&self) -> &HydrogenHull {
+        &self.hull
     }
 
     /// Efficiency at net power `p` (W), clamped to the curve's ends.

@@ -1,4 +1,4 @@
-//! Hydrogen and the score (MODEL.md §9): chemical energy → mass with the lower heating
+//! Hydrogen and the score (docs/model.md#hydrogen-and-score): chemical energy → mass with the lower heating
 //! value, → volume at a reference state (ideal gas), and the competition's km/m³, plus
 //! km/kWh and the gasoline-equivalent km/L. Every constant is a setting.
 

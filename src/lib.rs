@@ -15,7 +15,7 @@
 //! - [`vehicle`]: mass, geometry, aero and tyre parameters, and the derived constants.
 //! - [`cornering`]: the steady-state bicycle model, its (speed, curvature) map and the
 //!   one-driven-wheel compensation drag.
-//! - [`traction`]: rear-axle load and the traction limit (MODEL.md §5, corrected formula).
+//! - [`traction`]: rear-axle load and the traction limit (docs/model.md#traction, corrected formula).
 //! - [`transmission`]: gear ratio as a number or as stages/teeth, efficiencies, inertia.
 //! - [`motor`]: the DC-side BLDC model, its limits, the efficiency map and the catalogue.
 //! - [`fuel_cell`]: fuel-cell efficiency curves and the catalogue.
@@ -28,6 +28,7 @@
 //! - [`design`]: the versioned design file (JSON, `"schema": 2`, older schemas migrated) and its validation.
 //! - [`plot`]: the charts (studies, Sankey diagram, efficiency map), drawn with plotters.
 //! - [`fields`]: the editor's view of a design: grouped fields in user units with provenance.
+//! - [`studio`]: the studio's state and edits (design, track, drags, lap, views), natively.
 //! - [`sim`]: the lap simulation, its violations, trace and energy ledger.
 //! - [`selfcheck`]: a fixed workload printed bit for bit (native vs wasm comparison).
 //! - `web` (wasm32-unknown-unknown only): the wasm-bindgen face for the page.
@@ -77,6 +78,7 @@ pub mod powertrain;
 pub mod selfcheck;
 pub mod sim;
 pub mod strategy;
+pub mod studio;
 pub mod study;
 pub mod track;
 pub mod traction;

@@ -1,4 +1,4 @@
-//! The BLDC motor: a DC-side model of a six-step drive (MODEL.md §7), its limits, the
+//! The BLDC motor: a DC-side model of a six-step drive (docs/model.md#bldc-motor), its limits, the
 //! efficiency map over (speed, torque), and the motor catalogue (`assets/motors.json`).
 //!
 //! With DC-link current I (A), mechanical speed ω (rad/s), pole pairs p:

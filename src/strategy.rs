@@ -1,4 +1,4 @@
-//! The Adaptive Sections driving strategy (MODEL.md §10, the seed's 4.8–4.12): a list of
+//! The Adaptive Sections driving strategy (docs/model.md#adaptive-sections-strategy, the seed's 4.8–4.12): a list of
 //! active sections along the lap. A motoring section drives the motor at a DC current
 //! over its length, constant as in the seed or ramping linearly from its start current to
 //! an end current (the optimiser's default: one more number per section, and the shape

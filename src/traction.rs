@@ -1,4 +1,4 @@
-//! Traction limit of the driven rear wheel(s), MODEL.md §5 with the corrected formula:
+//! Traction limit of the driven rear wheel(s), docs/model.md#traction with the corrected formula:
 //! rear axle load `W_r = W cos θ · b/L + (D_A + W sin θ + M a) · h/L` and available
 //! traction `F_x,max = μ · W_r · N_w / 2` (each rear wheel carries half the axle load).
 //! The seed's printed `0.5 · N_w` denominator does not reproduce its own 426 N / 266 N.

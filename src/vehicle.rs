@@ -1,5 +1,5 @@
 //! Vehicle and tyre parameters (the seed's Table 4.1 by default) and the resistances of
-//! MODEL.md §3 that do not depend on the powertrain: rolling, grade and aerodynamic drag.
+//! docs/model.md#resistances that do not depend on the powertrain: rolling, grade and aerodynamic drag.
 
 use serde::{Deserialize, Serialize};
 

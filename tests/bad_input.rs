@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{design, shared_track};
+use common::{design, repo_track};
 use mileage_studio::design::DEFAULT_DESIGN_JSON;
 use mileage_studio::error::{DesignError, Error, StrategyError, TrackError};
 use mileage_studio::sim::Violation;
@@ -17,7 +17,7 @@ fn import(text: &str) -> Result<Track, TrackError> {
 }
 
 fn silesia_lines() -> Vec<String> {
-    shared_track("silesia_ring_2025.csv")
+    repo_track("silesia_ring_2025.csv")
         .lines()
         .map(str::to_string)
         .collect()
@@ -34,7 +34,7 @@ fn empty_file() {
 
 #[test]
 fn truncated_file() {
-    let text = shared_track("silesia_ring_2025.csv");
+    let text = repo_track("silesia_ring_2025.csv");
     // Cut in the middle of a row: the last row has too few fields.
     let cut = &text[..text.len() / 2];
     let cut = &cut[..cut.rfind(',').unwrap()];

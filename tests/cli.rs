@@ -1,5 +1,6 @@
-#![cfg(not(target_arch = "wasm32"))]
-//! The `mileage` command line: outputs, files and errors.
+//! The `mileage` command line: outputs, files and errors (needs the `cli` feature, which
+//! builds the binary).
+#![cfg(all(feature = "cli", not(target_arch = "wasm32")))]
 
 use std::process::Command;
 
@@ -119,12 +120,7 @@ fn strategy_option_overrides_the_design() {
 
 #[test]
 fn track_info_on_the_organisers_file() {
-    let o = mileage(&[
-        "track",
-        "info",
-        "../shared/tracks/silesia_ring_2025.csv",
-        "--json",
-    ]);
+    let o = mileage(&["track", "info", "tracks/silesia_ring_2025.csv", "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!((v["length_m"].as_f64().unwrap() - 1319.6).abs() < 1.0);

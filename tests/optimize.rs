@@ -269,3 +269,157 @@ fn bound_is_below_the_ga_within_its_discretisation_error() {
     );
     assert!(!b.fine.approximate);
 }
+
+/// Every gene has exactly one place in the layout, for every combination of ramps and
+/// powertrain genes.
+#[test]
+fn genome_layout_places_every_gene_once() {
+    use mileage_studio::optimize::Layout;
+    for (sections, ramps, gear, motors) in [
+        (2, false, false, 0),
+        (4, true, false, 0),
+        (4, true, true, 3),
+        (6, false, true, 0),
+        (5, true, false, 2),
+    ] {
+        let l = Layout::new(sections, ramps, gear, motors);
+        let m = l.motoring_sections();
+        assert_eq!(m, sections - 1);
+        assert_eq!(l.start(0), None, "section 1 starts at the standing start");
+        let mut idx: Vec<usize> = (0..m).filter_map(|j| l.start(j)).collect();
+        idx.push(l.brake_start());
+        for j in 0..m {
+            idx.push(l.length(j));
+            idx.push(l.current(j));
+            idx.extend(l.current_end(j));
+        }
+        assert_eq!(idx.len(), l.strategy_len());
+        assert_eq!(l.gear_ratio().is_some(), gear);
+        assert_eq!(l.motor_index().is_some(), motors > 0);
+        idx.extend(l.gear_ratio());
+        idx.extend(l.motor_index());
+        idx.sort_unstable();
+        assert_eq!(idx, (0..l.len()).collect::<Vec<_>>());
+    }
+}
+
+/// The design's own strategy goes into genes and comes back out unchanged, and repair
+/// leaves it alone (it is already whole metres, in order and inside the lap).
+#[test]
+fn genome_round_trips_the_design_strategy() {
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    for ramps in [true, false] {
+        let o = Optimizer::new(&d, &t, GaSettings { ramps, ..quick() }).unwrap();
+        let g = o.genome();
+        let mut genes = g.encode_strategy(&d.strategy).expect("4 sections");
+        assert_eq!(genes.len(), g.layout().strategy_len());
+        genes.resize(g.len(), 0.0);
+        assert_eq!(g.decode(&genes).strategy, d.strategy);
+        let mut repaired = genes.clone();
+        g.repair(&mut repaired);
+        assert_eq!(repaired, genes);
+        // Another number of sections does not fit.
+        let five = Optimizer::new(
+            &d,
+            &t,
+            GaSettings {
+                sections: 5,
+                ..quick()
+            },
+        )
+        .unwrap();
+        assert!(five.genome().encode_strategy(&d.strategy).is_none());
+    }
+}
+
+/// Repair puts any genes, however wild, into a valid layout: sections in order without
+/// overlap, inside the lap, the brake after the last section.
+#[test]
+fn repair_makes_any_genes_a_valid_strategy() {
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let o = Optimizer::new(&d, &t, quick()).unwrap();
+    let g = o.genome();
+    let lap = t.length_m;
+    let wild: Vec<Vec<f64>> = vec![
+        vec![f64::NAN; g.len()],
+        vec![1e9; g.len()],
+        vec![-1e9; g.len()],
+        (0..g.len()).map(|k| (k as f64 * 977.0) % 3000.0).collect(),
+    ];
+    for mut genes in wild {
+        g.repair(&mut genes);
+        let s = g.decode(&genes).strategy;
+        let mut end = 0.0;
+        for sec in &s.sections {
+            match *sec {
+                mileage_studio::Section::Motor {
+                    start_m, length_m, ..
+                } => {
+                    assert!(start_m >= end, "{s:?}");
+                    end = start_m + length_m;
+                }
+                mileage_studio::Section::Brake { start_m } => {
+                    assert!(start_m >= end && start_m <= lap, "{s:?}");
+                }
+            }
+        }
+    }
+}
+
+/// `Best::apply_to` writes the strategy, and the gear ratio and motor only when they were
+/// searched; the applied design re-simulates to the best's lap.
+#[test]
+fn best_applies_to_a_design() {
+    use mileage_studio::design::Component;
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let short = GaSettings {
+        generations: 8,
+        polish_evaluations: 0,
+        ..quick()
+    };
+    let mut o = Optimizer::new(&d, &t, short).unwrap();
+    o.step(8);
+    let b = o.best().expect("a feasible strategy");
+    let mut applied = d.clone();
+    b.apply_to(&mut applied);
+    assert_eq!(applied.strategy, b.strategy);
+    assert_eq!(applied.transmission, d.transmission);
+    assert_eq!(applied.motor, d.motor);
+    let r = Simulator::new(&applied, &t)
+        .unwrap()
+        .simulate(&applied.strategy, false);
+    assert_eq!(
+        r.energy_j.hydrogen.to_bits(),
+        b.result.energy_j.hydrogen.to_bits()
+    );
+
+    let searched = GaSettings {
+        gear_ratio: Some(mileage_studio::optimize::GearGene {
+            min: 3.0,
+            max: 16.0,
+            step: 0.05,
+        }),
+        motors: mileage_studio::motor::catalogue()
+            .into_iter()
+            .map(|m| m.id)
+            .collect(),
+        ..quick()
+    };
+    let mut o = Optimizer::new(&d, &t, searched).unwrap();
+    o.step(40);
+    let b = o.best().expect("a feasible strategy");
+    let mut applied = d.clone();
+    b.apply_to(&mut applied);
+    assert_eq!(applied.motor, Component::Catalogue(b.motor.clone()));
+    let (ratio, _) = applied.transmission.ratio_and_efficiency().unwrap();
+    assert_eq!(ratio, b.gear_ratio);
+    // The result's simulator is the one the bound for it runs on: it gives the same lap.
+    let r = b.simulator(&d, &t).unwrap().simulate(&b.strategy, false);
+    assert_eq!(
+        r.energy_j.hydrogen.to_bits(),
+        b.result.energy_j.hydrogen.to_bits()
+    );
+}

@@ -1,5 +1,5 @@
 #![cfg(not(target_arch = "wasm32"))]
-//! Analytic physics on authored test tracks (MODEL.md §3): each case has a closed form,
+//! Analytic physics on authored test tracks (docs/model.md#longitudinal-dynamics): each case has a closed form,
 //! and the tolerance says how far the 1 m scheme may drift from it.
 
 mod common;

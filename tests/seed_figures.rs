@@ -1,5 +1,5 @@
 #![cfg(not(target_arch = "wasm32"))]
-//! The seed's figures that do not depend on the track (MODEL.md §5, §4, §7, §8, §9).
+//! The seed's figures that do not depend on the track (docs/model.md#traction, #cornering-drag, #bldc-motor, #supercapacitor-sizing, #hydrogen-and-score).
 
 mod common;
 
@@ -23,7 +23,7 @@ fn bicycle() -> BicycleParams {
     }
 }
 
-/// §5: ≈426 N dry and ≈266 N wet available at the start, for one driven wheel, where the
+/// docs/model.md#traction: ≈426 N dry and ≈266 N wet available at the start, for one driven wheel, where the
 /// tractive force is about 100 N (the seed's §4.3.7), with the corrected formula.
 #[test]
 fn traction_at_the_start_426_dry_266_wet() {
@@ -48,7 +48,7 @@ fn traction_at_the_start_426_dry_266_wet() {
     assert!((wet - 266.0).abs() < 2.0, "wet {wet} N");
 }
 
-/// §4: at 35 km/h a 50 m radius doubles tyre drag for the 170 kg car; the default
+/// docs/model.md#cornering-stiffness-calibration: at 35 km/h a 50 m radius doubles tyre drag for the 170 kg car; the default
 /// cornering stiffness is calibrated from that and comes out near 8 kN/rad.
 #[test]
 fn tyre_drag_doubles_at_35_kmh_on_50_m() {
@@ -76,7 +76,7 @@ fn tyre_drag_doubles_at_35_kmh_on_50_m() {
     assert!((7500.0..9000.0).contains(&c));
 }
 
-/// §7: the BG 95x80-class entry gives the seed's model figures, 4116 rpm at no load and
+/// docs/model.md#motor-catalogue: the BG 95x80-class entry gives the seed's model figures, 4116 rpm at no load and
 /// 3806 rpm at rated torque.
 #[test]
 fn bg95x80_class_gives_4116_and_3806_rpm() {
@@ -169,7 +169,7 @@ fn supercap_sizing_matches_seed() {
     assert!((s.required_capacitance_f - c).abs() < 1e-9);
 }
 
-/// §9: ≈0.0852 kg/m³ at 15 °C and 1 atm, so 1 m³ ≈ 10.22 MJ; 370.2 km/m³ ↔ 1208 km/L.
+/// docs/model.md#hydrogen-and-score: ≈0.0852 kg/m³ at 15 °C and 1 atm, so 1 m³ ≈ 10.22 MJ; 370.2 km/m³ ↔ 1208 km/L.
 #[test]
 fn hydrogen_conversion_constants() {
     let h = HydrogenSettings::default();

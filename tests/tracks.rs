@@ -1,10 +1,10 @@
 #![cfg(not(target_arch = "wasm32"))]
 //! Track import figures and round trips: the organisers' Silesia Ring file (read from
-//! `../shared/tracks/` as a user's import), GPX, the segment table and the native CSV.
+//! `tracks/` as a user's import), GPX, the segment table and the native CSV.
 
 mod common;
 
-use common::{shared_track, silesia};
+use common::{repo_track, silesia};
 use mileage_studio::track::{gpx, native, segments, Direction, Track, TrackOptions, DEFAULT_TRACK};
 
 #[test]
@@ -155,7 +155,7 @@ fn default_track_is_a_closed_2_2_km_urban_lap_with_a_bridge() {
 #[test]
 fn smoothing_windows_are_in_metres_not_samples() {
     // The same lap resampled at 0.5 m and at 2 m gives nearly the same grade profile.
-    let text = shared_track("silesia_ring_2025.csv");
+    let text = repo_track("silesia_ring_2025.csv");
     let fine = Track::from_text(
         "a",
         &text,
@@ -182,4 +182,18 @@ fn smoothing_windows_are_in_metres_not_samples() {
         sc.grade_max_pct
     );
     assert_eq!(sf.corners.len(), sc.corners.len());
+}
+
+#[test]
+fn the_silesia_builtin_is_the_shipped_organisers_file() {
+    let builtin = Track::builtin("silesia-ring-2025").expect("built in");
+    let file = silesia();
+    assert_eq!(builtin.length_m, file.length_m);
+    assert_eq!(builtin.elevation_m, file.elevation_m);
+    assert_eq!(builtin.curvature_per_m, file.curvature_per_m);
+    assert!(
+        (builtin.length_m - 1319.6).abs() < 0.1,
+        "{}",
+        builtin.length_m
+    );
 }

@@ -7,8 +7,10 @@
 //! previous state, and bit-for-bit agreement with the native build.
 
 use js_sys::Reflect;
-use mileage_studio::web::{default_design_json, determinism_report, OptimizerHandle, Studio};
-use wasm_bindgen::JsValue;
+use mileage_studio::web::{
+    default_design_json, determinism_report, fit_canvas, OptimizerHandle, Studio,
+};
+use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -91,11 +93,12 @@ fn fields_in_user_units_and_a_refused_value_keeps_the_design() {
         .unwrap();
     assert_eq!(get(&dcdc, "unit").as_string().as_deref(), Some("%"));
     assert!((get(&dcdc, "value").as_f64().unwrap() - 90.0).abs() < 1e-9);
-    let e = s.set_field("powertrain.dcdc_efficiency", 120.0);
+    let e = s.set_field("powertrain.dcdc_efficiency", 120.0.into());
     assert!(e.is_err());
     let same = get(&s.simulate().unwrap(), "hydrogen_kg").as_f64().unwrap();
     assert_eq!(before.to_bits(), same.to_bits());
-    s.set_field("powertrain.dcdc_efficiency", 80.0).unwrap();
+    s.set_field("powertrain.dcdc_efficiency", 80.0.into())
+        .unwrap();
     let worse = get(&s.simulate().unwrap(), "hydrogen_kg").as_f64().unwrap();
     assert!(worse > before);
 }
@@ -125,4 +128,111 @@ fn a_schema_1_design_is_migrated_and_reported() {
     assert_eq!(get(&m, "from").as_f64(), Some(1.0));
     v["schema"] = 9.into();
     assert!(s.set_design(&v.to_string()).is_err());
+}
+
+#[wasm_bindgen_test]
+fn a_field_takes_the_text_typed_and_refuses_text_that_is_not_a_number() {
+    let mut s = Studio::new(&default_design_json()).unwrap();
+    let before = get(&s.simulate().unwrap(), "hydrogen_kg").as_f64().unwrap();
+    assert!(s
+        .set_field("vehicle.vehicle_mass_kg", JsValue::from_str("heavy"))
+        .is_err());
+    let same = get(&s.simulate().unwrap(), "hydrogen_kg").as_f64().unwrap();
+    assert_eq!(before.to_bits(), same.to_bits());
+    s.set_field("vehicle.vehicle_mass_kg", JsValue::from_str(" 130 "))
+        .unwrap();
+    let heavier = get(&s.simulate().unwrap(), "hydrogen_kg").as_f64().unwrap();
+    assert!(heavier > before);
+}
+
+/// A canvas in the page, `width × height` as authored, shown `css_width` CSS px wide.
+fn canvas(id: &str, width: u32, height: u32, css_width: u32) -> web_sys::HtmlCanvasElement {
+    let doc = web_sys::window().unwrap().document().unwrap();
+    let c: web_sys::HtmlCanvasElement = doc.create_element("canvas").unwrap().dyn_into().unwrap();
+    c.set_id(id);
+    c.set_width(width);
+    c.set_height(height);
+    c.set_attribute(
+        "style",
+        &format!("width: {css_width}px; border: 1px solid #000"),
+    )
+    .unwrap();
+    doc.body().unwrap().append_child(&c).unwrap();
+    c
+}
+
+#[wasm_bindgen_test]
+fn canvases_are_sized_to_the_css_size_times_the_device_pixel_ratio() {
+    let dpr = web_sys::window().unwrap().device_pixel_ratio();
+    let c = canvas("t-traces", 520, 314, 400);
+    let mut s = Studio::new(&default_design_json()).unwrap();
+    s.simulate().unwrap();
+    s.draw_traces("t-traces", "position_m").unwrap();
+    // CSS width 400 px (inside the border), the authored aspect ratio, × dpr.
+    assert_eq!(c.width(), (400.0 * dpr).round() as u32);
+    assert_eq!(
+        c.height(),
+        ((400.0f64 * 314.0 / 520.0).round() * dpr).round() as u32
+    );
+    let f = fit_canvas("t-traces").unwrap();
+    assert_eq!(get(&f, "width").as_f64(), Some(400.0));
+    assert_eq!(get(&f, "dpr").as_f64(), Some(dpr));
+    // Drawing again at the same size keeps the store (no reallocation).
+    s.draw_traces("t-traces", "time_s").unwrap();
+    assert_eq!(c.width(), (400.0 * dpr).round() as u32);
+    // The pointer maps in CSS pixels: the plot's right edge is the lap's end.
+    let n = s.trace_column("position_m").unwrap().length() as usize;
+    assert_eq!(
+        s.trace_index_at_pixel("position_m", 400.0, 400.0).unwrap(),
+        n - 1
+    );
+    assert!(fit_canvas("no-such-canvas").is_err());
+    canvas("t-map", 520, 220, 300);
+    canvas("t-points", 520, 220, 300);
+    canvas("t-sankey", 640, 340, 320);
+    s.draw_efficiency_map("t-map", "t-points").unwrap();
+    s.draw_efficiency_map("t-map", "t-points").unwrap();
+    s.draw_breakdown("t-sankey").unwrap();
+}
+
+#[wasm_bindgen_test]
+fn the_page_opens_from_its_saved_state_and_applies_an_optimiser_result() {
+    let mut s = Studio::new(&default_design_json()).unwrap();
+    s.set_field("vehicle.vehicle_mass_kg", 110.0.into())
+        .unwrap();
+    let saved = s.saved_state();
+    let mut back = Studio::open("", Some(saved));
+    assert_eq!(back.notes().len(), 0);
+    assert_eq!(back.design_json(), s.design_json());
+    let mut linked = Studio::open(&s.share_fragment(), None);
+    let a = get(&linked.simulate().unwrap(), "hydrogen_kg")
+        .as_f64()
+        .unwrap();
+    let b = get(&back.simulate().unwrap(), "hydrogen_kg")
+        .as_f64()
+        .unwrap();
+    assert_eq!(a.to_bits(), b.to_bits());
+    let groups = js_sys::Array::from(&s.field_groups().unwrap());
+    assert_eq!(
+        get(&groups.get(0), "title").as_string().as_deref(),
+        Some("Mass and geometry")
+    );
+
+    let mut o = OptimizerHandle::new(
+        &default_design_json(),
+        "synthetic-london-2016",
+        "",
+        "{\"population\": 20, \"generations\": 3, \"polish_evaluations\": 0}",
+    )
+    .unwrap();
+    o.step(3).unwrap();
+    let best = o.best().unwrap();
+    assert!(!best.is_null());
+    s.apply_result(best.clone()).unwrap();
+    let d: serde_json::Value = serde_json::from_str(&s.design_json()).unwrap();
+    let d: mileage_studio::Strategy = serde_json::from_value(d["strategy"].clone()).unwrap();
+    let b: mileage_studio::Strategy =
+        serde_wasm_bindgen::from_value(get(&best, "strategy")).unwrap();
+    assert_eq!(d, b);
+    assert!(s.apply_result(JsValue::from_str("nonsense")).is_err());
 }

@@ -19,7 +19,7 @@
 
 use crate::error::{DesignError, Error};
 use crate::powertrain::Configuration;
-use crate::sim::{LapResult, Simulator};
+use crate::sim::{LapResult, Resistances, Simulator, Step, StepControl, StepEnd};
 use crate::strategy::{Section, Strategy};
 use serde::{Deserialize, Serialize};
 
@@ -267,40 +267,22 @@ pub fn solve_fixed(sim: &Simulator, s: &BoundSettings, lambda: f64) -> DpSolutio
                 choice = Some((Control::Brake, 0.0, 2.0 * remaining / v, 0.0));
             }
         }
-        let res = sim.resistance_n(i, v);
+        let vv = v * v;
+        let res = sim.resistances(i, v, vv);
         for k in 0..=currents.len() {
-            let cur_a = if k == 0 { None } else { Some(currents[k - 1]) };
-            let Some((a, engaged, i_m)) = sim.step_accel_with(i, v, res, cur_a) else {
+            let Some((ctl, st)) = evaluate(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
+            else {
                 continue;
             };
-            let v2 = v * v + 2.0 * a * ds;
-            if v2 <= 0.0 {
-                continue;
-            }
-            let v1 = v2.sqrt();
+            let (v1, dt, e_m) = (st.v_next_mps, st.dt_s, st.motor_energy_j);
             if v1 > v_max {
                 continue;
             }
-            let dt = 2.0 * ds / (v + v1);
-            let e_m = if engaged {
-                0.5 * (sim.motor_power_w(v, i_m) + sim.motor_power_w(v1, i_m)) * dt
-            } else {
-                0.0
-            };
             let h = step_cost(sim, fc_active, eta_d, e_m, dt);
             let cost = h + lambda * dt + interp(ahead, v1);
             if cost < best {
                 best = cost;
-                choice = Some((
-                    if engaged {
-                        Control::Motor(i_m)
-                    } else {
-                        Control::Coast
-                    },
-                    v1,
-                    dt,
-                    h,
-                ));
+                choice = Some((ctl, v1, dt, h));
             }
         }
         (best, choice)
@@ -466,6 +448,35 @@ pub fn solve_with_refinement(
     })
 }
 
+/// The DP's evaluation of one control at node `i`, speed `v` (`vv` = v², which the DP
+/// takes as `v * v`), with the resistances `res` at that state: the one-step physics of
+/// [`Simulator::step_with`], the lap loop's own. A motor current counts only if the
+/// motor delivers it as asked (within its current and voltage limits, with positive
+/// torque); coasting always counts; a step that stalls or cannot start does not.
+/// Returns the control as the DP records it and the step.
+#[inline]
+pub fn evaluate(
+    sim: &Simulator,
+    i: usize,
+    v: f64,
+    vv: f64,
+    res: &Resistances,
+    current: Option<f64>,
+) -> Option<(Control, Step)> {
+    let (control, step_control) = match current {
+        None => (Control::Coast, StepControl::Coast),
+        Some(a) => (Control::Motor(a), StepControl::Motor(a)),
+    };
+    let st = sim.step_with(i, v, vv, res, step_control);
+    if st.end != StepEnd::Reached {
+        return None;
+    }
+    if current.is_some() && (!st.engaged || st.limited_to_a.is_some()) {
+        return None;
+    }
+    Some((control, st))
+}
+
 /// One step of the DP's physics at node `i`, speed `v` and a motor current (`None`:
 /// coast): (acceleration, engaged, current), or `None` if out of reach. Public for tests
 /// and tools that check the DP against other solvers.
@@ -475,5 +486,7 @@ pub fn probe_step(
     v: f64,
     current: Option<f64>,
 ) -> Option<(f64, bool, f64)> {
-    sim.step_accel(i, v, current)
+    let vv = v * v;
+    let res = sim.resistances(i, v, vv);
+    evaluate(sim, i, v, vv, &res, current).map(|(_, st)| (st.accel_mps2, st.engaged, st.current_a))
 }

@@ -15,6 +15,21 @@ use crate::error::TrackError;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+/// Longest lap accepted, m: the lap is held (and simulated) at every step, so a file
+/// whose distances run to millions of metres (a unit slip, a stray last row) is refused
+/// instead of exhausting memory.
+pub const MAX_LAP_LENGTH_M: f64 = 1.0e5;
+
+/// Largest |elevation| accepted, m (far beyond any datum; keeps sums finite).
+const MAX_ABS_ELEVATION_M: f64 = 1.0e5;
+
+/// Largest |plan coordinate| accepted in the local frame, m (ten times the Earth's
+/// circumference; keeps squared distances finite).
+const MAX_ABS_PLAN_M: f64 = 1.0e8;
+
+/// Largest |curvature| accepted, 1/m (a 1 mm radius; keeps the integrated heading finite).
+const MAX_ABS_CURVATURE_PER_M: f64 = 1.0e3;
+
 /// Options for turning raw samples into a [`Track`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -307,6 +322,7 @@ impl Track {
                 });
             }
         }
+        check_magnitudes(&elevation_m, &plan, &rows)?;
         spike_check(&distance_m, &elevation_m, &rows, opts)?;
 
         // Plan: coordinates for closure and curvature (or exact curvature).
@@ -355,6 +371,12 @@ impl Track {
             return Err(TrackError::TooFewRows {
                 rows: distance_m.len(),
                 min_rows: MIN_ROWS,
+            });
+        }
+        if length_m > MAX_LAP_LENGTH_M {
+            return Err(TrackError::TooLong {
+                length_m,
+                max_m: MAX_LAP_LENGTH_M,
             });
         }
         let steps = ((length_m / opts.step_m).round() as usize).max(4);
@@ -622,11 +644,18 @@ impl Track {
 }
 
 /// The tracks shipped in `tracks/`, compiled in so the page and the command line agree:
-/// (name, file text).
-pub const BUILTIN_TRACKS: &[(&str, &str)] = &[(
-    "synthetic-london-2016",
-    include_str!("../../tracks/synthetic_london_2016.csv"),
-)];
+/// (name, file text). The default lap is project-authored and synthetic; the Silesia Ring
+/// is real survey data in the organisers' layout (MIT licence, `tracks/LICENSE.schto173`).
+pub const BUILTIN_TRACKS: &[(&str, &str)] = &[
+    (
+        "synthetic-london-2016",
+        include_str!("../../tracks/synthetic_london_2016.csv"),
+    ),
+    (
+        "silesia-ring-2025",
+        include_str!("../../tracks/silesia_ring_2025.csv"),
+    ),
+];
 
 /// Name of the default track.
 pub const DEFAULT_TRACK: &str = "synthetic-london-2016";
@@ -718,6 +747,55 @@ pub(crate) fn integrate_plan(k: &[f64], ds: f64) -> (Vec<f64>, Vec<f64>) {
         n.push(y);
     }
     (e, n)
+}
+
+/// Refuse finite sample values so large that resampling or smoothing them would
+/// overflow to infinity or NaN (elevation, plan coordinates, curvature).
+fn check_magnitudes(z: &[f64], plan: &Plan, rows: &[usize]) -> Result<(), TrackError> {
+    let check = |column: &str, values: &mut dyn Iterator<Item = (usize, f64)>, max: f64| {
+        for (k, v) in values {
+            if !(v.abs() <= max) {
+                return Err(TrackError::SampleOutOfRange {
+                    row: rows.get(k).copied().unwrap_or(0),
+                    column: column.into(),
+                    value: v,
+                    valid: format!("[-{max}, {max}]"),
+                });
+            }
+        }
+        Ok(())
+    };
+    check(
+        "elevation",
+        &mut z.iter().copied().enumerate(),
+        MAX_ABS_ELEVATION_M,
+    )?;
+    let coords = match plan {
+        Plan::Coordinates(c) => Some(c),
+        Plan::Curvature {
+            curvature_per_m,
+            coordinates,
+            ..
+        } => {
+            check(
+                "curvature",
+                &mut curvature_per_m.iter().copied().enumerate(),
+                MAX_ABS_CURVATURE_PER_M,
+            )?;
+            coordinates.as_ref()
+        }
+    };
+    if let Some(c) = coords {
+        check(
+            "plan coordinate",
+            &mut c
+                .iter()
+                .enumerate()
+                .flat_map(|(k, p)| [(k, p[0]), (k, p[1])]),
+            MAX_ABS_PLAN_M,
+        )?;
+    }
+    Ok(())
 }
 
 fn spike_check(

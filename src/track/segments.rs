@@ -103,6 +103,13 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
             min_rows: 2,
         });
     }
+    // Refuse an over-long lap before sampling it (two samples a metre).
+    if dist > super::MAX_LAP_LENGTH_M {
+        return Err(TrackError::TooLong {
+            length_m: dist,
+            max_m: super::MAX_LAP_LENGTH_M,
+        });
+    }
     // Samples: every 0.5 m within the segments, plus each boundary; curvature of the
     // segment the sample is in, elevation interpolated between points.
     let total = dist;

@@ -5,10 +5,10 @@ use mileage_studio::design::Design;
 use mileage_studio::track::{Track, TrackOptions};
 use std::path::PathBuf;
 
-/// `../shared/tracks/<name>`, read as a user's import would.
-pub fn shared_track(name: &str) -> String {
+/// A file of the repository's `tracks/` folder, read as a user's import would.
+pub fn repo_track(name: &str) -> String {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/tracks")
+        .join("tracks")
         .join(name);
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("reading {}: {e}", p.display()))
 }
@@ -17,10 +17,18 @@ pub fn shared_track(name: &str) -> String {
 pub fn silesia() -> Track {
     Track::from_text(
         "silesia_ring_2025",
-        &shared_track("silesia_ring_2025.csv"),
+        &repo_track("silesia_ring_2025.csv"),
         &TrackOptions::default(),
     )
     .expect("Silesia imports")
+}
+
+/// A file of `tests/data/`.
+pub fn test_data(name: &str) -> String {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name);
+    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("reading {}: {e}", p.display()))
 }
 
 /// The default design.

@@ -11,7 +11,7 @@ import { chromium } from 'playwright-core';
 
 const here = dirname(fileURLToPath(import.meta.url));
 const root = join(here, '..', '..');
-const shared = join(root, '..', 'shared', 'tracks');
+const tracks = join(root, 'tracks');
 const port = 18000 + Math.floor(Math.random() * 1000);
 const url = `http://127.0.0.1:${port}/`;
 let server, browser;
@@ -171,7 +171,7 @@ test('a schema-1 design file is migrated on import and says so', async () => {
 test('importing the organisers file replaces the track; a bad file keeps it', async () => {
   const ctx = await browser.newContext();
   const { page, errors } = await open(ctx);
-  await page.setInputFiles('#track-file', join(shared, 'silesia_ring_2025.csv'));
+  await page.setInputFiles('#track-file', join(tracks, 'silesia_ring_2025.csv'));
   await page.waitForFunction(() => document.getElementById('track-summary').textContent.includes('1319.6'));
   const dir = mkdtempSync(join(tmpdir(), 'mileage-e2e-'));
   const bad = join(dir, 'broken.csv');
@@ -272,5 +272,33 @@ test('a section can be added from the keyboard', async () => {
   await page.keyboard.type('30');
   await page.keyboard.press('Enter');
   assert.equal(await page.locator('#sections tbody tr').count(), rows + 1);
+  await ctx.close();
+});
+
+test('at devicePixelRatio 2 every canvas has a backing store twice its CSS size and the pointer still maps', async () => {
+  const ctx = await browser.newContext({ deviceScaleFactor: 2 });
+  const { page, errors } = await open(ctx);
+  assert.equal(await page.evaluate(() => devicePixelRatio), 2);
+  const sizes = await page.evaluate(() => ['map', 'profile', 'strip', 'traces', 'effmap', 'effmap-points', 'sankey'].map((id) => {
+    const c = document.getElementById(id);
+    return { id, width: c.width, height: c.height, css: c.clientWidth, cssHeight: c.clientHeight };
+  }));
+  for (const s of sizes) {
+    assert.ok(s.css > 0, JSON.stringify(s));
+    assert.equal(s.width, 2 * s.css, JSON.stringify(s));
+    assert.ok(Math.abs(s.height - 2 * s.cssHeight) <= 2, JSON.stringify(s));
+  }
+  // The hover read-out and a drag on the map work in CSS pixels.
+  await page.hover('#traces');
+  assert.match(await page.textContent('#readout'), /km\/h/);
+  await drag(page, await at(page, 'map', 1000), await at(page, 'map', 1100));
+  const added = (await strategy(page))[2];
+  assert.ok(Math.abs(added.start_m - 1000) <= 3 && Math.abs(added.length_m - 100) <= 6, JSON.stringify(added));
+  // A narrower window: the canvases follow their CSS size.
+  await page.setViewportSize({ width: 700, height: 900 });
+  await page.waitForTimeout(300);
+  const t = await page.evaluate(() => { const c = document.getElementById('traces'); return [c.width, c.clientWidth]; });
+  assert.equal(t[0], 2 * t[1]);
+  assert.deepEqual(errors, []);
   await ctx.close();
 });

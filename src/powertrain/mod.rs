@@ -1,4 +1,4 @@
-//! From motor energy to hydrogen (MODEL.md §8): the fuel-cell-active configuration and
+//! From motor energy to hydrogen (docs/model.md#powertrain-configurations): the fuel-cell-active configuration and
 //! the parallel active hybrid with a supercapacitor, its energy managers, and the
 //! supercapacitor sizing (3.10).
 //!
@@ -11,6 +11,11 @@
 
 use crate::fuel_cell::FuelCell;
 use serde::{Deserialize, Serialize};
+
+pub mod optimal;
+pub mod reference;
+
+pub use optimal::{hybrid_optimal, OptimalReport};
 
 /// Powertrain configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -26,6 +31,14 @@ pub enum Configuration {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "kind", deny_unknown_fields)]
 pub enum EnergyManager {
+    /// The least hydrogen for the lap's demand with the supercapacitor ending at or above
+    /// its starting charge (docs/model.md#optimal-energy-manager): the default.
+    Optimal {
+        /// A price on each fuel-cell start, J of hydrogen (0: starts are free). A higher
+        /// price gives fewer power cycles for a little more hydrogen.
+        #[serde(default)]
+        start_cost_j: f64,
+    },
     /// One constant fuel-cell power for the whole lap, solved so that the
     /// supercapacitor ends the lap with exactly its starting charge.
     ConstantPower,
@@ -133,6 +146,23 @@ pub fn size_supercap(
     }
 }
 
+impl EnergyManager {
+    /// The manager's name as the page and reports show it.
+    pub fn label(&self) -> &'static str {
+        match self {
+            EnergyManager::Optimal { .. } => "optimal (least hydrogen)",
+            EnergyManager::ConstantPower => "constant power",
+            EnergyManager::OnOff { .. } => "on/off at best efficiency",
+        }
+    }
+}
+
+impl Default for EnergyManager {
+    fn default() -> Self {
+        EnergyManager::Optimal { start_cost_j: 0.0 }
+    }
+}
+
 /// The hybrid's bus balance for one step: with fuel-cell output `e_fc` and motor demand
 /// `e_m`, returns (store change, energy into the store converter, energy out of the store).
 #[inline]
@@ -208,7 +238,7 @@ fn end_charge(e_m: &[f64], dt: &[f64], p: f64, eta_d: f64, eta_sc: f64) -> (f64,
 
 /// Run the hybrid with a given fuel-cell power per step (`p_of(i, charge)` returns the
 /// power for step `i` given the charge at its start) and collect the flows.
-fn hybrid_run(
+pub(crate) fn hybrid_run(
     e_m: &[f64],
     dt: &[f64],
     eta_d: f64,

@@ -1,0 +1,51 @@
+//! Arguments several commands share: the design and track (`Common`) and the GA's
+//! (`GaArgs`), turned into the core's settings.
+
+use mileage_studio::optimize::GaSettings;
+use std::path::PathBuf;
+
+/// Which design, on which track.
+#[derive(clap::Args)]
+pub struct Common {
+    /// Design file (JSON, schema 2; schema 1 is migrated). Without it: the shipped seed design.
+    #[arg(long)]
+    pub design: Option<PathBuf>,
+    /// Track file or built-in track name; overrides the design's track.
+    #[arg(long)]
+    pub track: Option<String>,
+}
+
+/// The GA settings a user may change from the command line.
+#[derive(clap::Args)]
+pub struct GaArgs {
+    /// Active sections, including the braking one.
+    #[arg(long)]
+    pub sections: Option<usize>,
+    /// Random seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Generations.
+    #[arg(long)]
+    pub generations: Option<usize>,
+    /// Population.
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// One constant current per section (the seed's form) instead of a linear ramp.
+    #[arg(long)]
+    pub constant_current: bool,
+}
+
+impl GaArgs {
+    /// The core's settings: the defaults, with what was given on the command line.
+    pub fn settings(&self) -> GaSettings {
+        let d = GaSettings::default();
+        GaSettings {
+            sections: self.sections.unwrap_or(d.sections),
+            seed: self.seed,
+            generations: self.generations.unwrap_or(d.generations),
+            population: self.population.unwrap_or(d.population),
+            ramps: !self.constant_current,
+            ..d
+        }
+    }
+}

@@ -1,0 +1,156 @@
+//! `mileage optimize`: the GA over the design's strategy (and optionally gear ratio and
+//! motor) with a progress bar; Ctrl-C stops it between generations and keeps the best so
+//! far. Prints the best, its lap and its gap to the DP bound; `--out` writes the design
+//! with the best applied (`Best::apply_to`).
+
+use crate::args::{Common, GaArgs};
+use crate::io::{load_design, print_json, write};
+use crate::output::print_summary;
+use mileage_studio::motor;
+use mileage_studio::optimize::bound::{self, BoundSettings};
+use mileage_studio::optimize::{GearGene, Optimizer};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    common: Common,
+    #[command(flatten)]
+    ga: GaArgs,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+    /// Write the design with the best strategy (and gear/motor) to this file.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Also search the overall gear ratio in 3:1…16:1.
+    #[arg(long)]
+    search_gear: bool,
+    /// Also search the motor among the whole catalogue.
+    #[arg(long)]
+    search_motor: bool,
+    /// Skip the DP bound (and the gap to it).
+    #[arg(long)]
+    no_bound: bool,
+}
+
+/// The gear-ratio gene `--search-gear` searches: 3:1 to 16:1 in steps of 0.05.
+const SEARCHED_GEAR: GearGene = GearGene {
+    min: 3.0,
+    max: 16.0,
+    step: 0.05,
+};
+
+/// Optimise, then print (and write) the best.
+pub fn run(a: Args) -> Result<(), String> {
+    let (mut d, tr) = load_design(&a.common)?;
+    let mut settings = a.ga.settings();
+    if a.search_gear {
+        settings.gear_ratio = Some(SEARCHED_GEAR);
+    }
+    if a.search_motor {
+        settings.motors = motor::catalogue().into_iter().map(|m| m.id).collect();
+    }
+    let total = settings.generations;
+    let mut o = Optimizer::new(&d, &tr, settings).map_err(|e| e.to_string())?;
+    let stop = Arc::new(AtomicBool::new(false));
+    let s2 = stop.clone();
+    // A second Ctrl-C ends at once; if the handler cannot be installed, Ctrl-C simply ends
+    // the process as usual.
+    let _ = ctrlc::set_handler(move || {
+        if s2.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
+    let bar = indicatif::ProgressBar::new(total as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} generations  {msg}")
+            .map_err(|e| e.to_string())?,
+    );
+    let started = std::time::Instant::now();
+    let mut last = o.progress();
+    while !last.finished && !stop.load(Ordering::SeqCst) {
+        last = o.step(1);
+        bar.set_position(last.generation as u64);
+        bar.set_message(match last.best_km_per_m3 {
+            Some(k) => format!(
+                "best {k:.1} km/m³, {:.0} % feasible",
+                last.feasible_share * 100.0
+            ),
+            None => "no feasible strategy yet".into(),
+        });
+    }
+    bar.finish_and_clear();
+    let elapsed = started.elapsed().as_secs_f64();
+    let stopped_early = !last.finished;
+    let Some(best) = o.best() else {
+        return Err(format!(
+            "no feasible strategy found in {} generations ({} laps); try more generations or sections",
+            last.generation, last.evaluations
+        ));
+    };
+    let bound = if a.no_bound {
+        None
+    } else {
+        let mut sim = best.simulator(&d, &tr).map_err(|e| e.to_string())?;
+        Some(bound::solve(&mut sim, &BoundSettings::default()).map_err(|e| e.to_string())?)
+    };
+    let gap = bound
+        .as_ref()
+        .map(|b| bound::gap(best.result.energy_j.hydrogen, b.hydrogen_j, b.approximate));
+    best.apply_to(&mut d);
+    if let Some(p) = &a.out {
+        write(p, &d.to_json())?;
+    }
+    if a.json {
+        return print_json(&serde_json::json!({
+            "generations": last.generation,
+            "evaluations": last.evaluations,
+            "seconds": elapsed,
+            "stopped_early": stopped_early,
+            "strategy": best.strategy,
+            "gear_ratio": best.gear_ratio,
+            "motor": best.motor,
+            "result": best.result,
+            "bound": bound.as_ref().map(|b| serde_json::json!({
+                "hydrogen_j": b.hydrogen_j,
+                "km_per_m3": b.result.km_per_m3,
+                "approximate": b.approximate,
+                "objective": b.objective,
+                "lap_time_s": b.result.lap_time_s,
+                "speed_step_mps": b.settings.speed_step_mps,
+                "current_step_a": b.settings.current_step_a,
+            })),
+            "gap_to_bound_pct": gap.as_ref().map(|g| g.gap_pct),
+            "gap_to_bound": gap.as_ref().map(|g| g.text.clone()),
+        }));
+    }
+    println!(
+        "{} generations, {} laps in {elapsed:.2} s{}",
+        last.generation,
+        last.evaluations,
+        if stopped_early {
+            " (stopped early: best so far)"
+        } else {
+            ""
+        }
+    );
+    println!("best: gear {:.2}:1, motor {}", best.gear_ratio, best.motor);
+    if let (Some(b), Some(g)) = (&bound, &gap) {
+        println!(
+            "bound: {:.1} km/m³ ({:.0} J hydrogen{}); the GA's best uses {}",
+            b.result.km_per_m3,
+            b.hydrogen_j,
+            if b.approximate {
+                ", approximate for the hybrid"
+            } else {
+                ""
+            },
+            g.text
+        );
+    }
+    print_summary(&d, &tr, &best.result);
+    Ok(())
+}

@@ -1,0 +1,412 @@
+//! The GA loop: [`Optimizer`] owns a simulator, the population and the random stream;
+//! [`Optimizer::step`] breeds generations (tournament selection, BLX-α crossover,
+//! Gaussian mutation, elitism; genes → [`Genome::repair`] → simulate → fitness =
+//! hydrogen + [`penalty_j`]) and polishes the best feasible individual when the planned
+//! generations are done.
+
+use super::genome::{Decoded, Genome};
+use super::penalty::penalty_j;
+use super::result::{Best, Progress};
+use super::rng::Rng;
+use super::settings::GaSettings;
+use crate::error::Error;
+use crate::motor::MotorSpec;
+use crate::sim::{LapResult, Simulator};
+use crate::strategy::Strategy;
+
+#[derive(Debug, Clone)]
+struct Individual {
+    genes: Vec<f64>,
+    fitness: f64,
+    feasible: bool,
+    hydrogen_j: f64,
+}
+
+impl Individual {
+    /// An individual not simulated yet (infinitely unfit).
+    fn unevaluated(genes: Vec<f64>) -> Individual {
+        Individual {
+            genes,
+            fitness: f64::INFINITY,
+            feasible: false,
+            hydrogen_j: f64::INFINITY,
+        }
+    }
+}
+
+/// The GA, stepped.
+#[derive(Debug, Clone)]
+pub struct Optimizer {
+    sim: Simulator,
+    settings: GaSettings,
+    genome: Genome,
+    motors: Vec<MotorSpec>,
+    base_ratio: f64,
+    base_motor: String,
+    rng: Rng,
+    pop: Vec<Individual>,
+    generation: usize,
+    evaluations: u64,
+    best_feasible: Option<Individual>,
+    lap_m: f64,
+    seed_strategy: Strategy,
+    /// The (motor index, ratio) the simulator is set to, so it is reconfigured only when
+    /// an individual's powertrain genes differ from the last one's.
+    configured: (Option<usize>, f64),
+    h2: crate::hydrogen::HydrogenSettings,
+}
+
+impl Optimizer {
+    /// A new optimiser for a design on a track, seeded. The design's own strategy seeds
+    /// one individual when it has `settings.sections` sections.
+    pub fn new(
+        design: &crate::Design,
+        track: &crate::Track,
+        settings: GaSettings,
+    ) -> Result<Optimizer, Error> {
+        settings.validate()?;
+        let sim = Simulator::new(design, track)?;
+        let lap_m = sim.track().length_m;
+        let motors: Vec<MotorSpec> = settings
+            .motors
+            .iter()
+            .map(|id| crate::motor::find(id))
+            .collect::<Result<_, _>>()?;
+        let i_max = motors
+            .iter()
+            .map(|s| s.peak_current_a)
+            .fold(sim.motor().i_peak, f64::max);
+        let genome = Genome::new(&settings, lap_m, i_max);
+        let base_ratio = sim.gear_ratio();
+        let base_motor = sim.motor().spec.id.clone();
+        let rng = Rng::new(settings.seed);
+        let mut o = Optimizer {
+            sim,
+            settings,
+            genome,
+            motors,
+            base_ratio,
+            base_motor,
+            rng,
+            pop: Vec::new(),
+            generation: 0,
+            evaluations: 0,
+            best_feasible: None,
+            lap_m,
+            seed_strategy: design.strategy.clone(),
+            configured: (None, base_ratio),
+            h2: design.environment.hydrogen,
+        };
+        o.init_population();
+        Ok(o)
+    }
+
+    /// Seed the population ([`Genome::random`]), plus one individual from the design's
+    /// own strategy when it has the same number of sections.
+    fn init_population(&mut self) {
+        let n = self.settings.population;
+        let mut pop = Vec::with_capacity(n);
+        for k in 0..n {
+            let mut g = self.genome.random(&mut self.rng, k);
+            if k == 0 {
+                if let Some(seeded) = self.genome.encode_strategy(&self.seed_strategy) {
+                    g[..seeded.len()].copy_from_slice(&seeded);
+                }
+            }
+            pop.push(Individual::unevaluated(g));
+        }
+        self.pop = pop;
+        for i in 0..self.pop.len() {
+            self.evaluate_at(i);
+        }
+        self.sort_and_track();
+    }
+
+    fn simulate_genes(&mut self, g: &[f64], trace: bool) -> LapResult {
+        let Decoded {
+            strategy: s,
+            gear_ratio: ratio,
+            motor,
+        } = self.genome.decode(g);
+        let wanted = (motor, ratio.unwrap_or(self.base_ratio));
+        if wanted != self.configured {
+            let spec = motor.and_then(|i| self.motors.get(i));
+            // Both are validated ranges; a failure would only keep the previous setting.
+            let _ = self.sim.set_powertrain(spec, Some(wanted.1));
+            self.configured = wanted;
+        }
+        self.evaluations += 1;
+        self.sim.simulate(&s, trace)
+    }
+
+    /// Repair individual `i`'s genes, then simulate it.
+    fn evaluate_at(&mut self, i: usize) {
+        let mut g = std::mem::take(&mut self.pop[i].genes);
+        self.genome.repair(&mut g);
+        self.pop[i].genes = g;
+        self.evaluate_repaired(i);
+    }
+
+    /// Simulate individual `i`, whose genes are already repaired.
+    fn evaluate_repaired(&mut self, i: usize) {
+        let g = std::mem::take(&mut self.pop[i].genes);
+        let r = self.simulate_genes(&g, false);
+        let pen = penalty_j(&r);
+        let ind = &mut self.pop[i];
+        ind.genes = g;
+        ind.feasible = r.feasible;
+        ind.hydrogen_j = r.energy_j.hydrogen;
+        ind.fitness = r.energy_j.hydrogen + pen;
+    }
+
+    fn sort_and_track(&mut self) {
+        self.pop.sort_by(|a, b| a.fitness.total_cmp(&b.fitness));
+        if let Some(best) = self
+            .pop
+            .iter()
+            .filter(|x| x.feasible)
+            .min_by(|a, b| a.hydrogen_j.total_cmp(&b.hydrogen_j))
+        {
+            let better = self
+                .best_feasible
+                .as_ref()
+                .is_none_or(|b| best.hydrogen_j < b.hydrogen_j);
+            if better {
+                self.best_feasible = Some(best.clone());
+            }
+        }
+    }
+
+    fn tournament(&mut self) -> usize {
+        let mut best = self.rng.index(self.pop.len());
+        for _ in 1..self.settings.tournament {
+            let c = self.rng.index(self.pop.len());
+            if self.pop[c].fitness < self.pop[best].fitness {
+                best = c;
+            }
+        }
+        best
+    }
+
+    /// Run `generations` more generations (stopping at the planned total) and report.
+    pub fn step(&mut self, generations: usize) -> Progress {
+        for _ in 0..generations {
+            if self.generation >= self.settings.generations {
+                break;
+            }
+            self.next_generation();
+            if self.generation == self.settings.generations {
+                self.polish();
+            }
+        }
+        self.progress()
+    }
+
+    fn next_generation(&mut self) {
+        let n = self.settings.population;
+        let frac = self.generation as f64 / self.settings.generations.max(1) as f64;
+        let scale = self.settings.mutation_scale_start
+            + (self.settings.mutation_scale_end - self.settings.mutation_scale_start) * frac;
+        let mut next: Vec<Individual> = self
+            .pop
+            .iter()
+            .take(self.settings.elitism)
+            .cloned()
+            .collect();
+        while next.len() < n {
+            let a = self.tournament();
+            let b = self.tournament();
+            let mut child = self.pop[a].genes.clone();
+            if self.rng.uniform() < self.settings.crossover_rate {
+                let alpha = self.settings.blend_alpha;
+                for (k, gene) in child.iter_mut().enumerate() {
+                    let (x, y) = (self.pop[a].genes[k], self.pop[b].genes[k]);
+                    let u = -alpha + (1.0 + 2.0 * alpha) * self.rng.uniform();
+                    *gene = x + u * (y - x);
+                }
+            }
+            for (k, gene) in child.iter_mut().enumerate() {
+                if self.rng.uniform() < self.settings.mutation_rate {
+                    let bounds = self.genome.bounds()[k];
+                    let range = bounds.hi - bounds.lo;
+                    let step = self.rng.gaussian() * scale * range;
+                    // Integer genes move at least one step when they mutate.
+                    let min_step = bounds.step;
+                    *gene += if step.abs() < min_step && min_step >= 1.0 {
+                        min_step * step.signum()
+                    } else {
+                        step
+                    };
+                }
+            }
+            next.push(Individual::unevaluated(child));
+        }
+        // A child whose repaired genes equal an individual's of this or the last
+        // generation gets that individual's result instead of a second, identical lap
+        // (the simulation is deterministic, so nothing changes but the time).
+        let key = |g: &[f64]| g.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+        let mut known: std::collections::HashMap<Vec<u64>, (f64, bool, f64)> = self
+            .pop
+            .iter()
+            .map(|x| (key(&x.genes), (x.fitness, x.feasible, x.hydrogen_j)))
+            .collect();
+        self.pop = next;
+        for i in self.settings.elitism..self.pop.len() {
+            let mut g = std::mem::take(&mut self.pop[i].genes);
+            self.genome.repair(&mut g);
+            let k = key(&g);
+            self.pop[i].genes = g;
+            match known.get(&k) {
+                Some(&(fitness, feasible, hydrogen_j)) => {
+                    let ind = &mut self.pop[i];
+                    (ind.fitness, ind.feasible, ind.hydrogen_j) = (fitness, feasible, hydrogen_j);
+                }
+                None => {
+                    self.evaluate_repaired(i);
+                    let x = &self.pop[i];
+                    known.insert(k, (x.fitness, x.feasible, x.hydrogen_j));
+                }
+            }
+        }
+        self.sort_and_track();
+        self.generation += 1;
+    }
+
+    /// Pattern search on the best feasible individual: for each gene, try moving it up
+    /// and down by a step, keep any feasible improvement, and halve the steps when a sweep
+    /// finds none. Deterministic; bounded by `polish_evaluations`.
+    fn polish(&mut self) {
+        let Some(mut best) = self.best_feasible.clone() else {
+            return;
+        };
+        let budget = self.settings.polish_evaluations as u64;
+        let start = self.evaluations;
+        // Initial steps: 16 m for positions and lengths, 2 A for currents, 0.4 for the ratio.
+        let mut steps: Vec<f64> = self
+            .genome
+            .bounds()
+            .iter()
+            .map(|g| {
+                if g.step >= 1.0 && g.hi - g.lo > 50.0 {
+                    16.0
+                } else if g.step >= 1.0 {
+                    1.0
+                } else {
+                    2.0
+                }
+            })
+            .collect();
+        while self.evaluations - start < budget {
+            let mut improved = false;
+            for k in 0..self.genome.len() {
+                for dir in [1.0, -1.0] {
+                    if self.evaluations - start >= budget {
+                        break;
+                    }
+                    let mut g = best.genes.clone();
+                    g[k] += dir * steps[k];
+                    self.genome.repair(&mut g);
+                    if g == best.genes {
+                        continue;
+                    }
+                    let r = self.simulate_genes(&g, false);
+                    if r.feasible && r.energy_j.hydrogen < best.hydrogen_j {
+                        best = Individual {
+                            genes: g,
+                            fitness: r.energy_j.hydrogen,
+                            feasible: true,
+                            hydrogen_j: r.energy_j.hydrogen,
+                        };
+                        improved = true;
+                    }
+                }
+            }
+            if !improved {
+                let mut any = false;
+                for (st, g) in steps.iter_mut().zip(self.genome.bounds()) {
+                    let floor = if g.step > 0.0 { g.step } else { 0.01 };
+                    if *st > floor {
+                        *st = (*st / 2.0).max(floor);
+                        any = true;
+                    }
+                }
+                if !any {
+                    break;
+                }
+            }
+        }
+        self.pop[0] = best.clone();
+        self.best_feasible = Some(best);
+    }
+
+    /// Progress now.
+    pub fn progress(&mut self) -> Progress {
+        let n = self.pop.len() as f64;
+        let mean = self.pop.iter().map(|x| x.fitness.min(1.0e9)).sum::<f64>() / n;
+        let feasible = self.pop.iter().filter(|x| x.feasible).count() as f64 / n;
+        let best = self.best_feasible.clone();
+        let (strategy, ratio, motor) = match &best {
+            Some(b) => {
+                let d = self.genome.decode(&b.genes);
+                (
+                    Some(d.strategy),
+                    d.gear_ratio,
+                    d.motor
+                        .and_then(|i| self.motors.get(i))
+                        .map(|s| s.id.clone()),
+                )
+            }
+            None => (None, None, None),
+        };
+        let km_per_m3 = best
+            .as_ref()
+            .map(|b| self.h2.scores(self.lap_m, b.hydrogen_j).km_per_m3);
+        Progress {
+            generation: self.generation,
+            evaluations: self.evaluations,
+            best_fitness_j: self.pop[0].fitness,
+            best_feasible_hydrogen_j: best.as_ref().map(|b| b.hydrogen_j),
+            best_km_per_m3: km_per_m3,
+            mean_fitness_j: mean,
+            feasible_share: feasible,
+            best_strategy: strategy,
+            best_gear_ratio: ratio,
+            best_motor: motor,
+            finished: self.generation >= self.settings.generations,
+        }
+    }
+
+    /// The best feasible individual, re-simulated without penalties (with trace), or
+    /// `None` if no feasible strategy has been found.
+    pub fn best(&mut self) -> Option<Best> {
+        let b = self.best_feasible.clone()?;
+        let r = self.simulate_genes(&b.genes, true);
+        let d = self.genome.decode(&b.genes);
+        Some(Best {
+            strategy: d.strategy,
+            gear_ratio: d.gear_ratio.unwrap_or(self.base_ratio),
+            motor: d
+                .motor
+                .and_then(|i| self.motors.get(i))
+                .map_or(self.base_motor.clone(), |s| s.id.clone()),
+            result: r,
+            searched_gear_ratio: d.gear_ratio.is_some(),
+            searched_motor: d.motor.is_some(),
+        })
+    }
+
+    /// Generations run so far.
+    pub fn generation(&self) -> usize {
+        self.generation
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &GaSettings {
+        &self.settings
+    }
+
+    /// The genome: where each gene lives and its bounds.
+    pub fn genome(&self) -> &Genome {
+        &self.genome
+    }
+}

@@ -1,0 +1,409 @@
+//! The parallel hybrid's optimal energy manager (docs/model.md#optimal-energy-manager):
+//! for the lap's motor demand, the fuel-cell power of every step that uses the least
+//! hydrogen while the supercapacitor ends the lap at or above its starting charge, the
+//! fuel cell either off or between its minimum and rated power.
+//!
+//! Per step `i` (duration `Δt_i`), write the motor's demand as the fuel-cell power that
+//! would meet it with no store flow, `d_i = E_M,i / (η_D Δt_i)`. Running at `p` changes
+//! the store at the rate `σ(p, d) = c (p − d)` when `p ≥ d` (charging, `c = η_SC η_D²`)
+//! and `p − d` when `p < d` (discharging), and draws hydrogen at `h(p) = p/η_FC(p)`
+//! (`h(0) = 0`: off). The problem `min Σ Δt_i h(p_i)` subject to `Σ Δt_i σ(p_i, d_i) ≥ 0`
+//! couples the steps through one constraint only, so with a price `μ` (J of hydrogen per
+//! J of store charge) it separates: each step minimises `h(p) − μ σ(p, d)` alone. With
+//! `h` convex on the running range that minimum is the demand clamped between two
+//! thresholds, `p = clamp(d, p_lo(μ), p_hi(μ))` with `h'(p_lo) = μ c` and `h'(p_hi) = μ`,
+//! or off, whichever is cheaper. The end charge grows with `μ`; a bracketing search finds
+//! the price where it crosses zero, and the steps whose choice differs across the final
+//! bracket are switched, in lap order, while the charge holds. For any `μ ≥ 0` the
+//! separated minimum is a lower bound on the hydrogen (weak duality), so the manager can
+//! certify how far its schedule is from optimal ([`OptimalReport::lower_bound_j`]).
+//!
+//! The thresholds sit on the lower convex hull of `h` ([`HydrogenHull`]): for a convex
+//! curve (the catalogue's) the schedule is optimal; for a user's curve that is not, it is
+//! optimal for the hull, the hydrogen is always counted on the real curve, and the
+//! certificate still bounds the gap.
+
+use super::{hybrid_run, FlowTrace, Flows};
+use crate::fuel_cell::{FuelCell, HydrogenHull};
+
+/// What the optimal manager found besides the flows.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct OptimalReport {
+    /// The price of store charge at the optimum, J of hydrogen per J.
+    pub price: f64,
+    /// A lower bound on the hydrogen any schedule could use on this demand, J (the dual
+    /// value at the prices that bracket the optimum); computed when asked
+    /// ([`Scratch::certify`]), else 0.
+    pub lower_bound_j: f64,
+    /// Whether the demand could be met at all (else the fuel cell runs at its rated power
+    /// all lap and the store still ends below its start).
+    pub feasible: bool,
+}
+
+/// The two thresholds at one price.
+#[derive(Debug, Clone, Copy)]
+struct Thresholds {
+    mu: f64,
+    c: f64,
+    /// (power W, hydrogen power W) of the charging threshold.
+    lo: (f64, f64),
+    /// (power W, hydrogen power W) of the discharging threshold.
+    hi: (f64, f64),
+}
+
+impl Thresholds {
+    fn at(hull: &HydrogenHull, mu: f64, c: f64) -> Thresholds {
+        Thresholds {
+            mu,
+            c,
+            lo: hull.argmin_linear(mu * c),
+            hi: hull.argmin_linear(mu),
+        }
+    }
+
+    /// The best running choice (not off) for demand `d` (W) whose hydrogen power at
+    /// `p = d` is `h_d`: (power W, hydrogen power W, store rate W).
+    #[inline]
+    fn running(&self, d: f64, h_d: f64) -> (f64, f64, f64) {
+        if d <= self.lo.0 {
+            (self.lo.0, self.lo.1, self.c * (self.lo.0 - d))
+        } else if d >= self.hi.0 {
+            (self.hi.0, self.hi.1, self.hi.0 - d)
+        } else {
+            (d, h_d, 0.0)
+        }
+    }
+
+    /// The store rate with the fuel cell off, W.
+    #[inline]
+    fn sigma_off(&self, d: f64) -> f64 {
+        if d > 0.0 {
+            -d
+        } else {
+            -self.c * d
+        }
+    }
+
+    /// The cheapest way to run the step: (power W, 0 when off; hydrogen power W; store
+    /// rate W).
+    #[inline]
+    fn choose(&self, d: f64, h_d: f64) -> (f64, f64, f64) {
+        let (p, h, sigma) = self.running(d, h_d);
+        let sigma_off = self.sigma_off(d);
+        if h - self.mu * sigma < -self.mu * sigma_off {
+            (p, h, sigma)
+        } else {
+            (0.0, 0.0, sigma_off)
+        }
+    }
+
+    /// The least Lagrangian rate of the step on the hull (`hull_d`: the hull at `d`,
+    /// used when `d` lies between the thresholds), W.
+    #[inline]
+    fn dual_rate(&self, d: f64, hull_d: f64) -> f64 {
+        let (_, h, sigma) = self.running(d, hull_d);
+        (h - self.mu * sigma).min(-self.mu * self.sigma_off(d))
+    }
+}
+
+/// Reusable buffers of the manager (one lap's steps), so a lap allocates nothing once
+/// warm, and its options.
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    /// Compute the certificate [`OptimalReport::lower_bound_j`] (two more passes).
+    pub certify: bool,
+    /// Demand per step, W.
+    d: Vec<f64>,
+    /// Hydrogen power at the demand on the curve, W (0 outside the running range).
+    h_d: Vec<f64>,
+    /// Steps with a non-zero demand.
+    active: Vec<u32>,
+    /// The schedule, W per step.
+    schedule: Vec<f64>,
+    /// Two-state programme: per step, where the best way into each state came from.
+    from: Vec<u8>,
+}
+
+impl Scratch {
+    /// Buffers for a manager that also computes its certificate.
+    pub fn certifying() -> Scratch {
+        Scratch {
+            certify: true,
+            ..Default::default()
+        }
+    }
+}
+
+/// Parallel-active-hybrid flows with the optimal energy manager (see the module doc).
+/// `start_cost_j` is a price in hydrogen, J, on each fuel-cell start (0: none); with a
+/// price the steps are no longer separate, and each price's schedule comes from a
+/// two-state (on/off) dynamic programme over the steps.
+pub fn hybrid_optimal(
+    e_m: &[f64],
+    dt: &[f64],
+    eta_d: f64,
+    eta_sc: f64,
+    fc: &FuelCell,
+    start_cost_j: f64,
+    scratch: &mut Scratch,
+    trace: Option<FlowTrace<'_>>,
+) -> (Flows, OptimalReport) {
+    let n = e_m.len();
+    let hull = fc.hydrogen_hull();
+    let (p_min, p_max) = (hull.power_w[0], fc.rated_power_w());
+    let c = eta_sc * eta_d * eta_d;
+    let s = scratch;
+    s.d.clear();
+    s.h_d.clear();
+    s.active.clear();
+    let mut idle_t = 0.0; // total time of the steps with no demand
+    for i in 0..n {
+        let d = if dt[i] > 0.0 {
+            e_m[i] / (eta_d * dt[i])
+        } else {
+            0.0
+        };
+        s.d.push(d);
+        let inside = d > p_min && d < p_max;
+        s.h_d
+            .push(if inside { fc.hydrogen_power_w(d) } else { 0.0 });
+        if d == 0.0 {
+            idle_t += dt[i];
+        } else {
+            s.active.push(i as u32);
+        }
+    }
+    let start_cost = start_cost_j.max(0.0);
+    // The end charge at a price, J (the only figure the search needs); with no start
+    // cost the idle steps share one decision.
+    let end_at = |s: &mut Scratch, mu: f64| -> f64 {
+        let th = Thresholds::at(hull, mu, c);
+        if start_cost > 0.0 {
+            return schedule_with_starts(s, dt, &th, start_cost);
+        }
+        let mut end = th.choose(0.0, 0.0).2 * idle_t;
+        for &i in &s.active {
+            let i = i as usize;
+            end += th.choose(s.d[i], s.h_d[i]).2 * dt[i];
+        }
+        end
+    };
+    // The end charge jumps where whole classes of steps switch on: at μ₁ = 1/η_best the
+    // fuel cell starts to serve demand, at μ₁/c it starts to charge the store while the
+    // car coasts. Bracket the root between those first, then search inside.
+    let mu1 = hull.min_ratio();
+    let mu_max = (hull.max_slope().max(mu1) / c) * 1.5 + 1.0;
+    let mut probes = [
+        0.0,
+        mu1 * (1.0 - 1e-9),
+        mu1 * (1.0 + 1e-9),
+        mu1 / c * (1.0 - 1e-9),
+    ];
+    probes.sort_by(f64::total_cmp);
+    let (mut lo, mut e_lo) = (0.0, end_at(s, 0.0));
+    let (mut hi, mut e_hi) = (mu_max, end_at(s, mu_max));
+    let feasible = e_hi >= 0.0;
+    if e_lo >= 0.0 {
+        // Off all lap already keeps the charge (no demand, or regeneration only).
+        hi = 0.0;
+    } else if !feasible {
+        lo = hi;
+    } else {
+        for &mu in probes.iter().chain(&[mu1 / c * (1.0 + 1e-9)]) {
+            if mu <= lo || mu >= hi {
+                continue;
+            }
+            let e = end_at(s, mu);
+            if e >= 0.0 {
+                (hi, e_hi) = (mu, e);
+                break;
+            }
+            (lo, e_lo) = (mu, e);
+        }
+        // Inside the bracket the end charge rises in many small steps: regula falsi
+        // with the Illinois correction, falling back to bisection. The switch below costs
+        // at most (hi − lo) × (charge moved) over the optimum (each switched step is
+        // optimal at `lo`), so stop once that is under a millionth of the lap's demand,
+        // or the feasible end overshoots by under a joule.
+        let demand_j: f64 = e_m.iter().map(|e| e.abs()).sum();
+        let (mut side, mut f_lo, mut f_hi) = (0i8, e_lo, e_hi);
+        for _ in 0..60 {
+            if e_hi <= 1.0 || (hi - lo) * (e_hi - e_lo) <= 1e-6 * demand_j {
+                break;
+            }
+            let secant = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+            let mid = if secant > lo && secant < hi && side.abs() < 3 {
+                secant
+            } else {
+                side = 0;
+                0.5 * (lo + hi)
+            };
+            let e = end_at(s, mid);
+            if e >= 0.0 {
+                (hi, e_hi, f_hi) = (mid, e, e);
+                if side > 0 {
+                    f_lo *= 0.5;
+                }
+                side = side.max(0) + 1;
+            } else {
+                (lo, e_lo, f_lo) = (mid, e, e);
+                if side < 0 {
+                    f_hi *= 0.5;
+                }
+                side = side.min(0) - 1;
+            }
+        }
+    }
+    let th_hi = Thresholds::at(hull, hi, c);
+    let th_lo = Thresholds::at(hull, lo, c);
+    let mut report = OptimalReport {
+        price: hi,
+        feasible,
+        lower_bound_j: 0.0,
+    };
+    if s.certify {
+        report.lower_bound_j = dual_value(s, dt, hull, &th_hi, idle_t);
+        if lo < hi {
+            report.lower_bound_j = report
+                .lower_bound_j
+                .max(dual_value(s, dt, hull, &th_lo, idle_t));
+        }
+    }
+    // The schedule: the feasible price's choices, then the steps whose choice at the
+    // other end of the bracket uses less hydrogen switched over, in lap order, while the
+    // charge holds.
+    let mut h_sched = 0.0;
+    if start_cost > 0.0 {
+        schedule_with_starts(s, dt, &th_hi, start_cost);
+    } else {
+        s.schedule.clear();
+        let mut end = 0.0;
+        for i in 0..n {
+            let (p, h, sigma) = th_hi.choose(s.d[i], s.h_d[i]);
+            end += sigma * dt[i];
+            h_sched += h * dt[i];
+            s.schedule.push(p);
+        }
+        if feasible && lo < hi {
+            for i in 0..n {
+                let (pa, ha, sa) = th_hi.choose(s.d[i], s.h_d[i]);
+                let (pb, hb, sb) = th_lo.choose(s.d[i], s.h_d[i]);
+                if pb != pa && hb < ha {
+                    let next = end + (sb - sa) * dt[i];
+                    if next >= 0.0 {
+                        end = next;
+                        h_sched += (hb - ha) * dt[i];
+                        s.schedule[i] = pb;
+                    }
+                }
+            }
+        }
+        follow_if_better(s, dt, fc, c, h_sched);
+    }
+    let schedule = &s.schedule;
+    let flows = hybrid_run(e_m, dt, eta_d, eta_sc, fc, |i, _| schedule[i], trace);
+    (flows, report)
+}
+
+/// The dual value at a price: the least Lagrangian cost of every step on the curve's
+/// convex hull (each step alone), a lower bound on the hydrogen of any schedule that
+/// keeps the charge, J (weak duality; the hull lies under the curve).
+fn dual_value(s: &Scratch, dt: &[f64], hull: &HydrogenHull, th: &Thresholds, idle_t: f64) -> f64 {
+    let mut v = th.dual_rate(0.0, 0.0) * idle_t;
+    for &i in &s.active {
+        let i = i as usize;
+        let d = s.d[i];
+        let hull_d = if d > th.lo.0 && d < th.hi.0 {
+            hull.at(d)
+        } else {
+            0.0
+        };
+        v += th.dual_rate(d, hull_d) * dt[i];
+    }
+    v
+}
+
+/// The fuel-cell-active schedule run in the hybrid — follow the demand where the fuel
+/// cell can, off when there is none — replaces the schedule (of hydrogen `h_sched`, J)
+/// when it keeps the charge and uses less hydrogen. On a convex curve it does not (the
+/// schedule is optimal); it makes "the hybrid is never worse than fuel cell active" hold
+/// by construction on any curve.
+fn follow_if_better(s: &mut Scratch, dt: &[f64], fc: &FuelCell, c: f64, h_sched: f64) {
+    let (p_min, p_max) = (
+        fc.spec.min_power_w.max(fc.hydrogen_hull().power_w[0]),
+        fc.rated_power_w(),
+    );
+    let (h_min, h_max) = (fc.hydrogen_power_w(p_min), fc.hydrogen_power_w(p_max));
+    let (mut h_follow, mut end_follow) = (0.0, 0.0);
+    for i in 0..s.d.len() {
+        let d = s.d[i];
+        let (h, sigma) = if d <= 0.0 {
+            (0.0, -c * d)
+        } else if d <= p_min {
+            (h_min, c * (p_min - d))
+        } else if d >= p_max {
+            (h_max, p_max - d)
+        } else {
+            (s.h_d[i], 0.0)
+        };
+        h_follow += h * dt[i];
+        end_follow += sigma * dt[i];
+    }
+    if end_follow >= 0.0 && h_follow < h_sched {
+        for i in 0..s.d.len() {
+            let d = s.d[i];
+            s.schedule[i] = if d <= 0.0 { 0.0 } else { d.clamp(p_min, p_max) };
+        }
+    }
+}
+
+/// The schedule at one price with a price on each fuel-cell start: a two-state dynamic
+/// programme (fuel cell off or on) over the steps, written to `s.schedule`. Returns the
+/// end charge relative to the start, J.
+fn schedule_with_starts(s: &mut Scratch, dt: &[f64], th: &Thresholds, start_cost: f64) -> f64 {
+    let n = s.d.len();
+    // Forward: the least Lagrangian cost to be off or on after each step; remember
+    // whether the best way into "on" came from "off" (a start, bit 1) and into "off"
+    // from "on" (bit 2). The lap starts with the fuel cell off.
+    let (mut off, mut on) = (0.0f64, f64::INFINITY);
+    s.from.clear();
+    for i in 0..n {
+        let (_, h, sigma) = th.running(s.d[i], s.h_d[i]);
+        let on_cost = (h - th.mu * sigma) * dt[i];
+        let off_cost = -th.mu * th.sigma_off(s.d[i]) * dt[i];
+        let mut bits = 0u8;
+        let into_on = if off + start_cost < on {
+            bits |= 1;
+            off + start_cost
+        } else {
+            on
+        };
+        let into_off = if on < off {
+            bits |= 2;
+            on
+        } else {
+            off
+        };
+        s.from.push(bits);
+        on = into_on + on_cost;
+        off = into_off + off_cost;
+    }
+    // Backward: follow the choices from the cheaper end state.
+    s.schedule.clear();
+    s.schedule.resize(n, 0.0);
+    let mut state_on = on < off;
+    let mut end_j = 0.0;
+    for i in (0..n).rev() {
+        let d = s.d[i];
+        if state_on {
+            let (p, _, sigma) = th.running(d, s.h_d[i]);
+            s.schedule[i] = p;
+            end_j += sigma * dt[i];
+            state_on = s.from[i] & 1 == 0;
+        } else {
+            end_j += th.sigma_off(d) * dt[i];
+            state_on = s.from[i] & 2 != 0;
+        }
+    }
+    end_j
+}

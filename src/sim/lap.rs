@@ -1,0 +1,660 @@
+//! One lap, in named phases (docs/model.md#the-1-m-scheme): lay the strategy onto the
+//! steps, drive the steps (the one-step physics of `step`, the constraint checks and the
+//! wheel-side ledger), the powertrain (motor energy to hydrogen through the energy
+//! manager), close the ledger, and report (scores, sizing, traction, sections, trace).
+
+use super::controls::StepControl;
+use super::step::{Step, StepEnd};
+use super::trace::{Trace, TraceColumn};
+use super::violation::{Span, Violation};
+use super::{EnergyLedger, Simulator};
+use crate::powertrain::{self, Configuration, EnergyManager, FlowTrace, Flows, SupercapSizing};
+use crate::strategy::{Section, Strategy};
+use crate::traction::available_traction_n;
+use crate::units::{mps_to_kmh, rad_s_to_rpm};
+use serde::{Deserialize, Serialize};
+
+/// The traction check (docs/model.md#traction).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct TractionReport {
+    /// Largest tractive force in the lap, N.
+    pub peak_tractive_n: f64,
+    /// Where, m.
+    pub peak_at_m: f64,
+    /// Traction available there, dry, N.
+    pub available_dry_n: f64,
+    /// Traction available there, wet, N.
+    pub available_wet_n: f64,
+    /// Smallest ratio available (on the design's road) / tractive force while motoring.
+    pub min_margin: f64,
+}
+
+/// What a driver needs to execute a section.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SectionReport {
+    /// 1-based section number.
+    pub index: usize,
+    /// `motor` or `brake`.
+    pub kind: &'static str,
+    /// Start, m.
+    pub start_m: f64,
+    /// End, m.
+    pub end_m: f64,
+    /// Current asked for at the start, A (0 for braking).
+    pub current_a: f64,
+    /// Current asked for at the end, A (equal to `current_a` unless the section ramps).
+    pub current_end_a: f64,
+    /// Speed at the start, km/h (when simulated with a trace).
+    pub speed_start_kmh: Option<f64>,
+    /// Speed at the end, km/h (when simulated with a trace).
+    pub speed_end_kmh: Option<f64>,
+    /// Time at the start, s (when simulated with a trace).
+    pub time_start_s: Option<f64>,
+}
+
+/// The result of one lap.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LapResult {
+    /// Lap length, m.
+    pub lap_length_m: f64,
+    /// Distance covered (less than the lap if the car stalled), m.
+    pub distance_m: f64,
+    /// Whether the car reached the end of the lap.
+    pub completed: bool,
+    /// Lap time, s.
+    pub lap_time_s: f64,
+    /// The lap-time limit, s.
+    pub lap_time_limit_s: f64,
+    /// No violations.
+    pub feasible: bool,
+    /// Every constraint broken, with where.
+    pub violations: Vec<Violation>,
+    /// Hydrogen per lap, kg.
+    pub hydrogen_kg: f64,
+    /// Hydrogen per lap at the reference state, m³.
+    pub hydrogen_m3: f64,
+    /// Hydrogen per run (laps × per lap), kg.
+    pub hydrogen_per_run_kg: f64,
+    /// The score, km/m³.
+    pub km_per_m3: f64,
+    /// km per kWh of hydrogen.
+    pub km_per_kwh: f64,
+    /// Gasoline-equivalent km/L.
+    pub gasoline_km_per_l: f64,
+    /// Fuel-cell power cycles per lap.
+    pub power_cycles: u32,
+    /// The hybrid's energy manager, as the page shows it (`None`: fuel cell active).
+    pub energy_manager: Option<&'static str>,
+    /// Constant fuel-cell power (hybrid, constant-power manager), W.
+    pub fuel_cell_power_w: f64,
+    /// Highest fuel-cell power, W.
+    pub fuel_cell_peak_w: f64,
+    /// Highest speed, km/h.
+    pub max_speed_kmh: f64,
+    /// Mean speed, km/h.
+    pub mean_speed_kmh: f64,
+    /// Energy ledger, J.
+    pub energy_j: EnergyLedger,
+    /// Supercapacitor extremes and sizing.
+    pub supercap: SupercapSizing,
+    /// Traction check.
+    pub traction: TractionReport,
+    /// Per-section speeds and times, for the driver.
+    pub sections: Vec<SectionReport>,
+    /// Per-node trace, when asked for.
+    #[serde(skip)]
+    pub trace: Option<Trace>,
+}
+
+/// One step of a lap as the lap loop took it: the state and control it started from, and
+/// what [`Simulator::step`] gave. Recorded by [`Simulator::simulate_recorded`], so other
+/// users of the step function (the DP bound) can be checked against the lap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRecord {
+    /// Node index (the step runs from this node to the next).
+    pub node: usize,
+    /// Speed at the node, m/s.
+    pub v_mps: f64,
+    /// Its square as carried by the loop, m²/s².
+    pub vv: f64,
+    /// The step's control.
+    pub control: StepControl,
+    /// The step.
+    pub step: Step,
+}
+
+/// Where the lap loop sends each step: nowhere in a normal lap, a list when recording.
+trait StepSink {
+    fn record(&mut self, node: usize, v: f64, vv: f64, control: StepControl, step: &Step);
+}
+
+/// The normal lap: records nothing (compiled away).
+struct NoSink;
+
+impl StepSink for NoSink {
+    #[inline(always)]
+    fn record(&mut self, _: usize, _: f64, _: f64, _: StepControl, _: &Step) {}
+}
+
+impl StepSink for Vec<StepRecord> {
+    fn record(&mut self, node: usize, v: f64, vv: f64, control: StepControl, step: &Step) {
+        self.push(StepRecord {
+            node,
+            v_mps: v,
+            vv,
+            control,
+            step: *step,
+        });
+    }
+}
+
+/// What driving the steps leaves for the later phases.
+struct Driven {
+    /// Steps completed (the lap's steps unless the car stalled).
+    steps: usize,
+    completed: bool,
+    /// Time and speed at the last node reached.
+    t: f64,
+    v: f64,
+    vmax: f64,
+    /// The wheel-side part of the ledger.
+    led: EnergyLedger,
+    traction: TractionReport,
+}
+
+impl Simulator {
+    /// Simulate one lap. Never panics and never returns NaN: a stall or a start that
+    /// cannot be made ends the lap with a violation.
+    pub fn simulate(&mut self, strategy: &Strategy, want_trace: bool) -> LapResult {
+        self.run(strategy, want_trace, &mut NoSink)
+    }
+
+    /// Simulate one lap (with its trace) and record every step it took, for checks of
+    /// the step function's other users against the lap.
+    pub fn simulate_recorded(&mut self, strategy: &Strategy) -> (LapResult, Vec<StepRecord>) {
+        let mut steps = Vec::with_capacity(self.track.steps());
+        let lap = self.run(strategy, true, &mut steps);
+        (lap, steps)
+    }
+
+    fn run<S: StepSink>(
+        &mut self,
+        strategy: &Strategy,
+        want_trace: bool,
+        sink: &mut S,
+    ) -> LapResult {
+        let mut violations = Vec::new();
+        // The per-step scratch arrays, taken for the lap and put back after.
+        let mut ctl = std::mem::take(&mut self.ctl);
+        let mut e_m = std::mem::take(&mut self.e_m);
+        let mut dt = std::mem::take(&mut self.dt);
+        self.lay_out(strategy, &mut ctl, &mut violations);
+        let n = self.track.steps();
+        let mut trace = want_trace.then(|| Trace::zeros(n + 1));
+        let driven = self.drive(
+            &ctl,
+            &mut e_m,
+            &mut dt,
+            trace.as_mut(),
+            &mut violations,
+            sink,
+        );
+        let mut scratch = std::mem::take(&mut self.manager_scratch);
+        let flows = self.flows(
+            &e_m[..driven.steps],
+            &dt[..driven.steps],
+            &mut scratch,
+            trace.as_mut(),
+        );
+        self.manager_scratch = scratch;
+        self.ctl = ctl;
+        self.e_m = e_m;
+        self.dt = dt;
+        self.report(strategy, driven, &flows, violations, trace)
+    }
+
+    /// Drive the lap's steps: the step physics, the constraint checks and the wheel-side
+    /// ledger, with the motor energy and duration of each step written out for the
+    /// powertrain phase.
+    fn drive<S: StepSink>(
+        &self,
+        ctl: &[StepControl],
+        e_m_out: &mut [f64],
+        dt_out: &mut [f64],
+        mut trace: Option<&mut Trace>,
+        violations: &mut Vec<Violation>,
+        sink: &mut S,
+    ) -> Driven {
+        let n = self.track.steps();
+        let ds = self.track.step_m;
+        let c = &self.c;
+        let m = &self.motor;
+        let want_trace = trace.is_some();
+        let mut led = EnergyLedger::default();
+        let (mut v, mut t) = (0.0f64, 0.0f64);
+        // v², carried as state beside v: a coasting step on a straight then needs no square
+        // root on the step-to-step dependency chain (the root is still taken, off it).
+        let mut vv = 0.0f64;
+        let mut completed = true;
+        let mut steps_done = n;
+        let mut vmax = 0.0f64;
+        let mut tr = TractionReport {
+            min_margin: f64::INFINITY,
+            ..Default::default()
+        };
+        let (mut sp_speed, mut sp_trac, mut sp_cur) =
+            (Span::default(), Span::default(), Span::default());
+        let mut cur_req = 0.0f64;
+        // Mid-lap stops as node indices, in order; `next_stop` points at the next one.
+        let stop_nodes: Vec<usize> = self
+            .stops_m
+            .iter()
+            .skip(1)
+            .map(|s| self.track.node_at(*s))
+            .collect();
+        let mut next_stop = 0usize;
+        // Slices of exactly `n` let the compiler drop the bounds checks in the loop.
+        let (sin_t, cos_t) = (&self.sin_t[..n], &self.cos_t[..n]);
+        let ctl = &ctl[..n];
+        let (e_m_out, dt_out) = (&mut e_m_out[..n], &mut dt_out[..n]);
+        for i in 0..n {
+            let x = i as f64 * ds;
+            let control = ctl[i];
+            let st = self.step(i, v, vv, control);
+            sink.record(i, v, vv, control, &st);
+            if let StepControl::Motor(i_cmd) = control {
+                if let Some(lim) = st.limited_to_a {
+                    sp_cur.hit(x, i_cmd, lim);
+                    cur_req = i_cmd;
+                } else if let Some(s) = sp_cur.close() {
+                    violations.push(Violation::CurrentLimit {
+                        from_m: s.from,
+                        to_m: s.to + ds,
+                        requested_a: cur_req,
+                        available_a: s.b,
+                    });
+                }
+            }
+            match st.end {
+                StepEnd::Reached => {}
+                StepEnd::CannotStart => {
+                    violations.push(Violation::CannotStart { at_m: x });
+                    completed = false;
+                    steps_done = i;
+                    break;
+                }
+                StepEnd::Stall { at_m } => {
+                    violations.push(Violation::Stall { at_m });
+                    completed = false;
+                    steps_done = i;
+                    break;
+                }
+            }
+            let (v_next, vv_next, dt) = (st.v_next_mps, st.vv_next, st.dt_s);
+            let a = st.accel_mps2;
+            let r = &st.resist;
+            e_m_out[i] = st.motor_energy_j;
+            dt_out[i] = dt;
+            account(&mut led, &st, vv, m, c, ds);
+
+            // Constraints.
+            if v_next > c.v_max {
+                sp_speed.hit(x + ds, v_next, 0.0);
+            } else if let Some(s) = sp_speed.close() {
+                violations.push(Violation::SpeedLimit {
+                    from_m: s.from,
+                    to_m: s.to,
+                    max_kmh: mps_to_kmh(s.a),
+                    limit_kmh: mps_to_kmh(c.v_max),
+                });
+            }
+            let (sin, cos) = (sin_t[i], cos_t[i]);
+            let (mut avail_dry, mut avail_wet) = (0.0, 0.0);
+            let driving = st.engaged || st.regen_n > 0.0;
+            if driving || want_trace {
+                let w_r = c.weight * cos * c.b_over_l
+                    + (r.aero_n + c.weight * sin + c.mass * a) * c.h_over_l;
+                avail_dry = available_traction_n(c.mu_dry, w_r, c.nw);
+                avail_wet = available_traction_n(c.mu_wet, w_r, c.nw);
+                let avail = available_traction_n(c.mu_road, w_r, c.nw);
+                let f_drive = st.tractive_n.max(st.regen_n);
+                if driving {
+                    if f_drive > tr.peak_tractive_n {
+                        tr.peak_tractive_n = f_drive;
+                        tr.peak_at_m = x;
+                        tr.available_dry_n = avail_dry;
+                        tr.available_wet_n = avail_wet;
+                    }
+                    if f_drive > 0.0 {
+                        tr.min_margin = tr.min_margin.min(avail / f_drive);
+                    }
+                    if f_drive > avail {
+                        sp_trac.hit(x, f_drive, avail);
+                    } else if let Some(s) = sp_trac.close() {
+                        violations.push(Violation::Traction {
+                            from_m: s.from,
+                            to_m: s.to + ds,
+                            tractive_n: s.a,
+                            available_n: s.b,
+                        });
+                    }
+                }
+            }
+            // A mandatory mid-lap stop passed without stopping.
+            if next_stop < stop_nodes.len() && stop_nodes[next_stop] == i + 1 {
+                next_stop += 1;
+                if v_next > 0.0 {
+                    violations.push(Violation::MissedStop {
+                        at_m: (i + 1) as f64 * ds,
+                        speed_kmh: mps_to_kmh(v_next),
+                    });
+                }
+            }
+            if let Some(tc) = trace.as_deref_mut() {
+                let p0 = st.motor_power_start_w;
+                let w0 = st.motor_speed_rad_s[0];
+                let eff = if st.engaged && p0 > 0.0 {
+                    st.torque_nm * w0 / p0
+                } else {
+                    0.0
+                };
+                use TraceColumn as C;
+                tc.set(C::PositionM, i, x);
+                tc.set(C::TimeS, i, t);
+                tc.set(C::SpeedKmh, i, mps_to_kmh(v));
+                tc.set(C::AccelMps2, i, a);
+                tc.set(C::GradePct, i, sin / cos * 100.0);
+                tc.set(C::CurvaturePerM, i, self.track.curvature_per_m[i]);
+                tc.set(C::ElevationM, i, self.track.elevation_m[i]);
+                tc.set(C::AeroN, i, r.aero_n);
+                tc.set(C::RollingN, i, r.rolling_n);
+                tc.set(C::GradeN, i, r.grade_n);
+                tc.set(C::CorneringN, i, r.cornering_n);
+                tc.set(C::CompensationN, i, st.compensation_n);
+                tc.set(C::BrakeN, i, st.brake_n);
+                tc.set(C::TractiveN, i, st.tractive_n - st.regen_n);
+                tc.set(C::TractionAvailableDryN, i, avail_dry);
+                tc.set(C::TractionAvailableWetN, i, avail_wet);
+                tc.set(C::MotorCurrentA, i, st.current_a);
+                tc.set(C::MotorVoltageV, i, st.voltage_v);
+                tc.set(C::MotorTorqueNm, i, st.torque_nm);
+                tc.set(C::MotorSpeedRpm, i, rad_s_to_rpm(w0));
+                tc.set(C::MotorEfficiency, i, eff);
+                tc.set(C::MotorPowerW, i, p0);
+            }
+            vmax = vmax.max(v_next);
+            t += dt;
+            v = v_next;
+            vv = vv_next;
+        }
+        // Close open spans.
+        if let Some(s) = sp_speed.close() {
+            violations.push(Violation::SpeedLimit {
+                from_m: s.from,
+                to_m: s.to,
+                max_kmh: mps_to_kmh(s.a),
+                limit_kmh: mps_to_kmh(c.v_max),
+            });
+        }
+        if let Some(s) = sp_trac.close() {
+            violations.push(Violation::Traction {
+                from_m: s.from,
+                to_m: s.to + ds,
+                tractive_n: s.a,
+                available_n: s.b,
+            });
+        }
+        if let Some(s) = sp_cur.close() {
+            violations.push(Violation::CurrentLimit {
+                from_m: s.from,
+                to_m: s.to + ds,
+                requested_a: cur_req,
+                available_a: s.b,
+            });
+        }
+        if completed && v > 1e-6 {
+            violations.push(Violation::MissedStop {
+                at_m: self.track.length_m,
+                speed_kmh: mps_to_kmh(v),
+            });
+        }
+        led.kinetic_change = 0.5 * c.m_coast * v * v;
+        if completed && t > c.t_max {
+            violations.push(Violation::LapTime {
+                time_s: t,
+                limit_s: c.t_max,
+            });
+        }
+        if !tr.min_margin.is_finite() {
+            tr.min_margin = 0.0;
+        }
+        Driven {
+            steps: steps_done,
+            completed,
+            t,
+            v,
+            vmax,
+            led,
+            traction: tr,
+        }
+    }
+
+    /// The powertrain phase: the steps' motor energies through the configuration's
+    /// energy manager to hydrogen (and the fuel-cell, supercapacitor and hydrogen
+    /// columns of the trace).
+    fn flows(
+        &self,
+        e_m: &[f64],
+        dt: &[f64],
+        scratch: &mut powertrain::optimal::Scratch,
+        trace: Option<&mut Trace>,
+    ) -> Flows {
+        let steps = e_m.len();
+        let eta_d = self.pt.dcdc_efficiency;
+        let eta_sc = self.pt.supercap_efficiency;
+        let ft = trace.map(|tc| {
+            let [fc_w, sc_j, h2_j] = tc
+                .columns
+                .get_disjoint_mut([
+                    TraceColumn::FuelCellPowerW as usize,
+                    TraceColumn::SupercapEnergyJ as usize,
+                    TraceColumn::HydrogenCumulativeG as usize,
+                ])
+                .expect("distinct trace columns");
+            FlowTrace {
+                fuel_cell_w: &mut fc_w[..steps],
+                supercap_j: &mut sc_j[..=steps],
+                hydrogen_j: &mut h2_j[..=steps],
+            }
+        });
+        match (self.pt.configuration, self.pt.energy_manager) {
+            (Configuration::FuelCellActive, _) => {
+                powertrain::fuel_cell_active(e_m, dt, eta_d, &self.fc, ft)
+            }
+            (Configuration::ParallelHybrid, EnergyManager::Optimal { start_cost_j }) => {
+                powertrain::hybrid_optimal(
+                    e_m,
+                    dt,
+                    eta_d,
+                    eta_sc,
+                    &self.fc,
+                    start_cost_j,
+                    scratch,
+                    ft,
+                )
+                .0
+            }
+            (Configuration::ParallelHybrid, EnergyManager::ConstantPower) => {
+                powertrain::hybrid_constant_power(e_m, dt, eta_d, eta_sc, &self.fc, ft)
+            }
+            (Configuration::ParallelHybrid, EnergyManager::OnOff { band_j }) => {
+                powertrain::hybrid_on_off(e_m, dt, eta_d, eta_sc, &self.fc, band_j, ft)
+            }
+        }
+    }
+
+    /// The report phase: the powertrain's violations, the closed ledger, the finished
+    /// trace, scores, sizing and the driver's section table.
+    fn report(
+        &self,
+        strategy: &Strategy,
+        driven: Driven,
+        flows: &Flows,
+        mut violations: Vec<Violation>,
+        mut trace: Option<Trace>,
+    ) -> LapResult {
+        let c = &self.c;
+        let ds = self.track.step_m;
+        let Driven {
+            steps,
+            completed,
+            t,
+            v,
+            vmax,
+            mut led,
+            traction,
+        } = driven;
+        if flows.fuel_cell_peak_w > self.fc.rated_power_w() * (1.0 + 1e-9) {
+            violations.push(Violation::FuelCellPower {
+                required_w: flows.fuel_cell_peak_w,
+                rated_w: self.fc.rated_power_w(),
+            });
+        }
+        if self.pt.configuration == Configuration::ParallelHybrid && flows.supercap_stored_j < -1e-6
+        {
+            violations.push(Violation::SupercapEndCharge {
+                end_j: flows.supercap_stored_j,
+            });
+        }
+        led.close(flows);
+
+        if let Some(tc) = trace.as_mut() {
+            // The node after the last step: position, time, speed; hydrogen in grams.
+            let n = self.track.steps();
+            tc.set(TraceColumn::PositionM, steps, steps as f64 * ds);
+            tc.set(TraceColumn::TimeS, steps, t);
+            tc.set(TraceColumn::SpeedKmh, steps, mps_to_kmh(v));
+            tc.set(
+                TraceColumn::ElevationM,
+                steps,
+                self.track.elevation_m[steps.min(n)],
+            );
+            for val in tc.get_mut(TraceColumn::HydrogenCumulativeG).iter_mut() {
+                *val = self.h2.mass_kg(*val) * 1000.0;
+            }
+            if !completed {
+                tc.columns.iter_mut().for_each(|c| c.truncate(steps + 1));
+            }
+        }
+
+        let distance_m = steps as f64 * ds;
+        let scores = self.h2.scores(distance_m, flows.hydrogen_j);
+        let sizing = powertrain::size_supercap(
+            flows.supercap_max_j,
+            flows.supercap_min_j,
+            self.pt.supercap_usable_fraction,
+            self.pt.supercap_max_voltage_v,
+        );
+        let sections = self.section_reports(strategy, trace.as_ref());
+        LapResult {
+            lap_length_m: self.track.length_m,
+            distance_m,
+            completed,
+            lap_time_s: t,
+            lap_time_limit_s: c.t_max,
+            feasible: violations.is_empty(),
+            violations,
+            hydrogen_kg: scores.hydrogen_kg,
+            hydrogen_m3: scores.hydrogen_m3,
+            hydrogen_per_run_kg: scores.hydrogen_kg * c.laps as f64,
+            km_per_m3: scores.km_per_m3,
+            km_per_kwh: scores.km_per_kwh,
+            gasoline_km_per_l: scores.gasoline_km_per_l,
+            power_cycles: flows.power_cycles,
+            energy_manager: (self.pt.configuration == Configuration::ParallelHybrid)
+                .then(|| self.pt.energy_manager.label()),
+            fuel_cell_power_w: flows.fuel_cell_power_w,
+            fuel_cell_peak_w: flows.fuel_cell_peak_w,
+            max_speed_kmh: mps_to_kmh(vmax),
+            mean_speed_kmh: if t > 0.0 {
+                mps_to_kmh(distance_m / t)
+            } else {
+                0.0
+            },
+            energy_j: led,
+            supercap: sizing,
+            traction,
+            sections,
+            trace,
+        }
+    }
+
+    fn section_reports(&self, s: &Strategy, trace: Option<&Trace>) -> Vec<SectionReport> {
+        let speed = trace.and_then(|t| t.column("speed_kmh"));
+        let time = trace.and_then(|t| t.column("time_s"));
+        let at =
+            |col: Option<&[f64]>, x: f64| col.and_then(|c| c.get(self.track.node_at(x)).copied());
+        s.sections
+            .iter()
+            .enumerate()
+            .map(|(k, sec)| {
+                let start = sec.start_m();
+                let end = s.end_m(k, self.track.length_m, &self.stops_m);
+                let (kind, current_a, current_end_a) = match *sec {
+                    Section::Motor {
+                        current_a,
+                        current_end_a,
+                        ..
+                    } => ("motor", current_a, current_end_a.unwrap_or(current_a)),
+                    Section::Brake { .. } => ("brake", 0.0, 0.0),
+                };
+                SectionReport {
+                    index: k + 1,
+                    kind,
+                    start_m: start,
+                    end_m: end,
+                    current_a,
+                    current_end_a,
+                    speed_start_kmh: at(speed, start),
+                    speed_end_kmh: at(speed, end),
+                    time_start_s: at(time, start),
+                }
+            })
+            .collect()
+    }
+}
+
+/// Add one step to the wheel-side and motor items of the ledger.
+#[inline]
+fn account(
+    led: &mut EnergyLedger,
+    st: &Step,
+    vv: f64,
+    m: &crate::motor::Motor,
+    c: &super::Consts,
+    ds: f64,
+) {
+    let r = &st.resist;
+    let (i_m, dt) = (st.current_a, st.dt_s);
+    let [w0, w1] = st.motor_speed_rad_s;
+    if st.engaged || st.regen_n > 0.0 {
+        led.motor_input += st.motor_energy_j;
+        led.motor_copper_loss += m.r * i_m * i_m * dt;
+        led.motor_damping_loss += m.b * 0.5 * (w0 * w0 + w1 * w1) * dt;
+        led.motor_commutation_loss += m.c_l * i_m * i_m * 0.5 * (w0 + w1) * dt;
+    }
+    if st.engaged {
+        led.transmission_loss += st.tractive_n * ds * (1.0 / c.eta_t - 1.0);
+        led.rotor_freewheel += 0.5 * (c.m_drive - c.m_coast) * (st.vv_next - vv);
+    }
+    if st.regen_n > 0.0 {
+        led.regen_at_wheel += st.regen_n * ds;
+        led.transmission_loss += st.regen_n * ds * (1.0 - c.eta_t);
+    }
+    led.aero += r.aero_n * ds;
+    led.rolling += r.rolling_n * ds;
+    led.cornering += r.cornering_n * ds;
+    led.compensation += st.compensation_n * ds;
+    led.grade += r.grade_n * ds;
+    led.mechanical_braking += st.brake_n * ds;
+}

@@ -1,0 +1,295 @@
+//! The lap simulation (docs/model.md#the-1-m-scheme): the 1 m scheme, every quantity held
+//! over a step, `v²_{i+1} = v²_i + 2 a Δx`, `Δt = (v_{i+1} − v_i)/a` (or `Δx/v` when
+//! a ≈ 0), motor energy by the trapezoid (3.4). It reports every constraint the strategy
+//! breaks, with where, an energy ledger that closes, the supercapacitor sizing and the
+//! traction check, and optionally a per-node trace.
+//!
+//! A [`Simulator`] is built once per (design, track) — it pre-maps the cornering model
+//! and the fuel-cell curve and precomputes the track's per-step constants — and then
+//! simulates any number of strategies with no allocation per step.
+//!
+//! The parts, one file each:
+//! - `step`: the one-step physics, shared by the lap loop and the DP bound;
+//! - `controls`: the strategy laid onto the steps;
+//! - `lap`: the lap in phases (lay out, drive the steps, powertrain, ledger, report);
+//! - `violation`: the constraints a lap can break;
+//! - `ledger`: the energy ledger and its residual;
+//! - `trace`: the per-node trace and its typed columns.
+
+mod controls;
+mod lap;
+mod ledger;
+mod step;
+mod trace;
+mod violation;
+
+pub use controls::StepControl;
+pub use lap::{LapResult, SectionReport, StepRecord, TractionReport};
+pub use ledger::EnergyLedger;
+pub use step::{Resistances, Step, StepEnd};
+pub use trace::{Trace, TraceColumn, TRACE_COLUMNS};
+pub use violation::Violation;
+
+use crate::cornering::{BicycleParams, CorneringMap};
+use crate::design::{Design, Road};
+use crate::error::{Error, StrategyError};
+use crate::fuel_cell::FuelCell;
+use crate::hydrogen::HydrogenSettings;
+use crate::motor::Motor;
+use crate::powertrain::PowertrainSpec;
+use crate::strategy::Strategy;
+use crate::track::Track;
+
+/// Vehicle constants derived once.
+#[derive(Debug, Clone)]
+pub(crate) struct Consts {
+    mass: f64,
+    weight: f64,
+    m_coast: f64,
+    m_drive: f64,
+    inv_m_coast: f64,
+    inv_m_drive: f64,
+    /// N_t / r, rad per metre: motor speed per unit road speed.
+    n_over_r: f64,
+    /// Compensation drag per (tractive force)², 1/N: `2 (t_r / 4b)² / C_α` (4.13).
+    comp_per_fx2: f64,
+    /// b / L and h / L for the rear axle load.
+    b_over_l: f64,
+    h_over_l: f64,
+    rho_cda_half: f64,
+    fr: f64,
+    n_t: f64,
+    eta_t: f64,
+    r_w: f64,
+    u_bus: f64,
+    nw: u32,
+    mu_dry: f64,
+    mu_wet: f64,
+    mu_road: f64,
+    one_wheel: bool,
+    v_max: f64,
+    t_max: f64,
+    laps: u32,
+    regen: bool,
+}
+
+/// A simulator for one design on one track.
+#[derive(Debug, Clone)]
+pub struct Simulator {
+    track: Track,
+    c: Consts,
+    motor: Motor,
+    fc: FuelCell,
+    cmap: CorneringMap,
+    pt: PowertrainSpec,
+    h2: HydrogenSettings,
+    stops_m: Vec<f64>,
+    sin_t: Vec<f64>,
+    cos_t: Vec<f64>,
+    ctl: Vec<StepControl>,
+    e_m: Vec<f64>,
+    dt: Vec<f64>,
+    /// The optimal energy manager's buffers.
+    manager_scratch: crate::powertrain::optimal::Scratch,
+    /// Transmission inertia seen from the motor, kg·m² (kept for [`Simulator::set_powertrain`]).
+    j_transmission: f64,
+}
+
+impl Simulator {
+    /// Swap the motor and/or the overall gear ratio N_t — the optimiser's powertrain
+    /// genes — without rebuilding the cornering map or the track arrays. The
+    /// transmission efficiency stays the design's. `None` keeps the current one.
+    pub fn set_powertrain(
+        &mut self,
+        motor: Option<&crate::motor::MotorSpec>,
+        ratio: Option<f64>,
+    ) -> Result<(), Error> {
+        if let Some(spec) = motor {
+            self.motor = Motor::new(spec.clone())?;
+        }
+        if let Some(n_t) = ratio {
+            if !(n_t.is_finite() && (0.2..=200.0).contains(&n_t)) {
+                return Err(crate::error::DesignError::OutOfRange {
+                    field: "transmission (overall ratio)".into(),
+                    value: n_t,
+                    valid: "[0.2, 200]".into(),
+                }
+                .into());
+            }
+            self.c.n_t = n_t;
+        }
+        let c = &mut self.c;
+        c.m_drive = c.m_coast
+            + (self.motor.inertia_kgm2 + self.j_transmission) * c.n_t * c.n_t / (c.r_w * c.r_w);
+        c.inv_m_drive = 1.0 / c.m_drive;
+        c.n_over_r = c.n_t / c.r_w;
+        Ok(())
+    }
+
+    /// Speed-independent resistance at node `i` (rolling + grade), N.
+    pub(crate) fn static_resistance_n(&self, i: usize) -> f64 {
+        self.c.fr * self.c.weight * self.cos_t[i] + self.c.weight * self.sin_t[i]
+    }
+
+    /// Aero drag at speed `v`, N.
+    pub(crate) fn aero_n(&self, v: f64) -> f64 {
+        self.c.rho_cda_half * v * v
+    }
+
+    /// Effective mass while coasting (M + J_w/r²), kg.
+    pub(crate) fn coast_mass_kg(&self) -> f64 {
+        self.c.m_coast
+    }
+
+    /// Speed limit, m/s.
+    pub(crate) fn speed_limit_mps(&self) -> f64 {
+        self.c.v_max
+    }
+
+    /// The powertrain settings.
+    pub fn powertrain(&self) -> &PowertrainSpec {
+        &self.pt
+    }
+
+    /// The hydrogen constants.
+    pub fn hydrogen_settings(&self) -> &HydrogenSettings {
+        &self.h2
+    }
+
+    /// The overall gear ratio in use.
+    pub fn gear_ratio(&self) -> f64 {
+        self.c.n_t
+    }
+
+    /// The lap-time limit, s.
+    pub fn lap_time_limit_s(&self) -> f64 {
+        self.c.t_max
+    }
+
+    /// Change the lap-time limit (for the time-limit study), s.
+    pub fn set_lap_time_limit_s(&mut self, limit_s: f64) {
+        self.c.t_max = limit_s;
+    }
+
+    /// Build a simulator: validates the design, pre-maps the cornering model.
+    pub fn new(design: &Design, track: &Track) -> Result<Simulator, Error> {
+        design.validate()?;
+        let v = &design.vehicle;
+        let t = &design.tyres;
+        let env = &design.environment;
+        let motor = Motor::new(design.motor_spec()?)?;
+        let fc = FuelCell::new(design.fuel_cell_spec()?)?;
+        let (n_t, eta_t) = design.transmission.ratio_and_efficiency()?;
+        let mass = v.mass_kg();
+        let r_w = t.radius_m;
+        let m_coast = mass + v.wheel_inertia_kgm2 / (r_w * r_w);
+        let m_drive = m_coast
+            + (motor.inertia_kgm2 + design.transmission.inertia_kgm2) * n_t * n_t / (r_w * r_w);
+        let b_front = v.cg_to_front_axle_m();
+        let params = BicycleParams {
+            mass_kg: mass,
+            cg_to_front_m: b_front,
+            cg_to_rear_m: v.cg_to_rear_axle_m,
+            cornering_stiffness_n_per_rad: t.cornering_stiffness_n_per_rad,
+        };
+        let mut stops_m: Vec<f64> = design
+            .event
+            .stops_m
+            .iter()
+            .copied()
+            .filter(|&s| s > 0.0 && s < track.length_m)
+            .collect();
+        stops_m.insert(0, 0.0);
+        stops_m.sort_by(f64::total_cmp);
+        stops_m.dedup();
+        let c = Consts {
+            mass,
+            weight: mass * env.gravity_m_s2,
+            m_coast,
+            m_drive,
+            inv_m_coast: 1.0 / m_coast,
+            inv_m_drive: 1.0 / m_drive,
+            n_over_r: n_t / r_w,
+            comp_per_fx2: {
+                let k = v.rear_track_m / (4.0 * b_front);
+                2.0 * k * k / t.cornering_stiffness_n_per_rad
+            },
+            b_over_l: b_front / v.wheelbase_m,
+            h_over_l: v.cg_height_m / v.wheelbase_m,
+            rho_cda_half: 0.5 * env.air_density_kg_m3 * v.drag_coefficient * v.frontal_area_m2,
+            fr: t.rolling_resistance,
+            n_t,
+            eta_t,
+            r_w,
+            u_bus: design.powertrain.bus_voltage_v,
+            nw: v.driven_wheels,
+            mu_dry: t.friction_dry,
+            mu_wet: t.friction_wet,
+            mu_road: match env.road {
+                Road::Dry => t.friction_dry,
+                Road::Wet => t.friction_wet,
+            },
+            one_wheel: v.driven_wheels == 1,
+            v_max: design.event.speed_limit_kmh / 3.6,
+            t_max: design.event.lap_time_limit_s,
+            laps: design.event.laps,
+            regen: design.powertrain.regeneration,
+        };
+        let n = track.steps();
+        Ok(Simulator {
+            sin_t: track
+                .grade_rad
+                .iter()
+                .map(|g| crate::math::sin(*g))
+                .collect(),
+            cos_t: track
+                .grade_rad
+                .iter()
+                .map(|g| crate::math::cos(*g))
+                .collect(),
+            track: track.clone(),
+            c,
+            motor,
+            fc,
+            cmap: CorneringMap::new(params),
+            pt: design.powertrain.clone(),
+            h2: env.hydrogen,
+            stops_m,
+            ctl: vec![StepControl::Coast; n],
+            e_m: vec![0.0; n],
+            dt: vec![0.0; n],
+            manager_scratch: Default::default(),
+            j_transmission: design.transmission.inertia_kgm2,
+        })
+    }
+
+    /// The track.
+    pub fn track(&self) -> &Track {
+        &self.track
+    }
+
+    /// The motor model.
+    pub fn motor(&self) -> &Motor {
+        &self.motor
+    }
+
+    /// The fuel cell model.
+    pub fn fuel_cell(&self) -> &FuelCell {
+        &self.fc
+    }
+
+    /// The cornering map.
+    pub fn cornering_map(&self) -> &CorneringMap {
+        &self.cmap
+    }
+
+    /// Mandatory stops used (always including the lap line, 0), m.
+    pub fn stops_m(&self) -> &[f64] {
+        &self.stops_m
+    }
+
+    /// Check a strategy's shape against this track (values, order, overlap).
+    pub fn check_strategy(&self, s: &Strategy) -> Result<(), StrategyError> {
+        s.validate(self.track.length_m, &self.stops_m, self.motor.i_peak)
+    }
+}

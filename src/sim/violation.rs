@@ -1,0 +1,147 @@
+//! The constraints a lap can break, each with where and by how much
+//! (docs/model.md#feasibility), and the range accumulator that merges a violation over
+//! consecutive steps into one span.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// A constraint the strategy breaks, with where.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Violation {
+    /// The lap takes longer than the limit.
+    LapTime {
+        /// Lap time, s.
+        time_s: f64,
+        /// Limit, s.
+        limit_s: f64,
+    },
+    /// Faster than the speed limit.
+    SpeedLimit {
+        /// From, m.
+        from_m: f64,
+        /// To, m.
+        to_m: f64,
+        /// Highest speed there, km/h.
+        max_kmh: f64,
+        /// The limit, km/h.
+        limit_kmh: f64,
+    },
+    /// More tractive force than the driven wheel(s) can transmit.
+    Traction {
+        /// From, m.
+        from_m: f64,
+        /// To, m.
+        to_m: f64,
+        /// Largest tractive force there, N.
+        tractive_n: f64,
+        /// Traction available at that point, N.
+        available_n: f64,
+    },
+    /// The section asks for more current than the motor's current or voltage limit allows
+    /// (the controller delivers the limit instead).
+    CurrentLimit {
+        /// From, m.
+        from_m: f64,
+        /// To, m.
+        to_m: f64,
+        /// Current asked for, A.
+        requested_a: f64,
+        /// Smallest current available there, A.
+        available_a: f64,
+    },
+    /// The car comes to rest before the end of the lap (not at a stop).
+    Stall {
+        /// Where it stops, m.
+        at_m: f64,
+    },
+    /// The car is at rest and nothing drives it on.
+    CannotStart {
+        /// Where, m.
+        at_m: f64,
+    },
+    /// The car passes a mandatory stop without stopping.
+    MissedStop {
+        /// The stop, m.
+        at_m: f64,
+        /// Speed there, km/h.
+        speed_kmh: f64,
+    },
+    /// Two sections overlap (the earlier one is used where they do).
+    Overlap {
+        /// 1-based number of the earlier section.
+        first: usize,
+        /// 1-based number of the later one.
+        second: usize,
+        /// Where the later one starts, m.
+        at_m: f64,
+    },
+    /// The fuel cell would have to deliver more than its rated power.
+    FuelCellPower {
+        /// Power needed, W.
+        required_w: f64,
+        /// Rated power, W.
+        rated_w: f64,
+    },
+    /// The supercapacitor ends the lap below its starting charge (competition rule).
+    SupercapEndCharge {
+        /// End charge relative to the start, J.
+        end_j: f64,
+    },
+}
+
+impl fmt::Display for Violation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Violation::LapTime { time_s, limit_s } => write!(f, "lap time {time_s:.1} s is over the limit {limit_s:.1} s"),
+            Violation::SpeedLimit { from_m, to_m, max_kmh, limit_kmh } => write!(f, "{from_m:.0}–{to_m:.0} m: {max_kmh:.1} km/h over the {limit_kmh:.1} km/h limit"),
+            Violation::Traction { from_m, to_m, tractive_n, available_n } => write!(f, "{from_m:.0}–{to_m:.0} m: tractive force {tractive_n:.0} N over the {available_n:.0} N traction available"),
+            Violation::CurrentLimit { from_m, to_m, requested_a, available_a } => write!(f, "{from_m:.0}–{to_m:.0} m: {requested_a:.1} A asked for, only {available_a:.1} A available (current/voltage limit)"),
+            Violation::Stall { at_m } => write!(f, "the car stalls at {at_m:.1} m"),
+            Violation::CannotStart { at_m } => write!(f, "the car is at rest at {at_m:.1} m with no motoring section to start it"),
+            Violation::MissedStop { at_m, speed_kmh } => write!(f, "the stop at {at_m:.1} m is passed at {speed_kmh:.1} km/h (needs a braking section ending there)"),
+            Violation::Overlap { first, second, at_m } => write!(f, "sections {first} and {second} overlap at {at_m:.1} m"),
+            Violation::FuelCellPower { required_w, rated_w } => write!(f, "the fuel cell must deliver {required_w:.0} W, over its rated {rated_w:.0} W"),
+            Violation::SupercapEndCharge { end_j } => write!(f, "the supercapacitor ends the lap {:.1} J below its starting charge", -end_j),
+        }
+    }
+}
+
+/// Range accumulator for violations that extend over many steps.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Span {
+    pub(super) open: bool,
+    pub(super) from: f64,
+    pub(super) to: f64,
+    pub(super) a: f64,
+    pub(super) b: f64,
+}
+
+impl Span {
+    /// Extend with a point; `a` keeps the max, `b` the min.
+    #[inline]
+    pub(super) fn hit(&mut self, x: f64, a: f64, b: f64) {
+        if !self.open {
+            *self = Span {
+                open: true,
+                from: x,
+                to: x,
+                a,
+                b,
+            };
+        } else {
+            self.to = x;
+            self.a = self.a.max(a);
+            self.b = self.b.min(b);
+        }
+    }
+    #[inline]
+    pub(super) fn close(&mut self) -> Option<Span> {
+        if self.open {
+            self.open = false;
+            Some(*self)
+        } else {
+            None
+        }
+    }
+}

@@ -1,0 +1,1430 @@
+//! The studio's state and every edit the page makes, as plain Rust: a design, a track
+//! (with the source it came from), the simulator for them, the last lap, the drag in
+//! progress and the optimiser's overlay, with the views the page shows (grouped fields,
+//! result rows, the hover read-out, violations with their place, the strategy's
+//! sections, the plan map's projection and colour bands) and the edits it makes (a field
+//! from the text typed, a design or a track from a file's text, drags, an optimiser's
+//! result applied). The wasm face (`src/web/`) only converts these at the edge, so all of
+//! it runs and is tested natively (`tests/studio.rs`) and its string entry points can be
+//! fuzzed.
+//!
+//! Every edit either succeeds or returns the core's error and leaves the studio as it was.
+
+use crate::design::{Component, Design, Migration};
+use crate::error::{DesignError, Error};
+use crate::fields::{self, FieldView};
+use crate::motor::EfficiencyMap;
+use crate::optimize::bound::{self, BoundSettings, Gap};
+use crate::optimize::Best;
+use crate::sim::{LapResult, Simulator, Trace, Violation, TRACE_COLUMNS};
+use crate::strategy::{Part, Section, Strategy};
+use crate::track::{Track, TrackOptions, TrackSummary, BUILTIN_TRACKS, DEFAULT_TRACK};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Shortest section a drag or the add-section form makes, m.
+pub const MIN_SECTION_M: f64 = 5.0;
+
+/// The trace columns drawn live (the lap's traces and the optimiser's best so far).
+pub const LIVE_COLUMNS: [&str; 6] = [
+    "position_m",
+    "time_s",
+    "speed_kmh",
+    "motor_power_w",
+    "fuel_cell_power_w",
+    "supercap_energy_j",
+];
+
+/// Title of the lap's Sankey diagram.
+pub const BREAKDOWN_TITLE: &str = "This lap's energy, J";
+
+/// What the traces can be drawn against: (trace column, label), the first the default.
+pub const TRACE_AXES: [(&str, &str); 2] = [("position_m", "distance"), ("time_s", "time")];
+
+/// What the plan map can be coloured by: (trace column, label), the first the default.
+pub const MAP_COLOURINGS: [(&str, &str); 3] = [
+    ("speed_kmh", "speed"),
+    ("elevation_m", "elevation"),
+    ("motor_power_w", "motor power"),
+];
+
+/// Resolution of the efficiency map the page shows: speeds × torques.
+pub const EFFICIENCY_MAP_GRID: (usize, usize) = (48, 36);
+
+/// Where the track came from: a built-in name (`text` empty) or an imported file's name
+/// and text. This is what the page saves and what the optimiser's worker is given.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackSource {
+    /// A built-in track's name, or the imported file's name.
+    pub name: String,
+    /// The imported file's text; empty for a built-in track.
+    pub text: String,
+}
+
+impl TrackSource {
+    /// The default built-in track.
+    pub fn default_track() -> TrackSource {
+        TrackSource {
+            name: DEFAULT_TRACK.to_string(),
+            text: String::new(),
+        }
+    }
+
+    /// Read the track: the built-in by name when `text` is empty, else the file's text.
+    pub fn load(&self) -> Result<Track, Error> {
+        Ok(if self.text.is_empty() {
+            Track::builtin(&self.name)?
+        } else {
+            Track::from_text(&self.name, &self.text, &TrackOptions::default())?
+        })
+    }
+}
+
+/// A drag in progress on the map or the strip.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Drag {
+    /// Section `index`'s `part`, grabbed at `grab_m`, of the strategy as it was.
+    Section {
+        /// The strategy when the drag began (each move starts from it again).
+        origin: Strategy,
+        /// The section held.
+        index: usize,
+        /// Which part of it.
+        part: Part,
+        /// Where it was grabbed, m.
+        grab_m: f64,
+    },
+    /// A new motoring section from `from_m` at `current_a`, added to the strategy as it was.
+    New {
+        /// The strategy when the drag began.
+        origin: Strategy,
+        /// Where the drag began, m.
+        from_m: f64,
+        /// Its current, A.
+        current_a: f64,
+    },
+}
+
+/// What a pointer holds: a section and the part of it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Hit {
+    /// Index of the section in the strategy.
+    pub index: usize,
+    /// Its start, end or body.
+    pub part: Part,
+}
+
+/// A group of editor fields, in the order an engineer thinks of the car.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FieldGroup {
+    /// The group's title (`Mass and geometry`, `Motor`, …).
+    pub title: &'static str,
+    /// For a catalogue component's group (the motor, the fuel cell): the picker.
+    pub component: Option<ComponentView>,
+    /// Its fields (empty for a component taken from the catalogue as is).
+    pub fields: Vec<FieldView>,
+}
+
+/// A catalogue component (motor or fuel cell) as the editor shows it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComponentView {
+    /// The design key (`motor`, `fuel_cell`).
+    pub key: &'static str,
+    /// The catalogue id in use, or None for a custom (edited) copy.
+    pub catalogue: Option<String>,
+    /// Provenance of the entry in use (catalogue entry or custom copy).
+    pub provenance: String,
+    /// The catalogue: (id, name) of every entry.
+    pub options: Vec<(String, String)>,
+}
+
+/// One row of the lap's results.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResultRow {
+    /// What it is (`score`, `lap time`, …; empty for a continuation of the row above).
+    pub key: &'static str,
+    /// The value, formatted with its unit.
+    pub text: String,
+    /// Shown large (the score).
+    pub big: bool,
+}
+
+/// A violated constraint in words, with where it is on the lap.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ViolationView {
+    /// The sentence.
+    pub text: String,
+    /// Where it happens (or starts), m, when it has a place.
+    pub at_m: Option<f64>,
+}
+
+/// A section of the strategy as the map and the strip draw it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SectionView {
+    /// `motor` or `brake`.
+    pub kind: &'static str,
+    /// Start, m.
+    pub start_m: f64,
+    /// End, m (a braking section ends at the next stop).
+    pub end_m: f64,
+    /// Node of the start on the track.
+    pub start_node: usize,
+    /// Node of the end on the track.
+    pub end_node: usize,
+    /// The label drawn on the strip (`2: 25→10 A`, `4: brake`).
+    pub label: String,
+}
+
+/// An optimiser's result as the page applies it: the strategy, the overall gear ratio
+/// and the motor (a catalogue id). Other fields (its lap) are ignored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OptimiserResult {
+    /// The strategy.
+    pub strategy: Strategy,
+    /// Overall gear ratio.
+    pub gear_ratio: f64,
+    /// Motor id.
+    pub motor: String,
+}
+
+impl From<&Best> for OptimiserResult {
+    fn from(b: &Best) -> Self {
+        OptimiserResult {
+            strategy: b.strategy.clone(),
+            gear_ratio: b.gear_ratio,
+            motor: b.motor.clone(),
+        }
+    }
+}
+
+/// The DP bound for a design, and how far an optimiser's best is from it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BoundReport {
+    /// The least hydrogen any strategy could use on the model, J.
+    pub hydrogen_j: f64,
+    /// The bound's score, km/m³.
+    pub km_per_m3: f64,
+    /// Whether it is the hybrid's approximate bound.
+    pub approximate: bool,
+    /// Lap time of the bound's strategy, s.
+    pub lap_time_s: f64,
+    /// The gap of the optimiser's best to the bound, when there is one.
+    pub gap: Option<Gap>,
+    /// One line for the page: the bound and the gap in words.
+    pub text: String,
+}
+
+/// The projection of the track's plan onto a `width × height` picture (y down), the lap
+/// fitted inside a margin at equal scale on both axes: what the map draws and how the
+/// pointer maps back to the lap.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanView {
+    /// Pixels per metre.
+    pub scale: f64,
+    /// Westmost east coordinate, m (at the left margin).
+    pub east0_m: f64,
+    /// Northmost north coordinate, m (at the top margin).
+    pub north1_m: f64,
+    /// Margin, px.
+    pub margin_px: f64,
+}
+
+/// Margin of the plan map, px.
+pub const MAP_MARGIN_PX: f64 = 10.0;
+
+impl PlanView {
+    /// Fit the track's plan into `width × height` px with `margin_px` on every side.
+    pub fn fit(track: &Track, width: f64, height: f64, margin_px: f64) -> PlanView {
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for (&e, &n) in track.east_m.iter().zip(&track.north_m) {
+            x0 = x0.min(e);
+            x1 = x1.max(e);
+            y0 = y0.min(n);
+            y1 = y1.max(n);
+        }
+        if !(x0.is_finite() && y0.is_finite()) {
+            (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+        }
+        let span = |a: f64, b: f64| if b - a > 0.0 { b - a } else { 1.0 };
+        let room = |w: f64| (if w.is_finite() { w } else { 0.0 } - 2.0 * margin_px).max(1.0);
+        let scale = (room(width) / span(x0, x1)).min(room(height) / span(y0, y1));
+        PlanView {
+            scale,
+            east0_m: x0,
+            north1_m: y1,
+            margin_px,
+        }
+    }
+
+    /// Pixel of a plan point.
+    pub fn to_px(&self, east_m: f64, north_m: f64) -> (f64, f64) {
+        (
+            self.margin_px + (east_m - self.east0_m) * self.scale,
+            self.margin_px + (self.north1_m - north_m) * self.scale,
+        )
+    }
+
+    /// Plan point under a pixel.
+    pub fn from_px(&self, px: f64, py: f64) -> (f64, f64) {
+        (
+            self.east0_m + (px - self.margin_px) / self.scale,
+            self.north1_m - (py - self.margin_px) / self.scale,
+        )
+    }
+}
+
+/// Distance along the lap of the node nearest to a plan point, m (the pointer snaps to
+/// the lap). This belongs with [`Track`]; it is here while `src/track/` is edited elsewhere.
+pub fn nearest_position_m(track: &Track, east_m: f64, north_m: f64) -> f64 {
+    let mut best = (f64::INFINITY, 0usize);
+    for (i, (&e, &n)) in track
+        .east_m
+        .iter()
+        .zip(&track.north_m)
+        .take(track.steps())
+        .enumerate()
+    {
+        let d = (e - east_m) * (e - east_m) + (n - north_m) * (n - north_m);
+        if d < best.0 {
+            best = (d, i);
+        }
+    }
+    track.x_m(best.1)
+}
+
+/// Where a violation is on the lap (its start for a stretch), if it has a place.
+pub fn violation_at_m(v: &Violation) -> Option<f64> {
+    match *v {
+        Violation::SpeedLimit { from_m, .. }
+        | Violation::Traction { from_m, .. }
+        | Violation::CurrentLimit { from_m, .. } => Some(from_m),
+        Violation::Stall { at_m }
+        | Violation::CannotStart { at_m }
+        | Violation::MissedStop { at_m, .. }
+        | Violation::Overlap { at_m, .. } => Some(at_m),
+        Violation::LapTime { .. }
+        | Violation::FuelCellPower { .. }
+        | Violation::SupercapEndCharge { .. } => None,
+    }
+}
+
+/// The band (`0..bands`) of each value between the column's least and greatest (a flat
+/// column is all in the middle band): the plan map strokes one path per band.
+pub fn colour_bands(values: &[f64], bands: usize) -> Vec<u8> {
+    let bands = bands.clamp(1, 256);
+    let (lo, hi) = values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let flat = !(hi - lo).is_finite() || hi - lo <= 1e-9;
+    values
+        .iter()
+        .map(|&v| {
+            let t = if flat || !v.is_finite() {
+                0.5
+            } else {
+                (v - lo) / (hi - lo)
+            };
+            ((t * bands as f64).floor() as usize).min(bands - 1) as u8
+        })
+        .collect()
+}
+
+/// A design with an optimiser's result applied: its strategy, and its motor and overall
+/// gear ratio where they differ from the design's (the optimiser searched them). The
+/// result is validated; on error the design is not changed.
+pub fn apply_result(design: &Design, r: &OptimiserResult) -> Result<Design, Error> {
+    let mut d = design.clone();
+    d.strategy = r.strategy.clone();
+    if d.motor_spec()?.id != r.motor {
+        if crate::motor::catalogue().iter().all(|m| m.id != r.motor) {
+            return Err(DesignError::Invalid {
+                field: "motor".into(),
+                message: format!(
+                    "the optimiser's motor `{}` is not in the catalogue",
+                    r.motor
+                ),
+            }
+            .into());
+        }
+        d.motor = Component::Catalogue(r.motor.clone());
+    }
+    let (ratio, eta) = d.transmission.ratio_and_efficiency()?;
+    if (r.gear_ratio - ratio).abs() > 1e-9 * ratio.abs().max(1.0) {
+        d.transmission = crate::transmission::TransmissionSpec::single(
+            r.gear_ratio,
+            eta,
+            d.transmission.inertia_kgm2,
+        );
+    }
+    d.validate()?;
+    Ok(d)
+}
+
+/// The DP bound for a design on a track on the default grid; with an optimiser's `best`,
+/// for its motor and gear ratio, and the gap of its hydrogen (`best_hydrogen_j`, J) to it.
+pub fn bound_report(
+    design: &Design,
+    track: &Track,
+    best: Option<&OptimiserResult>,
+    best_hydrogen_j: Option<f64>,
+) -> Result<BoundReport, Error> {
+    let d = match best {
+        Some(b) => apply_result(design, b)?,
+        None => design.clone(),
+    };
+    let mut sim = Simulator::new(&d, track)?;
+    let b = bound::solve(&mut sim, &BoundSettings::default())?;
+    let gap = best_hydrogen_j.map(|h| bound::gap(h, b.hydrogen_j, b.approximate));
+    let mut text = format!(
+        "bound {:.1} km/m³{}",
+        b.result.km_per_m3,
+        if b.approximate {
+            " (approximate, hybrid)"
+        } else {
+            ""
+        }
+    );
+    if let Some(g) = &gap {
+        text.push_str(&format!(", the best uses {}", g.text));
+    }
+    Ok(BoundReport {
+        hydrogen_j: b.hydrogen_j,
+        km_per_m3: b.result.km_per_m3,
+        approximate: b.approximate,
+        lap_time_s: b.result.lap_time_s,
+        gap,
+        text,
+    })
+}
+
+/// The live columns of an optimiser's best lap (empty if it has no trace): what the page
+/// draws dashed over the current lap while the optimiser runs.
+pub fn live_traces(best: &Best) -> BTreeMap<String, Vec<f64>> {
+    let Some(t) = best.result.trace.as_ref() else {
+        return BTreeMap::new();
+    };
+    LIVE_COLUMNS
+        .iter()
+        .map(|c| (c.to_string(), t.column(c).unwrap_or(&[]).to_vec()))
+        .collect()
+}
+
+/// One line of optimiser progress for the page.
+pub fn progress_text(p: &crate::optimize::Progress) -> String {
+    format!(
+        "generation {}: {}, {:.0} % feasible",
+        p.generation,
+        match p.best_km_per_m3 {
+            Some(k) => format!("best {k:.1} km/m³"),
+            None => "no feasible strategy yet".into(),
+        },
+        p.feasible_share * 100.0
+    )
+}
+
+/// A track summary in words for the page: name, format, length, closure, direction,
+/// elevation and grade ranges, and every corner.
+pub fn summary_text(s: &TrackSummary) -> String {
+    let direction = match s.direction {
+        crate::track::Direction::Clockwise => "clockwise",
+        crate::track::Direction::CounterClockwise => "counter_clockwise",
+    };
+    let mut t = format!(
+        "{} ({}): {:.1} m, closure {:.2} m, {direction}\nelevation {:.1}–{:.1} m, grade {:.1} … {:.1} %\n{} corners\n",
+        s.name,
+        s.format,
+        s.length_m,
+        s.closure_gap_m,
+        s.elevation_min_m,
+        s.elevation_max_m,
+        s.grade_min_pct,
+        s.grade_max_pct,
+        s.corners.len()
+    );
+    let corners: Vec<String> = s
+        .corners
+        .iter()
+        .map(|c| {
+            format!(
+                "  {} {:.0}–{:.0} m, min R {:.1} m",
+                c.hand, c.start_m, c.end_m, c.min_radius_m
+            )
+        })
+        .collect();
+    t.push_str(&corners.join("\n"));
+    t
+}
+
+/// One line for the page about a study's table: the study, its points and its method.
+pub fn study_summary(t: &crate::study::Table) -> String {
+    format!("{}: {} points ({})", t.study, t.rows.len(), t.method)
+}
+
+/// The design and the track a share link carries, in a URL fragment
+/// (`design=<base64url of the design file>[&track=<built-in name>]`).
+pub fn share_fragment(design_json: &str, track: &TrackSource) -> String {
+    let mut s = format!("design={}", base64url_encode(design_json.as_bytes()));
+    if track.text.is_empty() {
+        s.push_str("&track=");
+        for b in track.name.bytes() {
+            if b.is_ascii_alphanumeric() || b"-_.~".contains(&b) {
+                s.push(b as char);
+            } else {
+                s.push_str(&format!("%{b:02X}"));
+            }
+        }
+    }
+    s
+}
+
+/// Read a share link's fragment (with or without the leading `#`): the design file's
+/// text and the built-in track's name (the default track when the link names none).
+/// None when it carries no design or the design is not valid base64url UTF-8.
+pub fn parse_share_fragment(fragment: &str) -> Option<(String, String)> {
+    let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
+    let mut design = None;
+    let mut track = DEFAULT_TRACK.to_string();
+    for pair in fragment.split('&') {
+        let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
+        match k {
+            "design" => design = String::from_utf8(base64url_decode(v)?).ok(),
+            "track" if !v.is_empty() => track = percent_decode(v)?,
+            _ => {}
+        }
+    }
+    Some((design?, track))
+}
+
+const B64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";
+
+fn base64url_encode(bytes: &[u8]) -> String {
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let n = chunk
+            .iter()
+            .enumerate()
+            .fold(0u32, |n, (i, &b)| n | (b as u32) << (16 - 8 * i));
+        for i in 0..=chunk.len() {
+            out.push(B64[(n >> (18 - 6 * i) & 63) as usize] as char);
+        }
+    }
+    out
+}
+
+fn base64url_decode(text: &str) -> Option<Vec<u8>> {
+    let text = text.trim_end_matches('=');
+    let mut out = Vec::with_capacity(text.len() * 3 / 4);
+    let (mut n, mut bits) = (0u32, 0u32);
+    for c in text.bytes() {
+        // Accept the standard alphabet too (`+`, `/`).
+        let v = match c {
+            b'+' => 62,
+            b'/' => 63,
+            _ => B64.iter().position(|&b| b == c)? as u32,
+        };
+        n = n << 6 | v;
+        bits += 6;
+        if bits >= 8 {
+            bits -= 8;
+            out.push((n >> bits & 0xff) as u8);
+        }
+    }
+    Some(out)
+}
+
+fn percent_decode(text: &str) -> Option<String> {
+    let b = text.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = std::str::from_utf8(b.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+/// The studio: a design on a track with its simulator, the last lap, the drag in
+/// progress and the optimiser's overlay.
+#[derive(Debug, Clone)]
+pub struct Studio {
+    design: Design,
+    track: Track,
+    source: TrackSource,
+    sim: Simulator,
+    last: Option<LapResult>,
+    drag: Option<Drag>,
+    migration: Option<Migration>,
+    overlay: Option<BTreeMap<String, Vec<f64>>>,
+    efficiency: Option<EfficiencyMap>,
+    notes: Vec<String>,
+}
+
+/// What the page saves between visits (its browser storage): the design file and the
+/// track's source.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SavedState {
+    /// The design file (JSON).
+    pub design: String,
+    /// Where the track came from.
+    pub track: TrackSource,
+}
+
+/// The error of an operation that needs a lap before one was simulated.
+fn no_lap() -> Error {
+    DesignError::Invalid {
+        field: "lap".into(),
+        message: "no lap simulated yet".into(),
+    }
+    .into()
+}
+
+impl Studio {
+    /// A studio for a design file (migrated if older) on its built-in track, or on the
+    /// default track if the design names a file the studio has not loaded.
+    pub fn new(design_json: &str) -> Result<Studio, Error> {
+        let (design, migration) = Design::from_json_migrating(design_json)?;
+        let source = if BUILTIN_TRACKS.iter().any(|(n, _)| *n == design.track) {
+            TrackSource {
+                name: design.track.clone(),
+                text: String::new(),
+            }
+        } else {
+            TrackSource::default_track()
+        };
+        let track = source.load()?;
+        let sim = Simulator::new(&design, &track)?;
+        Ok(Studio {
+            design,
+            track,
+            source,
+            sim,
+            last: None,
+            drag: None,
+            migration,
+            overlay: None,
+            efficiency: None,
+            notes: Vec::new(),
+        })
+    }
+
+    /// The studio as the page last left it: its saved design and track, each falling
+    /// back to the default when it no longer loads (a strategy that does not fit the
+    /// track is replaced by a starter). Never fails; the notes say what fell back.
+    pub fn restore(design_json: &str, track: &TrackSource) -> (Studio, Vec<String>) {
+        let mut notes = Vec::new();
+        let mut s = match Studio::new(design_json) {
+            Ok(s) => s,
+            Err(e) => {
+                notes.push(format!(
+                    "saved design not usable ({e}); the default design is loaded"
+                ));
+                Studio::default()
+            }
+        };
+        if *track != s.source {
+            if let Err(e) = s.set_track_source(track.clone()) {
+                notes.push(format!(
+                    "saved track `{}` not usable ({e}); the default track is loaded",
+                    track.name
+                ));
+                if let Err(e) = s.set_track_source(TrackSource::default_track()) {
+                    notes.push(format!("default track: {e}"));
+                }
+            }
+        }
+        (s, notes)
+    }
+
+    /// The studio a page opens with: the design and track of a share link's fragment
+    /// when it carries a usable design, else the saved state (as [`SavedState`] JSON,
+    /// see [`Studio::saved_state`]), else the defaults. Never fails; what fell back is
+    /// in [`Studio::notes`].
+    pub fn open(share_fragment: &str, saved_state_json: Option<&str>) -> Studio {
+        let mut notes = Vec::new();
+        if let Some((design, track)) = parse_share_fragment(share_fragment) {
+            match Studio::new(&design) {
+                Ok(_) => {
+                    let source = TrackSource {
+                        name: track,
+                        text: String::new(),
+                    };
+                    let (mut s, more) = Studio::restore(&design, &source);
+                    s.notes = more;
+                    return s;
+                }
+                Err(e) => notes.push(format!("share link not usable: {e}")),
+            }
+        }
+        let saved = saved_state_json.and_then(|t| match serde_json::from_str::<SavedState>(t) {
+            Ok(s) => Some(s),
+            Err(e) => {
+                notes.push(format!(
+                    "saved state not readable ({e}); the defaults are loaded"
+                ));
+                None
+            }
+        });
+        let (mut s, more) = match saved {
+            Some(saved) => Studio::restore(&saved.design, &saved.track),
+            None => (Studio::default(), Vec::new()),
+        };
+        notes.extend(more);
+        s.notes = notes;
+        s
+    }
+
+    /// What [`Studio::open`] had to fall back on, in words (empty when all loaded).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
+    /// What the page saves ([`SavedState`] as JSON).
+    pub fn saved_state(&self) -> String {
+        serde_json::json!({ "design": self.design_json(), "track": self.source }).to_string()
+    }
+
+    /// Rebuild for a design and track; a strategy that does not fit the track is replaced
+    /// by [`Strategy::starter`]. On error nothing changes.
+    fn rebuild(
+        &mut self,
+        mut design: Design,
+        track: Track,
+        source: TrackSource,
+    ) -> Result<(), Error> {
+        let sim = Simulator::new(&design, &track)?;
+        if sim.check_strategy(&design.strategy).is_err() {
+            design.strategy = Strategy::starter(track.length_m);
+        }
+        self.design = design;
+        self.track = track;
+        self.source = source;
+        self.sim = sim;
+        self.last = None;
+        self.drag = None;
+        self.efficiency = None;
+        Ok(())
+    }
+
+    fn set_design(&mut self, design: Design) -> Result<(), Error> {
+        let (t, s) = (self.track.clone(), self.source.clone());
+        self.rebuild(design, t, s)
+    }
+
+    /// The design.
+    pub fn design(&self) -> &Design {
+        &self.design
+    }
+
+    /// The design file (JSON).
+    pub fn design_json(&self) -> String {
+        self.design.to_json()
+    }
+
+    /// The track.
+    pub fn track(&self) -> &Track {
+        &self.track
+    }
+
+    /// Where the track came from.
+    pub fn track_source(&self) -> &TrackSource {
+        &self.source
+    }
+
+    /// The simulator for the design on the track.
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    /// The last lap simulated since the last change of design or track.
+    pub fn last_lap(&self) -> Option<&LapResult> {
+        self.last.as_ref()
+    }
+
+    /// What migrating the last loaded design file did, if it was older.
+    pub fn migration(&self) -> Option<&Migration> {
+        self.migration.as_ref()
+    }
+
+    /// Replace the design from a design file's text (an older schema is migrated);
+    /// returns what the migration did. On error the design stays.
+    pub fn set_design_json(&mut self, design_json: &str) -> Result<Option<&Migration>, Error> {
+        let (d, m) = Design::from_json_migrating(design_json)?;
+        self.set_design(d)?;
+        self.migration = m;
+        Ok(self.migration.as_ref())
+    }
+
+    /// Set one field (by key) from a value in the unit shown (see [`fields::set_field`]).
+    pub fn set_field(&mut self, key: &str, user_value: f64) -> Result<(), Error> {
+        let d = fields::set_field(&self.design, key, user_value)?;
+        self.set_design(d)
+    }
+
+    /// Set one field from the text the user typed in the unit shown (surrounding blanks
+    /// ignored, a decimal comma accepted); text that is not a number is refused with the
+    /// field, the text and what to type.
+    pub fn set_field_text(&mut self, key: &str, text: &str) -> Result<(), Error> {
+        let t = text.trim();
+        let value = t
+            .parse::<f64>()
+            .or_else(|_| t.replace(',', ".").parse::<f64>());
+        match value {
+            Ok(v) if v.is_finite() => self.set_field(key, v),
+            _ => {
+                let view = fields::field_views(&self.design)
+                    .into_iter()
+                    .find(|f| f.key == key);
+                let message = match view {
+                    None => "no such editable field in this design".to_string(),
+                    Some(f) => format!(
+                        "{} = {t:?}{}{}: not a number; type a finite value",
+                        f.label,
+                        if f.unit.is_empty() { "" } else { " " },
+                        f.unit
+                    ),
+                };
+                Err(DesignError::Invalid {
+                    field: key.into(),
+                    message,
+                }
+                .into())
+            }
+        }
+    }
+
+    /// Every editable field, in user units.
+    pub fn field_views(&self) -> Vec<FieldView> {
+        fields::field_views(&self.design)
+    }
+
+    /// The editor's groups in order, each with its fields; the motor's and the fuel
+    /// cell's with their catalogue picker. The order is the one [`fields::field_views`]
+    /// lists them in (taken from the design with both components customised, so the
+    /// component groups are placed even when they have no fields).
+    pub fn field_groups(&self) -> Vec<FieldGroup> {
+        let views = self.field_views();
+        let mut all = self.design.clone();
+        if let Ok(m) = all.motor_spec() {
+            all.motor = Component::Custom(m);
+        }
+        if let Ok(f) = all.fuel_cell_spec() {
+            all.fuel_cell = Component::Custom(f);
+        }
+        let mut order: Vec<(&'static str, Option<&'static str>)> = Vec::new();
+        for f in fields::field_views(&all) {
+            if order.iter().all(|(t, _)| *t != f.group) {
+                let component = ["motor", "fuel_cell"]
+                    .into_iter()
+                    .find(|c| f.key.starts_with(&format!("{c}.custom.")));
+                order.push((f.group, component));
+            }
+        }
+        order
+            .into_iter()
+            .map(|(title, component)| FieldGroup {
+                title,
+                component: component.and_then(|c| self.component_view(c)),
+                fields: views.iter().filter(|f| f.group == title).cloned().collect(),
+            })
+            .collect()
+    }
+
+    /// A catalogue component as the editor shows it (`motor` or `fuel_cell`).
+    pub fn component_view(&self, key: &str) -> Option<ComponentView> {
+        match key {
+            "motor" => Some(ComponentView {
+                key: "motor",
+                catalogue: match &self.design.motor {
+                    Component::Catalogue(id) => Some(id.clone()),
+                    Component::Custom(_) => None,
+                },
+                provenance: self
+                    .design
+                    .motor_spec()
+                    .map(|m| m.provenance)
+                    .unwrap_or_default(),
+                options: crate::motor::catalogue()
+                    .into_iter()
+                    .map(|m| (m.id, m.name))
+                    .collect(),
+            }),
+            "fuel_cell" => Some(ComponentView {
+                key: "fuel_cell",
+                catalogue: match &self.design.fuel_cell {
+                    Component::Catalogue(id) => Some(id.clone()),
+                    Component::Custom(_) => None,
+                },
+                provenance: self
+                    .design
+                    .fuel_cell_spec()
+                    .map(|m| m.provenance)
+                    .unwrap_or_default(),
+                options: crate::fuel_cell::catalogue()
+                    .into_iter()
+                    .map(|m| (m.id, m.name))
+                    .collect(),
+            }),
+            _ => None,
+        }
+    }
+
+    /// Use a catalogue entry (by id) for a component (`motor` or `fuel_cell`).
+    pub fn pick_component(&mut self, key: &str, id: &str) -> Result<(), Error> {
+        let mut d = self.design.clone();
+        match key {
+            "motor" => d.motor = Component::Catalogue(id.into()),
+            "fuel_cell" => d.fuel_cell = Component::Catalogue(id.into()),
+            _ => return Err(unknown_component(key)),
+        }
+        d.validate()?;
+        self.set_design(d)
+    }
+
+    /// Replace a component (`motor` or `fuel_cell`) by an editable copy of the one in
+    /// use, whose fields then show in the editor.
+    pub fn customise_component(&mut self, key: &str) -> Result<(), Error> {
+        let mut d = self.design.clone();
+        match key {
+            "motor" => d.motor = Component::Custom(d.motor_spec()?),
+            "fuel_cell" => d.fuel_cell = Component::Custom(d.fuel_cell_spec()?),
+            _ => return Err(unknown_component(key)),
+        }
+        d.validate()?;
+        self.set_design(d)
+    }
+
+    /// Import a track file's text (any supported format) named `name`; returns its
+    /// summary. On error the track stays.
+    pub fn set_track_text(&mut self, name: &str, text: &str) -> Result<TrackSummary, Error> {
+        let t = Track::from_text(name, text, &TrackOptions::default())?;
+        let d = self.design.clone();
+        self.rebuild(
+            d,
+            t,
+            TrackSource {
+                name: name.into(),
+                text: text.into(),
+            },
+        )?;
+        Ok(self.track.summary())
+    }
+
+    /// Use a built-in track; returns its summary. On error the track stays.
+    pub fn use_builtin_track(&mut self, name: &str) -> Result<TrackSummary, Error> {
+        self.set_track_source(TrackSource {
+            name: name.into(),
+            text: String::new(),
+        })
+    }
+
+    /// Load a track from its source (a built-in name or a file's text).
+    pub fn set_track_source(&mut self, source: TrackSource) -> Result<TrackSummary, Error> {
+        let t = source.load()?;
+        let d = self.design.clone();
+        self.rebuild(d, t, source)?;
+        Ok(self.track.summary())
+    }
+
+    /// The track summary.
+    pub fn track_summary(&self) -> TrackSummary {
+        self.track.summary()
+    }
+
+    /// Distance along the lap of the node nearest to a plan point, m.
+    pub fn nearest_position_m(&self, east_m: f64, north_m: f64) -> f64 {
+        nearest_position_m(&self.track, east_m, north_m)
+    }
+
+    /// The plan map's projection onto `width × height` px.
+    pub fn plan_view(&self, width: f64, height: f64) -> PlanView {
+        PlanView::fit(&self.track, width, height, MAP_MARGIN_PX)
+    }
+
+    /// Every node's pixel on the plan map `width × height` px: `[x0, y0, x1, y1, …]`.
+    pub fn map_pixels(&self, width: f64, height: f64) -> Vec<f64> {
+        let v = self.plan_view(width, height);
+        self.track
+            .east_m
+            .iter()
+            .zip(&self.track.north_m)
+            .flat_map(|(&e, &n)| {
+                let (x, y) = v.to_px(e, n);
+                [x, y]
+            })
+            .collect()
+    }
+
+    /// The lap position under a pixel of the plan map `width × height` px, m.
+    pub fn map_position_at(&self, px: f64, py: f64, width: f64, height: f64) -> f64 {
+        let (e, n) = self.plan_view(width, height).from_px(px, py);
+        self.nearest_position_m(e, n)
+    }
+
+    /// The pixel of a lap position on the plan map `width × height` px.
+    pub fn map_pixel_at(&self, x_m: f64, width: f64, height: f64) -> (f64, f64) {
+        let i = self.track.node_at(x_m);
+        let v = self.plan_view(width, height);
+        match (self.track.east_m.get(i), self.track.north_m.get(i)) {
+            (Some(&e), Some(&n)) => v.to_px(e, n),
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// Metres along the lap that `px` pixels of the plan map `width × height` span (how
+    /// near a section's edge the pointer must be to hold it).
+    pub fn map_metres_per_px(&self, px: f64, width: f64, height: f64) -> f64 {
+        px / self.plan_view(width, height).scale
+    }
+
+    /// The colour band of every node of the track by a trace column of the last lap (see
+    /// [`colour_bands`]); nodes the lap did not reach (it stalled), and every node before
+    /// any lap, are in the middle band.
+    pub fn map_bands(&self, column: &str, bands: usize) -> Result<Vec<u8>, Error> {
+        let nodes = self.track.east_m.len();
+        let mut values = match self.last {
+            None => Vec::new(),
+            Some(_) => self.trace_column(column)?.to_vec(),
+        };
+        values.resize(nodes, f64::NAN);
+        Ok(colour_bands(&values, bands))
+    }
+
+    /// The section and part at a lap position within `tolerance_m` of an edge.
+    pub fn hit(&self, x_m: f64, tolerance_m: f64) -> Option<Hit> {
+        self.design
+            .strategy
+            .hit(x_m, tolerance_m, self.track.length_m, self.sim.stops_m())
+            .map(|(index, part)| Hit { index, part })
+    }
+
+    /// Start dragging what is at `x_m`; returns it, or None (nothing there: then
+    /// [`Studio::begin_new_section`] draws a new one).
+    pub fn grab(&mut self, x_m: f64, tolerance_m: f64) -> Option<Hit> {
+        let h = self.hit(x_m, tolerance_m);
+        self.drag = h.map(|h| Drag::Section {
+            origin: self.design.strategy.clone(),
+            index: h.index,
+            part: h.part,
+            grab_m: x_m,
+        });
+        h
+    }
+
+    /// Start drawing a new motoring section at `x_m` with `current_a`.
+    pub fn begin_new_section(&mut self, x_m: f64, current_a: f64) {
+        self.drag = Some(Drag::New {
+            origin: self.design.strategy.clone(),
+            from_m: x_m,
+            current_a,
+        });
+    }
+
+    /// The drag in progress.
+    pub fn drag(&self) -> Option<&Drag> {
+        self.drag.as_ref()
+    }
+
+    /// Move the drag to `x_m`: the strategy follows, kept free of overlaps. Returns
+    /// whether the strategy changed (then simulate and redraw).
+    pub fn drag_to(&mut self, x_m: f64) -> bool {
+        if !x_m.is_finite() {
+            return false;
+        }
+        let (lap, stops) = (self.track.length_m, self.sim.stops_m());
+        let next = match &self.drag {
+            None => return false,
+            Some(Drag::Section {
+                origin,
+                index,
+                part,
+                grab_m,
+            }) => origin.dragged(*index, *part, *grab_m, x_m, lap, stops, MIN_SECTION_M),
+            Some(Drag::New {
+                origin,
+                from_m,
+                current_a,
+            }) => {
+                let (a, b) = (from_m.min(x_m).round(), from_m.max(x_m).round());
+                let mut s = origin.clone();
+                if !s.add_motor_section(a, b - a, *current_a, lap, stops, MIN_SECTION_M) {
+                    s = origin.clone();
+                }
+                s
+            }
+        };
+        if next == self.design.strategy || self.sim.check_strategy(&next).is_err() {
+            return false;
+        }
+        self.design.strategy = next;
+        true
+    }
+
+    /// End the drag (the strategy stays as dragged).
+    pub fn end_drag(&mut self) {
+        self.drag = None;
+    }
+
+    /// Replace the strategy from a JSON list of sections, checked against the track.
+    pub fn set_strategy_json(&mut self, strategy_json: &str) -> Result<(), Error> {
+        let s = Strategy::from_json(strategy_json)?;
+        self.set_strategy(s)
+    }
+
+    /// Replace the strategy, checked against the track (order, overlap, ranges).
+    pub fn set_strategy(&mut self, s: Strategy) -> Result<(), Error> {
+        self.sim.check_strategy(&s)?;
+        self.design.strategy = s;
+        Ok(())
+    }
+
+    /// Add a motoring section, clipped so it overlaps nothing (see
+    /// [`Strategy::add_motor_section`]); returns whether it was added.
+    pub fn add_section(
+        &mut self,
+        start_m: f64,
+        length_m: f64,
+        current_a: f64,
+    ) -> Result<bool, Error> {
+        let mut s = self.design.strategy.clone();
+        if !s.add_motor_section(
+            start_m,
+            length_m,
+            current_a,
+            self.track.length_m,
+            self.sim.stops_m(),
+            MIN_SECTION_M,
+        ) {
+            return Ok(false);
+        }
+        self.set_strategy(s)?;
+        Ok(true)
+    }
+
+    /// The strategy's sections as the map and the strip draw them.
+    pub fn section_views(&self) -> Vec<SectionView> {
+        let (lap, stops) = (self.track.length_m, self.sim.stops_m());
+        let s = &self.design.strategy;
+        s.sections
+            .iter()
+            .enumerate()
+            .map(|(k, sec)| {
+                let start_m = sec.start_m();
+                let end_m = match sec {
+                    Section::Motor { length_m, .. } => start_m + length_m,
+                    Section::Brake { .. } => s.end_m(k, lap, stops),
+                };
+                let (kind, label) = match sec {
+                    Section::Motor {
+                        current_a,
+                        current_end_a,
+                        ..
+                    } => (
+                        "motor",
+                        match current_end_a {
+                            Some(e) => format!("{}: {current_a}→{e} A", k + 1),
+                            None => format!("{}: {current_a} A", k + 1),
+                        },
+                    ),
+                    Section::Brake { .. } => ("brake", format!("{}: brake", k + 1)),
+                };
+                SectionView {
+                    kind,
+                    start_m,
+                    end_m,
+                    start_node: self.track.node_at(start_m),
+                    end_node: self.track.node_at(end_m),
+                    label,
+                }
+            })
+            .collect()
+    }
+
+    /// Apply an optimiser's result (see [`apply_result`]); on error nothing changes.
+    pub fn apply_result(&mut self, r: &OptimiserResult) -> Result<(), Error> {
+        let d = apply_result(&self.design, r)?;
+        self.set_design(d)?;
+        self.sim.check_strategy(&self.design.strategy)?;
+        Ok(())
+    }
+
+    /// Simulate the lap with its trace and keep it as the last lap.
+    pub fn simulate(&mut self) -> &LapResult {
+        let r = self.sim.simulate(&self.design.strategy, true);
+        self.last.insert(r)
+    }
+
+    /// For the browser benchmark: simulate the lap `n` times (with or without its trace);
+    /// returns the total hydrogen, J (so the work cannot be skipped).
+    pub fn bench_laps(&mut self, n: u32, trace: bool) -> f64 {
+        (0..n)
+            .map(|_| {
+                self.sim
+                    .simulate(&self.design.strategy, trace)
+                    .energy_j
+                    .hydrogen
+            })
+            .sum()
+    }
+
+    /// Set or clear the traces drawn dashed over the lap (the optimiser's best so far).
+    pub fn set_overlay(&mut self, overlay: Option<BTreeMap<String, Vec<f64>>>) {
+        self.overlay = overlay;
+    }
+
+    /// The overlay, if set.
+    pub fn overlay(&self) -> Option<&BTreeMap<String, Vec<f64>>> {
+        self.overlay.as_ref()
+    }
+
+    /// The last lap's trace.
+    pub fn trace(&self) -> Result<&Trace, Error> {
+        self.last
+            .as_ref()
+            .and_then(|r| r.trace.as_ref())
+            .ok_or_else(no_lap)
+    }
+
+    /// A trace column of the last lap, one value per node.
+    pub fn trace_column(&self, name: &str) -> Result<&[f64], Error> {
+        self.trace()?.column(name).ok_or_else(|| {
+            DesignError::Invalid {
+                field: "trace column".into(),
+                message: format!(
+                    "no trace column `{name}`; columns: {}",
+                    TRACE_COLUMNS.join(", ")
+                ),
+            }
+            .into()
+        })
+    }
+
+    /// Every trace column's value at node `index` of the last lap, in the order of
+    /// [`TRACE_COLUMNS`] (NaN past the end).
+    pub fn trace_row(&self, index: usize) -> Result<Vec<f64>, Error> {
+        let t = self.trace()?;
+        Ok(TRACE_COLUMNS
+            .iter()
+            .map(|c| {
+                t.column(c)
+                    .and_then(|col| col.get(index).copied())
+                    .unwrap_or(f64::NAN)
+            })
+            .collect())
+    }
+
+    /// The node of the last lap whose `column` value (a rising one: `position_m`,
+    /// `time_s`) is nearest to `value`.
+    pub fn trace_index_at(&self, column: &str, value: f64) -> Result<usize, Error> {
+        let c = self.trace_column(column)?;
+        if c.is_empty() || !value.is_finite() {
+            return Ok(0);
+        }
+        let k = c.partition_point(|&v| v < value).min(c.len() - 1);
+        Ok(if k > 0 && (value - c[k - 1]) < (c[k] - value) {
+            k - 1
+        } else {
+            k
+        })
+    }
+
+    /// The node of the last lap under a pointer at `px` on a traces chart `width_px`
+    /// wide drawn against `x_column` (the layout of [`crate::plot::traces`]).
+    pub fn trace_index_at_pixel(
+        &self,
+        x_column: &str,
+        px: f64,
+        width_px: f64,
+    ) -> Result<usize, Error> {
+        let t = self.trace()?;
+        let overlay = self
+            .overlay
+            .as_ref()
+            .map(|o| o as &dyn crate::plot::Columns);
+        let x_max = crate::plot::trace_x_max(t, x_column, overlay);
+        self.trace_index_at(x_column, crate::plot::trace_x_at_pixel(px, width_px, x_max))
+    }
+
+    /// The hover read-out at node `index` of the last lap, in words with units.
+    pub fn readout(&self, index: usize) -> Result<String, Error> {
+        let row = self.trace_row(index)?;
+        let v = |c: &str| {
+            TRACE_COLUMNS
+                .iter()
+                .position(|n| *n == c)
+                .and_then(|i| row.get(i).copied())
+                .unwrap_or(f64::NAN)
+        };
+        Ok(format!(
+            "{:.0} m, {:.1} s: {:.1} km/h, motor {:.0} W at {:.1} A, {:.0} rpm, {:.2} N·m, η {:.1} %, fuel cell {:.0} W, supercap {:.0} J",
+            v("position_m"),
+            v("time_s"),
+            v("speed_kmh"),
+            v("motor_power_w"),
+            v("motor_current_a"),
+            v("motor_speed_rpm"),
+            v("motor_torque_nm"),
+            100.0 * v("motor_efficiency"),
+            v("fuel_cell_power_w"),
+            v("supercap_energy_j"),
+        ))
+    }
+
+    /// The last lap's results as rows of text with units.
+    pub fn result_rows(&self) -> Result<Vec<ResultRow>, Error> {
+        let r = self.last.as_ref().ok_or_else(no_lap)?;
+        let row = |key, text: String| ResultRow {
+            key,
+            text,
+            big: false,
+        };
+        Ok(vec![
+            ResultRow {
+                key: "score",
+                text: format!("{:.1} km/m³", r.km_per_m3),
+                big: true,
+            },
+            row(
+                "",
+                format!(
+                    "{:.1} km/kWh · {:.0} km/L gasoline eq.",
+                    r.km_per_kwh, r.gasoline_km_per_l
+                ),
+            ),
+            row(
+                "lap time",
+                format!("{:.1} s of {:.1} s", r.lap_time_s, r.lap_time_limit_s),
+            ),
+            row(
+                "hydrogen",
+                format!(
+                    "{:.3} g/lap · {:.2} g/run",
+                    r.hydrogen_kg * 1e3,
+                    r.hydrogen_per_run_kg * 1e3
+                ),
+            ),
+            row(
+                "supercapacitor",
+                format!(
+                    "{:.0} J, {:.1} F",
+                    r.supercap.required_capacity_j, r.supercap.required_capacitance_f
+                ),
+            ),
+            row(
+                "traction",
+                format!(
+                    "peak {:.0} N of {:.0} N dry / {:.0} N wet",
+                    r.traction.peak_tractive_n,
+                    r.traction.available_dry_n,
+                    r.traction.available_wet_n
+                ),
+            ),
+            row("fuel-cell cycles", r.power_cycles.to_string()),
+            row("feasible", if r.feasible { "yes" } else { "no" }.into()),
+        ])
+    }
+
+    /// Each violated constraint of the last lap, in words, with its place.
+    pub fn violations(&self) -> Vec<ViolationView> {
+        self.last
+            .as_ref()
+            .map(|r| {
+                r.violations
+                    .iter()
+                    .map(|v| ViolationView {
+                        text: v.to_string(),
+                        at_m: violation_at_m(v),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+
+    /// The last lap's energy as Sankey links (from, to, J): see [`crate::study::sankey_links`].
+    pub fn sankey_links(&self) -> Result<Vec<(String, String, f64)>, Error> {
+        let r = self.last.as_ref().ok_or_else(no_lap)?;
+        Ok(crate::study::sankey_links(&r.energy_j)
+            .into_iter()
+            .map(|(a, b, j)| (a.to_string(), b.to_string(), j))
+            .collect())
+    }
+
+    /// The motor's efficiency map at the bus voltage, computed once per design; the flag
+    /// says whether it was computed by this call (the design changed since).
+    pub fn efficiency_map(&mut self) -> (&EfficiencyMap, bool) {
+        let fresh = self.efficiency.is_none();
+        let (w, h) = EFFICIENCY_MAP_GRID;
+        let bus = self.design.powertrain.bus_voltage_v;
+        let sim = &self.sim;
+        let map = self
+            .efficiency
+            .get_or_insert_with(|| sim.motor().efficiency_map(bus, w, h));
+        (map, fresh)
+    }
+
+    /// The last lap's motor operating points (speed rpm, torque N·m), every other node
+    /// (enough for the eye).
+    pub fn operating_points(&self) -> Result<Vec<(f64, f64)>, Error> {
+        let (rpm, tq) = (
+            self.trace_column("motor_speed_rpm")?,
+            self.trace_column("motor_torque_nm")?,
+        );
+        Ok(rpm
+            .iter()
+            .copied()
+            .zip(tq.iter().copied())
+            .step_by(2)
+            .collect())
+    }
+
+    /// The design and track as a share link's fragment (see [`share_fragment`]); an
+    /// imported track is not carried.
+    pub fn share_fragment(&self) -> String {
+        share_fragment(&self.design_json(), &self.source)
+    }
+}
+
+impl Default for Studio {
+    /// The default design on the default track.
+    fn default() -> Studio {
+        let design = Design::default_design();
+        let track = TrackSource::default_track()
+            .load()
+            .expect("the default track is built in and valid (checked by tests)");
+        let sim = Simulator::new(&design, &track)
+            .expect("the default design runs on the default track (checked by tests)");
+        Studio {
+            design,
+            track,
+            source: TrackSource::default_track(),
+            sim,
+            last: None,
+            drag: None,
+            migration: None,
+            overlay: None,
+            efficiency: None,
+            notes: Vec::new(),
+        }
+    }
+}
+
+fn unknown_component(key: &str) -> Error {
+    DesignError::Invalid {
+        field: key.into(),
+        message: "not a catalogue component; expected `motor` or `fuel_cell`".into(),
+    }
+    .into()
+}

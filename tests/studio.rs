@@ -1,0 +1,456 @@
+//! The studio core natively (`mileage_studio::studio`): every edit the page makes, from
+//! the text a user types or a file's text, succeeds or leaves the studio exactly as it
+//! was; drags, the plan map's projection, an optimiser's result applied, the bound
+//! report, the Sankey flows, share links and the views the page shows.
+
+use mileage_studio::design::DEFAULT_DESIGN_JSON;
+use mileage_studio::strategy::{Part, Section};
+use mileage_studio::studio::{
+    self, apply_result, colour_bands, nearest_position_m, parse_share_fragment, share_fragment,
+    OptimiserResult, SavedState, Studio, TrackSource,
+};
+use mileage_studio::track::DEFAULT_TRACK;
+use proptest::prelude::*;
+
+fn hydrogen(s: &mut Studio) -> u64 {
+    s.simulate().energy_j.hydrogen.to_bits()
+}
+
+fn silesia() -> String {
+    let p = concat!(env!("CARGO_MANIFEST_DIR"), "/tracks/silesia_ring_2025.csv");
+    std::fs::read_to_string(p).expect("tracks/silesia_ring_2025.csv is in the repository")
+}
+
+#[test]
+fn a_field_set_from_typed_text_changes_the_lap_and_bad_text_keeps_it() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let before = hydrogen(&mut s);
+    for bad in ["", "abc", "1e999", "NaN", "12 kg", "--3"] {
+        let e = s
+            .set_field_text("vehicle.vehicle_mass_kg", bad)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("vehicle.vehicle_mass_kg"), "{e}");
+        assert!(e.contains("not a number"), "{e}");
+        assert_eq!(hydrogen(&mut s), before, "{bad:?} changed the lap");
+    }
+    // Out of range: refused by the design's own check, with the value as typed.
+    let e = s
+        .set_field_text("powertrain.dcdc_efficiency", "120")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("dcdc efficiency = 120 %"), "{e}");
+    assert_eq!(hydrogen(&mut s), before);
+    s.set_field_text("vehicle.vehicle_mass_kg", " 130 ")
+        .unwrap();
+    let heavier = hydrogen(&mut s);
+    assert_ne!(heavier, before);
+    // A decimal comma is read as a point.
+    s.set_field_text("vehicle.vehicle_mass_kg", "130,0")
+        .unwrap();
+    assert_eq!(hydrogen(&mut s), heavier);
+    let e = s
+        .set_field_text("no.such.key", "1")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no such editable field"), "{e}");
+}
+
+#[test]
+fn a_bad_design_or_track_file_keeps_the_studio_and_an_old_schema_says_so() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let before = hydrogen(&mut s);
+    assert!(s.set_design_json("{ not json").is_err());
+    let bad = DEFAULT_DESIGN_JSON.replace("\"vehicle_mass_kg\": 100.0", "\"vehicle_mass_kg\": -1");
+    assert!(s.set_design_json(&bad).is_err());
+    assert!(s.set_track_text("x.csv", "lat,lon\n1,2\n").is_err());
+    assert_eq!(s.track_source(), &TrackSource::default_track());
+    assert_eq!(hydrogen(&mut s), before);
+
+    let mut v: serde_json::Value = serde_json::from_str(DEFAULT_DESIGN_JSON).unwrap();
+    v["schema"] = 1.into();
+    v.as_object_mut().unwrap().remove("provenance");
+    let m = s.set_design_json(&v.to_string()).unwrap().cloned().unwrap();
+    assert_eq!(m.from, 1);
+    assert!(s.migration().is_some());
+
+    let summary = s
+        .set_track_text("silesia_ring_2025.csv", &silesia())
+        .unwrap();
+    assert!(
+        (summary.length_m - 1319.6).abs() < 0.1,
+        "{}",
+        summary.length_m
+    );
+    assert_eq!(s.track_source().name, "silesia_ring_2025.csv");
+    // The strategy was fitted to the new track.
+    assert!(s.simulator().check_strategy(&s.design().strategy).is_ok());
+    assert!(s.use_builtin_track("no-such-track").is_err());
+    assert_eq!(s.track_source().name, "silesia_ring_2025.csv");
+}
+
+#[test]
+fn dragging_an_end_resizes_a_section_its_middle_moves_it_and_empty_lap_adds_one() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    // Section 2 runs 560–895 m; section 3 starts at 1485 m.
+    let h = s.grab(895.0, 5.0).unwrap();
+    assert_eq!((h.index, h.part), (1, Part::End));
+    assert!(s.drag_to(2000.0), "the end follows up to the next section");
+    assert!(!s.drag_to(f64::NAN));
+    s.end_drag();
+    assert!(s.drag().is_none());
+    match s.design().strategy.sections[1] {
+        Section::Motor {
+            start_m, length_m, ..
+        } => assert_eq!((start_m, length_m), (560.0, 925.0)),
+        _ => panic!("section 2 is a motoring section"),
+    }
+    // Its middle, dragged back, moves it whole and stops at section 1's end.
+    assert_eq!(s.grab(900.0, 5.0).unwrap().part, Part::Body);
+    s.drag_to(300.0);
+    s.end_drag();
+    assert_eq!(s.design().strategy.sections[1].start_m(), 250.0);
+    // Empty lap (a new section is drawn there), then dragging draws it.
+    let n = s.design().strategy.sections.len();
+    assert!(s.grab(2100.0, 5.0).is_none());
+    s.begin_new_section(1190.0, 20.0);
+    assert!(s.drag_to(1290.0));
+    s.end_drag();
+    assert_eq!(s.design().strategy.sections.len(), n + 1);
+    // Nothing overlaps.
+    let v = s.section_views();
+    assert!(v.windows(2).all(|w| w[0].end_m <= w[1].start_m), "{v:?}");
+    assert_eq!(v.last().unwrap().kind, "brake");
+    assert!(v[0].label.starts_with("1: 25"), "{}", v[0].label);
+    // Without a drag, moving does nothing.
+    assert!(!s.drag_to(500.0));
+}
+
+#[test]
+fn the_nearest_point_and_the_plan_projection_map_back_to_the_lap() {
+    let s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let t = s.track();
+    for i in [0, 1, 250, 1000, t.steps() - 1] {
+        assert_eq!(nearest_position_m(t, t.east_m[i], t.north_m[i]), t.x_m(i));
+    }
+    let (w, h) = (520.0, 380.0);
+    for x in [0.0, 100.0, 895.0, 1500.0, 2100.0] {
+        let (px, py) = s.map_pixel_at(x, w, h);
+        assert!(
+            (0.0..=w).contains(&px) && (0.0..=h).contains(&py),
+            "{px},{py}"
+        );
+        let back = s.map_position_at(px, py, w, h);
+        assert!(
+            (back - x).abs() <= 2.0 * t.step_m,
+            "{x} → ({px}, {py}) → {back}"
+        );
+    }
+    let px = s.map_pixels(w, h);
+    assert_eq!(px.len(), 2 * t.east_m.len());
+    // At twice the size, a pixel spans half the metres (the tolerance of a grab).
+    let (a, b) = (
+        s.map_metres_per_px(8.0, w, h),
+        s.map_metres_per_px(8.0, 2.0 * w, 2.0 * h),
+    );
+    // (The fixed margin makes it a little more than half.)
+    assert!((a / b - 2.0).abs() < 0.1, "{a} {b}");
+    // A degenerate size does not make the projection infinite.
+    assert!(s.plan_view(0.0, f64::NAN).scale.is_finite());
+}
+
+#[test]
+fn colour_bands_span_the_column_and_a_flat_column_sits_in_the_middle() {
+    assert_eq!(colour_bands(&[1.0, 1.0, 1.0], 32), vec![16, 16, 16]);
+    assert_eq!(
+        colour_bands(&[0.0, 0.5, 1.0, f64::NAN], 4),
+        vec![0, 2, 3, 2]
+    );
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    assert!(s
+        .map_bands("speed_kmh", 32)
+        .unwrap()
+        .iter()
+        .all(|&b| b == 16));
+    s.simulate();
+    let b = s.map_bands("speed_kmh", 32).unwrap();
+    assert_eq!(b.len(), s.track().steps() + 1);
+    assert!(b.contains(&0) && b.contains(&31));
+    assert!(s.map_bands("nope", 32).is_err());
+    // On an imported track whatever the lap reaches, every node has a band.
+    s.set_track_text("silesia_ring_2025.csv", &silesia())
+        .unwrap();
+    s.simulate();
+    assert_eq!(
+        s.map_bands("speed_kmh", 32).unwrap().len(),
+        s.track().east_m.len()
+    );
+}
+
+#[test]
+fn an_optimiser_result_sets_the_strategy_and_only_the_gear_or_motor_it_changed() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let base = s.design().clone();
+    let motor = base.motor_spec().unwrap().id;
+    let (ratio, _) = base.transmission.ratio_and_efficiency().unwrap();
+    let strategy = mileage_studio::Strategy {
+        sections: vec![
+            Section::motor(0.0, 300.0, 20.0),
+            Section::motor(600.0, 300.0, 30.0),
+            Section::motor(1500.0, 300.0, 15.0),
+            Section::Brake { start_m: 2190.0 },
+        ],
+    };
+    let same = OptimiserResult {
+        strategy: strategy.clone(),
+        gear_ratio: ratio,
+        motor: motor.clone(),
+    };
+    let d = apply_result(&base, &same).unwrap();
+    assert_eq!(d.strategy, strategy);
+    assert_eq!(
+        d.transmission, base.transmission,
+        "teeth kept when the gear is unchanged"
+    );
+    assert_eq!(d.motor, base.motor);
+
+    let geared = OptimiserResult {
+        gear_ratio: ratio * 1.1,
+        ..same.clone()
+    };
+    s.apply_result(&geared).unwrap();
+    let r = s.design().transmission.ratio_and_efficiency().unwrap().0;
+    assert!((r - ratio * 1.1).abs() < 1e-9, "{r}");
+    assert_eq!(s.design().strategy, strategy);
+
+    let before = s.design().clone();
+    let unknown = OptimiserResult {
+        motor: "no-such-motor".into(),
+        ..same
+    };
+    let e = s.apply_result(&unknown).unwrap_err().to_string();
+    assert!(e.contains("no-such-motor"), "{e}");
+    assert_eq!(s.design(), &before);
+}
+
+#[test]
+fn the_bound_report_words_the_gap() {
+    let s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let r = studio::bound_report(s.design(), s.track(), None, None).unwrap();
+    assert!(r.gap.is_none());
+    assert!(
+        r.text.starts_with("bound ") && r.text.contains("km/m³"),
+        "{}",
+        r.text
+    );
+    let worse =
+        studio::bound_report(s.design(), s.track(), None, Some(r.hydrogen_j * 1.05)).unwrap();
+    let g = worse.gap.as_ref().unwrap();
+    assert!((g.gap_pct - 5.0).abs() < 1e-9, "{}", g.gap_pct);
+    assert!(
+        worse
+            .text
+            .contains("the best uses 5.00 % more hydrogen than the"),
+        "{}",
+        worse.text
+    );
+}
+
+#[test]
+fn the_lap_views_need_a_lap_and_then_carry_units() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    assert!(s.sankey_links().is_err());
+    assert!(s.result_rows().is_err());
+    assert!(s.readout(0).is_err());
+    assert!(s.trace_column("speed_kmh").is_err());
+    let lap = s.simulate().clone();
+    let links = s.sankey_links().unwrap();
+    let from_hydrogen: f64 = links
+        .iter()
+        .filter(|l| l.0 == "hydrogen")
+        .map(|l| l.2)
+        .sum();
+    assert!((from_hydrogen - lap.energy_j.hydrogen).abs() < 1e-6 * lap.energy_j.hydrogen);
+    let rows = s.result_rows().unwrap();
+    assert_eq!(rows[0].key, "score");
+    assert!(rows[0].big && rows[0].text.ends_with("km/m³"));
+    let text = s.readout(500).unwrap();
+    assert!(
+        text.starts_with("500 m, ") && text.contains("km/h"),
+        "{text}"
+    );
+    assert!(s.violations().is_empty());
+    // The pointer's pixel maps through the traces' layout: the left edge is the start.
+    let n = s.trace_column("position_m").unwrap().len();
+    assert_eq!(s.trace_index_at_pixel("position_m", 0.0, 520.0).unwrap(), 0);
+    assert_eq!(
+        s.trace_index_at_pixel("time_s", 520.0, 520.0).unwrap(),
+        n - 1
+    );
+    assert!(s.trace_index_at_pixel("nope", 10.0, 520.0).is_err());
+    assert_eq!(
+        s.trace_row(n + 10)
+            .unwrap()
+            .iter()
+            .filter(|v| v.is_nan())
+            .count(),
+        s.trace_row(0).unwrap().len()
+    );
+    // Too short a lap-time limit: each violation says where it is, if anywhere.
+    s.set_field_text("event.lap_time_limit_s", "200").unwrap();
+    s.simulate();
+    let v = s.violations();
+    assert!(
+        v.iter()
+            .any(|v| v.text.contains("lap time") && v.at_m.is_none()),
+        "{v:?}"
+    );
+}
+
+#[test]
+fn the_editor_groups_come_in_the_core_order_with_the_component_pickers() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let titles: Vec<&str> = s.field_groups().iter().map(|g| g.title).collect();
+    assert_eq!(
+        titles,
+        [
+            "Mass and geometry",
+            "Aerodynamics",
+            "Tyres",
+            "Transmission",
+            "Motor",
+            "Fuel cell",
+            "Supercapacitor and converters",
+            "Environment",
+            "Event rules"
+        ]
+    );
+    let motor = || {
+        s.field_groups()
+            .into_iter()
+            .find(|g| g.title == "Motor")
+            .unwrap()
+    };
+    let m = motor();
+    let c = m.component.as_ref().unwrap();
+    assert_eq!(c.key, "motor");
+    assert!(c.catalogue.is_some() && m.fields.is_empty());
+    assert!(c.options.len() > 1 && !c.provenance.is_empty());
+    let other = c
+        .options
+        .iter()
+        .find(|(id, _)| Some(id) != c.catalogue.as_ref())
+        .unwrap()
+        .0
+        .clone();
+    let before = hydrogen(&mut s);
+    s.customise_component("motor").unwrap();
+    let m = s
+        .field_groups()
+        .into_iter()
+        .find(|g| g.title == "Motor")
+        .unwrap();
+    assert!(m.component.unwrap().catalogue.is_none());
+    assert!(!m.fields.is_empty());
+    assert_eq!(
+        hydrogen(&mut s),
+        before,
+        "a customised copy is the same motor"
+    );
+    s.pick_component("motor", &other).unwrap();
+    assert_ne!(hydrogen(&mut s), before);
+    let now = s.design().clone();
+    assert!(s.pick_component("motor", "no-such-motor").is_err());
+    assert!(s.customise_component("wheels").is_err());
+    assert_eq!(s.design(), &now);
+}
+
+#[test]
+fn a_share_link_and_the_saved_state_reopen_the_studio() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    s.set_field_text("vehicle.vehicle_mass_kg", "110").unwrap();
+    let frag = s.share_fragment();
+    assert!(frag.starts_with("design=") && frag.ends_with(&format!("&track={DEFAULT_TRACK}")));
+    let (design, track) = parse_share_fragment(&format!("#{frag}")).unwrap();
+    assert_eq!(design, s.design_json());
+    assert_eq!(track, DEFAULT_TRACK);
+    // Every length of input round-trips (base64 padding cases), and names are escaped.
+    for text in ["", "a", "ab", "abc", "abcd", "é ü ∆ 🚗"] {
+        let f = share_fragment(
+            text,
+            &TrackSource {
+                name: "my track/1".into(),
+                text: String::new(),
+            },
+        );
+        assert_eq!(
+            parse_share_fragment(&f),
+            Some((text.to_string(), "my track/1".to_string()))
+        );
+    }
+    assert_eq!(parse_share_fragment("track=x"), None);
+    assert_eq!(parse_share_fragment("design=%%%"), None);
+
+    let mut opened = Studio::open(&frag, None);
+    assert!(opened.notes().is_empty(), "{:?}", opened.notes());
+    assert_eq!(hydrogen(&mut opened), hydrogen(&mut s));
+
+    // The saved state, with an imported track, comes back as it was.
+    s.set_track_text("silesia_ring_2025.csv", &silesia())
+        .unwrap();
+    let saved = s.saved_state();
+    let parsed: SavedState = serde_json::from_str(&saved).unwrap();
+    assert_eq!(parsed.track.name, "silesia_ring_2025.csv");
+    let mut back = Studio::open("", Some(&saved));
+    assert_eq!(back.track_source(), s.track_source());
+    assert_eq!(hydrogen(&mut back), hydrogen(&mut s));
+
+    // A bad link falls back to the saved state; bad saved state to the defaults.
+    let back = Studio::open("design=AAAA", Some(&saved));
+    assert_eq!(back.track_source(), s.track_source());
+    assert!(
+        back.notes().iter().any(|n| n.contains("share link")),
+        "{:?}",
+        back.notes()
+    );
+    let d = Studio::open("", Some("{ nope"));
+    assert_eq!(d.track_source(), &TrackSource::default_track());
+    assert!(!d.notes().is_empty());
+    let unknown = serde_json::json!({ "design": DEFAULT_DESIGN_JSON, "track": { "name": "gone", "text": "" } });
+    let d = Studio::open("", Some(&unknown.to_string()));
+    assert_eq!(d.track_source(), &TrackSource::default_track());
+    assert!(
+        d.notes().iter().any(|n| n.contains("gone")),
+        "{:?}",
+        d.notes()
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// Whatever text arrives at a string entry point, nothing panics and a refused edit
+    /// leaves the lap as it was.
+    #[test]
+    fn string_entry_points_never_panic_and_refusals_keep_the_lap(
+        key in prop_oneof![Just("vehicle.vehicle_mass_kg".to_string()), Just("transmission.stages.1.driven_teeth".to_string()), "[a-z_.0-9]{0,24}"],
+        text in prop_oneof!["[-+0-9.,eE ]{0,12}", ".{0,16}"],
+        file in ".{0,200}",
+    ) {
+        let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+        let before = hydrogen(&mut s);
+        if s.set_field_text(&key, &text).is_err() {
+            prop_assert_eq!(hydrogen(&mut s), before);
+        }
+        let now = hydrogen(&mut s);
+        if s.set_design_json(&file).is_err() {
+            prop_assert_eq!(hydrogen(&mut s), now);
+        }
+        let now = hydrogen(&mut s);
+        if s.set_track_text(&text, &file).is_err() {
+            prop_assert_eq!(hydrogen(&mut s), now);
+        }
+        let _ = Studio::open(&file, Some(&file));
+        let _ = parse_share_fragment(&file);
+    }
+}

@@ -1,0 +1,126 @@
+// The design editor: the core's field groups (in its order, user units, provenance), the
+// motor and fuel-cell pickers, and the design file (export, import, share link).
+import { $, studio, view, drafts, saveDrafts, changed, onChange, messageOf, download } from './state.js';
+
+export function buildFields() {
+  const root = $('fields');
+  root.replaceChildren();
+  for (const g of studio.fieldGroups()) {
+    const fs = document.createElement('fieldset');
+    const lg = document.createElement('legend');
+    lg.textContent = g.title;
+    fs.append(lg);
+    if (g.component) fs.append(...componentPicker(g.title, g.component));
+    for (const f of g.fields) fs.append(fieldInput(f));
+    if (fs.childElementCount > 1) root.append(fs);
+  }
+  const bad = Object.keys(drafts);
+  if (bad.length) $('design-error').textContent = `unsaved entries refused by the core: ${bad.map((k) => `${k} = ${drafts[k]}`).join(', ')} (the last valid design is running)`;
+}
+
+function showProvenance(label, provenance) {
+  label.querySelector('.prov').textContent = provenance ?? '';
+  label.title = provenance ? `source: ${provenance}` : 'no recorded source';
+}
+
+function fieldInput(f) {
+  const label = document.createElement('label');
+  label.className = 'field';
+  const id = 'f-' + f.key.replaceAll('.', '-');
+  label.htmlFor = id;
+  label.textContent = f.unit ? `${f.label} (${f.unit})` : f.label;
+  const input = document.createElement('input');
+  input.type = 'number'; input.step = f.integer ? '1' : 'any'; input.id = id;
+  input.value = String(f.value);
+  input.dataset.key = f.key;
+  if (f.key in drafts) { input.value = drafts[f.key]; input.classList.add('invalid'); }
+  input.addEventListener('change', onField);
+  const prov = document.createElement('small');
+  prov.className = 'prov';
+  label.append(input, prov);
+  showProvenance(label, f.provenance);
+  return label;
+}
+
+// A catalogue component: pick an entry (its provenance shown), or customise a copy whose
+// fields (and, for a fuel cell, its curve table) become editable.
+function componentPicker(title, c) {
+  const label = document.createElement('label');
+  label.textContent = 'catalogue';
+  const sel = document.createElement('select');
+  sel.id = `pick-${c.key}`;
+  for (const [id, name] of c.options) {
+    const o = document.createElement('option');
+    o.value = id; o.textContent = name;
+    sel.append(o);
+  }
+  const custom = document.createElement('option');
+  custom.value = ''; custom.textContent = 'custom (edited copy)';
+  sel.append(custom);
+  sel.value = c.catalogue ?? '';
+  label.append(sel);
+  const prov = document.createElement('p');
+  prov.className = 'muted';
+  prov.textContent = c.provenance ? `provenance: ${c.provenance}` : '';
+  const btn = document.createElement('button');
+  btn.textContent = `Customise this ${title.toLowerCase()}`;
+  btn.addEventListener('click', () => edit(() => studio.customiseComponent(c.key), sel));
+  sel.addEventListener('change', () => { if (sel.value) edit(() => studio.pickComponent(c.key, sel.value), sel); });
+  return [label, prov, btn];
+}
+
+function edit(f, field) {
+  try {
+    f();
+    $('design-error').textContent = '';
+  } catch (e) {
+    field?.classList.add('invalid');
+    $('design-error').textContent = messageOf(e);
+    return;
+  }
+  changed({ design: true });
+}
+
+function onField(ev) {
+  const input = ev.target;
+  const key = input.dataset.key;
+  try {
+    // The core reads the text as typed, in the unit shown.
+    studio.setField(key, input.value);
+    delete drafts[key]; saveDrafts();
+    input.classList.remove('invalid');
+    $('design-error').textContent = '';
+    const f = studio.fieldViews().find((x) => x.key === key);
+    if (f) showProvenance(input.parentElement, f.provenance);
+  } catch (e) {
+    drafts[key] = input.value; saveDrafts();
+    input.classList.add('invalid');
+    $('design-error').textContent = messageOf(e);
+    return;
+  }
+  changed();
+}
+
+export function showMigration() {
+  const m = studio.migration();
+  $('design-note').textContent = m ? `This design file was schema ${m.from} and has been migrated to schema ${m.to}: ${m.notes.join('; ')}` : '';
+}
+
+$('export-design').addEventListener('click', () => download('design.json', new Blob([studio.designJson()], { type: 'application/json' })));
+$('design-file').addEventListener('change', async (e) => {
+  const f = e.target.files[0];
+  if (!f) return;
+  const text = await f.text();
+  try {
+    studio.setDesign(text);
+    $('design-error').textContent = '';
+    showMigration();
+  } catch (err) { $('design-error').textContent = `${f.name}: ${messageOf(err)} (the current design is kept)`; return; }
+  changed({ design: true });
+});
+$('share').addEventListener('click', () => {
+  $('share-link').value = `${location.origin}${location.pathname}#${studio.shareFragment()}`;
+  $('share-link').title = view.track.text ? 'an imported track is not carried by the link: import it again where you open it' : '';
+});
+
+onChange((what) => { if (what.design) buildFields(); });

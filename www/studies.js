@@ -1,0 +1,35 @@
+// The studies, run in the worker; each is plotted by the core from its table (on the
+// canvas, and as SVG) and its table saved as CSV.
+import { drawStudy, studySvg } from './pkg/mileage_studio.js';
+import { $, studio, view, download } from './state.js';
+import { MSG, study } from './protocol.js';
+import { send, on } from './jobs.js';
+
+let table = null, csv = '';
+const QUICK = { population: 40, generations: 60, polish_evaluations: 500 };
+
+$('study-run').addEventListener('click', () => {
+  $('study-run').disabled = true;
+  send(study($('study-name').value, studio.designJson(), view.track, $('study-quick').checked ? QUICK : {}));
+});
+on(MSG.STUDY_PROGRESS, (m) => { $('study-progress').textContent = `point ${m.done} of ${m.total}`; });
+on(MSG.STUDY_DONE, (m) => {
+  table = m.table; csv = m.csv;
+  $('study-run').disabled = false;
+  for (const id of ['study-csv', 'study-png', 'study-svg']) $(id).disabled = false;
+  $('study-progress').textContent = m.summary;
+  $('study-findings').textContent = m.table.findings.join('\n');
+  drawStudyPlot();
+});
+on(MSG.STUDY_ERROR, (m) => {
+  $('study-progress').textContent = `error: ${m.message}`;
+  $('study-run').disabled = false;
+});
+
+export function drawStudyPlot() { if (table) drawStudy('study-plot', table); }
+$('study-csv').addEventListener('click', () => download(`${table.study}.csv`, new Blob([csv], { type: 'text/csv' })));
+$('study-png').addEventListener('click', () => $('study-plot').toBlob((b) => download(`${table.study}.png`, b)));
+$('study-svg').addEventListener('click', () => {
+  const c = $('study-plot');
+  download(`${table.study}.svg`, new Blob([studySvg(table, c.clientWidth, c.clientHeight)], { type: 'image/svg+xml' }));
+});
