@@ -31,6 +31,8 @@
 //! - [`studio`]: the studio's state and edits (design, track, drags, lap, views), natively.
 //! - [`sim`]: the lap simulation, its violations, trace and energy ledger.
 //! - [`selfcheck`]: a fixed workload printed bit for bit (native vs wasm comparison).
+//! - [`log`]: a team's own logged laps (CSV, GPX, RaceChrono), map-matched onto a track.
+//! - [`calibrate`]: rolling resistance and C_D·A fitted to the coast-downs of a logged lap.
 //! - `web` (wasm32-unknown-unknown only): the wasm-bindgen face for the page.
 //! - [`optimize`]: the mixed-integer genetic algorithm (stepped) and the
 //!   dynamic-programming bound on the least hydrogen.
@@ -64,12 +66,14 @@
 
 #![warn(missing_docs)]
 
+pub mod calibrate;
 pub mod cornering;
 pub mod design;
 pub mod error;
 pub mod fields;
 pub mod fuel_cell;
 pub mod hydrogen;
+pub mod log;
 pub mod math;
 pub mod motor;
 pub mod optimize;

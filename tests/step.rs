@@ -1,3 +1,4 @@
+#![cfg(not(target_arch = "wasm32"))]
 //! The lap loop and the DP bound share one step function: run a lap, record every step it
 //! took, and evaluate the same (node, speed, control) the way the DP does — the two must
 //! be equal, bit for bit, step for step.

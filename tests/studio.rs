@@ -1,3 +1,4 @@
+#![cfg(not(target_arch = "wasm32"))]
 //! The studio core natively (`mileage_studio::studio`): every edit the page makes, from
 //! the text a user types or a file's text, succeeds or leaves the studio exactly as it
 //! was; drags, the plan map's projection, an optimiser's result applied, the bound

@@ -23,6 +23,10 @@
 //! optimal for the hull, the hydrogen is always counted on the real curve, and the
 //! certificate still bounds the gap.
 
+// The loops walk several per-step arrays (demand, hydrogen, durations, schedule) in step;
+// an index reads better than a four-way zip.
+#![allow(clippy::needless_range_loop)]
+
 use super::{hybrid_run, FlowTrace, Flows};
 use crate::fuel_cell::{FuelCell, HydrogenHull};
 

@@ -754,7 +754,7 @@ pub(crate) fn integrate_plan(k: &[f64], ds: f64) -> (Vec<f64>, Vec<f64>) {
 fn check_magnitudes(z: &[f64], plan: &Plan, rows: &[usize]) -> Result<(), TrackError> {
     let check = |column: &str, values: &mut dyn Iterator<Item = (usize, f64)>, max: f64| {
         for (k, v) in values {
-            if !(v.abs() <= max) {
+            if v.is_nan() || v.abs() > max {
                 return Err(TrackError::SampleOutOfRange {
                     row: rows.get(k).copied().unwrap_or(0),
                     column: column.into(),

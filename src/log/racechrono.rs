@@ -1,0 +1,188 @@
+//! RaceChrono's CSV v3 export. The file opens with a key/value preamble
+//! (`This file is created using RaceChrono v8…`, `Format,3`, `Session title,…`, …), then a
+//! blank line, then three header rows: channel names (`timestamp,fragment_id,lap_number,
+//! elapsed_time,distance_traveled,…,latitude,longitude,…,speed,…`), their units
+//! (`unix time,,,s,m,…,deg,deg,…,m/s,…`) and their sources (`…,100: gps,…`). Each data row
+//! is one update of some channel; a blank cell means that channel did not update.
+//!
+//! A sample is taken on each row where the position updates (latitude and longitude, or
+//! the distance when there is no position); the speed, current, power and consumption are
+//! the last values logged at or before that row. When a channel name appears more than
+//! once (RaceChrono exports a GPS speed and, say, an OBD one), the column whose source
+//! names the GPS is used and the others are noted.
+
+use super::{
+    number, recognise, time_cell, Channel, ColumnMap, Log, LogError, LogFormat, LogSample, Scale,
+};
+
+/// Whether the text looks like a RaceChrono export (its first line, or a `Format,N` line in
+/// the preamble).
+pub fn looks_like(text: &str) -> bool {
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+    let Some(first) = lines.next() else {
+        return false;
+    };
+    first.starts_with("This file is created using RaceChrono")
+        || text
+            .lines()
+            .take(20)
+            .any(|l| l.trim().to_ascii_lowercase().starts_with("format,"))
+            && first.to_ascii_lowercase().contains("racechrono")
+}
+
+/// Read a RaceChrono CSV v3 export.
+pub fn read(name: &str, text: &str) -> Result<Log, LogError> {
+    let lines: Vec<&str> = text.lines().collect();
+    // The preamble ends at the first blank line.
+    let mut k = 0;
+    let mut version: Option<(usize, String)> = None;
+    while k < lines.len() && !lines[k].trim().is_empty() {
+        let l = lines[k].trim();
+        if let Some(v) = l
+            .strip_prefix("Format,")
+            .or_else(|| l.strip_prefix("format,"))
+        {
+            version = Some((k + 1, v.trim().trim_matches('"').to_string()));
+        }
+        k += 1;
+    }
+    match &version {
+        Some((_, v)) if v == "3" => {}
+        Some((line, v)) => {
+            return Err(LogError::RaceChrono {
+                line: *line,
+                message: format!("format `{v}`: this reader reads CSV v3 exports (`Format,3`); export again choosing \"CSV v3\""),
+            })
+        }
+        None => {
+            return Err(LogError::RaceChrono {
+                line: 1,
+                message: "no `Format,3` line in the preamble: export again choosing \"CSV v3\""
+                    .into(),
+            })
+        }
+    }
+    while k < lines.len() && lines[k].trim().is_empty() {
+        k += 1;
+    }
+    if k + 3 > lines.len() {
+        return Err(LogError::RaceChrono {
+            line: k + 1,
+            message: "expected three header rows (channel names, units, sources) after the preamble's blank line".into(),
+        });
+    }
+    let split = |line: usize| -> Result<Vec<String>, LogError> {
+        let mut rdr = ::csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .trim(::csv::Trim::All)
+            .from_reader(lines[line].as_bytes());
+        match rdr.records().next() {
+            Some(Ok(r)) => Ok(r.iter().map(str::to_string).collect()),
+            Some(Err(e)) => Err(LogError::RaceChrono {
+                line: line + 1,
+                message: e.to_string(),
+            }),
+            None => Ok(vec![]),
+        }
+    };
+    let names = split(k)?;
+    let unit_row = split(k + 1)?;
+    let sources = split(k + 2)?;
+    let mut notes = Vec::new();
+    let mut order: Vec<usize> = (0..names.len()).collect();
+    let is_gps = |i: usize| {
+        sources
+            .get(i)
+            .is_some_and(|s| s.to_ascii_lowercase().contains("gps"))
+    };
+    order.sort_by_key(|&i| (!is_gps(i), i));
+    let mut map = ColumnMap::default();
+    for i in order {
+        let unit = unit_row.get(i).map(String::as_str);
+        if let Some(r) = recognise(i, &names[i], unit, &mut notes)? {
+            map.push(r, &mut notes);
+        }
+    }
+    map.require(&names.join(","))?;
+    let data_start = k + 3;
+    let body = lines[data_start..].join("\n");
+    let mut rdr = ::csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(::csv::Trim::All)
+        .from_reader(body.as_bytes());
+    let position_channels: &[Channel] = if map.get(Channel::Latitude).is_some() {
+        &[Channel::Latitude, Channel::Longitude]
+    } else {
+        &[Channel::Distance]
+    };
+    let mut held: [Option<f64>; 8] = [None; 8];
+    let slot = |c: Channel| c as usize;
+    let mut samples = Vec::new();
+    let mut skipped = 0usize;
+    let mut t0: Option<f64> = None;
+    let mut absolute = false;
+    for rec in rdr.records() {
+        let rec = rec.map_err(|e| LogError::BadRow {
+            line: data_start + e.position().map(|p| p.line() as usize).unwrap_or(1),
+            message: e.to_string(),
+        })?;
+        let line = data_start + rec.position().map(|p| p.line() as usize).unwrap_or(1);
+        if rec.iter().all(str::is_empty) {
+            continue;
+        }
+        let mut updated = [false; 8];
+        for r in &map.cols {
+            let Some(c) = rec.get(r.index).filter(|c| !c.is_empty()) else {
+                continue;
+            };
+            let v = match r.scale {
+                Scale::Time(f) => {
+                    let (t, abs) = time_cell(c, f, line, &r.use_.column)?;
+                    let base = *t0.get_or_insert_with(|| {
+                        absolute = abs;
+                        t
+                    });
+                    t - base
+                }
+                Scale::Factor(f) => number(c, line, &r.use_.column)? * f,
+                Scale::Raw => number(c, line, &r.use_.column)?,
+            };
+            held[slot(r.channel)] = Some(v);
+            updated[slot(r.channel)] = true;
+        }
+        if !position_channels.iter().all(|c| updated[slot(*c)]) {
+            continue;
+        }
+        let Some(speed) = held[slot(Channel::Speed)] else {
+            skipped += 1;
+            continue;
+        };
+        let mut s = LogSample::new(line, speed);
+        s.time_s = held[slot(Channel::Time)];
+        s.lat_deg = held[slot(Channel::Latitude)];
+        s.lon_deg = held[slot(Channel::Longitude)];
+        s.distance_m = held[slot(Channel::Distance)];
+        s.current_a = held[slot(Channel::Current)];
+        s.power_w = held[slot(Channel::Power)];
+        s.consumption = held[slot(Channel::Consumption)];
+        samples.push(s);
+    }
+    if skipped > 0 {
+        notes.push(format!(
+            "{skipped} position updates skipped: no speed had been logged yet"
+        ));
+    }
+    Log {
+        name: name.into(),
+        format: LogFormat::Racechrono,
+        samples,
+        columns: map.uses(),
+        consumption_column: map.get(Channel::Consumption).map(|r| r.use_.column.clone()),
+        start_unix_s: if absolute { t0 } else { None },
+        skipped_rows: skipped,
+        notes,
+    }
+    .checked()
+}
