@@ -302,11 +302,46 @@ pub fn hybrid_optimal(
                 }
             }
         }
+        if feasible && end > 0.0 {
+            h_sched -= trim(s, dt, fc, c, end);
+        }
         follow_if_better(s, dt, fc, c, h_sched);
     }
     let schedule = &s.schedule;
     let flows = hybrid_run(e_m, dt, eta_d, eta_sc, fc, |i, _| schedule[i], trace);
     (flows, report)
+}
+
+/// Take the charge left over after the split (`excess`, J; at most one step's flow) off
+/// the one running step where lowering the power saves the most hydrogen, staying within
+/// the running range and on the same side of the demand. Returns the hydrogen saved, J.
+fn trim(s: &mut Scratch, dt: &[f64], fc: &FuelCell, c: f64, excess: f64) -> f64 {
+    let p_min = fc.hydrogen_hull().power_w[0];
+    let mut best: Option<(usize, f64, f64)> = None; // (step, new power, hydrogen saved)
+    for i in 0..s.d.len() {
+        let (p, d) = (s.schedule[i], s.d[i]);
+        if p <= 0.0 || dt[i] <= 0.0 {
+            continue;
+        }
+        // The store rate falls by c per watt while charging (p ≥ d), by 1 below.
+        let rate = if p >= d { c } else { 1.0 };
+        let q = p - excess / (rate * dt[i]);
+        let floor = if p >= d { p_min.max(d) } else { p_min };
+        if q < floor {
+            continue;
+        }
+        let saved = (fc.hydrogen_power_w(p) - fc.hydrogen_power_w(q)) * dt[i];
+        if best.is_none_or(|(_, _, b)| saved > b) {
+            best = Some((i, q, saved));
+        }
+    }
+    match best {
+        Some((i, q, saved)) if saved > 0.0 => {
+            s.schedule[i] = q;
+            saved
+        }
+        _ => 0.0,
+    }
 }
 
 /// The dual value at a price: the least Lagrangian cost of every step on the curve's

@@ -50,3 +50,41 @@ pub fn native_track(
     }
     Track::from_text("test", &s, &TrackOptions::default()).expect("test track")
 }
+
+/// A flat oval generated in the test: two straights and two semicircles of radius
+/// `radius_m`, `length_m` in all, turning left.
+pub fn flat_oval(length_m: usize, radius_m: f64) -> Track {
+    let arc = std::f64::consts::PI * radius_m;
+    let straight = (length_m as f64 - 2.0 * arc) / 2.0;
+    native_track(
+        length_m,
+        |_| 0.0,
+        move |x| {
+            let in_first = x >= straight && x < straight + arc;
+            let in_second = x >= 2.0 * straight + arc && x < 2.0 * straight + 2.0 * arc;
+            if in_first || in_second {
+                1.0 / radius_m
+            } else {
+                0.0
+            }
+        },
+    )
+}
+
+/// A hilly loop generated in the test: `length_m` long, one climb and descent of
+/// `height_m` (a cosine bump over the middle half of the lap), gentle curves.
+pub fn hilly_loop(length_m: usize, height_m: f64) -> Track {
+    let l = length_m as f64;
+    native_track(
+        length_m,
+        move |x| {
+            let u = (x - 0.25 * l) / (0.5 * l);
+            if (0.0..=1.0).contains(&u) {
+                0.5 * height_m * (1.0 - (2.0 * std::f64::consts::PI * u).cos())
+            } else {
+                0.0
+            }
+        },
+        move |x| 0.02 * (2.0 * std::f64::consts::PI * 3.0 * x / l).sin(),
+    )
+}
