@@ -1,23 +1,29 @@
-//! A global-optimum bound: dynamic programming over (position, speed) at the lap's
-//! resolution, with a finite set of controls — coast, motor currents in steps, and
-//! "brake to the stop" — using the simulator's own force model.
+//! A global-optimum bound (docs/model.md#dynamic-programming-bound): dynamic programming
+//! over (position, speed) at the lap's resolution, with a finite set of controls — coast,
+//! motor currents in steps, and "brake to the stop" — stepped by the simulator's own
+//! one-step physics (`Simulator::step_with`).
 //!
-//! The lap-time limit is handled by a multiplier λ on time: minimise `H + λ T` (H the
-//! objective, T the lap time) by backward induction, then bisect λ for the smallest
-//! value whose optimum meets the limit. For the **fuel-cell-active** configuration H is
-//! the hydrogen of each step (4.6), which separates per step, so the DP is exact on its
-//! grid. For the **parallel hybrid** the fuel-cell power depends on the whole lap, so the
-//! DP minimises motor input energy instead and the resulting strategy is passed through
-//! the energy manager: that bound is approximate, and says so.
+//! The lap-time limit is priced by a multiplier λ on time: the DP minimises `H + λ T`
+//! by backward induction, and for every λ ≥ 0 the value `V(λ) − λ·T_limit` is a lower
+//! bound on the least `H` of any strategy that meets the limit (weak duality); λ is
+//! bisected for the smallest multiplier whose optimum meets the limit, where that value
+//! is largest. For **fuel cell active** `H` is each step's hydrogen (4.6). For the
+//! **parallel hybrid** the fuel-cell power of a step depends on the whole lap through the
+//! store's end-charge rule, so the store's charge is priced too (μ, J of hydrogen per J):
+//! each step costs its hydrogen less μ times the charge it leaves, minimised over
+//! fuel-cell powers; for any μ ≥ 0 that is again a lower bound, and μ is set to the
+//! optimal energy manager's price on the DP's own strategy, which makes it tight.
 //!
 //! Discretisation: speeds on a grid of `speed_step_mps` with linear interpolation of the
 //! cost-to-go, currents in steps of `current_step_a`. [`solve_with_refinement`] solves
 //! again on a grid twice as fine in both and reports the change — the stated
 //! discretisation error. The DP's controls change every step, a superset of what the
 //! Adaptive Sections strategy can do, so (up to that error) no strategy of sections can
-//! use less hydrogen on this model.
+//! use less hydrogen on this model — unless the design regenerates or has mid-lap stops,
+//! which the DP's controls leave out: such a bound says it is not exact.
 
 use crate::error::{DesignError, Error};
+use crate::powertrain::optimal::StorePrice;
 use crate::powertrain::Configuration;
 use crate::sim::{LapResult, Resistances, Simulator, Step, StepControl, StepEnd};
 use crate::strategy::{Section, Strategy};
@@ -77,9 +83,14 @@ pub struct DpSolution {
 /// The bound on a design and track.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Bound {
-    /// `hydrogen` (fuel cell active, exact on the grid) or `motor_energy` (hybrid).
+    /// What the DP minimised per step: `hydrogen` (fuel cell active) or
+    /// `hydrogen_with_priced_store` (hybrid: hydrogen less the priced store charge).
     pub objective: &'static str,
-    /// Whether the hydrogen figure is approximate (hybrid).
+    /// Whether the figure is a true lower bound on every strategy the simulator accepts
+    /// (up to the discretisation error): false with regeneration or mid-lap stops, which
+    /// the DP's controls do not include.
+    pub exact: bool,
+    /// `!exact` (kept for readers of older reports).
     pub approximate: bool,
     /// The DP's own value of the objective at the optimum, J.
     pub dp_objective_j: f64,
@@ -87,13 +98,16 @@ pub struct Bound {
     pub dp_lap_time_s: f64,
     /// The multiplier found, J/s.
     pub lambda_j_per_s: f64,
+    /// The hybrid's store price at the bound, J of hydrogen per J of charge.
+    pub store_price: Option<f64>,
     /// The optimal controls as a strategy of sections (one per run of equal current).
     pub strategy: Strategy,
     /// That strategy re-simulated by the simulator (continuous speed).
     pub result: LapResult,
-    /// The bound on hydrogen per lap, J: the DP value for fuel cell active; for the
-    /// hybrid, the hydrogen of the re-simulated DP strategy through the energy manager.
+    /// The bound on hydrogen per lap, J: the largest dual value found, `V(λ, μ) − λ·T_limit`.
     pub hydrogen_j: f64,
+    /// The bound as a score: no strategy scores above it, km/m³.
+    pub km_per_m3: f64,
     /// The grid used.
     pub settings: BoundSettings,
 }
@@ -109,27 +123,21 @@ pub struct Gap {
     pub text: String,
 }
 
-/// The gap of a strategy's hydrogen (J) to a bound. Below an exact bound only the
-/// discretisation can put a strategy; below the hybrid's approximate bound a strategy
-/// can also go by cycling less energy through the supercapacitor, which the bound's
-/// motor-energy objective does not see.
+/// The gap of a strategy's hydrogen (J) to a bound, in words a student can act on.
+/// Below an exact bound only the discretisation can put a strategy; a bound that is not
+/// exact (regeneration or mid-lap stops, which the DP's controls leave out) says so.
 pub fn gap(hydrogen_j: f64, bound_hydrogen_j: f64, approximate: bool) -> Gap {
     let gap_pct = 100.0 * (hydrogen_j - bound_hydrogen_j) / bound_hydrogen_j;
-    let kind = if approximate {
-        "the approximate (hybrid) bound"
-    } else {
-        "the bound"
-    };
     let text = if gap_pct >= 0.0 {
-        format!("{gap_pct:.2} % more hydrogen than {kind}")
+        format!("{gap_pct:.2} % more hydrogen than the least any strategy could use")
     } else if approximate {
         format!(
-            "{:.2} % less hydrogen than {kind}: the bound minimises motor energy and leaves out the supercapacitor's losses, which this strategy keeps lower",
+            "{:.2} % less hydrogen than the bound, which leaves out regeneration or mid-lap stops on this design and so is not a true bound here",
             -gap_pct
         )
     } else {
         format!(
-            "{:.2} % less hydrogen than {kind}, within its discretisation",
+            "{:.2} % less hydrogen than the bound, within its discretisation",
             -gap_pct
         )
     };
@@ -140,16 +148,42 @@ pub fn gap(hydrogen_j: f64, bound_hydrogen_j: f64, approximate: bool) -> Gap {
     }
 }
 
+/// The bound in words for a student: "No strategy on this track can use less than X g
+/// of hydrogen per lap (Y km/m³)".
+pub fn bound_text(hydrogen_g: f64, km_per_m3: f64, exact: bool, error_pct: Option<f64>) -> String {
+    let within = error_pct
+        .map(|e| format!(", within {e:.2} % (the DP's grid)"))
+        .unwrap_or_default();
+    if exact {
+        format!(
+            "No strategy on this track can use less than {hydrogen_g:.3} g of hydrogen per lap ({km_per_m3:.1} km/m³ at best){within}."
+        )
+    } else {
+        format!(
+            "No strategy within the DP's controls can use less than {hydrogen_g:.3} g of hydrogen per lap ({km_per_m3:.1} km/m³); regeneration and mid-lap stops are outside them, so this is not a true bound for this design{within}."
+        )
+    }
+}
+
 /// The bound, and the same on a grid twice as fine.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RefinedBound {
+    /// Whether the bound holds for every strategy the simulator accepts (up to the
+    /// discretisation error).
+    pub exact: bool,
+    /// The bound on hydrogen per lap, J: the lower of the two grids' values.
+    pub hydrogen_j: f64,
+    /// The bound as a score, km/m³ (no strategy scores above it).
+    pub km_per_m3: f64,
+    /// Change of the hydrogen bound from coarse to fine, % of coarse: the stated
+    /// discretisation error.
+    pub discretisation_error_pct: f64,
+    /// The bound in words.
+    pub text: String,
     /// On the requested grid.
     pub coarse: Bound,
     /// On a grid with half the speed and current steps.
     pub fine: Bound,
-    /// Change of the hydrogen bound from coarse to fine, % of coarse: the stated
-    /// discretisation error.
-    pub discretisation_error_pct: f64,
 }
 
 fn validate(s: &BoundSettings) -> Result<(), Error> {
@@ -180,22 +214,77 @@ fn validate(s: &BoundSettings) -> Result<(), Error> {
     Ok(())
 }
 
-/// The step objective: hydrogen (fuel cell active) or motor energy (hybrid), J.
-#[inline]
-fn step_cost(sim: &Simulator, fc_active: bool, eta_d: f64, e_m: f64, dt: f64) -> f64 {
-    if e_m <= 0.0 {
-        return 0.0;
+/// What the DP minimises per step besides `λ·Δt`.
+#[derive(Debug, Clone)]
+pub enum Objective {
+    /// Fuel cell active: the step's hydrogen (4.6), exact — the fuel cell follows the
+    /// demand through its converter.
+    Hydrogen {
+        /// DC-DC efficiency.
+        eta_d: f64,
+        /// The fuel cell.
+        fc: crate::fuel_cell::FuelCell,
+    },
+    /// Parallel hybrid: the step's hydrogen less the price of the charge it leaves in the
+    /// store, minimised over fuel-cell powers (docs/model.md#bounds-that-hold). For any
+    /// price ≥ 0 the lap's sum is a lower bound on the hydrogen of any schedule that
+    /// ends at or above the starting charge.
+    Priced(StorePrice),
+}
+
+impl Objective {
+    /// The objective of the simulator's configuration; the hybrid's at price `mu`.
+    pub fn of(sim: &Simulator, mu: f64) -> Objective {
+        let pt = sim.powertrain();
+        match pt.configuration {
+            Configuration::FuelCellActive => Objective::Hydrogen {
+                eta_d: pt.dcdc_efficiency,
+                fc: sim.fuel_cell().clone(),
+            },
+            Configuration::ParallelHybrid => Objective::Priced(StorePrice::new(
+                sim.fuel_cell(),
+                pt.dcdc_efficiency,
+                pt.supercap_efficiency,
+                mu,
+            )),
+        }
     }
-    if fc_active {
-        let e_fc = e_m / eta_d;
-        e_fc / sim.fuel_cell().efficiency(e_fc / dt)
-    } else {
-        e_m
+
+    /// The step's cost for motor energy `e_m` (J) over `dt` (s), J.
+    #[inline]
+    fn step_j(&self, e_m: f64, dt: f64) -> f64 {
+        match self {
+            Objective::Hydrogen { eta_d, fc } => {
+                if e_m <= 0.0 {
+                    return 0.0;
+                }
+                let e_fc = e_m / eta_d;
+                e_fc / fc.efficiency(e_fc / dt)
+            }
+            Objective::Priced(p) => p.step_cost_j(e_m, dt),
+        }
     }
 }
 
-/// Solve the DP for one multiplier λ (J/s).
+/// The price at which the hybrid's fuel cell starts to serve demand (1/η at its best
+/// efficiency): where the bound's search for the store price starts.
+fn initial_price(sim: &Simulator) -> f64 {
+    sim.fuel_cell().hydrogen_hull().min_ratio()
+}
+
+/// Solve the DP for one multiplier λ (J/s), the hybrid's steps priced at the price where
+/// its fuel cell starts to serve demand.
 pub fn solve_fixed(sim: &Simulator, s: &BoundSettings, lambda: f64) -> DpSolution {
+    solve_priced(sim, s, lambda, &Objective::of(sim, initial_price(sim)))
+}
+
+/// Solve the DP for one multiplier λ (J/s) and one step objective.
+pub fn solve_priced(
+    sim: &Simulator,
+    s: &BoundSettings,
+    lambda: f64,
+    objective: &Objective,
+) -> DpSolution {
     let track = sim.track();
     let n = track.steps();
     let ds = track.step_m;
@@ -209,8 +298,6 @@ pub fn solve_fixed(sim: &Simulator, s: &BoundSettings, lambda: f64) -> DpSolutio
         currents.push(c);
         c += s.current_step_a;
     }
-    let fc_active = sim.powertrain().configuration == Configuration::FuelCellActive;
-    let eta_d = sim.powertrain().dcdc_efficiency;
     let m_coast = sim.coast_mass_kg();
     let lap = track.length_m;
     const INF: f64 = f64::INFINITY;
@@ -263,8 +350,11 @@ pub fn solve_fixed(sim: &Simulator, s: &BoundSettings, lambda: f64) -> DpSolutio
         if v > 0.0 {
             let worst_ahead = static_ahead[i] + sim.aero_n(v) + cmap.drag_n(v, kappa_ahead[i]);
             if m_coast * v * v / (2.0 * remaining) - worst_ahead >= 0.0 {
-                best = lambda * 2.0 * remaining / v;
-                choice = Some((Control::Brake, 0.0, 2.0 * remaining / v, 0.0));
+                // Braking draws no motor energy; the hybrid may still charge meanwhile.
+                let t_brake = 2.0 * remaining / v;
+                let h = objective.step_j(0.0, t_brake);
+                best = h + lambda * t_brake;
+                choice = Some((Control::Brake, 0.0, t_brake, h));
             }
         }
         let vv = v * v;
@@ -278,7 +368,7 @@ pub fn solve_fixed(sim: &Simulator, s: &BoundSettings, lambda: f64) -> DpSolutio
             if v1 > v_max {
                 continue;
             }
-            let h = step_cost(sim, fc_active, eta_d, e_m, dt);
+            let h = objective.step_j(e_m, dt);
             let cost = h + lambda * dt + interp(ahead, v1);
             if cost < best {
                 best = cost;
@@ -306,6 +396,7 @@ pub fn solve_fixed(sim: &Simulator, s: &BoundSettings, lambda: f64) -> DpSolutio
             break;
         };
         if ctl == Control::Brake {
+            objective += h;
             time += dt;
             controls.extend(std::iter::repeat_n(Control::Brake, n - i));
             complete = true;
@@ -357,20 +448,39 @@ pub fn controls_to_strategy(controls: &[Control], step_m: f64) -> Strategy {
     Strategy { sections }
 }
 
-/// The bound: bisect λ for the smallest multiplier whose optimum meets the lap-time
-/// limit, then re-simulate its strategy.
-pub fn solve(sim: &mut Simulator, s: &BoundSettings) -> Result<Bound, Error> {
-    validate(s)?;
-    let limit = sim.lap_time_limit_s();
-    let mut lo = 0.0f64;
-    let mut hi = 50.0f64;
-    // Grow hi until its optimum meets the limit.
-    let mut best = solve_fixed(sim, s, hi);
+/// One λ search at a fixed step objective: the DP solution for the smallest multiplier
+/// whose optimum meets the limit, the best dual value `V(λ) − λ·limit` over the
+/// multipliers tried (each one a lower bound, weak duality), and the final bracket.
+fn bisect_lambda(
+    sim: &Simulator,
+    s: &BoundSettings,
+    objective: &Objective,
+    limit: f64,
+    around: Option<f64>,
+) -> Result<(DpSolution, f64, f64), Error> {
+    let mut dual = f64::NEG_INFINITY;
+    let mut run = |lambda: f64| {
+        let sol = solve_priced(sim, s, lambda, objective);
+        if sol.value_j.is_finite() {
+            dual = dual.max(sol.value_j - lambda * limit);
+        }
+        sol
+    };
+    // A λ of 0 may already meet the limit (a generous limit).
+    let zero = run(0.0);
+    if zero.complete && zero.lap_time_s <= limit {
+        return Ok((zero, dual, 0.0));
+    }
+    let (mut lo, mut hi) = match around {
+        Some(l) if l > 0.0 => (l / 1.25, l * 1.25),
+        _ => (0.0, 50.0),
+    };
+    let mut best = run(hi);
     let mut grow = 0;
-    while best.lap_time_s > limit && grow < 12 {
+    while best.lap_time_s > limit && grow < 16 {
         lo = hi;
         hi *= 2.0;
-        best = solve_fixed(sim, s, hi);
+        best = run(hi);
         grow += 1;
     }
     if best.lap_time_s > limit {
@@ -383,45 +493,100 @@ pub fn solve(sim: &mut Simulator, s: &BoundSettings) -> Result<Bound, Error> {
         }
         .into());
     }
-    // A λ of 0 may already meet the limit (a generous limit).
-    let zero = solve_fixed(sim, s, 0.0);
-    if zero.complete && zero.lap_time_s <= limit {
-        best = zero;
-        hi = 0.0;
+    if lo > 0.0 {
+        let low = run(lo);
+        if low.lap_time_s <= limit {
+            // The warm bracket was too high: widen it downwards.
+            hi = lo;
+            best = low;
+            lo = 0.0;
+        }
     }
-    if hi > 0.0 {
-        for _ in 0..s.bisection_iterations {
-            let mid = 0.5 * (lo + hi);
-            let sol = solve_fixed(sim, s, mid);
-            if sol.lap_time_s <= limit {
-                hi = mid;
-                best = sol;
-                if limit - best.lap_time_s < 0.05 {
-                    break; // within 0.05 s of the limit: close enough
-                }
-            } else {
-                lo = mid;
+    for _ in 0..s.bisection_iterations {
+        let mid = 0.5 * (lo + hi);
+        let sol = run(mid);
+        if sol.lap_time_s <= limit {
+            hi = mid;
+            best = sol;
+            if limit - best.lap_time_s < 0.05 {
+                break; // within 0.05 s of the limit: close enough
+            }
+        } else {
+            lo = mid;
+        }
+    }
+    Ok((best, dual, hi))
+}
+
+/// The bound (docs/model.md#bounds-that-hold): the largest dual value found over the
+/// time multiplier λ and, for the hybrid, the store price μ; then the DP's strategy
+/// re-simulated.
+///
+/// For fuel cell active the step objective is the step's hydrogen. For the hybrid each
+/// step's hydrogen is priced against the charge it leaves in the store and minimised
+/// over fuel-cell powers; the price starts where the fuel cell starts to serve demand and
+/// is then set, a few rounds, to the optimal energy manager's price on the demand of the
+/// DP's own strategy (any price gives a valid bound; these make it tight).
+pub fn solve(sim: &mut Simulator, s: &BoundSettings) -> Result<Bound, Error> {
+    validate(s)?;
+    let limit = sim.lap_time_limit_s();
+    let pt = sim.powertrain().clone();
+    let fc_active = pt.configuration == Configuration::FuelCellActive;
+    let mut mu = initial_price(sim);
+    let (mut best, mut dual, mut lambda) =
+        bisect_lambda(sim, s, &Objective::of(sim, mu), limit, None)?;
+    let mut best_mu = mu;
+    if !fc_active {
+        let mut scratch = crate::powertrain::optimal::Scratch::default();
+        for _ in 0..3 {
+            let strategy = controls_to_strategy(&best.controls, sim.track().step_m);
+            let (_, steps) = sim.simulate_recorded(&strategy);
+            let e_m: Vec<f64> = steps.iter().map(|r| r.step.motor_energy_j).collect();
+            let dt: Vec<f64> = steps.iter().map(|r| r.step.dt_s).collect();
+            let (_, report) = crate::powertrain::hybrid_optimal(
+                &e_m,
+                &dt,
+                pt.dcdc_efficiency,
+                pt.supercap_efficiency,
+                sim.fuel_cell(),
+                0.0,
+                &mut scratch,
+                None,
+            );
+            if (report.price - mu).abs() <= 1e-3 * mu {
+                break;
+            }
+            mu = report.price;
+            let (sol, d, l) = bisect_lambda(sim, s, &Objective::of(sim, mu), limit, Some(lambda))?;
+            if d > dual {
+                (best, dual, lambda, best_mu) = (sol, d, l, mu);
             }
         }
     }
     let strategy = controls_to_strategy(&best.controls, sim.track().step_m);
     let result = sim.simulate(&strategy, true);
-    let fc_active = sim.powertrain().configuration == Configuration::FuelCellActive;
+    // A true lower bound needs every strategy the simulator accepts inside the DP's
+    // controls: regeneration and mid-lap stops are not (yet) among them.
+    let exact = !pt.regeneration && sim.stops_m().len() <= 1;
+    let hydrogen_j = dual.max(0.0);
+    let km_per_m3 = sim
+        .hydrogen_settings()
+        .scores(sim.track().length_m, hydrogen_j)
+        .km_per_m3;
     Ok(Bound {
         objective: if fc_active {
             "hydrogen"
         } else {
-            "motor_energy"
+            "hydrogen_with_priced_store"
         },
-        approximate: !fc_active,
+        exact,
+        approximate: !exact,
         dp_objective_j: best.objective_j,
         dp_lap_time_s: best.lap_time_s,
         lambda_j_per_s: best.lambda_j_per_s,
-        hydrogen_j: if fc_active {
-            best.objective_j
-        } else {
-            result.energy_j.hydrogen
-        },
+        store_price: (!fc_active).then_some(best_mu),
+        hydrogen_j,
+        km_per_m3,
         strategy,
         result,
         settings: *s,
@@ -441,10 +606,21 @@ pub fn solve_with_refinement(
     };
     let fine = solve(sim, &fine_s)?;
     let err = 100.0 * (coarse.hydrogen_j - fine.hydrogen_j).abs() / fine.hydrogen_j.max(1e-9);
+    let lower = if coarse.hydrogen_j <= fine.hydrogen_j {
+        &coarse
+    } else {
+        &fine
+    };
+    let (hydrogen_j, km_per_m3, exact) = (lower.hydrogen_j, lower.km_per_m3, coarse.exact);
+    let grams = sim.hydrogen_settings().mass_kg(hydrogen_j) * 1e3;
     Ok(RefinedBound {
+        exact,
+        hydrogen_j,
+        km_per_m3,
+        discretisation_error_pct: err,
+        text: bound_text(grams, km_per_m3, exact, Some(err)),
         coarse,
         fine,
-        discretisation_error_pct: err,
     })
 }
 

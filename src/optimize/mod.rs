@@ -1,5 +1,5 @@
 //! The optimiser: a mixed-integer genetic algorithm over the Adaptive Sections strategy
-//! (MODEL.md §10–§11, the seed's 4.8) and, optionally, the powertrain choices (overall
+//! (docs/model.md#genetic-algorithm, the seed's 4.8) and, optionally, the powertrain choices (overall
 //! gear ratio, motor from the catalogue); and in [`bound`] a dynamic-programming solver
 //! that gives the least hydrogen any strategy could reach on its discretisation.
 //!

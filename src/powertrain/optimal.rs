@@ -110,6 +110,48 @@ impl Thresholds {
     }
 }
 
+/// A price on the store's charge, for pricing one step of motor demand on its own: the
+/// least over fuel-cell powers (off, or on the hull of the running range) of hydrogen
+/// minus the price times the charge gained. Summed over a lap's steps it is a lower
+/// bound on the hydrogen of any schedule that keeps the charge, for any price ≥ 0 (weak
+/// duality); the DP bound prices its steps with it.
+#[derive(Debug, Clone)]
+pub struct StorePrice {
+    th: Thresholds,
+    hull: HydrogenHull,
+    eta_d: f64,
+}
+
+impl StorePrice {
+    /// The price `mu` (J of hydrogen per J of charge) for a fuel cell behind DC-DC
+    /// converters of efficiency `eta_d` and a store of charge efficiency `eta_sc`.
+    pub fn new(fc: &FuelCell, eta_d: f64, eta_sc: f64, mu: f64) -> StorePrice {
+        let hull = fc.hydrogen_hull().clone();
+        let th = Thresholds::at(&hull, mu.max(0.0), eta_sc * eta_d * eta_d);
+        StorePrice { th, hull, eta_d }
+    }
+
+    /// The price, J/J.
+    pub fn mu(&self) -> f64 {
+        self.th.mu
+    }
+
+    /// The priced cost of a step of motor energy `e_m` (J) over `dt` (s), J.
+    #[inline]
+    pub fn step_cost_j(&self, e_m: f64, dt: f64) -> f64 {
+        if dt <= 0.0 {
+            return 0.0;
+        }
+        let d = e_m / (self.eta_d * dt);
+        let hull_d = if d > self.th.lo.0 && d < self.th.hi.0 {
+            self.hull.at(d)
+        } else {
+            0.0
+        };
+        self.th.dual_rate(d, hull_d) * dt
+    }
+}
+
 /// Reusable buffers of the manager (one lap's steps), so a lap allocates nothing once
 /// warm, and its options.
 #[derive(Debug, Clone, Default)]

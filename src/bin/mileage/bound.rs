@@ -40,8 +40,8 @@ pub fn run(a: Args) -> Result<(), String> {
             b.settings.speed_step_mps,
             b.settings.current_step_a,
             b.hydrogen_j,
-            if b.approximate { " (approximate: hybrid)" } else { "" },
-            b.result.km_per_m3,
+            if b.exact { "" } else { " (not exact: regeneration or mid-lap stops)" },
+            b.km_per_m3,
             b.result.lap_time_s,
             b.lambda_j_per_s,
             b.strategy.sections.len()
@@ -51,5 +51,6 @@ pub fn run(a: Args) -> Result<(), String> {
         "discretisation error (change on the finer grid): {:.3} %",
         r.discretisation_error_pct
     );
+    println!("{}", r.text);
     Ok(())
 }

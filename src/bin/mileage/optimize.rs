@@ -116,9 +116,11 @@ pub fn run(a: Args) -> Result<(), String> {
             "result": best.result,
             "bound": bound.as_ref().map(|b| serde_json::json!({
                 "hydrogen_j": b.hydrogen_j,
-                "km_per_m3": b.result.km_per_m3,
+                "km_per_m3": b.km_per_m3,
+                "exact": b.exact,
                 "approximate": b.approximate,
                 "objective": b.objective,
+                "dp_strategy_km_per_m3": b.result.km_per_m3,
                 "lap_time_s": b.result.lap_time_s,
                 "speed_step_mps": b.settings.speed_step_mps,
                 "current_step_a": b.settings.current_step_a,
@@ -139,15 +141,10 @@ pub fn run(a: Args) -> Result<(), String> {
     );
     println!("best: gear {:.2}:1, motor {}", best.gear_ratio, best.motor);
     if let (Some(b), Some(g)) = (&bound, &gap) {
+        let grams = d.environment.hydrogen.mass_kg(b.hydrogen_j) * 1e3;
         println!(
-            "bound: {:.1} km/m³ ({:.0} J hydrogen{}); the GA's best uses {}",
-            b.result.km_per_m3,
-            b.hydrogen_j,
-            if b.approximate {
-                ", approximate for the hybrid"
-            } else {
-                ""
-            },
+            "bound: {} The GA's best uses {}.",
+            bound::bound_text(grams, b.km_per_m3, b.exact, None),
             g.text
         );
     }
