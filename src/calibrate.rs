@@ -374,6 +374,10 @@ pub struct CoastSegment {
     pub logged_end_kmh: f64,
     /// Root-mean-square speed residual over the segment, km/h.
     pub rms_kmh: f64,
+    /// The segment's samples as fitted, for a chart: `[position m along the lap (0 at the
+    /// lap line), logged speed km/h, the fitted model's speed km/h]`. Not serialised.
+    #[serde(skip)]
+    pub points: Vec<[f64; 3]>,
 }
 
 /// 95 % intervals of the fitted values.
@@ -847,8 +851,21 @@ pub fn calibrate(
             } else {
                 s.s.len() - 1
             };
-            let ss: f64 = r0[k..k + m].iter().map(|r| r * r).sum();
+            let res = &r0[k..k + m];
+            let ss: f64 = res.iter().map(|r| r * r).sum();
             k += m;
+            // Model speed = logged + residual; without fitted start speeds the first sample
+            // is the model's start and has no residual.
+            let skip = s.s.len() - m;
+            let points: Vec<[f64; 3]> =
+                s.s.iter()
+                    .zip(&s.v)
+                    .enumerate()
+                    .map(|(i, (&x, &v))| {
+                        let model = if i < skip { v } else { v + res[i - skip] };
+                        [x.rem_euclid(track.length_m), v * 3.6, model * 3.6]
+                    })
+                    .collect();
             let v0 = if opts.fit_start_speeds {
                 x[j0 + j]
             } else {
@@ -864,6 +881,7 @@ pub fn calibrate(
                 model_start_kmh: v0 * 3.6,
                 logged_end_kmh: s.v[s.v.len() - 1] * 3.6,
                 rms_kmh: (ss / m.max(1) as f64).sqrt() * 3.6,
+                points,
             }
         })
         .collect();

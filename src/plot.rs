@@ -603,6 +603,24 @@ pub fn traces<DB: DrawingBackend>(
     x: &str,
     overlay: Option<&dyn Columns>,
 ) -> PlotResult {
+    traces_with_log(root, lap, x, overlay, None).map(|_| ())
+}
+
+/// Colour of the logged speed on the traces.
+pub const LOGGED_COLOUR: RGBColor = PALETTE[3];
+
+/// [`traces`] with a logged speed (km/h, one value per node of `lap`, NaN where the log
+/// has none) drawn with the simulated speed: a legend "simulated" / "logged" and the
+/// difference between the two shaded. Returns the names of the speed panel's series, as
+/// drawn (`["simulated"]`, or `["simulated", "logged"]`).
+pub fn traces_with_log<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    lap: &dyn Columns,
+    x: &str,
+    overlay: Option<&dyn Columns>,
+    logged_kmh: Option<&[f64]>,
+) -> Result<Vec<&'static str>, String> {
+    let mut drawn = vec!["simulated"];
     root.fill(&WHITE).map_err(e)?;
     let panels: [(&str, &[(&str, RGBColor)]); 3] = [
         ("speed, km/h", &[("speed_kmh", PALETTE[0])]),
@@ -630,7 +648,17 @@ pub fn traces<DB: DrawingBackend>(
             .iter()
             .filter_map(|(n, _)| overlay.and_then(|o| o.get(n)))
             .collect();
-        let (y0, y1) = range(ys.iter().chain(&os).flat_map(|c| c.iter().copied()), false);
+        let logged = logged_kmh.filter(|l| k == 0 && l.iter().any(|v| v.is_finite()));
+        let (y0, y1) = range(
+            ys.iter().chain(&os).flat_map(|c| c.iter().copied()).chain(
+                logged
+                    .into_iter()
+                    .flatten()
+                    .copied()
+                    .filter(|v| v.is_finite()),
+            ),
+            false,
+        );
         let mut chart = ChartBuilder::on(area)
             .margin_left(6)
             .margin_right(TRACE_RIGHT_PX)
@@ -654,13 +682,74 @@ pub fn traces<DB: DrawingBackend>(
             mesh.x_label_formatter(&|_| String::new());
         }
         mesh.draw().map_err(e)?;
-        for ((_, colour), y) in lines.iter().zip(&ys) {
+        if let (Some(logged), Some(sim)) = (logged, ys.first()) {
+            // The difference shaded: one polygon per covered run, along the logged speed
+            // and back along the simulated one.
+            let mut runs: Vec<Vec<usize>> = Vec::new();
+            let mut run: Vec<usize> = Vec::new();
+            for i in 0..xs.len().min(sim.len()).min(logged.len()) {
+                if logged[i].is_finite() && sim[i].is_finite() {
+                    run.push(i);
+                } else if !run.is_empty() {
+                    runs.push(std::mem::take(&mut run));
+                }
+            }
+            if !run.is_empty() {
+                runs.push(run);
+            }
             chart
+                .draw_series(runs.iter().filter(|r| r.len() > 1).map(|r| {
+                    let mut pts: Vec<(f64, f64)> = r.iter().map(|&i| (xs[i], logged[i])).collect();
+                    pts.extend(r.iter().rev().map(|&i| (xs[i], sim[i])));
+                    Polygon::new(pts, LOGGED_COLOUR.mix(0.22).filled())
+                }))
+                .map_err(e)?;
+        }
+        for ((_, colour), y) in lines.iter().zip(&ys) {
+            let series = chart
                 .draw_series(LineSeries::new(
                     xs.iter().copied().zip(y.iter().copied()),
                     colour.stroke_width(1),
                 ))
                 .map_err(e)?;
+            if logged.is_some() {
+                let c = *colour;
+                series.label("simulated").legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
+                });
+            }
+        }
+        if let Some(logged) = logged {
+            // Split at uncovered nodes so no line is drawn across a gap in the log.
+            let mut segs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+            for (&xv, &v) in xs.iter().zip(logged) {
+                if v.is_finite() {
+                    if let Some(s) = segs.last_mut() {
+                        s.push((xv, v));
+                    }
+                } else if segs.last().is_some_and(|s| !s.is_empty()) {
+                    segs.push(Vec::new());
+                }
+            }
+            for (j, seg) in segs.into_iter().filter(|s| !s.is_empty()).enumerate() {
+                let series = chart
+                    .draw_series(LineSeries::new(seg, LOGGED_COLOUR.stroke_width(1)))
+                    .map_err(e)?;
+                if j == 0 {
+                    series.label("logged").legend(|(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 16, y)], LOGGED_COLOUR.stroke_width(2))
+                    });
+                }
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .label_font((FONT, 10))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(e)?;
+            drawn.push("logged");
         }
         if let Some(ox) = ox {
             for ((_, colour), y) in lines.iter().zip(&os) {
@@ -674,10 +763,10 @@ pub fn traces<DB: DrawingBackend>(
                     .map_err(e)?;
             }
         }
-        let text = if k == 0 && ox.is_some() {
-            format!("{label} (dashed: the optimiser's best so far)")
-        } else {
-            label.to_string()
+        let text = match (k == 0 && ox.is_some(), logged.is_some()) {
+            (true, _) => format!("{label} (dashed: the optimiser's best so far)"),
+            (false, true) => format!("{label} (shaded: logged − simulated)"),
+            (false, false) => label.to_string(),
         };
         area.draw(&Text::new(
             text,
@@ -686,7 +775,7 @@ pub fn traces<DB: DrawingBackend>(
         ))
         .map_err(e)?;
     }
-    Ok(())
+    Ok(drawn)
 }
 
 /// Draw on an SVG document `width × height` and return it.
@@ -717,4 +806,104 @@ pub fn sankey_svg(
     height: u32,
 ) -> Result<String, String> {
     svg(width, height, |root| sankey(root, title, links))
+}
+
+/// The traces (see [`traces_with_log`]) as an SVG document.
+pub fn traces_svg(
+    lap: &dyn Columns,
+    x: &str,
+    overlay: Option<&dyn Columns>,
+    logged_kmh: Option<&[f64]>,
+    width: u32,
+    height: u32,
+) -> Result<String, String> {
+    svg(width, height, |root| {
+        traces_with_log(root, lap, x, overlay, logged_kmh).map(|_| ())
+    })
+}
+
+/// The coast-down fit: each coasting sample's logged speed (dots) and the fitted model's
+/// speed along each segment (a line), against the position along the lap, with the fitted
+/// values in the caption.
+pub fn coast_fit<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    cal: &crate::calibrate::Calibration,
+) -> PlotResult {
+    root.fill(&WHITE).map_err(e)?;
+    let pts = || cal.segments.iter().flat_map(|s| s.points.iter());
+    if pts().next().is_none() {
+        return message(root, "no coasting samples to draw");
+    }
+    let (x0, x1) = range(pts().map(|p| p[0]), false);
+    let (y0, y1) = range(pts().flat_map(|p| [p[1], p[2]]), false);
+    let mut chart = ChartBuilder::on(root)
+        .caption(
+            format!(
+                "Coast-down fit: C_rr {:.5}, C_D·A {:.4} m², rms {:.2} km/h",
+                cal.rolling_resistance, cal.cda_m2, cal.residual_rms_kmh
+            ),
+            (FONT, 12),
+        )
+        .margin(6)
+        .x_label_area_size(30)
+        .y_label_area_size(44)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("distance along the lap, m")
+        .y_desc("speed, km/h")
+        .label_style((FONT, 10))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()
+        .map_err(e)?;
+    chart
+        .draw_series(pts().map(|p| Circle::new((p[0], p[1]), 2, LOGGED_COLOUR.mix(0.7).filled())))
+        .map_err(e)?
+        .label("logged (coasting)")
+        .legend(|(x, y)| Circle::new((x + 8, y), 3, LOGGED_COLOUR.filled()));
+    for (j, s) in cal.segments.iter().enumerate() {
+        // A segment that crosses the lap line is drawn in two pieces.
+        let mut pieces: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for p in &s.points {
+            if pieces
+                .last()
+                .and_then(|v| v.last())
+                .is_some_and(|q| p[0] < q.0)
+            {
+                pieces.push(Vec::new());
+            }
+            if let Some(v) = pieces.last_mut() {
+                v.push((p[0], p[2]));
+            }
+        }
+        for (k, piece) in pieces.into_iter().enumerate() {
+            let series = chart
+                .draw_series(LineSeries::new(piece, PALETTE[0].stroke_width(2)))
+                .map_err(e)?;
+            if j == 0 && k == 0 {
+                series.label("model, fitted").legend(|(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], PALETTE[0].stroke_width(2))
+                });
+            }
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(200, 200, 200))
+        .label_font((FONT, 10))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}
+
+/// The coast-down fit (see [`coast_fit`]) as an SVG document.
+pub fn coast_fit_svg(
+    cal: &crate::calibrate::Calibration,
+    width: u32,
+    height: u32,
+) -> Result<String, String> {
+    svg(width, height, |root| coast_fit(root, cal))
 }

@@ -10,9 +10,14 @@
 //!
 //! Every edit either succeeds or returns the core's error and leaves the studio as it was.
 
+use crate::calibrate::{self, Calibration, CalibrationError, CalibrationOptions};
 use crate::design::{Component, Design, Migration};
 use crate::error::{DesignError, Error};
 use crate::fields::{self, FieldView};
+use crate::log::{
+    self as logs, GeoFrame, Log, LogError, LogSummary, MatchOptions, MatchReport, MatchedLog,
+    Overlay, OverlayOptions,
+};
 use crate::motor::EfficiencyMap;
 use crate::optimize::bound::{self, BoundSettings, Gap};
 use crate::optimize::Best;
@@ -571,6 +576,16 @@ pub struct Studio {
     overlay: Option<BTreeMap<String, Vec<f64>>>,
     efficiency: Option<EfficiencyMap>,
     notes: Vec<String>,
+    log: Option<LoadedLog>,
+}
+
+/// A logged lap held by the studio: the parsed log and its match onto the current track
+/// (or why it does not match it), and the last coast-down fit on it.
+#[derive(Debug, Clone)]
+struct LoadedLog {
+    log: Log,
+    matched: Result<MatchedLog, LogError>,
+    calibration: Option<Calibration>,
 }
 
 /// What the page saves between visits (its browser storage): the design file and the
@@ -618,6 +633,7 @@ impl Studio {
             overlay: None,
             efficiency: None,
             notes: Vec::new(),
+            log: None,
         })
     }
 
@@ -709,6 +725,7 @@ impl Studio {
         if sim.check_strategy(&design.strategy).is_err() {
             design.strategy = Strategy::starter(track.length_m);
         }
+        let track_changed = source != self.source;
         self.design = design;
         self.track = track;
         self.source = source;
@@ -716,6 +733,13 @@ impl Studio {
         self.last = None;
         self.drag = None;
         self.efficiency = None;
+        // A loaded log stays through any change; it is matched again only when the track
+        // changed, and a fit made for another design no longer describes this one.
+        if track_changed {
+            self.rematch_log();
+        } else if let Some(l) = self.log.as_mut() {
+            l.calibration = None;
+        }
         Ok(())
     }
 
@@ -1268,8 +1292,14 @@ impl Studio {
                 .and_then(|i| row.get(i).copied())
                 .unwrap_or(f64::NAN)
         };
+        // With a logged lap: its speed at the same place, when the log covers it.
+        let logged = self
+            .log_overlay()
+            .and_then(|o| o.speed_kmh.get(index).copied())
+            .filter(|v| v.is_finite())
+            .map_or(String::new(), |l| format!(" (logged {l:.1} km/h)"));
         Ok(format!(
-            "{:.0} m, {:.1} s: {:.1} km/h, motor {:.0} W at {:.1} A, {:.0} rpm, {:.2} N·m, η {:.1} %, fuel cell {:.0} W, supercap {:.0} J",
+            "{:.0} m, {:.1} s: {:.1} km/h{logged}, motor {:.0} W at {:.1} A, {:.0} rpm, {:.2} N·m, η {:.1} %, fuel cell {:.0} W, supercap {:.0} J",
             v("position_m"),
             v("time_s"),
             v("speed_kmh"),
@@ -1281,6 +1311,26 @@ impl Studio {
             v("fuel_cell_power_w"),
             v("supercap_energy_j"),
         ))
+    }
+
+    /// The last lap's traces against `x_column` as an SVG document, with the optimiser's
+    /// overlay dashed and the logged speed (when a log is matched) drawn with the simulated
+    /// one (see [`crate::plot::traces_with_log`]).
+    pub fn traces_svg(&self, x_column: &str, width: u32, height: u32) -> Result<String, String> {
+        let t = self.trace().map_err(|e| e.to_string())?;
+        let overlay = self
+            .overlay
+            .as_ref()
+            .map(|o| o as &dyn crate::plot::Columns);
+        let logged = self.log_overlay();
+        crate::plot::traces_svg(
+            t,
+            x_column,
+            overlay,
+            logged.as_ref().map(|o| o.speed_kmh.as_slice()),
+            width.clamp(100, 4000),
+            height.clamp(100, 4000),
+        )
     }
 
     /// The last lap's results as rows of text with units.
@@ -1417,6 +1467,7 @@ impl Default for Studio {
             overlay: None,
             efficiency: None,
             notes: Vec::new(),
+            log: None,
         }
     }
 }
@@ -1427,4 +1478,430 @@ fn unknown_component(key: &str) -> Error {
         message: "not a catalogue component; expected `motor` or `fuel_cell`".into(),
     }
     .into()
+}
+
+/// Window over which the simulated and logged speeds are compared to find where they
+/// differ most, m.
+pub const DIFFERENCE_WINDOW_M: f64 = 50.0;
+
+/// How a logged lap compares with the simulated one on the simulated lap's nodes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpeedDifference {
+    /// The logged lap compared.
+    pub lap: usize,
+    /// Nodes where both speeds are known.
+    pub covered: usize,
+    /// Nodes of the simulated lap.
+    pub nodes: usize,
+    /// Root-mean-square of logged − simulated speed over the covered nodes, km/h.
+    pub rms_kmh: f64,
+    /// Mean of logged − simulated speed over the covered nodes, km/h (positive: the car
+    /// was faster than the model).
+    pub mean_kmh: f64,
+    /// The stretch of [`DIFFERENCE_WINDOW_M`] where the mean |logged − simulated| is
+    /// largest: its start, m.
+    pub worst_start_m: f64,
+    /// Its end, m.
+    pub worst_end_m: f64,
+    /// Its first node.
+    pub worst_start_node: usize,
+    /// Its last node.
+    pub worst_end_node: usize,
+    /// Mean logged − simulated over that stretch, km/h.
+    pub worst_mean_kmh: f64,
+    /// The stretch in words for the map (`logged +3.2 km/h over 410–460 m`).
+    pub label: String,
+}
+
+/// Compare a logged speed with a simulated one on the same positions (NaN where the log
+/// has no value): the overall RMS and mean difference, and the window of
+/// [`DIFFERENCE_WINDOW_M`] where the mean |difference| is largest (a window counts only
+/// when at least 80 % of its nodes are covered). `None` when nothing is covered.
+pub fn speed_difference(
+    lap: usize,
+    positions_m: &[f64],
+    simulated_kmh: &[f64],
+    logged_kmh: &[f64],
+) -> Option<SpeedDifference> {
+    let n = positions_m
+        .len()
+        .min(simulated_kmh.len())
+        .min(logged_kmh.len());
+    let d: Vec<f64> = (0..n).map(|i| logged_kmh[i] - simulated_kmh[i]).collect();
+    let ok = |v: &f64| v.is_finite();
+    let covered = d.iter().filter(|v| ok(v)).count();
+    if covered == 0 {
+        return None;
+    }
+    let sum: f64 = d.iter().filter(|v| ok(v)).sum();
+    let ss: f64 = d.iter().filter(|v| ok(v)).map(|v| v * v).sum();
+    // Sliding window [a, b] over positions: prefix sums of |d|, d and coverage.
+    let mut abs_prefix = vec![0.0; n + 1];
+    let mut d_prefix = vec![0.0; n + 1];
+    let mut count_prefix = vec![0usize; n + 1];
+    for i in 0..n {
+        let (a, v, c) = if d[i].is_finite() {
+            (d[i].abs(), d[i], 1)
+        } else {
+            (0.0, 0.0, 0)
+        };
+        abs_prefix[i + 1] = abs_prefix[i] + a;
+        d_prefix[i + 1] = d_prefix[i] + v;
+        count_prefix[i + 1] = count_prefix[i] + c;
+    }
+    let mut best: Option<(f64, usize, usize)> = None;
+    let mut b = 0;
+    // Only whole windows (the last ones would be cut short by the end of the lap), unless
+    // the lap is shorter than one.
+    let full = positions_m[n - 1] - positions_m[0] >= DIFFERENCE_WINDOW_M;
+    for a in 0..n {
+        if full && positions_m[a] + DIFFERENCE_WINDOW_M > positions_m[n - 1] {
+            break;
+        }
+        if b < a {
+            b = a;
+        }
+        while b + 1 < n && positions_m[b + 1] - positions_m[a] <= DIFFERENCE_WINDOW_M {
+            b += 1;
+        }
+        let nodes = b - a + 1;
+        let c = count_prefix[b + 1] - count_prefix[a];
+        if c == 0 || (c as f64) < 0.8 * nodes as f64 {
+            continue;
+        }
+        let mean_abs = (abs_prefix[b + 1] - abs_prefix[a]) / c as f64;
+        if best.is_none_or(|(m, _, _)| mean_abs > m) {
+            best = Some((mean_abs, a, b));
+        }
+    }
+    let (_, a, b) = best.unwrap_or((0.0, 0, n - 1));
+    let c = (count_prefix[b + 1] - count_prefix[a]).max(1);
+    let worst_mean_kmh = (d_prefix[b + 1] - d_prefix[a]) / c as f64;
+    Some(SpeedDifference {
+        label: format!(
+            "logged {worst_mean_kmh:+.1} km/h over {:.0}–{:.0} m",
+            positions_m[a], positions_m[b]
+        ),
+        lap,
+        covered,
+        nodes: n,
+        rms_kmh: (ss / covered as f64).sqrt(),
+        mean_kmh: sum / covered as f64,
+        worst_start_m: positions_m[a],
+        worst_end_m: positions_m[b],
+        worst_start_node: a,
+        worst_end_node: b,
+        worst_mean_kmh,
+    })
+}
+
+/// The match report in words, as the page and the command line show it.
+pub fn match_report_text(r: &MatchReport) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "log {} ({:?}) on {} ({:.1} m): {} samples, {} matched, placed by {}, time {}",
+        r.log, r.format, r.track, r.lap_length_m, r.samples, r.matched, r.placed_by, r.time
+    );
+    let _ = writeln!(
+        s,
+        "{} lap(s), {} complete; offset from the line: median {}, p95 {}, max {}",
+        r.laps.len(),
+        r.complete_laps,
+        metres(r.median_offset_m),
+        metres(r.p95_offset_m),
+        metres(r.max_offset_m)
+    );
+    for l in &r.laps {
+        let _ = writeln!(
+            s,
+            "  lap {}: {} samples, {:.0}–{:.0} m, covers {:.0} m{}, {:.1} s",
+            l.lap,
+            l.samples,
+            l.start_m,
+            l.end_m,
+            l.covered_m,
+            if l.complete { " (complete)" } else { "" },
+            l.duration_s
+        );
+    }
+    for (why, n) in &r.unmatched_by_reason {
+        let _ = writeln!(s, "  unmatched ({why}): {n}");
+    }
+    if let Some(f) = &r.frame {
+        let _ = writeln!(
+            s,
+            "frame {}: rotation {:.2}°, scale {:.6}{}",
+            f.kind,
+            f.rotation_deg,
+            f.scale,
+            f.fit_rms_m
+                .map_or(String::new(), |m| format!(", fit rms {m:.3} m"))
+        );
+    }
+    s.trim_end().to_string()
+}
+
+fn metres(v: Option<f64>) -> String {
+    v.map_or("–".into(), |m| format!("{m:.1} m"))
+}
+
+/// The fit in words: each value with its 95 % interval, the residual and the samples.
+pub fn calibration_text(c: &Calibration) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "rolling resistance C_rr {:.5} [{:.5}, {:.5}] (design {:.5})",
+        c.rolling_resistance,
+        c.ci95.rolling_resistance[0],
+        c.ci95.rolling_resistance[1],
+        c.design_values[0]
+    );
+    let _ = writeln!(
+        s,
+        "drag area C_D·A {:.4} [{:.4}, {:.4}] m² (design {:.4}; C_D {:.4} on {:.3} m²)",
+        c.cda_m2,
+        c.ci95.cda_m2[0],
+        c.ci95.cda_m2[1],
+        c.design_values[1],
+        c.drag_coefficient,
+        c.frontal_area_m2
+    );
+    if let Some([lo, hi]) = c.ci95.coast_mass_kg {
+        let _ = writeln!(
+            s,
+            "coasting effective mass {:.1} [{lo:.1}, {hi:.1}] kg",
+            c.coast_mass_kg
+        );
+    }
+    let _ = writeln!(
+        s,
+        "residual rms {:.2} km/h over {} coasting samples in {} segment(s); correlation {:.3}",
+        c.residual_rms_kmh,
+        c.samples,
+        c.segments.len(),
+        c.correlation
+    );
+    let _ = write!(s, "intervals: 95 %, {}", c.interval);
+    s
+}
+
+/// Coasting ranges from text: `FROM-TO` pairs in metres along the lap, separated by
+/// commas, semicolons or new lines (`250-560, 900-1100`); blank text is no ranges.
+pub fn parse_coast_ranges(text: &str) -> Result<Vec<[f64; 2]>, CalibrationError> {
+    text.split([',', ';', '\n'])
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .enumerate()
+        .map(|(k, p)| {
+            let bad = || {
+                CalibrationError::Design(format!(
+                    "coasting range {}: `{p}` is not FROM-TO in metres along the lap (e.g. 250-560)",
+                    k + 1
+                ))
+            };
+            let (a, b) = p.split_once('-').ok_or_else(bad)?;
+            let a: f64 = a.trim().parse().map_err(|_| bad())?;
+            let b: f64 = b.trim().parse().map_err(|_| bad())?;
+            if a.is_finite() && b.is_finite() {
+                Ok([a, b])
+            } else {
+                Err(bad())
+            }
+        })
+        .collect()
+}
+
+/// The geographic frame of a track from its source: fitted to the organisers' file's own
+/// survey pairs when that is the source, else the track's own projection.
+pub fn geo_frame(track: &Track, source: &TrackSource) -> Result<GeoFrame, LogError> {
+    let text = if source.text.is_empty() {
+        BUILTIN_TRACKS
+            .iter()
+            .find(|(n, _)| *n == source.name)
+            .map_or("", |(_, t)| *t)
+    } else {
+        source.text.as_str()
+    };
+    GeoFrame::from_track_file(track, text)
+}
+
+/// A log matched onto a track from its source (see [`geo_frame`]).
+pub fn match_onto(log: &Log, track: &Track, source: &TrackSource) -> Result<MatchedLog, LogError> {
+    let frame = geo_frame(track, source)?;
+    logs::match_log(log, track, &frame, &MatchOptions::default())
+}
+
+/// Logged laps: import, match, overlay, compare and calibrate (docs/model.md, "Logged laps
+/// and calibration"). The log stays through design changes and is matched again when the
+/// track changes; a log that does not parse, or does not lie on the track, is refused and
+/// the previous one stays.
+impl Studio {
+    /// Import a log from its text (CSV, GPX or RaceChrono, recognised from the content),
+    /// named `name`, and match it onto the track; returns the match report. On error (a
+    /// line that cannot be read, or a log that is not on this track) the previous log
+    /// stays.
+    pub fn set_log_text(&mut self, name: &str, text: &str) -> Result<&MatchReport, LogError> {
+        let log = Log::from_text(name, text)?;
+        let matched = match_onto(&log, &self.track, &self.source)?;
+        let loaded = self.log.insert(LoadedLog {
+            log,
+            matched: Ok(matched),
+            calibration: None,
+        });
+        match &loaded.matched {
+            Ok(m) => Ok(&m.report),
+            Err(e) => Err(e.clone()),
+        }
+    }
+
+    /// Forget the log.
+    pub fn clear_log(&mut self) {
+        self.log = None;
+    }
+
+    /// Whether a log is loaded (matched onto this track or not).
+    pub fn has_log(&self) -> bool {
+        self.log.is_some()
+    }
+
+    fn rematch_log(&mut self) {
+        if let Some(l) = self.log.as_mut() {
+            l.matched = match_onto(&l.log, &self.track, &self.source);
+            l.calibration = None;
+        }
+    }
+
+    /// What the log's import produced.
+    pub fn log_summary(&self) -> Option<LogSummary> {
+        self.log.as_ref().map(|l| l.log.summary())
+    }
+
+    /// The loaded log matched onto this track: `None` without a log, the reason when it
+    /// does not lie on this track (after a change of track).
+    pub fn matched_log(&self) -> Option<Result<&MatchedLog, &LogError>> {
+        self.log.as_ref().map(|l| l.matched.as_ref())
+    }
+
+    /// The match report of the loaded log on this track.
+    pub fn log_report(&self) -> Option<&MatchReport> {
+        match self.matched_log() {
+            Some(Ok(m)) => Some(&m.report),
+            _ => None,
+        }
+    }
+
+    /// The loaded log in words for the page: its match report on this track, the import's
+    /// notes, or why it does not lie on this track. Empty without a log.
+    pub fn log_text(&self) -> String {
+        let Some(l) = self.log.as_ref() else {
+            return String::new();
+        };
+        let mut s = match &l.matched {
+            Ok(m) => match_report_text(&m.report),
+            Err(e) => format!(
+                "log {}: {} samples read; not on this track: {e}",
+                l.log.name,
+                l.log.samples.len()
+            ),
+        };
+        for n in &l.log.notes {
+            s.push_str("\nnote: ");
+            s.push_str(n);
+        }
+        if l.log.skipped_rows > 0 {
+            s.push_str(&format!(
+                "\n{} row(s) without a speed or a place skipped",
+                l.log.skipped_rows
+            ));
+        }
+        s
+    }
+
+    /// The logged lap overlaid ([`MatchedLog::best_lap`]) resampled onto the last lap's
+    /// positions. `None` without a lap, a log, or a match on this track.
+    pub fn log_overlay(&self) -> Option<Overlay> {
+        let Some(Ok(m)) = self.matched_log() else {
+            return None;
+        };
+        let lap = m.best_lap()?;
+        let x = self.trace().ok()?.column("position_m")?;
+        Some(m.overlay(lap, x, &OverlayOptions::default()))
+    }
+
+    /// How the logged lap's speed compares with the last lap's (see [`speed_difference`]).
+    pub fn log_difference(&self) -> Option<SpeedDifference> {
+        let o = self.log_overlay()?;
+        let v = self.trace().ok()?.column("speed_kmh")?;
+        speed_difference(o.lap, &o.position_m, v, &o.speed_kmh)
+    }
+
+    /// The comparison in words (for the page under the traces). Empty when there is none.
+    pub fn log_difference_text(&self) -> String {
+        let Some(d) = self.log_difference() else {
+            return String::new();
+        };
+        format!(
+            "logged lap {} against the simulated lap: covers {} of {} nodes; logged − simulated speed: mean {:+.1} km/h, rms {:.1} km/h; most different over {:.0}–{:.0} m ({:+.1} km/h on average, marked on the map)",
+            d.lap,
+            d.covered,
+            d.nodes,
+            d.mean_kmh,
+            d.rms_kmh,
+            d.worst_start_m,
+            d.worst_end_m,
+            d.worst_mean_kmh
+        )
+    }
+
+    /// Fit C_rr and C_D·A to the loaded log's coast-downs on this track, for this design
+    /// (see [`calibrate::calibrate`]); `ranges_m` are coasting ranges in metres along the
+    /// lap (empty: found from the log's motor channel). The fit is kept until the design or
+    /// the track changes.
+    pub fn calibrate(
+        &mut self,
+        ranges_m: Vec<[f64; 2]>,
+        fit_coast_mass: bool,
+    ) -> Result<&Calibration, CalibrationError> {
+        let opts = CalibrationOptions {
+            ranges_m,
+            fit_coast_mass,
+            ..CalibrationOptions::default()
+        };
+        let Some(l) = self.log.as_mut() else {
+            return Err(CalibrationError::Design(
+                "no log loaded: import a logged lap first".into(),
+            ));
+        };
+        let m = l
+            .matched
+            .as_ref()
+            .map_err(|e| CalibrationError::Design(format!("the log is not on this track: {e}")))?;
+        let c = calibrate::calibrate(&self.design, &self.track, m, &opts)?;
+        Ok(l.calibration.insert(c))
+    }
+
+    /// The last fit, while it holds (same design and track).
+    pub fn calibration(&self) -> Option<&Calibration> {
+        self.log.as_ref().and_then(|l| l.calibration.as_ref())
+    }
+
+    /// Use the fitted values in the design ([`calibrate::calibrated_design`]: C_rr, C_D
+    /// and, if fitted, the wheel inertia, each with the provenance "calibrated from <log>
+    /// on <date>"). `date` is given by the caller (the core has no clock), as YYYY-MM-DD.
+    /// On error the design stays.
+    pub fn use_calibration(&mut self, date: &str) -> Result<(), CalibrationError> {
+        let (Some(l), Some(c)) = (self.log.as_ref(), self.calibration()) else {
+            return Err(CalibrationError::Design(
+                "no calibration to use: run the fit first".into(),
+            ));
+        };
+        let d = calibrate::calibrated_design(&self.design, c, &l.log.name, date)?;
+        self.set_design(d)
+            .map_err(|e| CalibrationError::Design(e.to_string()))?;
+        self.migration = None;
+        Ok(())
+    }
 }

@@ -174,3 +174,271 @@ fn errors_go_to_stderr_with_nonzero_exit() {
         "{e}"
     );
 }
+
+/// A fresh folder under the system's temporary directory for one test.
+fn temp_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("mileage-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const REAL_LOG: &str = "tests/data/silesia_ring_2025_lap6_telemetry.csv";
+const SILESIA_STRATEGY: &str = r#"[{"kind":"motor","start_m":0,"length_m":180,"current_a":32},{"kind":"motor","start_m":560,"length_m":140,"current_a":40},{"kind":"brake","start_m":1270}]"#;
+
+#[test]
+fn log_info_on_the_real_silesia_lap() {
+    let o = mileage(&[
+        "log",
+        "info",
+        REAL_LOG,
+        "--track",
+        "silesia-ring-2025",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["samples"], 614);
+    assert_eq!(v["matched"], 614);
+    assert_eq!(v["laps"].as_array().unwrap().len(), 1);
+    assert_eq!(v["complete_laps"], 1);
+    let median = v["median_offset_m"].as_f64().unwrap();
+    assert!((1.0..3.5).contains(&median), "median offset {median} m");
+    assert_eq!(v["summary"]["samples"], 614);
+    // The readable report says the same.
+    let o = mileage(&["log", "info", REAL_LOG, "--track", "silesia-ring-2025"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("614 samples") && text.contains("complete"),
+        "{text}"
+    );
+    // On another track: refused in words, non-zero.
+    let o = mileage(&["log", "info", REAL_LOG, "--track", "synthetic-london-2016"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8(o.stderr)
+        .unwrap()
+        .contains("no sample of the log lies on track"));
+}
+
+#[test]
+fn simulate_with_a_log_adds_the_logged_columns() {
+    let dir = temp_dir("log-trace");
+    let (s, p) = (dir.join("s.json"), dir.join("lap.csv"));
+    std::fs::write(&s, SILESIA_STRATEGY).unwrap();
+    let args = [
+        "simulate",
+        "--track",
+        "silesia-ring-2025",
+        "--strategy",
+        s.to_str().unwrap(),
+        "--log",
+        REAL_LOG,
+    ];
+    let o = mileage(&[&args[..], &["--trace", p.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&p).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
+    };
+    let (speed, logged) = (col("speed_kmh"), col("logged_speed_kmh"));
+    col("logged_time_s");
+    col("logged_consumption");
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    // The log covers nearly the whole lap (its lap ends 2.6 m before the line): empty cells
+    // only there; where covered the logged speed is a number near the simulated one.
+    let empty = rows.iter().filter(|r| r[logged].is_empty()).count();
+    assert!(empty <= 10, "{empty} uncovered rows");
+    let mid = &rows[rows.len() / 2];
+    let (v, l): (f64, f64) = (mid[speed].parse().unwrap(), mid[logged].parse().unwrap());
+    assert!(l > 5.0 && (l - v).abs() < 30.0, "simulated {v}, logged {l}");
+    let readable = String::from_utf8(o.stdout).unwrap();
+    assert!(readable.contains("logged − simulated"), "{readable}");
+    // JSON carries the comparison.
+    let o = mileage(&[&args[..], &["--json"]].concat());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        v["log_comparison"]["covered"].as_u64().unwrap() as usize,
+        rows.len() - empty
+    );
+}
+
+/// A synthetic log of two laps of London driven by a car with C_rr 0.0028 and C_D 0.21
+/// (the design says 0.002 and 0.18), at 2 Hz from latitude/longitude with 2.5 m GPS and
+/// 0.3 km/h speed noise, the motor current logged (as `tests/calibrate.rs` makes it).
+fn synthetic_london_log() -> String {
+    use mileage_studio::log::GeoFrame;
+    use mileage_studio::{Design, Simulator, Strategy, Track};
+    use rand_xoshiro::rand_core::{RngCore, SeedableRng};
+    let design = Design::default_design();
+    let track = Track::builtin(&design.track).unwrap();
+    let frame = GeoFrame::for_track(&track);
+    let mut truth = design.clone();
+    truth.tyres.rolling_resistance = 0.0028;
+    truth.vehicle.drag_coefficient = 0.21;
+    let strategy = Strategy::from_json(
+        r#"[{"kind":"motor","start_m":0,"length_m":250,"current_a":28},
+            {"kind":"motor","start_m":560,"length_m":335,"current_a":38},
+            {"kind":"motor","start_m":1485,"length_m":345,"current_a":16},
+            {"kind":"brake","start_m":2190}]"#,
+    )
+    .unwrap();
+    let lap = Simulator::new(&truth, &track)
+        .unwrap()
+        .simulate(&strategy, true);
+    let trace = lap.trace.unwrap();
+    let (x, t) = (
+        trace.column("position_m").unwrap(),
+        trace.column("time_s").unwrap(),
+    );
+    let (v, i) = (
+        trace.column("speed_kmh").unwrap(),
+        trace.column("motor_current_a").unwrap(),
+    );
+    let lap_time = *t.last().unwrap();
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(11);
+    let mut gauss = || {
+        let mut u = || ((rng.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+        let (a, b) = (u(), u());
+        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+    };
+    let mut text = String::from("time_s,lat,lon,speed_kmh,current_a\n");
+    let mut time = 0.15;
+    while time < 2.0 * lap_time {
+        let tl = time - (time / lap_time).floor() * lap_time;
+        let j = t.partition_point(|&v| v <= tl).clamp(1, t.len() - 1);
+        let f = (tl - t[j - 1]) / (t[j] - t[j - 1]);
+        let pos = x[j - 1] + f * (x[j] - x[j - 1]);
+        let speed = (v[j - 1] + f * (v[j] - v[j - 1]) + 0.3 * gauss()).max(0.0);
+        let n0 = (pos / track.step_m).floor() as usize;
+        let n1 = (n0 + 1).min(track.steps());
+        let g = pos / track.step_m - n0 as f64;
+        let e = track.east_m[n0] + g * (track.east_m[n1] - track.east_m[n0]);
+        let n = track.north_m[n0] + g * (track.north_m[n1] - track.north_m[n0]);
+        let [lon, lat] = frame.to_lon_lat(e + 2.5 * gauss(), n + 2.5 * gauss());
+        text.push_str(&format!(
+            "{time:.3},{lat:.8},{lon:.8},{speed:.3},{:.3}\n",
+            i[j - 1]
+        ));
+        time += 0.5;
+    }
+    text
+}
+
+#[test]
+fn calibrate_recovers_a_synthetic_car_and_writes_the_design() {
+    let dir = temp_dir("calibrate");
+    let (log, out) = (dir.join("synthetic-london.csv"), dir.join("fitted.json"));
+    std::fs::write(&log, synthetic_london_log()).unwrap();
+    let o = mileage(&[
+        "calibrate",
+        "--log",
+        log.to_str().unwrap(),
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let crr = v["rolling_resistance"].as_f64().unwrap();
+    let cda = v["cda_m2"].as_f64().unwrap();
+    eprintln!(
+        "cli calibrate: C_rr {crr:.5} {:?}, C_D·A {cda:.4} {:?} m², rms {} km/h, {} samples",
+        v["ci95"]["rolling_resistance"], v["ci95"]["cda_m2"], v["residual_rms_kmh"], v["samples"]
+    );
+    let cda_true = 0.21 * 0.9;
+    assert!((crr - 0.0028).abs() / 0.0028 < 0.05, "C_rr {crr}");
+    assert!((cda - cda_true).abs() / cda_true < 0.05, "C_D·A {cda}");
+    let ci = |k: &str| -> [f64; 2] {
+        let a = v["ci95"][k].as_array().unwrap();
+        [a[0].as_f64().unwrap(), a[1].as_f64().unwrap()]
+    };
+    let [lo, hi] = ci("rolling_resistance");
+    assert!(lo < crr && crr < hi);
+    let [lo, hi] = ci("cda_m2");
+    assert!(lo < cda && cda < hi);
+    assert!(v["residual_rms_kmh"].as_f64().unwrap() < 0.5);
+    assert!(v["samples"].as_u64().unwrap() >= 30);
+    // The design written carries the fitted values and where they come from.
+    let d = mileage_studio::Design::from_json(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(d.tyres.rolling_resistance, crr);
+    let prov = d.provenance.get("tyres.rolling_resistance").unwrap();
+    let date = prov
+        .strip_prefix("calibrated from synthetic-london.csv on ")
+        .unwrap_or_else(|| panic!("{prov}"));
+    let b = date.as_bytes();
+    assert!(
+        b.len() == 10
+            && b[4] == b'-'
+            && b[7] == b'-'
+            && b.iter()
+                .enumerate()
+                .all(|(k, c)| k == 4 || k == 7 || c.is_ascii_digit()),
+        "{prov}"
+    );
+    assert_eq!(d.provenance.get("vehicle.drag_coefficient"), Some(prov));
+    // The readable form names each value with its interval.
+    let o = mileage(&["calibrate", "--log", log.to_str().unwrap()]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("C_rr") && text.contains("C_D·A") && text.contains("residual rms"),
+        "{text}"
+    );
+}
+
+#[test]
+fn calibrate_refusals_and_bad_logs_exit_nonzero_with_the_reason() {
+    let dir = temp_dir("bad-log");
+    let bad = dir.join("broken.csv");
+    let mut text = String::from("time_s,lat,lon,speed_kmh\n");
+    for k in 0..12 {
+        text.push_str(&format!(
+            "{k},50.5292,18.0960,{}\n",
+            if k == 7 { "fast" } else { "30" }
+        ));
+    }
+    std::fs::write(&bad, text).unwrap();
+    for args in [
+        vec![
+            "log",
+            "info",
+            bad.to_str().unwrap(),
+            "--track",
+            "silesia-ring-2025",
+        ],
+        vec![
+            "calibrate",
+            "--track",
+            "silesia-ring-2025",
+            "--log",
+            bad.to_str().unwrap(),
+        ],
+    ] {
+        let o = mileage(&args);
+        assert!(!o.status.success());
+        let e = String::from_utf8(o.stderr).unwrap();
+        assert!(
+            e.contains("line 9") && e.contains("`fast` is not a number"),
+            "{e}"
+        );
+    }
+    // The real lap has no current: the fit from its consumption channel is refused in the
+    // core's words.
+    let o = mileage(&[
+        "calibrate",
+        "--track",
+        "silesia-ring-2025",
+        "--log",
+        REAL_LOG,
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8(o.stderr)
+        .unwrap()
+        .contains("calibration:"));
+    let o = mileage(&["calibrate", "--log", REAL_LOG, "--coast", "nonsense"]);
+    assert!(!o.status.success());
+}

@@ -455,3 +455,165 @@ proptest! {
         let _ = parse_share_fragment(&file);
     }
 }
+
+// Logged laps in the studio: import, keep through design changes, re-match on a track
+// change, refuse a bad file keeping the previous log, overlay and compare, calibrate.
+
+fn real_log() -> String {
+    let p = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/silesia_ring_2025_lap6_telemetry.csv"
+    );
+    std::fs::read_to_string(p).expect("the real Silesia log is in the repository")
+}
+
+fn on_silesia() -> Studio {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    s.use_builtin_track("silesia-ring-2025").unwrap();
+    s
+}
+
+#[test]
+fn a_log_is_matched_overlaid_and_kept_through_design_changes() {
+    let mut s = on_silesia();
+    assert!(!s.has_log() && s.log_text().is_empty() && s.log_overlay().is_none());
+    let r = s
+        .set_log_text("silesia_ring_2025_lap6_telemetry.csv", &real_log())
+        .unwrap();
+    assert_eq!((r.samples, r.matched, r.complete_laps), (614, 614, 1));
+    assert!(s.log_text().contains("614 samples"), "{}", s.log_text());
+    // No lap yet: no overlay; after one, the logged speed on the lap's positions.
+    assert!(s.log_overlay().is_none());
+    s.simulate();
+    let o = s.log_overlay().unwrap();
+    let nodes = s.trace_column("position_m").unwrap().len();
+    assert_eq!(o.speed_kmh.len(), nodes);
+    assert!(o.covered > nodes - 10, "covered {} of {nodes}", o.covered);
+    let d = s.log_difference().unwrap();
+    assert_eq!(d.covered, o.covered);
+    assert!(d.rms_kmh > 0.0 && d.worst_end_m - d.worst_start_m <= 50.0 + 1e-9);
+    assert!(d.worst_start_node <= d.worst_end_node && d.worst_end_node < nodes);
+    assert!(s.log_difference_text().contains("most different over"));
+    assert!(s.readout(nodes / 2).unwrap().contains("logged"));
+    let svg = s.traces_svg("position_m", 520, 314).unwrap();
+    // The legend ("simulated", "logged") and the caption saying what is shaded.
+    assert!(svg.matches("simulated").count() >= 2 && svg.matches("logged").count() >= 2);
+    // A design change keeps the log (and its match).
+    s.set_field("vehicle.vehicle_mass_kg", 120.0).unwrap();
+    assert_eq!(s.log_report().unwrap().matched, 614);
+    // A bad file says which line and why, and keeps the log loaded before.
+    let mut bad = String::from("time_s,lat,lon,speed_kmh\n");
+    for k in 0..12 {
+        bad.push_str(&format!(
+            "{k},50.5292,18.0960,{}\n",
+            if k == 4 { "x" } else { "30" }
+        ));
+    }
+    let e = s.set_log_text("bad.csv", &bad).unwrap_err().to_string();
+    assert!(
+        e.contains("line 6") && e.contains("`x` is not a number"),
+        "{e}"
+    );
+    assert_eq!(
+        s.log_report().unwrap().log,
+        "silesia_ring_2025_lap6_telemetry.csv"
+    );
+    // A log from another place is refused too, the previous one kept.
+    let synthetic = bad.replace(",x\n", ",30\n").replace("50.5292", "10.0");
+    assert!(s.set_log_text("elsewhere.csv", &synthetic).is_err());
+    assert_eq!(s.log_report().unwrap().samples, 614);
+    // Another track: matched again, and it is not on London; back on Silesia it is.
+    s.use_builtin_track(DEFAULT_TRACK).unwrap();
+    assert!(s.has_log() && s.log_report().is_none());
+    assert!(
+        s.log_text().contains("not on this track"),
+        "{}",
+        s.log_text()
+    );
+    s.simulate();
+    assert!(s.log_overlay().is_none() && s.log_difference_text().is_empty());
+    s.use_builtin_track("silesia-ring-2025").unwrap();
+    assert_eq!(s.log_report().unwrap().matched, 614);
+    s.clear_log();
+    assert!(!s.has_log());
+    s.simulate();
+    assert!(!s
+        .traces_svg("position_m", 520, 314)
+        .unwrap()
+        .contains("logged"));
+}
+
+#[test]
+fn calibration_in_the_studio_fits_refuses_in_words_and_writes_the_design() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    // No log: refused in words.
+    assert!(s
+        .calibrate(vec![], false)
+        .unwrap_err()
+        .to_string()
+        .contains("no log"));
+    assert!(s.use_calibration("2025-05-24").is_err());
+    // A synthetic London log with the car coasting where the current is zero, made by the
+    // simulator with C_rr 0.0028 and C_D 0.21 (exactly: no noise), at 2 Hz by distance.
+    let mut truth = s.design().clone();
+    truth.tyres.rolling_resistance = 0.0028;
+    truth.vehicle.drag_coefficient = 0.21;
+    let strategy = mileage_studio::Strategy::from_json(
+        r#"[{"kind":"motor","start_m":0,"length_m":250,"current_a":28},
+            {"kind":"motor","start_m":560,"length_m":335,"current_a":38},
+            {"kind":"motor","start_m":1485,"length_m":345,"current_a":16},
+            {"kind":"brake","start_m":2190}]"#,
+    )
+    .unwrap();
+    let lap = mileage_studio::Simulator::new(&truth, s.track())
+        .unwrap()
+        .simulate(&strategy, true);
+    let t = lap.trace.unwrap();
+    let (x, time) = (t.column("position_m").unwrap(), t.column("time_s").unwrap());
+    let (v, i) = (
+        t.column("speed_kmh").unwrap(),
+        t.column("motor_current_a").unwrap(),
+    );
+    let mut text = String::from("time_s,distance_m,speed_kmh,current_a\n");
+    let mut k = 0;
+    for j in 0..x.len() {
+        if time[j] >= 0.5 * k as f64 {
+            text.push_str(&format!("{},{},{},{}\n", time[j], x[j], v[j], i[j]));
+            k += 1;
+        }
+    }
+    s.set_log_text("synthetic.csv", &text).unwrap();
+    let c = s.calibrate(vec![], false).unwrap().clone();
+    assert!(
+        (c.rolling_resistance - 0.0028).abs() / 0.0028 < 0.05,
+        "{c:?}"
+    );
+    assert!((c.cda_m2 - 0.189).abs() / 0.189 < 0.05, "{c:?}");
+    assert!(c.segments.iter().all(|g| g.points.len() == g.samples));
+    let words = studio::calibration_text(&c);
+    assert!(
+        words.contains("C_rr") && words.contains("residual rms"),
+        "{words}"
+    );
+    assert!(mileage_studio::plot::coast_fit_svg(&c, 520, 240)
+        .unwrap()
+        .contains("Coast-down fit"));
+    // Bad ranges are refused in words.
+    assert!(studio::parse_coast_ranges("250-560, x").is_err());
+    assert_eq!(
+        studio::parse_coast_ranges(" 250-560; 900-1100 ").unwrap(),
+        vec![[250.0, 560.0], [900.0, 1100.0]]
+    );
+    // Used: the design carries the values with their provenance, the log stays, the fit
+    // (made for the old design) is dropped.
+    s.use_calibration("2025-05-24").unwrap();
+    assert_eq!(s.design().tyres.rolling_resistance, c.rolling_resistance);
+    assert_eq!(
+        s.design()
+            .provenance
+            .get("vehicle.drag_coefficient")
+            .map(String::as_str),
+        Some("calibrated from synthetic.csv on 2025-05-24")
+    );
+    assert!(s.has_log() && s.calibration().is_none());
+}

@@ -236,3 +236,33 @@ fn the_page_opens_from_its_saved_state_and_applies_an_optimiser_result() {
     assert_eq!(d, b);
     assert!(s.apply_result(JsValue::from_str("nonsense")).is_err());
 }
+
+#[wasm_bindgen_test]
+fn a_logged_lap_crosses_the_boundary_and_a_bad_one_keeps_it() {
+    let mut s = Studio::new(&default_design_json()).unwrap();
+    s.use_builtin_track("silesia-ring-2025").unwrap();
+    let text = include_str!("data/silesia_ring_2025_lap6_telemetry.csv");
+    let r = s
+        .set_log("silesia_ring_2025_lap6_telemetry.csv", text)
+        .unwrap();
+    assert_eq!(get(&r, "samples").as_f64(), Some(614.0));
+    s.simulate().unwrap();
+    let d = s.log_difference().unwrap();
+    let covered = get(&d, "covered").as_f64().unwrap();
+    let nodes = get(&d, "nodes").as_f64().unwrap();
+    assert!(
+        covered > nodes - 10.0 && nodes > 1000.0,
+        "{covered} of {nodes}"
+    );
+    let e = s.set_log("bad.csv", "time_s,lat,lon,speed_kmh\n0,1,2,x\n");
+    assert!(e.is_err());
+    assert!(s.has_log());
+    assert_eq!(
+        get(&s.log_report().unwrap(), "samples").as_f64(),
+        Some(614.0)
+    );
+    // The fit on the real lap (not the seed's car) answers with values or a refusal; it
+    // never panics.
+    let _ = s.calibrate("", false);
+    assert!(s.calibrate("not a range", false).is_err());
+}

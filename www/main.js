@@ -2,8 +2,8 @@
 // Rust; the modules only move values between inputs, the core and the canvases:
 // state.js (the core Studio and what the page keeps of it), editor.js (design fields and
 // file), map.js (track, map, profile, strip, drags), sections.js (the strategy table),
-// results.js (lap, traces, charts), optimiser.js and studies.js (the worker's jobs,
-// messages in protocol.js).
+// results.js (lap, traces, charts), logs.js (a logged lap and the calibration),
+// optimiser.js and studies.js (the worker's jobs, messages in protocol.js).
 import { $, studio } from './state.js';
 import { buildFields, showMigration } from './editor.js';
 import { showSummary, drawMap, pagePixel } from './map.js';
@@ -11,6 +11,7 @@ import { drawSections } from './sections.js';
 import { run, redraw, counters, drawTraces, drawLapCharts } from './results.js';
 import { startOptimiser, memorySamples } from './optimiser.js';
 import { drawStudyPlot } from './studies.js';
+import { showLog } from './logs.js';
 
 // A resize or a new devicePixelRatio (zoom, another screen): the core sizes every canvas
 // again on the next draw.
@@ -33,6 +34,7 @@ window.studioTest = {
   strategy: () => studio.strategy(),
   designJson: () => studio.designJson(),
   optimiserOverlay: () => studio.hasOverlay(),
+  logReport: () => studio.logReport(),
   // Milliseconds per call of each part of a redraw (for finding what a frame costs).
   timings() {
     const t = (f, n = 20) => { f(); const t0 = performance.now(); for (let i = 0; i < n; i++) f(); return (performance.now() - t0) / n; };
@@ -51,4 +53,5 @@ showMigration();
 showSummary();
 drawSections();
 run();
+showLog();
 window.studioReady = true;

@@ -74,6 +74,18 @@ export function drawMap() {
     for (let i = s.start_node; i <= Math.min(n - 1, s.end_node); i++) { const [a, b] = at(i); if (i === s.start_node) g.moveTo(a, b); else g.lineTo(a, b); }
     g.stroke();
   }
+  // With a logged lap: the stretch where the logged and simulated speeds differ most
+  // (the core's comparison).
+  const diff = studio.logDifference();
+  if (diff) {
+    g.lineWidth = 12; g.strokeStyle = 'rgba(198,40,40,0.45)';
+    g.beginPath();
+    for (let i = diff.worst_start_node; i <= Math.min(n - 1, diff.worst_end_node); i++) { const [p, q] = at(i); if (i === diff.worst_start_node) g.moveTo(p, q); else g.lineTo(p, q); }
+    g.stroke();
+    const [p, q] = at(diff.worst_start_node);
+    g.fillStyle = '#c62828'; g.font = '11px system-ui';
+    g.fillText(diff.label, Math.max(2, Math.min(p + 8, mapSize.width - g.measureText(diff.label).width - 4)), q + 14);
+  }
   const [a, b] = at(0);
   g.fillStyle = '#000'; g.fillRect(a - 4, b - 4, 8, 8);
   g.fillText('lap line / stop', a + 6, b - 6);

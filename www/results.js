@@ -47,7 +47,9 @@ export function redraw() {
 
 // Traces against distance or time (speed; motor and fuel-cell power; supercapacitor
 // energy); while the optimiser runs, its best so far is dashed over them.
-export function drawTraces() { studio.drawTraces('traces', $('trace-x').value); }
+// With a logged lap, its speed is drawn with the simulated one (legend "simulated",
+// "logged", the difference shaded); the series drawn are kept on the canvas for tests.
+export function drawTraces() { $('traces').dataset.series = studio.drawTraces('traces', $('trace-x').value).join(','); }
 $('trace-x').addEventListener('change', () => drawTraces());
 
 export function drawLapCharts() {

@@ -365,14 +365,112 @@ impl Studio {
     }
 
     /// Draw the last lap's traces against `x_column` (`position_m` or `time_s`) on the
-    /// canvas `canvas_id`, with the overlay dashed.
+    /// canvas `canvas_id`, with the overlay dashed and, when a log is matched, the logged
+    /// speed with the simulated one (the difference shaded). Returns the speed panel's
+    /// series as drawn: `["simulated"]` or `["simulated", "logged"]`.
     #[wasm_bindgen(js_name = drawTraces)]
-    pub fn draw_traces(&self, canvas_id: &str, x_column: &str) -> Result<(), JsError> {
+    pub fn draw_traces(&self, canvas_id: &str, x_column: &str) -> Result<Vec<String>, JsError> {
         let t = self.0.trace().map_err(err)?;
         let (root, _) = canvas::area(canvas_id)?;
         let overlay = self.0.overlay().map(|o| o as &dyn crate::plot::Columns);
-        crate::plot::traces(&root, t, x_column, overlay).map_err(|e| JsError::new(&e))?;
+        let logged = self.0.log_overlay();
+        let drawn = crate::plot::traces_with_log(
+            &root,
+            t,
+            x_column,
+            overlay,
+            logged.as_ref().map(|o| o.speed_kmh.as_slice()),
+        )
+        .map_err(|e| JsError::new(&e))?;
+        root.present().map_err(err)?;
+        Ok(drawn.into_iter().map(String::from).collect())
+    }
+
+    /// Import a logged lap's text (CSV, GPX or RaceChrono) named `name` and match it onto
+    /// the track; returns the match report. On error (which says which line and why, or
+    /// that the log is not on this track) the previous log stays.
+    #[wasm_bindgen(js_name = setLog)]
+    pub fn set_log(&mut self, name: &str, text: &str) -> Result<JsValue, JsError> {
+        to_js(self.0.set_log_text(name, text).map_err(err)?)
+    }
+
+    /// Forget the logged lap.
+    #[wasm_bindgen(js_name = clearLog)]
+    pub fn clear_log(&mut self) {
+        self.0.clear_log()
+    }
+
+    /// Whether a logged lap is loaded.
+    #[wasm_bindgen(js_name = hasLog)]
+    pub fn has_log(&self) -> bool {
+        self.0.has_log()
+    }
+
+    /// The match report of the logged lap on this track (`{samples, matched, laps,
+    /// median_offset_m, …}`), or null.
+    #[wasm_bindgen(js_name = logReport)]
+    pub fn log_report(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.log_report())
+    }
+
+    /// The logged lap in words: its match report, the import's notes, or why it is not on
+    /// this track; empty without a log.
+    #[wasm_bindgen(js_name = logText)]
+    pub fn log_text(&self) -> String {
+        self.0.log_text()
+    }
+
+    /// How the logged speed compares with the last lap's: `{lap, covered, nodes, rms_kmh,
+    /// mean_kmh, worst_start_m, worst_end_m, worst_start_node, worst_end_node,
+    /// worst_mean_kmh}`, or null.
+    #[wasm_bindgen(js_name = logDifference)]
+    pub fn log_difference(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.log_difference())
+    }
+
+    /// The comparison in words; empty when there is none.
+    #[wasm_bindgen(js_name = logDifferenceText)]
+    pub fn log_difference_text(&self) -> String {
+        self.0.log_difference_text()
+    }
+
+    /// Fit C_rr and C_D·A to the logged lap's coast-downs for this design on this track.
+    /// `ranges` is the text of coasting ranges in metres along the lap (`250-560, 900-1100`;
+    /// blank: found from the log's motor channel). Returns the calibration (`{rolling_resistance,
+    /// cda_m2, ci95, residual_rms_kmh, samples, segments, …}`); a refusal says why.
+    pub fn calibrate(&mut self, ranges: &str, fit_coast_mass: bool) -> Result<JsValue, JsError> {
+        let r = studio::parse_coast_ranges(ranges).map_err(err)?;
+        to_js(self.0.calibrate(r, fit_coast_mass).map_err(err)?)
+    }
+
+    /// The last fit in words (values with 95 % intervals, residual, samples); empty when
+    /// there is none (or the design or track changed since).
+    #[wasm_bindgen(js_name = calibrationText)]
+    pub fn calibration_text(&self) -> String {
+        self.0
+            .calibration()
+            .map(studio::calibration_text)
+            .unwrap_or_default()
+    }
+
+    /// Draw the last fit over its coasting samples on the canvas `canvas_id`.
+    #[wasm_bindgen(js_name = drawCalibration)]
+    pub fn draw_calibration(&self, canvas_id: &str) -> Result<(), JsError> {
+        let c = self
+            .0
+            .calibration()
+            .ok_or_else(|| JsError::new("no calibration: run the fit first"))?;
+        let (root, _) = canvas::area(canvas_id)?;
+        crate::plot::coast_fit(&root, c).map_err(|e| JsError::new(&e))?;
         root.present().map_err(err)
+    }
+
+    /// Use the fitted values in the design, with the provenance "calibrated from <log> on
+    /// <date>" (`date` as YYYY-MM-DD, from the page: the core has no clock). On error the
+    /// design stays.
+    #[wasm_bindgen(js_name = useCalibration)]
+    pub fn use_calibration(&mut self, date: &str) -> Result<(), JsError> {
+        self.0.use_calibration(date).map_err(err)
     }
 
     /// The node of the last lap under a pointer at `px` (CSS px) on a traces canvas

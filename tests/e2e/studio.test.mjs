@@ -302,3 +302,43 @@ test('at devicePixelRatio 2 every canvas has a backing store twice its CSS size 
   assert.deepEqual(errors, []);
   await ctx.close();
 });
+
+test('a logged lap is overlaid on the simulated one; a bad log shows its line and keeps the previous', async () => {
+  const ctx = await browser.newContext();
+  const { page, errors } = await open(ctx);
+  await page.selectOption('#builtin', 'silesia-ring-2025');
+  await page.waitForFunction(() => document.getElementById('track-summary').textContent.includes('1319.6'));
+  assert.equal(await page.getAttribute('#traces', 'data-series'), 'simulated');
+  await page.setInputFiles('#log-file', join(root, 'tests', 'data', 'silesia_ring_2025_lap6_telemetry.csv'));
+  await page.waitForFunction(() => document.getElementById('log-report').textContent.includes('614 samples'));
+  assert.equal(await page.getAttribute('#traces', 'data-series'), 'simulated,logged');
+  assert.match(await page.textContent('#log-diff'), /most different over \d+–\d+ m/);
+  const report = await page.evaluate(() => window.studioTest.logReport());
+  assert.equal(report.samples, 614);
+  assert.equal(report.complete_laps, 1);
+  // A design change keeps the log.
+  await page.fill('#f-vehicle-vehicle_mass_kg', '120');
+  await page.dispatchEvent('#f-vehicle-vehicle_mass_kg', 'change');
+  assert.equal(await page.getAttribute('#traces', 'data-series'), 'simulated,logged');
+  // A log that does not parse: its line and why; the previous log stays.
+  const dir = mkdtempSync(join(tmpdir(), 'mileage-e2e-'));
+  const bad = join(dir, 'broken-log.csv');
+  writeFileSync(bad, 'time_s,lat,lon,speed_kmh\n' + Array.from({ length: 12 }, (_, k) => `${k},50.5292,18.0960,${k === 4 ? 'x' : '30'}`).join('\n') + '\n');
+  await page.setInputFiles('#log-file', bad);
+  await page.waitForFunction(() => document.getElementById('log-error').textContent.includes('broken-log.csv'));
+  const e = await page.textContent('#log-error');
+  assert.match(e, /line 6/);
+  assert.match(e, /previous log is kept/);
+  assert.match(await page.textContent('#log-report'), /614 samples/);
+  assert.equal(await page.getAttribute('#traces', 'data-series'), 'simulated,logged');
+  // The fit on this log (the seed's car is not that team's car) answers with values or
+  // with the core's refusal in words; either way nothing breaks.
+  await page.click('#calibrate');
+  await page.waitForFunction(() => document.getElementById('calibration').textContent !== '' || document.getElementById('calibration-error').textContent !== '');
+  mkdirSync(join(root, 'target', 'e2e'), { recursive: true });
+  await page.screenshot({ path: join(root, 'target', 'e2e', 'log.png'), fullPage: true });
+  await page.locator('#traces').screenshot({ path: join(root, 'target', 'e2e', 'log-traces.png') });
+  await page.locator('#map').screenshot({ path: join(root, 'target', 'e2e', 'log-map.png') });
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});

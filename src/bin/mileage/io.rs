@@ -4,6 +4,8 @@
 
 use crate::args::Common;
 use mileage_studio::design::{Design, DEFAULT_DESIGN_JSON};
+use mileage_studio::log::{Log, MatchedLog};
+use mileage_studio::studio::{match_onto, TrackSource};
 use mileage_studio::track::{Track, TrackOptions, BUILTIN_TRACKS};
 use std::path::{Path, PathBuf};
 
@@ -29,6 +31,11 @@ pub fn print_json<T: serde::Serialize + ?Sized>(value: &T) -> Result<(), String>
 /// The design (the file given, or the shipped seed design) and its track (`--track`, or
 /// the design's own, relative to the design's folder).
 pub fn load_design(common: &Common) -> Result<(Design, Track), String> {
+    load_design_source(common).map(|(d, t, _)| (d, t))
+}
+
+/// [`load_design`] with where the track came from (for placing a log on it).
+pub fn load_design_source(common: &Common) -> Result<(Design, Track, TrackSource), String> {
     let (d, base) = match &common.design {
         Some(p) => (
             Design::from_json(&read(p)?).map_err(|e| format!("{}: {e}", p.display()))?,
@@ -39,14 +46,25 @@ pub fn load_design(common: &Common) -> Result<(Design, Track), String> {
             None,
         ),
     };
-    let tr = load_track(common.track.as_deref().unwrap_or(&d.track), base.as_deref())?;
-    Ok((d, tr))
+    let (tr, src) =
+        load_track_source(common.track.as_deref().unwrap_or(&d.track), base.as_deref())?;
+    Ok((d, tr, src))
 }
 
 /// A built-in track name, or a file (relative paths from `base`).
 pub fn load_track(spec: &str, base: Option<&Path>) -> Result<Track, String> {
+    load_track_source(spec, base).map(|(t, _)| t)
+}
+
+/// [`load_track`] with its source: the built-in name, or the file's name and text.
+pub fn load_track_source(spec: &str, base: Option<&Path>) -> Result<(Track, TrackSource), String> {
     if BUILTIN_TRACKS.iter().any(|(n, _)| *n == spec) {
-        return Track::builtin(spec).map_err(|e| e.to_string());
+        let t = Track::builtin(spec).map_err(|e| e.to_string())?;
+        let src = TrackSource {
+            name: spec.into(),
+            text: String::new(),
+        };
+        return Ok((t, src));
     }
     let mut p = PathBuf::from(spec);
     if p.is_relative() && !p.exists() {
@@ -60,6 +78,28 @@ pub fn load_track(spec: &str, base: Option<&Path>) -> Result<Track, String> {
         .and_then(|s| s.to_str())
         .unwrap_or(spec)
         .to_string();
-    Track::from_text(&name, &text, &TrackOptions::default())
-        .map_err(|e| format!("{}: {e}", p.display()))
+    let t = Track::from_text(&name, &text, &TrackOptions::default())
+        .map_err(|e| format!("{}: {e}", p.display()))?;
+    Ok((t, TrackSource { name, text }))
+}
+
+/// A log file read and matched onto a track (the track's geographic frame from its
+/// source); errors name the file and say which line and why.
+pub fn load_log(
+    path: &Path,
+    track: &Track,
+    source: &TrackSource,
+) -> Result<(Log, MatchedLog), String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let log = Log::from_bytes(&file_name(path), &bytes)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let m = match_onto(&log, track, source).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok((log, m))
+}
+
+/// A path's file name (for provenance and messages), or the whole path.
+pub fn file_name(path: &Path) -> String {
+    path.file_name()
+        .and_then(|s| s.to_str())
+        .map_or_else(|| path.display().to_string(), str::to_string)
 }

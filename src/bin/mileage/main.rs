@@ -1,14 +1,19 @@
 //! `mileage`: the native command line over the Mileage Studio core.
 //!
 //! - `mileage simulate --design D [--track T] [--strategy S] [--json] [--trace out.csv]`
+//! - `mileage simulate … --log LOG [--trace out.csv]` (the logged lap beside the simulated)
 //! - `mileage track info T [--json]`
+//! - `mileage log info LOG --track T [--json]`
+//! - `mileage calibrate [--design D] [--track T] --log LOG [--coast FROM-TO]… [--fit-mass]
+//!   [--json] [--out design.json]`
 //! - `mileage motor map M [--csv] [--json]`
 //! - `mileage optimize --design D [--track T] [--sections N] [--seed S] [--generations G]
 //!   [--population P] [--json] [--out best.json]`
 //! - `mileage bound --design D [--track T] [--json]`
 //! - `mileage study NAME --design D [--threads K] [--csv out.csv] [--json] [--points 0,3]`
 //!
-//! One module per command (`simulate`, `track`, `motor`, `optimize`, `bound`, `study`),
+//! One module per command (`simulate`, `track`, `log`, `calibrate`, `motor`, `optimize`,
+//! `bound`, `study`),
 //! each with its arguments and its `run`; `args` holds the arguments several commands
 //! share, `io` reading files and tracks, `output` the readable lap summary. The commands
 //! compute nothing themselves: they parse, call the core, and print what it returns.
@@ -22,7 +27,11 @@ mod args;
 #[cfg(not(target_arch = "wasm32"))]
 mod bound;
 #[cfg(not(target_arch = "wasm32"))]
+mod calibrate;
+#[cfg(not(target_arch = "wasm32"))]
 mod io;
+#[cfg(not(target_arch = "wasm32"))]
+mod log;
 #[cfg(not(target_arch = "wasm32"))]
 mod motor;
 #[cfg(not(target_arch = "wasm32"))]
@@ -55,6 +64,13 @@ enum Command {
         #[command(subcommand)]
         command: track::Command,
     },
+    /// Logged laps: what a log's import and match onto a track produced.
+    Log {
+        #[command(subcommand)]
+        command: log::Command,
+    },
+    /// Fit rolling resistance and C_D·A to the coast-downs of a logged lap.
+    Calibrate(calibrate::Args),
     /// Motor tools.
     Motor {
         #[command(subcommand)]
@@ -74,6 +90,8 @@ fn main() -> std::process::ExitCode {
     let result = match Cli::parse().command {
         Command::Simulate(a) => simulate::run(a),
         Command::Track { command } => track::run(command),
+        Command::Log { command } => log::run(command),
+        Command::Calibrate(a) => calibrate::run(a),
         Command::Motor { command } => motor::run(command),
         Command::Optimize(a) => optimize::run(a),
         Command::Bound(a) => bound::run(a),

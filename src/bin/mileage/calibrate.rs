@@ -1,0 +1,121 @@
+//! `mileage calibrate`: the rolling-resistance coefficient and C_D·A (optionally the
+//! coasting effective mass) fitted to the coast-downs of a logged lap, each with its 95 %
+//! interval, the residual and the samples used; `--out` writes the design with the fitted
+//! values and their provenance ("calibrated from <log> on <today>").
+
+use crate::args::Common;
+use crate::io::{file_name, load_design_source, load_log, print_json, write};
+use mileage_studio::calibrate::{calibrate, calibrated_design, CalibrationOptions};
+use mileage_studio::studio::calibration_text;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    common: Common,
+    /// The logged lap (CSV, GPX or RaceChrono) on the track.
+    #[arg(long)]
+    log: PathBuf,
+    /// A coasting range `FROM-TO` in metres along the lap (repeat for several; `FROM` after
+    /// `TO` wraps over the lap line). Without it the coasts are found from the log's motor
+    /// current (else power, else consumption) being zero.
+    #[arg(long = "coast", value_name = "FROM-TO", value_parser = parse_range)]
+    coast: Vec<[f64; 2]>,
+    /// Fit the coasting effective mass too (needs real grades on the track).
+    #[arg(long)]
+    fit_mass: bool,
+    /// Print JSON: `rolling_resistance`, `cda_m2`, `ci95` {`rolling_resistance`, `cda_m2`:
+    /// [low, high]}, `residual_rms_kmh`, `samples`, and the segments and diagnostics.
+    #[arg(long)]
+    json: bool,
+    /// Write the design with the fitted values (and their provenance) to this file.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+/// `FROM-TO` in metres.
+fn parse_range(s: &str) -> Result<[f64; 2], String> {
+    let bad = || format!("`{s}`: expected FROM-TO in metres along the lap, e.g. 250-560");
+    let (a, b) = s.trim().split_once('-').ok_or_else(bad)?;
+    let a: f64 = a.trim().parse().map_err(|_| bad())?;
+    let b: f64 = b.trim().parse().map_err(|_| bad())?;
+    if !(a.is_finite() && b.is_finite()) {
+        return Err(bad());
+    }
+    Ok([a, b])
+}
+
+/// Fit and print.
+pub fn run(a: Args) -> Result<(), String> {
+    let (d, tr, source) = load_design_source(&a.common)?;
+    let (_, m) = load_log(&a.log, &tr, &source)?;
+    let opts = CalibrationOptions {
+        ranges_m: a.coast.clone(),
+        fit_coast_mass: a.fit_mass,
+        ..CalibrationOptions::default()
+    };
+    let cal = calibrate(&d, &tr, &m, &opts).map_err(|e| format!("calibration: {e}"))?;
+    if let Some(p) = &a.out {
+        let fitted = calibrated_design(&d, &cal, &file_name(&a.log), &today())
+            .map_err(|e| format!("calibration: {e}"))?;
+        write(p, &fitted.to_json())?;
+    }
+    if a.json {
+        return print_json(&cal);
+    }
+    println!("log      {} on {}", cal.log, cal.track);
+    println!("{}", calibration_text(&cal));
+    println!("segments");
+    for s in &cal.segments {
+        println!(
+            "  lap {} {:>7.1}–{:<7.1} m ({:>5.0} m, {:>3} samples): {:>5.1} → {:>5.1} km/h, rms {:.2} km/h",
+            s.lap, s.start_m, s.end_m, s.length_m, s.samples, s.logged_start_kmh, s.logged_end_kmh, s.rms_kmh
+        );
+    }
+    if let Some(p) = &a.out {
+        println!(
+            "wrote    {} (the design with the fitted values)",
+            p.display()
+        );
+    }
+    Ok(())
+}
+
+/// Today's date (UTC) as YYYY-MM-DD, from the system clock.
+pub fn today() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let (y, m, d) = civil_from_days((secs / 86_400) as i64);
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// The proleptic Gregorian date of a day count since 1970-01-01 (Howard Hinnant's
+/// algorithm).
+fn civil_from_days(z: i64) -> (i64, u32, u32) {
+    let z = z + 719_468;
+    let era = if z >= 0 { z } else { z - 146_096 } / 146_097;
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let y = yoe + era * 400;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    (if m <= 2 { y + 1 } else { y }, m, d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn civil_dates() {
+        assert_eq!(civil_from_days(0), (1970, 1, 1));
+        assert_eq!(civil_from_days(11_017), (2000, 3, 1));
+        assert_eq!(civil_from_days(20_232), (2025, 5, 24));
+        assert_eq!(civil_from_days(-1), (1969, 12, 31));
+        assert_eq!(parse_range("250-560").unwrap(), [250.0, 560.0]);
+        assert!(parse_range("250").is_err());
+    }
+}
