@@ -102,6 +102,9 @@ pub struct Bound {
     pub store_price: Option<f64>,
     /// The optimal controls as a strategy of sections (one per run of equal current).
     pub strategy: Strategy,
+    /// The optimal control of every step (for [`project`]).
+    #[serde(skip)]
+    pub controls: Vec<Control>,
     /// That strategy re-simulated by the simulator (continuous speed).
     pub result: LapResult,
     /// The bound on hydrogen per lap, J: the largest dual value found, `V(λ, μ) − λ·T_limit`.
@@ -448,6 +451,110 @@ pub fn controls_to_strategy(controls: &[Control], step_m: f64) -> Strategy {
     Strategy { sections }
 }
 
+/// The DP's controls projected onto a strategy of `sections` motoring sections (plus the
+/// final brake), to seed the GA: the DP's runs of motoring are merged across their
+/// shortest coasting gaps (or the longest split) until there are `sections` of them, and
+/// each becomes a section whose current ramps linearly (the least-squares line through
+/// the DP's currents over its steps, coasting steps as 0 A) or, with `ramps` false,
+/// holds their mean. `None` if
+/// the DP never motors.
+pub fn project(
+    controls: &[Control],
+    step_m: f64,
+    sections: usize,
+    ramps: bool,
+) -> Option<Strategy> {
+    project_with(controls, step_m, sections, ramps, true)
+}
+
+/// [`project`], with the coasting steps inside a merged run counted as 0 A
+/// (`coast_as_zero`, the mean current) or left out (the current of its pulses).
+pub fn project_with(
+    controls: &[Control],
+    step_m: f64,
+    sections: usize,
+    ramps: bool,
+    coast_as_zero: bool,
+) -> Option<Strategy> {
+    // Runs of motoring steps: [first, last] inclusive.
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    let mut brake_at = None;
+    for (k, c) in controls.iter().enumerate() {
+        match c {
+            Control::Motor(_) => match runs.last_mut() {
+                Some((_, last)) if *last + 1 == k => *last = k,
+                _ => runs.push((k, k)),
+            },
+            Control::Brake => {
+                brake_at = Some(k);
+                break;
+            }
+            Control::Coast => {}
+        }
+    }
+    if runs.is_empty() || sections == 0 {
+        return None;
+    }
+    while runs.len() > sections {
+        // Merge across the shortest coasting gap.
+        let j = (0..runs.len() - 1)
+            .min_by_key(|&j| runs[j + 1].0 - runs[j].1)
+            .expect("at least two runs");
+        runs[j].1 = runs[j + 1].1;
+        runs.remove(j + 1);
+    }
+    while runs.len() < sections {
+        // Split the longest run in two halves (if it has at least two steps).
+        let j = (0..runs.len())
+            .max_by_key(|&j| runs[j].1 - runs[j].0)
+            .expect("a run");
+        let (a, b) = runs[j];
+        if b <= a {
+            break;
+        }
+        let mid = a + (b - a) / 2;
+        runs[j] = (a, mid);
+        runs.insert(j + 1, (mid + 1, b));
+    }
+    let mut out = Vec::with_capacity(runs.len() + 1);
+    for &(a, b) in &runs {
+        // Least squares of current against step over every step of the run, coasting
+        // steps counting as 0 A: where the DP pulses (short bursts between coasts, its
+        // way to a current between its grid's levels) the section takes the mean.
+        let pts: Vec<(f64, f64)> = (a..=b)
+            .filter_map(|k| match controls[k] {
+                Control::Motor(i) => Some((k as f64, i)),
+                _ => coast_as_zero.then_some((k as f64, 0.0)),
+            })
+            .collect();
+        let n = pts.len() as f64;
+        let (mx, my) = pts
+            .iter()
+            .fold((0.0, 0.0), |(x, y), p| (x + p.0 / n, y + p.1 / n));
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let slope = if ramps && sxx > 0.0 { sxy / sxx } else { 0.0 };
+        let at = |k: f64| (my + slope * (k - mx)).max(0.0);
+        let (start, len) = (a as f64 * step_m, (b - a + 1) as f64 * step_m);
+        out.push(if ramps {
+            Section::Motor {
+                start_m: start,
+                length_m: len,
+                current_a: at(a as f64),
+                current_end_a: Some(at(b as f64)),
+            }
+        } else {
+            Section::motor(start, len, my)
+        });
+    }
+    if let Some(k) = brake_at {
+        out.push(Section::Brake {
+            start_m: k as f64 * step_m,
+        });
+    }
+    Some(Strategy { sections: out })
+}
+
 /// One λ search at a fixed step objective: the DP solution for the smallest multiplier
 /// whose optimum meets the limit, the best dual value `V(λ) − λ·limit` over the
 /// multipliers tried (each one a lower bound, weak duality), and the final bracket.
@@ -588,6 +695,7 @@ pub fn solve(sim: &mut Simulator, s: &BoundSettings) -> Result<Bound, Error> {
         hydrogen_j,
         km_per_m3,
         strategy,
+        controls: best.controls,
         result,
         settings: *s,
     })

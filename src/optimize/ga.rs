@@ -56,6 +56,15 @@ pub struct Optimizer {
     h2: crate::hydrogen::HydrogenSettings,
 }
 
+/// Whether the lap's only fault is being over the time limit.
+fn only_late(r: &LapResult) -> bool {
+    r.completed
+        && !r.violations.is_empty()
+        && r.violations
+            .iter()
+            .all(|v| matches!(v, crate::sim::Violation::LapTime { .. }))
+}
+
 impl Optimizer {
     /// A new optimiser for a design on a track, seeded. The design's own strategy seeds
     /// one individual when it has `settings.sections` sections.
@@ -120,6 +129,99 @@ impl Optimizer {
             self.evaluate_at(i);
         }
         self.sort_and_track();
+    }
+
+    /// Put `strategies` (each with the settings' number of sections, e.g. the DP bound's
+    /// policy projected onto them with [`super::bound::project`]) into the population in
+    /// place of its worst individuals, before the first generation. A strategy of another
+    /// shape is skipped. Returns how many were seeded. Deterministic.
+    pub fn seed(&mut self, strategies: &[crate::Strategy]) -> usize {
+        if self.generation > 0 {
+            return 0;
+        }
+        let mut seeded = 0;
+        for s in strategies {
+            let Some(genes) = self.genome.encode_strategy(s) else {
+                continue;
+            };
+            let Some(slot) = self.pop.len().checked_sub(1 + seeded) else {
+                break;
+            };
+            let mut g = self.pop[slot].genes.clone();
+            g[..genes.len()].copy_from_slice(&genes);
+            self.pop[slot] = Individual::unevaluated(g);
+            self.evaluate_at(slot);
+            seeded += 1;
+        }
+        self.sort_and_track();
+        seeded
+    }
+
+    /// `g` with every section current scaled up by the least factor (up to 1.1, found in
+    /// five halvings) that brings the lap back within the time limit, with its hydrogen,
+    /// if that uses less than `than_j`.
+    fn back_on_time(&mut self, g: &[f64], than_j: f64) -> Option<(Vec<f64>, f64)> {
+        let layout = self.genome.layout().clone();
+        let scaled = |f: f64| {
+            let mut x = g.to_vec();
+            for j in 0..layout.motoring_sections() {
+                x[layout.current(j)] *= f;
+                if let Some(k) = layout.current_end(j) {
+                    x[k] *= f;
+                }
+            }
+            x
+        };
+        let (mut lo, mut hi) = (1.0, 1.1);
+        let mut found = None;
+        for _ in 0..5 {
+            let mid = 0.5 * (lo + hi);
+            let mut x = scaled(mid);
+            self.genome.repair(&mut x);
+            let r = self.simulate_genes(&x, false);
+            if r.feasible {
+                hi = mid;
+                found = Some((x, r.energy_j.hydrogen));
+            } else {
+                lo = mid;
+            }
+        }
+        found.filter(|(_, h)| *h < than_j)
+    }
+
+    /// Seed the population from the DP bound's policy on this design and track: its
+    /// controls projected onto this genome's sections — the mean current of each merged
+    /// run, the same 3 % stronger (the projection tends to run a little slow), and the
+    /// current of its pulses. Returns how many were seeded.
+    pub fn seed_from_bound(&mut self, b: &super::bound::Bound) -> usize {
+        let (m, ramps) = (
+            self.genome.layout().motoring_sections(),
+            self.settings.ramps,
+        );
+        let step_m = self.sim.track().step_m;
+        let mut seeds = Vec::new();
+        if let Some(s) = super::bound::project_with(&b.controls, step_m, m, ramps, true) {
+            let mut stronger = s.clone();
+            for sec in &mut stronger.sections {
+                if let crate::Section::Motor {
+                    current_a,
+                    current_end_a,
+                    ..
+                } = sec
+                {
+                    *current_a *= 1.03;
+                    if let Some(e) = current_end_a {
+                        *e *= 1.03;
+                    }
+                }
+            }
+            seeds.push(s);
+            seeds.push(stronger);
+        }
+        if let Some(s) = super::bound::project_with(&b.controls, step_m, m, ramps, false) {
+            seeds.push(s);
+        }
+        self.seed(&seeds)
     }
 
     fn simulate_genes(&mut self, g: &[f64], trace: bool) -> LapResult {
@@ -310,14 +412,26 @@ impl Optimizer {
                         continue;
                     }
                     let r = self.simulate_genes(&g, false);
-                    if r.feasible && r.energy_j.hydrogen < best.hydrogen_j {
-                        best = Individual {
-                            genes: g,
-                            fitness: r.energy_j.hydrogen,
-                            feasible: true,
-                            hydrogen_j: r.energy_j.hydrogen,
-                        };
-                        improved = true;
+                    let candidate = if r.feasible {
+                        Some((g, r.energy_j.hydrogen))
+                    } else if only_late(&r) {
+                        // The optimum sits on the lap-time limit, where a move that saves
+                        // hydrogen usually slows the lap: restore the time by raising
+                        // every current a little, so the search moves along the limit.
+                        self.back_on_time(&g, best.hydrogen_j)
+                    } else {
+                        None
+                    };
+                    if let Some((g, h)) = candidate {
+                        if h < best.hydrogen_j {
+                            best = Individual {
+                                genes: g,
+                                fitness: h,
+                                feasible: true,
+                                hydrogen_j: h,
+                            };
+                            improved = true;
+                        }
                     }
                 }
             }

@@ -54,7 +54,18 @@ pub fn run(a: Args) -> Result<(), String> {
         settings.motors = motor::catalogue().into_iter().map(|m| m.id).collect();
     }
     let total = settings.generations;
+    let searches_powertrain = settings.gear_ratio.is_some() || !settings.motors.is_empty();
     let mut o = Optimizer::new(&d, &tr, settings).map_err(|e| e.to_string())?;
+    // The DP bound first: its policy, projected onto the sections, seeds the GA, and the
+    // gap is measured against it (again on the best's powertrain if that was searched).
+    let design_bound = if a.no_bound {
+        None
+    } else {
+        let mut sim = mileage_studio::Simulator::new(&d, &tr).map_err(|e| e.to_string())?;
+        let b = bound::solve(&mut sim, &BoundSettings::default()).map_err(|e| e.to_string())?;
+        o.seed_from_bound(&b);
+        Some(b)
+    };
     let stop = Arc::new(AtomicBool::new(false));
     let s2 = stop.clone();
     // A second Ctrl-C ends at once; if the handler cannot be installed, Ctrl-C simply ends
@@ -91,11 +102,12 @@ pub fn run(a: Args) -> Result<(), String> {
             last.generation, last.evaluations
         ));
     };
-    let bound = if a.no_bound {
-        None
-    } else {
-        let mut sim = best.simulator(&d, &tr).map_err(|e| e.to_string())?;
-        Some(bound::solve(&mut sim, &BoundSettings::default()).map_err(|e| e.to_string())?)
+    let bound = match design_bound {
+        Some(_) if searches_powertrain => {
+            let mut sim = best.simulator(&d, &tr).map_err(|e| e.to_string())?;
+            Some(bound::solve(&mut sim, &BoundSettings::default()).map_err(|e| e.to_string())?)
+        }
+        other => other,
     };
     let gap = bound
         .as_ref()

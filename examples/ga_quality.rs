@@ -1,0 +1,91 @@
+//! The GA's distance to the exact DP bound over seeds, with and without seeding from the
+//! bound's policy: `cargo run --release --example ga_quality -- [CASES]`, where CASES
+//! picks from `london-hybrid-4`, `london-fca-5`, `silesia-hybrid-4`, … (all by default).
+//! Prints each run's gap and the median per case.
+use mileage_studio::optimize::bound::{self, BoundSettings};
+use mileage_studio::optimize::{GaSettings, Optimizer};
+use mileage_studio::powertrain::Configuration;
+use mileage_studio::{Design, Simulator, Track};
+
+fn main() {
+    let wanted: Vec<String> = std::env::args().skip(1).collect();
+    let seeded_only = std::env::var_os("SEEDED_ONLY").is_some();
+    for (track_name, limit) in [
+        ("synthetic-london-2016", None),
+        ("silesia-ring-2025", Some(193.0)),
+    ] {
+        let t = Track::builtin(track_name).expect("built in");
+        for (cfg_name, cfg) in [
+            ("hybrid", Configuration::ParallelHybrid),
+            ("fca", Configuration::FuelCellActive),
+        ] {
+            let mut d = Design::default_design();
+            d.powertrain.configuration = cfg;
+            if let Some(l) = limit {
+                d.event.lap_time_limit_s = l;
+            }
+            let short = if track_name.starts_with("synthetic") {
+                "london"
+            } else {
+                "silesia"
+            };
+            let cases: Vec<usize> = [4usize, 5]
+                .into_iter()
+                .filter(|n| {
+                    wanted.is_empty()
+                        || wanted
+                            .iter()
+                            .any(|w| w == &format!("{short}-{cfg_name}-{n}"))
+                })
+                .collect();
+            if cases.is_empty() {
+                continue;
+            }
+            let mut sim = Simulator::new(&d, &t).expect("sim");
+            let b = bound::solve(&mut sim, &BoundSettings::default()).expect("bound");
+            for n in cases {
+                for seeded in [false, true] {
+                    if seeded_only && !seeded {
+                        continue;
+                    }
+                    let mut gaps = Vec::new();
+                    for seed in 1..=5u64 {
+                        let polish = std::env::var("POLISH")
+                            .ok()
+                            .and_then(|v| v.parse().ok())
+                            .unwrap_or(GaSettings::default().polish_evaluations);
+                        let generations = std::env::var("GENERATIONS")
+                            .ok()
+                            .and_then(|v| v.parse().ok())
+                            .unwrap_or(GaSettings::default().generations);
+                        let s = GaSettings {
+                            sections: n,
+                            seed,
+                            polish_evaluations: polish,
+                            generations,
+                            ..Default::default()
+                        };
+                        let mut o = Optimizer::new(&d, &t, s).expect("optimizer");
+                        if seeded {
+                            o.seed_from_bound(&b);
+                        }
+                        o.step(usize::MAX);
+                        let best = o.best().expect("feasible").result;
+                        gaps.push(
+                            bound::gap(best.energy_j.hydrogen, b.hydrogen_j, b.approximate).gap_pct,
+                        );
+                    }
+                    let mut sorted = gaps.clone();
+                    sorted.sort_by(f64::total_cmp);
+                    println!(
+                        "{short}-{cfg_name}-{n} seeded {seeded}: gaps {:?} %, median {:.2} %",
+                        gaps.iter()
+                            .map(|g| (g * 100.0).round() / 100.0)
+                            .collect::<Vec<_>>(),
+                        sorted[2]
+                    );
+                }
+            }
+        }
+    }
+}
