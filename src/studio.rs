@@ -388,21 +388,15 @@ pub fn bound_report(
     let mut sim = Simulator::new(&d, track)?;
     let b = bound::solve(&mut sim, &BoundSettings::default())?;
     let gap = best_hydrogen_j.map(|h| bound::gap(h, b.hydrogen_j, b.approximate));
-    let mut text = format!(
-        "bound {:.1} km/m³{}",
-        b.result.km_per_m3,
-        if b.approximate {
-            " (approximate, hybrid)"
-        } else {
-            ""
-        }
-    );
+    // "No strategy on this track can use less than X g per lap; this one uses Y % more."
+    let grams = d.environment.hydrogen.mass_kg(b.hydrogen_j) * 1e3;
+    let mut text = bound::bound_text(grams, b.km_per_m3, b.exact, None);
     if let Some(g) = &gap {
-        text.push_str(&format!(", the best uses {}", g.text));
+        text.push_str(&format!(" The optimiser's best uses {}.", g.text));
     }
     Ok(BoundReport {
         hydrogen_j: b.hydrogen_j,
-        km_per_m3: b.result.km_per_m3,
+        km_per_m3: b.km_per_m3,
         approximate: b.approximate,
         lap_time_s: b.result.lap_time_s,
         gap,

@@ -240,7 +240,10 @@ fn the_bound_report_words_the_gap() {
     let r = studio::bound_report(s.design(), s.track(), None, None).unwrap();
     assert!(r.gap.is_none());
     assert!(
-        r.text.starts_with("bound ") && r.text.contains("km/m³"),
+        r.text
+            .starts_with("No strategy on this track can use less than ")
+            && r.text.contains(" g of hydrogen per lap (")
+            && r.text.contains("km/m³"),
         "{}",
         r.text
     );
@@ -251,7 +254,7 @@ fn the_bound_report_words_the_gap() {
     assert!(
         worse
             .text
-            .contains("the best uses 5.00 % more hydrogen than the"),
+            .contains("best uses 5.00 % more hydrogen than the least any strategy could use"),
         "{}",
         worse.text
     );

@@ -254,7 +254,7 @@ test('a study runs in the worker from the page and its table can be saved', asyn
   assert.equal(dl.suggestedFilename(), 'time-limit.csv');
   // The bound and the gap are reported after an optimisation.
   await page.click('#opt-run');
-  await page.waitForFunction(() => /\d+\.\d+ % (more|less) hydrogen than the/.test(document.getElementById('opt-progress').textContent), null, { timeout: 120000 });
+  await page.waitForFunction(() => /No strategy on this track can use less than \d+\.\d+ g of hydrogen per lap.*\d+\.\d+ % (more|less) hydrogen than the/.test(document.getElementById('opt-progress').textContent), null, { timeout: 120000 });
   assert.deepEqual(errors, []);
   await ctx.close();
 });
