@@ -161,7 +161,7 @@ impl Optimizer {
     /// five halvings) that brings the lap back within the time limit, with its hydrogen,
     /// if that uses less than `than_j`.
     fn back_on_time(&mut self, g: &[f64], than_j: f64) -> Option<(Vec<f64>, f64)> {
-        let layout = self.genome.layout().clone();
+        let layout = *self.genome.layout();
         let scaled = |f: f64| {
             let mut x = g.to_vec();
             for j in 0..layout.motoring_sections() {
@@ -431,6 +431,50 @@ impl Optimizer {
                                 hydrogen_j: h,
                             };
                             improved = true;
+                        }
+                    }
+                }
+            }
+            if !improved {
+                // Trade current between two sections: one up, the other down, by the
+                // same step (the lap time barely moves, the energy may).
+                let layout = *self.genome.layout();
+                let currents: Vec<usize> = (0..layout.motoring_sections())
+                    .flat_map(|j| std::iter::once(layout.current(j)).chain(layout.current_end(j)))
+                    .collect();
+                'pairs: for &a in &currents {
+                    for &b in &currents {
+                        if a == b {
+                            continue;
+                        }
+                        if self.evaluations - start >= budget {
+                            break 'pairs;
+                        }
+                        let mut g = best.genes.clone();
+                        g[a] += steps[a];
+                        g[b] -= steps[b];
+                        self.genome.repair(&mut g);
+                        if g == best.genes {
+                            continue;
+                        }
+                        let r = self.simulate_genes(&g, false);
+                        let candidate = if r.feasible {
+                            Some((g, r.energy_j.hydrogen))
+                        } else if only_late(&r) {
+                            self.back_on_time(&g, best.hydrogen_j)
+                        } else {
+                            None
+                        };
+                        if let Some((g, h)) = candidate {
+                            if h < best.hydrogen_j {
+                                best = Individual {
+                                    genes: g,
+                                    fitness: h,
+                                    feasible: true,
+                                    hydrogen_j: h,
+                                };
+                                improved = true;
+                            }
                         }
                     }
                 }
