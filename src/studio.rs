@@ -571,6 +571,7 @@ pub struct Studio {
     efficiency: Option<EfficiencyMap>,
     notes: Vec<String>,
     log: Option<LoadedLog>,
+    history: History,
 }
 
 /// A logged lap held by the studio: the parsed log and its match onto the current track
@@ -590,6 +591,33 @@ pub struct SavedState {
     pub design: String,
     /// Where the track came from.
     pub track: TrackSource,
+}
+
+/// How many edits [`Studio::undo`] can go back.
+pub const HISTORY_LIMIT: usize = 200;
+
+/// What an edit can change, as the studio restores it exactly: the design (its strategy
+/// included), where the track came from (the track is read again from it, which gives
+/// the same track) and what migrating the last design file did.
+#[derive(Debug, Clone, PartialEq)]
+struct Snapshot {
+    design: Design,
+    source: TrackSource,
+    migration: Option<Migration>,
+}
+
+/// A state to go back (or forward) to and what the edit between did, in words.
+#[derive(Debug, Clone)]
+struct HistoryEntry {
+    state: Snapshot,
+    label: String,
+}
+
+/// The undo and redo stacks (the oldest undo entry dropped past [`HISTORY_LIMIT`]).
+#[derive(Debug, Clone, Default)]
+struct History {
+    undo: std::collections::VecDeque<HistoryEntry>,
+    redo: Vec<HistoryEntry>,
 }
 
 /// The error of an operation that needs a lap before one was simulated.
@@ -628,6 +656,7 @@ impl Studio {
             efficiency: None,
             notes: Vec::new(),
             log: None,
+            history: History::default(),
         })
     }
 
@@ -656,6 +685,8 @@ impl Studio {
                 }
             }
         }
+        // Opening is not an edit: nothing to undo yet.
+        s.history = History::default();
         (s, notes)
     }
 
@@ -737,6 +768,120 @@ impl Studio {
         Ok(())
     }
 
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            design: self.design.clone(),
+            source: self.source.clone(),
+            migration: self.migration.clone(),
+        }
+    }
+
+    /// Record a successful edit: `before` is the state it started from. An edit that
+    /// changed nothing is not recorded; a new edit drops what could be redone.
+    fn record(&mut self, before: Snapshot, label: impl Into<String>) {
+        if before == self.snapshot() {
+            return;
+        }
+        let h = &mut self.history;
+        h.undo.push_back(HistoryEntry {
+            state: before,
+            label: label.into(),
+        });
+        while h.undo.len() > HISTORY_LIMIT {
+            h.undo.pop_front();
+        }
+        h.redo.clear();
+    }
+
+    /// Go to a recorded state as the edits do (rebuilt and simulated afresh, the log
+    /// matched again if the track changed). On error nothing changes.
+    fn go_to(&mut self, s: Snapshot) -> Result<(), Error> {
+        let track = if s.source == self.source {
+            self.track.clone()
+        } else {
+            s.source.load()?
+        };
+        self.rebuild(s.design, track, s.source)?;
+        self.migration = s.migration;
+        Ok(())
+    }
+
+    /// Undo the last edit (of the design, the strategy, the track, a drag, an applied
+    /// result or calibration); returns whether there was one to undo. A drag in progress
+    /// is ended (and recorded) first. The log stays.
+    pub fn undo(&mut self) -> bool {
+        self.end_drag();
+        let Some(e) = self.history.undo.pop_back() else {
+            return false;
+        };
+        let now = self.snapshot();
+        if self.go_to(e.state.clone()).is_err() {
+            self.history.undo.push_back(e);
+            return false;
+        }
+        self.history.redo.push(HistoryEntry {
+            state: now,
+            label: e.label,
+        });
+        true
+    }
+
+    /// Redo the last edit undone; returns whether there was one to redo.
+    pub fn redo(&mut self) -> bool {
+        self.end_drag();
+        let Some(e) = self.history.redo.pop() else {
+            return false;
+        };
+        let now = self.snapshot();
+        if self.go_to(e.state.clone()).is_err() {
+            self.history.redo.push(e);
+            return false;
+        }
+        self.history.undo.push_back(HistoryEntry {
+            state: now,
+            label: e.label,
+        });
+        true
+    }
+
+    /// Whether there is an edit to undo.
+    pub fn can_undo(&self) -> bool {
+        !self.history.undo.is_empty()
+    }
+
+    /// Whether there is an undone edit to redo.
+    pub fn can_redo(&self) -> bool {
+        !self.history.redo.is_empty()
+    }
+
+    /// What [`Studio::undo`] would revert, in words (`undo: vehicle mass 120 kg`).
+    pub fn undo_label(&self) -> Option<String> {
+        self.history
+            .undo
+            .back()
+            .map(|e| format!("undo: {}", e.label))
+    }
+
+    /// What [`Studio::redo`] would do again, in words (`redo: vehicle mass 120 kg`).
+    pub fn redo_label(&self) -> Option<String> {
+        self.history
+            .redo
+            .last()
+            .map(|e| format!("redo: {}", e.label))
+    }
+
+    /// The label of a field edit: the field's label, the value and its unit.
+    fn field_label(&self, key: &str, user_value: f64) -> String {
+        match fields::field_views(&self.design)
+            .into_iter()
+            .find(|f| f.key == key)
+        {
+            Some(f) if f.unit.is_empty() => format!("{} {user_value}", f.label),
+            Some(f) => format!("{} {user_value} {}", f.label, f.unit),
+            None => format!("{key} {user_value}"),
+        }
+    }
+
     fn set_design(&mut self, design: Design) -> Result<(), Error> {
         let (t, s) = (self.track.clone(), self.source.clone());
         self.rebuild(design, t, s)
@@ -780,16 +925,22 @@ impl Studio {
     /// Replace the design from a design file's text (an older schema is migrated);
     /// returns what the migration did. On error the design stays.
     pub fn set_design_json(&mut self, design_json: &str) -> Result<Option<&Migration>, Error> {
+        let before = self.snapshot();
         let (d, m) = Design::from_json_migrating(design_json)?;
         self.set_design(d)?;
         self.migration = m;
+        self.record(before, "design file");
         Ok(self.migration.as_ref())
     }
 
     /// Set one field (by key) from a value in the unit shown (see [`fields::set_field`]).
     pub fn set_field(&mut self, key: &str, user_value: f64) -> Result<(), Error> {
+        let before = self.snapshot();
         let d = fields::set_field(&self.design, key, user_value)?;
-        self.set_design(d)
+        self.set_design(d)?;
+        let label = self.field_label(key, user_value);
+        self.record(before, label);
+        Ok(())
     }
 
     /// Set one field from the text the user typed in the unit shown (surrounding blanks
@@ -902,6 +1053,7 @@ impl Studio {
 
     /// Use a catalogue entry (by id) for a component (`motor` or `fuel_cell`).
     pub fn pick_component(&mut self, key: &str, id: &str) -> Result<(), Error> {
+        let before = self.snapshot();
         let mut d = self.design.clone();
         match key {
             "motor" => d.motor = Component::Catalogue(id.into()),
@@ -909,12 +1061,15 @@ impl Studio {
             _ => return Err(unknown_component(key)),
         }
         d.validate()?;
-        self.set_design(d)
+        self.set_design(d)?;
+        self.record(before, format!("{} {id}", key.replace('_', " ")));
+        Ok(())
     }
 
     /// Replace a component (`motor` or `fuel_cell`) by an editable copy of the one in
     /// use, whose fields then show in the editor.
     pub fn customise_component(&mut self, key: &str) -> Result<(), Error> {
+        let before = self.snapshot();
         let mut d = self.design.clone();
         match key {
             "motor" => d.motor = Component::Custom(d.motor_spec()?),
@@ -922,12 +1077,15 @@ impl Studio {
             _ => return Err(unknown_component(key)),
         }
         d.validate()?;
-        self.set_design(d)
+        self.set_design(d)?;
+        self.record(before, format!("customise {}", key.replace('_', " ")));
+        Ok(())
     }
 
     /// Import a track file's text (any supported format) named `name`; returns its
     /// summary. On error the track stays.
     pub fn set_track_text(&mut self, name: &str, text: &str) -> Result<TrackSummary, Error> {
+        let before = self.snapshot();
         let t = Track::from_text(name, text, &TrackOptions::default())?;
         let d = self.design.clone();
         self.rebuild(
@@ -938,6 +1096,7 @@ impl Studio {
                 text: text.into(),
             },
         )?;
+        self.record(before, format!("track {name}"));
         Ok(self.track.summary())
     }
 
@@ -951,9 +1110,12 @@ impl Studio {
 
     /// Load a track from its source (a built-in name or a file's text).
     pub fn set_track_source(&mut self, source: TrackSource) -> Result<TrackSummary, Error> {
+        let before = self.snapshot();
         let t = source.load()?;
         let d = self.design.clone();
+        let label = format!("track {}", source.name);
         self.rebuild(d, t, source)?;
+        self.record(before, label);
         Ok(self.track.summary())
     }
 
@@ -1032,6 +1194,7 @@ impl Studio {
     /// Start dragging what is at `x_m`; returns it, or None (nothing there: then
     /// [`Studio::begin_new_section`] draws a new one).
     pub fn grab(&mut self, x_m: f64, tolerance_m: f64) -> Option<Hit> {
+        self.end_drag();
         let h = self.hit(x_m, tolerance_m);
         self.drag = h.map(|h| Drag::Section {
             origin: self.design.strategy.clone(),
@@ -1044,6 +1207,7 @@ impl Studio {
 
     /// Start drawing a new motoring section at `x_m` with `current_a`.
     pub fn begin_new_section(&mut self, x_m: f64, current_a: f64) {
+        self.end_drag();
         self.drag = Some(Drag::New {
             origin: self.design.strategy.clone(),
             from_m: x_m,
@@ -1091,9 +1255,19 @@ impl Studio {
         true
     }
 
-    /// End the drag (the strategy stays as dragged).
+    /// End the drag (the strategy stays as dragged); a drag that changed the strategy is
+    /// one edit to undo.
     pub fn end_drag(&mut self) {
-        self.drag = None;
+        let Some(drag) = self.drag.take() else {
+            return;
+        };
+        let (origin, label) = match drag {
+            Drag::Section { origin, index, .. } => (origin, format!("drag section {}", index + 1)),
+            Drag::New { origin, .. } => (origin, "new section".to_string()),
+        };
+        let mut before = self.snapshot();
+        before.design.strategy = origin;
+        self.record(before, label);
     }
 
     /// Replace the strategy from a JSON list of sections, checked against the track.
@@ -1102,11 +1276,17 @@ impl Studio {
         self.set_strategy(s)
     }
 
+    fn replace_strategy(&mut self, s: Strategy, label: &str) -> Result<(), Error> {
+        self.sim.check_strategy(&s)?;
+        let before = self.snapshot();
+        self.design.strategy = s;
+        self.record(before, label);
+        Ok(())
+    }
+
     /// Replace the strategy, checked against the track (order, overlap, ranges).
     pub fn set_strategy(&mut self, s: Strategy) -> Result<(), Error> {
-        self.sim.check_strategy(&s)?;
-        self.design.strategy = s;
-        Ok(())
+        self.replace_strategy(s, "strategy edit")
     }
 
     /// Add a motoring section, clipped so it overlaps nothing (see
@@ -1128,7 +1308,7 @@ impl Studio {
         ) {
             return Ok(false);
         }
-        self.set_strategy(s)?;
+        self.replace_strategy(s, "add section")?;
         Ok(true)
     }
 
@@ -1173,9 +1353,15 @@ impl Studio {
 
     /// Apply an optimiser's result (see [`apply_result`]); on error nothing changes.
     pub fn apply_result(&mut self, r: &OptimiserResult) -> Result<(), Error> {
+        let before = self.snapshot();
         let d = apply_result(&self.design, r)?;
         self.set_design(d)?;
-        self.sim.check_strategy(&self.design.strategy)?;
+        if let Err(e) = self.sim.check_strategy(&self.design.strategy) {
+            // Back to where it was (the previous state loaded before, so this holds).
+            let _ = self.go_to(before);
+            return Err(e.into());
+        }
+        self.record(before, "apply optimiser result");
         Ok(())
     }
 
@@ -1462,6 +1648,7 @@ impl Default for Studio {
             efficiency: None,
             notes: Vec::new(),
             log: None,
+            history: History::default(),
         }
     }
 }
@@ -1893,9 +2080,11 @@ impl Studio {
             ));
         };
         let d = calibrate::calibrated_design(&self.design, c, &l.log.name, date)?;
+        let before = self.snapshot();
         self.set_design(d)
             .map_err(|e| CalibrationError::Design(e.to_string()))?;
         self.migration = None;
+        self.record(before, "use calibration");
         Ok(())
     }
 }

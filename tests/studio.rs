@@ -620,3 +620,175 @@ fn calibration_in_the_studio_fits_refuses_in_words_and_writes_the_design() {
     );
     assert!(s.has_log() && s.calibration().is_none());
 }
+
+// Undo and redo: a synthetic log of the studio's own lap on its track (coasting where
+// the current is zero, C_rr 0.0028 and C_D 0.21), at 2 Hz by distance.
+fn synthetic_log(s: &Studio) -> String {
+    let mut truth = s.design().clone();
+    truth.tyres.rolling_resistance = 0.0028;
+    truth.vehicle.drag_coefficient = 0.21;
+    let strategy = mileage_studio::Strategy::from_json(
+        r#"[{"kind":"motor","start_m":0,"length_m":250,"current_a":28},
+            {"kind":"motor","start_m":560,"length_m":335,"current_a":38},
+            {"kind":"motor","start_m":1485,"length_m":345,"current_a":16},
+            {"kind":"brake","start_m":2190}]"#,
+    )
+    .unwrap();
+    let lap = mileage_studio::Simulator::new(&truth, s.track())
+        .unwrap()
+        .simulate(&strategy, true);
+    let t = lap.trace.unwrap();
+    let (x, time) = (t.column("position_m").unwrap(), t.column("time_s").unwrap());
+    let (v, i) = (
+        t.column("speed_kmh").unwrap(),
+        t.column("motor_current_a").unwrap(),
+    );
+    let mut text = String::from("time_s,distance_m,speed_kmh,current_a\n");
+    let mut k = 0;
+    for j in 0..x.len() {
+        if time[j] >= 0.5 * k as f64 {
+            text.push_str(&format!("{},{},{},{}\n", time[j], x[j], v[j], i[j]));
+            k += 1;
+        }
+    }
+    text
+}
+
+fn score_bits(s: &mut Studio) -> u64 {
+    s.simulate().km_per_m3.to_bits()
+}
+
+#[test]
+fn undo_and_redo_walk_every_kind_of_edit_back_and_forth_exactly() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    assert!(!s.can_undo() && !s.can_redo());
+    assert!(!s.undo() && !s.redo());
+    assert_eq!(s.undo_label(), None);
+    let mut scores = vec![score_bits(&mut s)];
+    let mut designs = vec![s.design().clone()];
+    let mut sources = vec![s.track_source().clone()];
+    let mut keep = |s: &mut Studio| {
+        scores.push(score_bits(s));
+        designs.push(s.design().clone());
+        sources.push(s.track_source().clone());
+    };
+
+    // 1: the mass.
+    s.set_field_text("vehicle.vehicle_mass_kg", "120").unwrap();
+    assert_eq!(s.undo_label().as_deref(), Some("undo: vehicle mass 120 kg"));
+    keep(&mut s);
+    // A refused edit records nothing.
+    assert!(s.set_field_text("vehicle.vehicle_mass_kg", "abc").is_err());
+    assert!(s.set_strategy_json("[not json").is_err());
+    assert!(s.use_builtin_track("no-such-track").is_err());
+    assert_eq!(s.undo_label().as_deref(), Some("undo: vehicle mass 120 kg"));
+    assert!(!s.can_redo());
+    // 2: a drag is one entry, pushed when it ends (not per frame).
+    s.grab(895.0, 5.0).unwrap();
+    assert!(s.drag_to(950.0));
+    assert!(s.drag_to(1000.0));
+    assert_eq!(
+        s.undo_label().as_deref(),
+        Some("undo: vehicle mass 120 kg"),
+        "recorded before the drag ended"
+    );
+    s.end_drag();
+    assert_eq!(s.undo_label().as_deref(), Some("undo: drag section 2"));
+    keep(&mut s);
+    // A grab released without a move records nothing.
+    s.grab(1000.0, 5.0);
+    s.end_drag();
+    assert_eq!(s.undo_label().as_deref(), Some("undo: drag section 2"));
+    // 3: calibrated values from a log (loading it and fitting are not edits).
+    let log = synthetic_log(&s);
+    s.set_log_text("synthetic.csv", &log).unwrap();
+    s.calibrate(vec![], false).unwrap();
+    assert_eq!(s.undo_label().as_deref(), Some("undo: drag section 2"));
+    s.use_calibration("2025-05-24").unwrap();
+    assert_eq!(s.undo_label().as_deref(), Some("undo: use calibration"));
+    keep(&mut s);
+    // 4: another track (the log stays, matched again).
+    s.use_builtin_track("silesia-ring-2025").unwrap();
+    assert_eq!(
+        s.undo_label().as_deref(),
+        Some("undo: track silesia-ring-2025")
+    );
+    keep(&mut s);
+    let n = scores.len();
+    assert!(
+        scores.windows(2).all(|w| w[0] != w[1]),
+        "every edit changes the lap"
+    );
+
+    // Back to the start, one edit at a time, bit for bit.
+    for k in (0..n - 1).rev() {
+        assert!(s.can_undo());
+        assert!(s.undo(), "undo to step {k}");
+        assert_eq!(
+            score_bits(&mut s),
+            scores[k],
+            "km/m³ after undo to step {k}"
+        );
+        assert_eq!(s.design(), &designs[k]);
+        assert_eq!(s.track_source(), &sources[k]);
+        assert!(s.has_log(), "the log survives the undo to step {k}");
+        assert!(s.can_redo());
+    }
+    assert!(!s.can_undo() && !s.undo());
+    assert_eq!(s.redo_label().as_deref(), Some("redo: vehicle mass 120 kg"));
+    // And forwards again.
+    for k in 1..n {
+        assert!(s.redo(), "redo to step {k}");
+        assert_eq!(
+            score_bits(&mut s),
+            scores[k],
+            "km/m³ after redo to step {k}"
+        );
+        assert_eq!(s.design(), &designs[k]);
+        assert_eq!(s.track_source(), &sources[k]);
+        assert!(s.has_log());
+    }
+    assert!(!s.can_redo() && !s.redo());
+    assert_eq!(
+        s.undo_label().as_deref(),
+        Some("undo: track silesia-ring-2025")
+    );
+
+    // A new edit after an undo drops the redo branch.
+    assert!(s.undo() && s.undo());
+    assert!(s.can_redo());
+    let before = (s.undo_label(), s.redo_label());
+    // A refused edit leaves the history as it was.
+    assert!(s
+        .set_field_text("powertrain.dcdc_efficiency", "120")
+        .is_err());
+    assert_eq!((s.undo_label(), s.redo_label()), before);
+    s.set_field_text("vehicle.vehicle_mass_kg", "110").unwrap();
+    assert!(!s.can_redo());
+    assert_eq!(s.undo_label().as_deref(), Some("undo: vehicle mass 110 kg"));
+    assert!(s.undo());
+    assert_eq!(score_bits(&mut s), scores[n - 3]);
+}
+
+#[test]
+fn the_history_is_bounded_and_an_opened_studio_starts_without_one() {
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    for k in 0..(studio::HISTORY_LIMIT + 20) {
+        s.set_field("vehicle.vehicle_mass_kg", 100.0 + 0.1 * (k + 1) as f64)
+            .unwrap();
+    }
+    let mut undone = 0;
+    while s.undo() {
+        undone += 1;
+    }
+    assert_eq!(undone, studio::HISTORY_LIMIT);
+    // Opening (even with a track to load) is not an edit.
+    let (o, _) = Studio::restore(
+        DEFAULT_DESIGN_JSON,
+        &TrackSource {
+            name: "silesia-ring-2025".into(),
+            text: String::new(),
+        },
+    );
+    assert!(!o.can_undo() && !o.can_redo());
+}

@@ -3,7 +3,8 @@
 // state.js (the core Studio and what the page keeps of it), editor.js (design fields and
 // file), map.js (track, map, profile, strip, drags), sections.js (the strategy table),
 // results.js (lap, traces, charts), logs.js (a logged lap and the calibration),
-// optimiser.js and studies.js (the worker's jobs, messages in protocol.js).
+// optimiser.js and studies.js (the worker's jobs, messages in protocol.js), history.js
+// (undo and redo over the core's history).
 import { $, studio } from './state.js';
 import { buildFields, showMigration } from './editor.js';
 import { showSummary, drawMap, pagePixel } from './map.js';
@@ -12,6 +13,7 @@ import { run, redraw, counters, drawTraces, drawLapCharts } from './results.js';
 import { startOptimiser, memorySamples } from './optimiser.js';
 import { drawStudyPlot } from './studies.js';
 import { showLog } from './logs.js';
+import { showHistory } from './history.js';
 
 // A resize or a new devicePixelRatio (zoom, another screen): the core sizes every canvas
 // again on the next draw.
@@ -54,4 +56,5 @@ showSummary();
 drawSections();
 run();
 showLog();
+showHistory();
 window.studioReady = true;

@@ -6,11 +6,11 @@ import { MSG, study } from './protocol.js';
 import { send, on } from './jobs.js';
 
 let table = null, csv = '';
-const QUICK = { population: 40, generations: 60, polish_evaluations: 500 };
 
 $('study-run').addEventListener('click', () => {
   $('study-run').disabled = true;
-  send(study($('study-name').value, studio.designJson(), view.track, $('study-quick').checked ? QUICK : {}));
+  // Always the full search (the command line's): a quicker one could reach another conclusion.
+  send(study($('study-name').value, studio.designJson(), view.track, {}));
 });
 on(MSG.STUDY_PROGRESS, (m) => { $('study-progress').textContent = `point ${m.done} of ${m.total}`; });
 on(MSG.STUDY_DONE, (m) => {

@@ -286,6 +286,41 @@ impl Studio {
         self.0.apply_result(&r).map_err(err)
     }
 
+    /// Undo the last edit (design, strategy, track, drag, applied result or calibration);
+    /// returns whether there was one. The log stays; simulate and redraw after.
+    pub fn undo(&mut self) -> bool {
+        self.0.undo()
+    }
+
+    /// Redo the last edit undone; returns whether there was one.
+    pub fn redo(&mut self) -> bool {
+        self.0.redo()
+    }
+
+    /// Whether there is an edit to undo.
+    #[wasm_bindgen(js_name = canUndo)]
+    pub fn can_undo(&self) -> bool {
+        self.0.can_undo()
+    }
+
+    /// Whether there is an undone edit to redo.
+    #[wasm_bindgen(js_name = canRedo)]
+    pub fn can_redo(&self) -> bool {
+        self.0.can_redo()
+    }
+
+    /// What `undo` would revert, in words (`undo: vehicle mass 120 kg`), or undefined.
+    #[wasm_bindgen(js_name = undoLabel)]
+    pub fn undo_label(&self) -> Option<String> {
+        self.0.undo_label()
+    }
+
+    /// What `redo` would do again, in words (`redo: vehicle mass 120 kg`), or undefined.
+    #[wasm_bindgen(js_name = redoLabel)]
+    pub fn redo_label(&self) -> Option<String> {
+        self.0.redo_label()
+    }
+
     /// Simulate the lap (with trace); returns the result without the trace.
     pub fn simulate(&mut self) -> Result<JsValue, JsError> {
         to_js(self.0.simulate())

@@ -342,3 +342,46 @@ test('a logged lap is overlaid on the simulated one; a bad log shows its line an
   assert.deepEqual(errors, []);
   await ctx.close();
 });
+
+test('Ctrl+Z undoes a mass change, Shift+Ctrl+Z and Ctrl+Y redo it, and the buttons follow', async () => {
+  const ctx = await browser.newContext();
+  const { page, errors } = await open(ctx);
+  const f = '#f-vehicle-vehicle_mass_kg';
+  const mass0 = await page.inputValue(f);
+  const before = await score(page);
+  assert.ok(await page.isDisabled('#undo'));
+  assert.ok(await page.isDisabled('#redo'));
+  await page.fill(f, '130');
+  await page.dispatchEvent(f, 'change');
+  const after = await score(page);
+  assert.notEqual(after, before);
+  assert.ok(!(await page.isDisabled('#undo')));
+  assert.equal(await page.getAttribute('#undo', 'title'), 'undo: vehicle mass 130 kg');
+  // The keys act on the page, not while typing in a field.
+  await page.evaluate(() => document.activeElement?.blur());
+  await page.keyboard.press('Control+z');
+  assert.equal(await page.inputValue(f), mass0);
+  assert.equal(await score(page), before);
+  assert.ok(await page.isDisabled('#undo'));
+  assert.ok(!(await page.isDisabled('#redo')));
+  assert.equal(await page.getAttribute('#redo', 'title'), 'redo: vehicle mass 130 kg');
+  await page.keyboard.press('Shift+Control+Z');
+  assert.equal(await page.inputValue(f), '130');
+  assert.equal(await score(page), after);
+  assert.ok(await page.isDisabled('#redo'));
+  // The buttons and Ctrl+Y do the same.
+  await page.click('#undo');
+  assert.equal(await score(page), before);
+  await page.evaluate(() => document.activeElement?.blur());
+  await page.keyboard.press('Control+y');
+  assert.equal(await score(page), after);
+  assert.equal(await page.inputValue(f), '130');
+  // An undone state is what the page saves.
+  await page.click('#undo');
+  await page.reload();
+  await page.waitForFunction(() => window.studioReady === true);
+  assert.equal(await page.inputValue(f), mass0);
+  assert.equal(await score(page), before);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
