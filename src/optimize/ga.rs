@@ -157,6 +157,33 @@ impl Optimizer {
         seeded
     }
 
+    /// Evaluate a polish move `g` (repaired) and take it as `best` if it uses less
+    /// hydrogen and is feasible — or only late, and brought back on time: the optimum
+    /// sits on the lap-time limit, where a move that saves hydrogen usually slows the
+    /// lap, so the search moves along the limit.
+    fn try_move(&mut self, g: Vec<f64>, best: &mut Individual) -> bool {
+        let r = self.simulate_genes(&g, false);
+        let candidate = if r.feasible {
+            Some((g, r.energy_j.hydrogen))
+        } else if only_late(&r) {
+            self.back_on_time(&g, best.hydrogen_j)
+        } else {
+            None
+        };
+        match candidate {
+            Some((genes, h)) if h < best.hydrogen_j => {
+                *best = Individual {
+                    genes,
+                    fitness: h,
+                    feasible: true,
+                    hydrogen_j: h,
+                };
+                true
+            }
+            _ => false,
+        }
+    }
+
     /// `g` with every section current scaled up by the least factor (up to 1.1, found in
     /// five halvings) that brings the lap back within the time limit, with its hydrogen,
     /// if that uses less than `than_j`.
@@ -411,28 +438,7 @@ impl Optimizer {
                     if g == best.genes {
                         continue;
                     }
-                    let r = self.simulate_genes(&g, false);
-                    let candidate = if r.feasible {
-                        Some((g, r.energy_j.hydrogen))
-                    } else if only_late(&r) {
-                        // The optimum sits on the lap-time limit, where a move that saves
-                        // hydrogen usually slows the lap: restore the time by raising
-                        // every current a little, so the search moves along the limit.
-                        self.back_on_time(&g, best.hydrogen_j)
-                    } else {
-                        None
-                    };
-                    if let Some((g, h)) = candidate {
-                        if h < best.hydrogen_j {
-                            best = Individual {
-                                genes: g,
-                                fitness: h,
-                                feasible: true,
-                                hydrogen_j: h,
-                            };
-                            improved = true;
-                        }
-                    }
+                    improved |= self.try_move(g, &mut best);
                 }
             }
             if !improved {
@@ -457,25 +463,7 @@ impl Optimizer {
                         if g == best.genes {
                             continue;
                         }
-                        let r = self.simulate_genes(&g, false);
-                        let candidate = if r.feasible {
-                            Some((g, r.energy_j.hydrogen))
-                        } else if only_late(&r) {
-                            self.back_on_time(&g, best.hydrogen_j)
-                        } else {
-                            None
-                        };
-                        if let Some((g, h)) = candidate {
-                            if h < best.hydrogen_j {
-                                best = Individual {
-                                    genes: g,
-                                    fitness: h,
-                                    feasible: true,
-                                    hydrogen_j: h,
-                                };
-                                improved = true;
-                            }
-                        }
+                        improved |= self.try_move(g, &mut best);
                     }
                 }
             }
