@@ -179,13 +179,7 @@ impl HydrogenHull {
     /// grid points, which for `p` between two vertices is the hull itself), W.
     #[inline]
     pub fn at(&self, p: f64) -> f64 {
-        let f = (p / self.dp).max(0.0);
-        let i = f as usize;
-        if i + 1 >= self.table.len() {
-            return self.table[self.table.len() - 1];
-        }
-        let t = f - i as f64;
-        self.table[i] + t * (self.table[i + 1] - self.table[i])
+        uniform_lookup(&self.table, self.dp, p)
     }
 
     /// The largest slope, W/W.
@@ -292,17 +286,24 @@ impl FuelCell {
     /// Efficiency at net power `p` (W), clamped to the curve's ends.
     #[inline]
     pub fn efficiency(&self, p: f64) -> f64 {
-        let f = (p / self.dp).max(0.0);
-        let i = f as usize;
-        if i + 1 >= self.table.len() {
-            return self.table[self.table.len() - 1];
-        }
-        let t = f - i as f64;
-        self.table[i] + t * (self.table[i + 1] - self.table[i])
+        uniform_lookup(&self.table, self.dp, p)
     }
 
     /// Rated power, W.
     pub fn rated_power_w(&self) -> f64 {
         self.spec.rated_power_w
     }
+}
+
+/// Linear interpolation in a table sampled every `dp` from 0, clamped to its ends: the
+/// efficiency curve and the hydrogen hull share it.
+#[inline]
+fn uniform_lookup(table: &[f64], dp: f64, p: f64) -> f64 {
+    let f = (p / dp).max(0.0);
+    let i = f as usize;
+    if i + 1 >= table.len() {
+        return table[table.len() - 1];
+    }
+    let t = f - i as f64;
+    table[i] + t * (table[i + 1] - table[i])
 }
