@@ -1,49 +1,15 @@
 // End-to-end tests of the studio page, served on localhost, in Debian's Chromium driven
-// by playwright-core. Run by scripts/check after scripts/build-web.
-import { test, before, after } from 'node:test';
+// by playwright-core. Run by scripts/check after scripts/build-web (every *.test.mjs here).
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
 import { mkdtempSync, mkdirSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join, dirname } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import { join } from 'node:path';
+import { setup, open, score, at, strategy, drag, root, tracks } from './harness.mjs';
 
-const here = dirname(fileURLToPath(import.meta.url));
-const root = join(here, '..', '..');
-const tracks = join(root, 'tracks');
-const port = 18000 + Math.floor(Math.random() * 1000);
-const url = `http://127.0.0.1:${port}/`;
-let server, browser;
-
-const launch = () => chromium.launch({
-  executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--disable-dev-shm-usage'],
-});
-
-before(async () => {
-  server = spawn('python3', ['-m', 'http.server', String(port), '--bind', '127.0.0.1', '--directory', join(root, 'www')], { stdio: 'ignore' });
-  for (let i = 0; i < 50; i++) {
-    try { await fetch(url); break; } catch { await new Promise((r) => setTimeout(r, 100)); }
-  }
-  browser = await launch();
-});
-after(async () => { await browser?.close(); server?.kill(); });
-
-async function open(context) {
-  const page = await context.newPage();
-  const errors = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-  page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('request', (r) => { if (!r.url().startsWith(url)) errors.push(`request off origin: ${r.url()}`); });
-  await page.goto(url);
-  await page.waitForFunction(() => window.studioReady === true, null, { timeout: 30000 });
-  return { page, errors };
-}
-const score = (page) => page.locator('[data-key="score"]').textContent();
-
+const browserOf = setup();
 test('loads with no console error, shows the lap, and a mass change changes it', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   const before = await score(page);
   assert.match(before, /km\/m³/);
@@ -62,20 +28,8 @@ test('loads with no console error, shows the lap, and a mass change changes it',
   await ctx.close();
 });
 
-// Page pixel of a lap position on the map or the strip (from the page's own transform).
-const at = (page, id, x_m) => page.evaluate(([id, x]) => window.studioTest.pixel(id, x), [id, x_m]);
-const strategy = (page) => page.evaluate(() => window.studioTest.strategy());
-async function drag(page, from, to, steps = 8, pauseMs = 0) {
-  await page.mouse.move(from.x, from.y); await page.mouse.down();
-  for (let k = 1; k <= steps; k++) {
-    await page.mouse.move(from.x + (to.x - from.x) * k / steps, from.y + (to.y - from.y) * k / steps);
-    if (pauseMs) await page.waitForTimeout(pauseMs);
-  }
-  await page.mouse.up();
-}
-
 test('dragging along the map adds a section and the lap changes', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   const before = await score(page);
   // Free lap between 895 m and 1485 m on the default strategy.
@@ -91,7 +45,7 @@ test('dragging along the map adds a section and the lap changes', async () => {
 });
 
 test('dragging a section end on the strip resizes it, its middle moves it, and nothing overlaps', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   const s0 = await strategy(page); // motors 0–250, 560–895, 1485–1830
   const before = await score(page);
@@ -119,7 +73,7 @@ test('dragging a section end on the strip resizes it, its middle moves it, and n
 });
 
 test('fields show user units and provenance; a refused value is kept across a reload', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   const f = '#f-powertrain-dcdc_efficiency';
   assert.equal(await page.inputValue(f), '90');
@@ -149,7 +103,7 @@ test('fields show user units and provenance; a refused value is kept across a re
 });
 
 test('a schema-1 design file is migrated on import and says so', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   const text = await page.evaluate(() => window.studioTest.designJson());
   const d = JSON.parse(text);
@@ -169,7 +123,7 @@ test('a schema-1 design file is migrated on import and says so', async () => {
 });
 
 test('importing the organisers file replaces the track; a bad file keeps it', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   await page.setInputFiles('#track-file', join(tracks, 'silesia_ring_2025.csv'));
   await page.waitForFunction(() => document.getElementById('track-summary').textContent.includes('1319.6'));
@@ -188,7 +142,7 @@ test('importing the organisers file replaces the track; a bad file keeps it', as
 });
 
 test('the optimiser runs in a worker while frames keep coming, cancels and applies', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   await page.click('#opt-run');
   await page.waitForFunction(() => /generation [1-9]/.test(document.getElementById('opt-progress').textContent), null, { timeout: 30000 });
@@ -208,7 +162,7 @@ test('the optimiser runs in a worker while frames keep coming, cancels and appli
 });
 
 test('a share link opened in a fresh browser context gives the same km/m³', async () => {
-  const a = await browser.newContext();
+  const a = await browserOf().newContext();
   const { page } = await open(a);
   await page.fill('#f-vehicle-vehicle_mass_kg', '110');
   await page.dispatchEvent('#f-vehicle-vehicle_mass_kg', 'change');
@@ -217,7 +171,7 @@ test('a share link opened in a fresh browser context gives the same km/m³', asy
   const link = await page.inputValue('#share-link');
   assert.match(link, /#design=/);
   await a.close();
-  const b = await browser.newContext();
+  const b = await browserOf().newContext();
   const page2 = await b.newPage();
   await page2.goto(link);
   await page2.waitForFunction(() => window.studioReady === true);
@@ -227,7 +181,7 @@ test('a share link opened in a fresh browser context gives the same km/m³', asy
 });
 
 test('motor picked from the catalogue with provenance; a violation points to its place', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   assert.match(await page.textContent('#fields'), /provenance: .*estimated|fitted/i);
   const before = await score(page);
@@ -244,7 +198,7 @@ test('motor picked from the catalogue with provenance; a violation points to its
 });
 
 test('a study runs in the worker from the page and its table can be saved', async () => {
-  const ctx = await browser.newContext({ acceptDownloads: true });
+  const ctx = await browserOf().newContext({ acceptDownloads: true });
   const { page, errors } = await open(ctx);
   await page.selectOption('#study-name', 'time-limit');
   await page.click('#study-run');
@@ -260,7 +214,7 @@ test('a study runs in the worker from the page and its table can be saved', asyn
 });
 
 test('a section can be added from the keyboard', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page } = await open(ctx);
   const rows = await page.locator('#sections tbody tr').count();
   await page.focus('#add-start');
@@ -276,7 +230,7 @@ test('a section can be added from the keyboard', async () => {
 });
 
 test('at devicePixelRatio 2 every canvas has a backing store twice its CSS size and the pointer still maps', async () => {
-  const ctx = await browser.newContext({ deviceScaleFactor: 2 });
+  const ctx = await browserOf().newContext({ deviceScaleFactor: 2 });
   const { page, errors } = await open(ctx);
   assert.equal(await page.evaluate(() => devicePixelRatio), 2);
   const sizes = await page.evaluate(() => ['map', 'profile', 'strip', 'traces', 'effmap', 'effmap-points', 'sankey'].map((id) => {
@@ -304,7 +258,7 @@ test('at devicePixelRatio 2 every canvas has a backing store twice its CSS size 
 });
 
 test('a logged lap is overlaid on the simulated one; a bad log shows its line and keeps the previous', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   await page.selectOption('#builtin', 'silesia-ring-2025');
   await page.waitForFunction(() => document.getElementById('track-summary').textContent.includes('1319.6'));
@@ -344,7 +298,7 @@ test('a logged lap is overlaid on the simulated one; a bad log shows its line an
 });
 
 test('Ctrl+Z undoes a mass change, Shift+Ctrl+Z and Ctrl+Y redo it, and the buttons follow', async () => {
-  const ctx = await browser.newContext();
+  const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   const f = '#f-vehicle-vehicle_mass_kg';
   const mass0 = await page.inputValue(f);
