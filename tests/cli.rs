@@ -442,3 +442,34 @@ fn calibrate_refusals_and_bad_logs_exit_nonzero_with_the_reason() {
     let o = mileage(&["calibrate", "--log", REAL_LOG, "--coast", "nonsense"]);
     assert!(!o.status.success());
 }
+
+#[test]
+fn optimize_gives_the_same_best_on_one_thread_and_on_two() {
+    let run = |threads: &str| {
+        let out = mileage(&[
+            "optimize",
+            "--generations",
+            "12",
+            "--population",
+            "30",
+            "--no-bound",
+            "--json",
+            "--threads",
+            threads,
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["threads"], threads.parse::<u64>().unwrap());
+        let o = v.as_object_mut().unwrap();
+        o.remove("seconds");
+        o.remove("threads");
+        v
+    };
+    let (one, two) = (run("1"), run("2"));
+    assert!(one["evaluations"].as_u64().unwrap() > 300);
+    assert_eq!(one, two);
+}

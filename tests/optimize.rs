@@ -1,6 +1,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 //! The optimiser: feasibility, determinism, the stepped API, and the DP bound (checked
-//! against brute-force enumeration on a tiny track, and against the GA).
+//! against brute-force enumeration on a tiny track, and against the GA); a generation
+//! shared out in pieces (threads, workers) gives the same result bit for bit.
 
 mod common;
 
@@ -422,4 +423,73 @@ fn best_applies_to_a_design() {
         r.energy_j.hydrogen.to_bits(),
         b.result.energy_j.hydrogen.to_bits()
     );
+}
+
+/// Evaluates a batch in uneven pieces on separate evaluator copies, last piece first,
+/// as a pool of workers finishing in any order would.
+struct Shuffled {
+    copies: Vec<mileage_studio::optimize::Evaluator>,
+}
+
+impl mileage_studio::optimize::Evaluate for Shuffled {
+    fn evaluate(&mut self, batch: &[Vec<f64>]) -> Vec<mileage_studio::optimize::Outcome> {
+        let cut = [batch.len() / 3, batch.len() * 3 / 4];
+        let pieces = [&batch[..cut[0]], &batch[cut[0]..cut[1]], &batch[cut[1]..]];
+        let mut out: Vec<Vec<_>> = vec![Vec::new(); 3];
+        for k in (0..3).rev() {
+            out[k] = self.copies[k].evaluate(pieces[k]);
+        }
+        out.concat()
+    }
+}
+
+#[test]
+fn a_generation_shared_out_in_pieces_gives_the_same_result_bit_for_bit() {
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut alone = Optimizer::new(&d, &t, quick()).unwrap();
+    let p1 = alone.step(1000);
+    let mut shared = Optimizer::new(&d, &t, quick()).unwrap();
+    let e = shared.evaluator().clone();
+    let mut pool = Shuffled {
+        copies: vec![e.clone(), e.clone(), e],
+    };
+    let p2 = shared.step_with(1000, &mut pool);
+    assert_eq!(p1, p2);
+    assert_eq!(alone.best(), shared.best());
+}
+
+#[test]
+fn ask_and_tell_by_hand_equals_step_and_a_wrong_count_is_refused() {
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut stepped = Optimizer::new(&d, &t, quick()).unwrap();
+    let p1 = stepped.step(1000);
+    let mut o = Optimizer::new(&d, &t, quick()).unwrap();
+    let mut e = o.evaluator().clone();
+    let mut asked = 0;
+    while let Some(batch) = o.ask() {
+        // Flat, as the page's workers receive it: genes one individual after another.
+        let flat: Vec<f64> = batch.concat();
+        let n = batch.len();
+        let mut out = Vec::new();
+        e.evaluate_flat(&flat, &mut out);
+        let outcomes: Vec<_> = out
+            .chunks_exact(3)
+            .map(|c| mileage_studio::optimize::Outcome::from_array([c[0], c[1], c[2]]))
+            .collect();
+        assert_eq!(outcomes.len(), n);
+        // One outcome short is refused and the same batch is asked for again.
+        assert!(o.tell(&outcomes[..n - 1]).is_err());
+        assert_eq!(o.ask().map(|b| b.len()), Some(n));
+        o.tell(&outcomes).unwrap();
+        asked += 1;
+    }
+    assert_eq!(asked, 40);
+    assert!(
+        o.tell(&[]).is_err(),
+        "nothing is waiting after the last generation"
+    );
+    assert_eq!(o.progress(), p1);
+    assert_eq!(o.best(), stepped.best());
 }

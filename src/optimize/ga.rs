@@ -4,13 +4,12 @@
 //! hydrogen + [`penalty_j`]) and polishes the best feasible individual when the planned
 //! generations are done.
 
-use super::genome::{Decoded, Genome};
-use super::penalty::penalty_j;
+use super::evaluate::{Evaluate, Evaluator, Outcome};
+use super::genome::Genome;
 use super::result::{Best, Progress};
 use super::rng::Rng;
 use super::settings::GaSettings;
 use crate::error::Error;
-use crate::motor::MotorSpec;
 use crate::sim::{LapResult, Simulator};
 use crate::strategy::Strategy;
 
@@ -32,16 +31,45 @@ impl Individual {
             hydrogen_j: f64::INFINITY,
         }
     }
+
+    fn take(&mut self, o: Outcome) {
+        self.fitness = o.fitness_j;
+        self.feasible = o.feasible;
+        self.hydrogen_j = o.hydrogen_j;
+    }
+
+    fn outcome(&self) -> Outcome {
+        Outcome {
+            hydrogen_j: self.hydrogen_j,
+            fitness_j: self.fitness,
+            feasible: self.feasible,
+        }
+    }
+}
+
+/// A bred generation waiting for its laps: the children (repaired), and for each child
+/// from the elitism on, where its outcome comes from.
+#[derive(Debug, Clone)]
+struct Pending {
+    next: Vec<Individual>,
+    /// Per child after the elites: `Known(outcome)` (its genes equal an individual's of
+    /// the last generation) or `Batch(k)` (the k-th of the batch).
+    sources: Vec<Source>,
+    batch: Vec<Vec<f64>>,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    Known(Outcome),
+    Batch(usize),
 }
 
 /// The GA, stepped.
 #[derive(Debug, Clone)]
 pub struct Optimizer {
-    sim: Simulator,
+    eval: Evaluator,
     settings: GaSettings,
     genome: Genome,
-    motors: Vec<MotorSpec>,
-    base_ratio: f64,
     base_motor: String,
     rng: Rng,
     pop: Vec<Individual>,
@@ -50,9 +78,7 @@ pub struct Optimizer {
     best_feasible: Option<Individual>,
     lap_m: f64,
     seed_strategy: Strategy,
-    /// The (motor index, ratio) the simulator is set to, so it is reconfigured only when
-    /// an individual's powertrain genes differ from the last one's.
-    configured: (Option<usize>, f64),
+    pending: Option<Pending>,
     h2: crate::hydrogen::HydrogenSettings,
 }
 
@@ -76,7 +102,7 @@ impl Optimizer {
         settings.validate()?;
         let sim = Simulator::new(design, track)?;
         let lap_m = sim.track().length_m;
-        let motors: Vec<MotorSpec> = settings
+        let motors: Vec<crate::motor::MotorSpec> = settings
             .motors
             .iter()
             .map(|id| crate::motor::find(id))
@@ -86,15 +112,12 @@ impl Optimizer {
             .map(|s| s.peak_current_a)
             .fold(sim.motor().i_peak, f64::max);
         let genome = Genome::new(&settings, lap_m, i_max);
-        let base_ratio = sim.gear_ratio();
         let base_motor = sim.motor().spec.id.clone();
         let rng = Rng::new(settings.seed);
         let mut o = Optimizer {
-            sim,
+            eval: Evaluator::new(sim, genome.clone(), motors),
             settings,
             genome,
-            motors,
-            base_ratio,
             base_motor,
             rng,
             pop: Vec::new(),
@@ -103,7 +126,7 @@ impl Optimizer {
             best_feasible: None,
             lap_m,
             seed_strategy: design.strategy.clone(),
-            configured: (None, base_ratio),
+            pending: None,
             h2: design.environment.hydrogen,
         };
         o.init_population();
@@ -225,7 +248,7 @@ impl Optimizer {
             self.genome.layout().motoring_sections(),
             self.settings.ramps,
         );
-        let step_m = self.sim.track().step_m;
+        let step_m = self.eval.simulator().track().step_m;
         let mut seeds = Vec::new();
         if let Some(s) = super::bound::project_with(&b.controls, step_m, m, ramps, true) {
             let mut stronger = s.clone();
@@ -252,40 +275,19 @@ impl Optimizer {
     }
 
     fn simulate_genes(&mut self, g: &[f64], trace: bool) -> LapResult {
-        let Decoded {
-            strategy: s,
-            gear_ratio: ratio,
-            motor,
-        } = self.genome.decode(g);
-        let wanted = (motor, ratio.unwrap_or(self.base_ratio));
-        if wanted != self.configured {
-            let spec = motor.and_then(|i| self.motors.get(i));
-            // Both are validated ranges; a failure would only keep the previous setting.
-            let _ = self.sim.set_powertrain(spec, Some(wanted.1));
-            self.configured = wanted;
-        }
         self.evaluations += 1;
-        self.sim.simulate(&s, trace)
+        self.eval.simulate(g, trace)
     }
 
     /// Repair individual `i`'s genes, then simulate it.
     fn evaluate_at(&mut self, i: usize) {
         let mut g = std::mem::take(&mut self.pop[i].genes);
         self.genome.repair(&mut g);
-        self.pop[i].genes = g;
-        self.evaluate_repaired(i);
-    }
-
-    /// Simulate individual `i`, whose genes are already repaired.
-    fn evaluate_repaired(&mut self, i: usize) {
-        let g = std::mem::take(&mut self.pop[i].genes);
-        let r = self.simulate_genes(&g, false);
-        let pen = penalty_j(&r);
+        self.evaluations += 1;
+        let o = self.eval.outcome(&g);
         let ind = &mut self.pop[i];
         ind.genes = g;
-        ind.feasible = r.feasible;
-        ind.hydrogen_j = r.energy_j.hydrogen;
-        ind.fitness = r.energy_j.hydrogen + pen;
+        ind.take(o);
     }
 
     fn sort_and_track(&mut self) {
@@ -318,20 +320,91 @@ impl Optimizer {
     }
 
     /// Run `generations` more generations (stopping at the planned total) and report.
+    /// The laps run on this thread.
     pub fn step(&mut self, generations: usize) -> Progress {
+        let mut own = self.eval.clone();
+        self.step_with(generations, &mut own)
+    }
+
+    /// As [`Optimizer::step`], with each generation's laps simulated by `eval` (threads,
+    /// workers): the result is the same bit for bit whoever simulates them. The polish at
+    /// the end runs on this thread.
+    pub fn step_with(&mut self, generations: usize, eval: &mut dyn Evaluate) -> Progress {
         for _ in 0..generations {
-            if self.generation >= self.settings.generations {
+            let Some(batch) = self.ask() else {
                 break;
-            }
-            self.next_generation();
-            if self.generation == self.settings.generations {
-                self.polish();
+            };
+            let outcomes = eval.evaluate(batch);
+            // An evaluator that returns the wrong count is a bug in it; the generation is
+            // then bred again rather than completed with made-up outcomes.
+            if self.tell(&outcomes).is_err() {
+                self.pending = None;
+                break;
             }
         }
         self.progress()
     }
 
-    fn next_generation(&mut self) {
+    /// The next generation's individuals that need a lap (repaired genes, duplicates of
+    /// the last generation and of each other left out), or `None` once the planned
+    /// generations are done. Breeds the generation on the first call; asking again before
+    /// [`Optimizer::tell`] returns the same batch.
+    pub fn ask(&mut self) -> Option<&[Vec<f64>]> {
+        if self.generation >= self.settings.generations {
+            return None;
+        }
+        if self.pending.is_none() {
+            self.pending = Some(self.breed());
+        }
+        self.pending.as_ref().map(|p| p.batch.as_slice())
+    }
+
+    /// Complete the generation [`Optimizer::ask`] gave with its outcomes (one per
+    /// individual of the batch, in order); after the last generation, polish. Returns the
+    /// progress, or an error (and keeps the batch pending) if the count is wrong.
+    pub fn tell(&mut self, outcomes: &[Outcome]) -> Result<Progress, Error> {
+        let Some(p) = self.pending.take() else {
+            return Err(crate::error::DesignError::OutOfRange {
+                field: "GA outcomes".into(),
+                value: outcomes.len() as f64,
+                valid: "none: no generation is waiting (ask first)".into(),
+            }
+            .into());
+        };
+        if outcomes.len() != p.batch.len() {
+            let n = p.batch.len();
+            self.pending = Some(p);
+            return Err(crate::error::DesignError::OutOfRange {
+                field: "GA outcomes".into(),
+                value: outcomes.len() as f64,
+                valid: format!("exactly {n}, one per individual asked for"),
+            }
+            .into());
+        }
+        self.evaluations += outcomes.len() as u64;
+        let Pending {
+            mut next, sources, ..
+        } = p;
+        for (ind, src) in next[self.settings.elitism..].iter_mut().zip(sources) {
+            ind.take(match src {
+                Source::Known(o) => o,
+                Source::Batch(k) => outcomes[k],
+            });
+        }
+        self.pop = next;
+        self.sort_and_track();
+        self.generation += 1;
+        if self.generation == self.settings.generations {
+            self.polish();
+        }
+        Ok(self.progress())
+    }
+
+    /// Breed the next generation: elites, then children by tournament, crossover and
+    /// mutation, repaired; each child whose genes equal an individual's of this or the
+    /// last generation reuses that one's outcome instead of a second, identical lap (the
+    /// simulation is deterministic, so nothing changes but the time).
+    fn breed(&mut self) -> Pending {
         let n = self.settings.population;
         let frac = self.generation as f64 / self.settings.generations.max(1) as f64;
         let scale = self.settings.mutation_scale_start
@@ -370,35 +443,34 @@ impl Optimizer {
             }
             next.push(Individual::unevaluated(child));
         }
-        // A child whose repaired genes equal an individual's of this or the last
-        // generation gets that individual's result instead of a second, identical lap
-        // (the simulation is deterministic, so nothing changes but the time).
         let key = |g: &[f64]| g.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
-        let mut known: std::collections::HashMap<Vec<u64>, (f64, bool, f64)> = self
+        let known: std::collections::HashMap<Vec<u64>, Outcome> = self
             .pop
             .iter()
-            .map(|x| (key(&x.genes), (x.fitness, x.feasible, x.hydrogen_j)))
+            .map(|x| (key(&x.genes), x.outcome()))
             .collect();
-        self.pop = next;
-        for i in self.settings.elitism..self.pop.len() {
-            let mut g = std::mem::take(&mut self.pop[i].genes);
-            self.genome.repair(&mut g);
-            let k = key(&g);
-            self.pop[i].genes = g;
-            match known.get(&k) {
-                Some(&(fitness, feasible, hydrogen_j)) => {
-                    let ind = &mut self.pop[i];
-                    (ind.fitness, ind.feasible, ind.hydrogen_j) = (fitness, feasible, hydrogen_j);
-                }
-                None => {
-                    self.evaluate_repaired(i);
-                    let x = &self.pop[i];
-                    known.insert(k, (x.fitness, x.feasible, x.hydrogen_j));
-                }
-            }
+        let mut in_batch: std::collections::HashMap<Vec<u64>, usize> =
+            std::collections::HashMap::new();
+        let mut batch = Vec::new();
+        let mut sources = Vec::with_capacity(n.saturating_sub(self.settings.elitism));
+        for ind in next.iter_mut().skip(self.settings.elitism) {
+            self.genome.repair(&mut ind.genes);
+            let k = key(&ind.genes);
+            sources.push(if let Some(&o) = known.get(&k) {
+                Source::Known(o)
+            } else if let Some(&j) = in_batch.get(&k) {
+                Source::Batch(j)
+            } else {
+                in_batch.insert(k, batch.len());
+                batch.push(ind.genes.clone());
+                Source::Batch(batch.len() - 1)
+            });
         }
-        self.sort_and_track();
-        self.generation += 1;
+        Pending {
+            next,
+            sources,
+            batch,
+        }
     }
 
     /// Pattern search on the best feasible individual: for each gene, try moving it up
@@ -498,7 +570,7 @@ impl Optimizer {
                     Some(d.strategy),
                     d.gear_ratio,
                     d.motor
-                        .and_then(|i| self.motors.get(i))
+                        .and_then(|i| self.eval.motors().get(i))
                         .map(|s| s.id.clone()),
                 )
             }
@@ -530,10 +602,10 @@ impl Optimizer {
         let d = self.genome.decode(&b.genes);
         Some(Best {
             strategy: d.strategy,
-            gear_ratio: d.gear_ratio.unwrap_or(self.base_ratio),
+            gear_ratio: d.gear_ratio.unwrap_or(self.eval.base_ratio()),
             motor: d
                 .motor
-                .and_then(|i| self.motors.get(i))
+                .and_then(|i| self.eval.motors().get(i))
                 .map_or(self.base_motor.clone(), |s| s.id.clone()),
             result: r,
             searched_gear_ratio: d.gear_ratio.is_some(),
@@ -554,5 +626,11 @@ impl Optimizer {
     /// The genome: where each gene lives and its bounds.
     pub fn genome(&self) -> &Genome {
         &self.genome
+    }
+
+    /// The evaluator this optimiser simulates with: clone it for threads or workers that
+    /// share out [`Optimizer::ask`]'s batches.
+    pub fn evaluator(&self) -> &Evaluator {
+        &self.eval
     }
 }

@@ -32,6 +32,11 @@
 //! - **Stepped**: [`Optimizer::step`] runs some generations and returns [`Progress`]; the
 //!   search can stop between steps and resume. The page's worker and the command line
 //!   both drive this one API.
+//! - **Batched**: a generation's laps are one batch ([`Optimizer::ask`], then
+//!   [`Optimizer::tell`] their [`Outcome`]s, or [`Optimizer::step_with`] an
+//!   [`Evaluate`]r), so the command line's threads and the page's pool of workers can share
+//!   them out; an outcome depends only on its genes, so the result is the same bit for bit
+//!   for any number of threads or workers.
 //!
 //! ## Where things are
 //!
@@ -39,12 +44,14 @@
 //! - [`genome`]: the gene layout, bounds, random initialisation, repair, decoding and
 //!   extraction from a strategy.
 //! - [`penalty_j`]: the graded penalties.
+//! - `evaluate`: [`Evaluator`] (genes → lap → [`Outcome`]) and the [`Evaluate`] trait.
 //! - `ga`: the loop ([`Optimizer`]): selection, crossover, mutation, elitism, polish.
 //! - `result`: [`Progress`] and [`Best`] (with [`Best::apply_to`] a design).
 //! - `rng`: the seeded stream and its draws.
 //! - [`bound`]: the DP bound.
 
 pub mod bound;
+mod evaluate;
 mod ga;
 pub mod genome;
 mod penalty;
@@ -52,6 +59,7 @@ mod result;
 mod rng;
 mod settings;
 
+pub use evaluate::{Evaluate, Evaluator, Outcome};
 pub use ga::Optimizer;
 pub use genome::{Genome, Layout};
 pub use penalty::penalty_j;

@@ -8,13 +8,14 @@
 //!   [--json] [--out design.json]`
 //! - `mileage motor map M [--csv] [--json]`
 //! - `mileage optimize --design D [--track T] [--sections N] [--seed S] [--generations G]
-//!   [--population P] [--json] [--out best.json]`
+//!   [--population P] [--threads K] [--json] [--out best.json]`
 //! - `mileage bound --design D [--track T] [--json]`
 //! - `mileage study NAME --design D [--threads K] [--csv out.csv] [--json] [--points 0,3]`
 //!
 //! One module per command (`simulate`, `track`, `log`, `calibrate`, `motor`, `optimize`,
 //! `bound`, `study`),
-//! each with its arguments and its `run`; `args` holds the arguments several commands
+//! each with its arguments and its `run`; `pool` shares a generation's laps out over
+//! threads; `args` holds the arguments several commands
 //! share, `io` reading files and tracks, `output` the readable lap summary. The commands
 //! compute nothing themselves: they parse, call the core, and print what it returns.
 //! Errors go to stderr with a non-zero exit status.
@@ -38,6 +39,8 @@ mod motor;
 mod optimize;
 #[cfg(not(target_arch = "wasm32"))]
 mod output;
+#[cfg(not(target_arch = "wasm32"))]
+mod pool;
 #[cfg(not(target_arch = "wasm32"))]
 mod simulate;
 #[cfg(not(target_arch = "wasm32"))]

@@ -34,6 +34,10 @@ pub struct Args {
     /// Skip the DP bound (and the gap to it).
     #[arg(long)]
     no_bound: bool,
+    /// Threads simulating each generation (default: all cores); the result is the same
+    /// for any count.
+    #[arg(long)]
+    threads: Option<usize>,
 }
 
 /// The gear-ratio gene `--search-gear` searches: 3:1 to 16:1 in steps of 0.05.
@@ -80,10 +84,12 @@ pub fn run(a: Args) -> Result<(), String> {
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} generations  {msg}")
             .map_err(|e| e.to_string())?,
     );
+    let threads = crate::pool::thread_count(a.threads);
+    let mut pool = crate::pool::Threads::new(o.evaluator(), threads);
     let started = std::time::Instant::now();
     let mut last = o.progress();
     while !last.finished && !stop.load(Ordering::SeqCst) {
-        last = o.step(1);
+        last = o.step_with(1, &mut pool);
         bar.set_position(last.generation as u64);
         bar.set_message(match last.best_km_per_m3 {
             Some(k) => format!(
@@ -121,6 +127,7 @@ pub fn run(a: Args) -> Result<(), String> {
             "generations": last.generation,
             "evaluations": last.evaluations,
             "seconds": elapsed,
+            "threads": threads,
             "stopped_early": stopped_early,
             "strategy": best.strategy,
             "gear_ratio": best.gear_ratio,
@@ -142,9 +149,10 @@ pub fn run(a: Args) -> Result<(), String> {
         }));
     }
     println!(
-        "{} generations, {} laps in {elapsed:.2} s{}",
+        "{} generations, {} laps in {elapsed:.2} s on {threads} thread{}{}",
         last.generation,
         last.evaluations,
+        if threads == 1 { "" } else { "s" },
         if stopped_early {
             " (stopped early: best so far)"
         } else {

@@ -43,10 +43,7 @@ pub fn run(a: Args) -> Result<(), String> {
             all.len()
         ));
     }
-    let k = a
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
-        .clamp(1, 64);
+    let k = crate::pool::thread_count(a.threads);
     let bar = indicatif::ProgressBar::new(indices.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points  {elapsed}")

@@ -1,0 +1,143 @@
+//! Evaluating individuals: [`Evaluator`] turns repaired genes into an [`Outcome`] (one
+//! lap on its own simulator), and [`Evaluate`] is how the GA hands a whole generation to
+//! whoever simulates it — this thread, the command line's threads, or the page's pool of
+//! workers. Each outcome depends only on its genes, so any split of a batch gives the same
+//! outcomes bit for bit.
+
+use super::genome::{Decoded, Genome};
+use super::penalty::penalty_j;
+use crate::motor::MotorSpec;
+use crate::sim::{LapResult, Simulator};
+use serde::{Deserialize, Serialize};
+
+/// What the GA keeps of one simulated individual.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    /// Hydrogen used over the lap, J (also for an infeasible lap).
+    pub hydrogen_j: f64,
+    /// Hydrogen plus the graded penalties, J: what the GA minimises.
+    pub fitness_j: f64,
+    /// Whether the lap breaks no rule.
+    pub feasible: bool,
+}
+
+impl Outcome {
+    /// The outcome of a simulated lap.
+    pub fn of(r: &LapResult) -> Outcome {
+        Outcome {
+            hydrogen_j: r.energy_j.hydrogen,
+            fitness_j: r.energy_j.hydrogen + penalty_j(r),
+            feasible: r.feasible,
+        }
+    }
+
+    /// The outcome as three numbers (hydrogen J, fitness J, feasible 1/0), for a typed
+    /// array across a worker boundary.
+    pub fn to_array(self) -> [f64; 3] {
+        [
+            self.hydrogen_j,
+            self.fitness_j,
+            if self.feasible { 1.0 } else { 0.0 },
+        ]
+    }
+
+    /// The inverse of [`Outcome::to_array`].
+    pub fn from_array(a: [f64; 3]) -> Outcome {
+        Outcome {
+            hydrogen_j: a[0],
+            fitness_j: a[1],
+            feasible: a[2] != 0.0,
+        }
+    }
+}
+
+/// Simulates individuals of one genome: a simulator, the searched motors and the design's
+/// own gear ratio. Clone it to evaluate on another thread.
+#[derive(Debug, Clone)]
+pub struct Evaluator {
+    sim: Simulator,
+    genome: Genome,
+    motors: Vec<MotorSpec>,
+    base_ratio: f64,
+    /// The (motor index, ratio) the simulator is set to, so it is reconfigured only when
+    /// an individual's powertrain genes differ from the last one's.
+    configured: (Option<usize>, f64),
+}
+
+impl Evaluator {
+    /// An evaluator over a simulator set to the design (its ratio is the base ratio).
+    pub fn new(sim: Simulator, genome: Genome, motors: Vec<MotorSpec>) -> Evaluator {
+        let base_ratio = sim.gear_ratio();
+        Evaluator {
+            sim,
+            genome,
+            motors,
+            base_ratio,
+            configured: (None, base_ratio),
+        }
+    }
+
+    /// Simulate repaired genes (with the trace when `trace`).
+    pub fn simulate(&mut self, g: &[f64], trace: bool) -> LapResult {
+        let Decoded {
+            strategy: s,
+            gear_ratio: ratio,
+            motor,
+        } = self.genome.decode(g);
+        let wanted = (motor, ratio.unwrap_or(self.base_ratio));
+        if wanted != self.configured {
+            let spec = motor.and_then(|i| self.motors.get(i));
+            // Both are validated ranges; a failure would only keep the previous setting.
+            let _ = self.sim.set_powertrain(spec, Some(wanted.1));
+            self.configured = wanted;
+        }
+        self.sim.simulate(&s, trace)
+    }
+
+    /// The outcome of repaired genes.
+    pub fn outcome(&mut self, g: &[f64]) -> Outcome {
+        Outcome::of(&self.simulate(g, false))
+    }
+
+    /// The simulator (set to the last individual's powertrain).
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+
+    /// The genome.
+    pub fn genome(&self) -> &Genome {
+        &self.genome
+    }
+
+    /// The design's own gear ratio.
+    pub fn base_ratio(&self) -> f64 {
+        self.base_ratio
+    }
+
+    /// The searched motors, by the motor gene's index.
+    pub fn motors(&self) -> &[MotorSpec] {
+        &self.motors
+    }
+
+    /// Outcomes of a flat batch: `genes` holds individuals of `genome().len()` genes each,
+    /// one after another (as they cross to a worker). Appends one [`Outcome::to_array`] per
+    /// individual to `out`.
+    pub fn evaluate_flat(&mut self, genes: &[f64], out: &mut Vec<f64>) {
+        let n = self.genome.len().max(1);
+        for g in genes.chunks_exact(n) {
+            out.extend_from_slice(&self.outcome(g).to_array());
+        }
+    }
+}
+
+/// Whoever simulates a generation: given repaired gene vectors, their outcomes in order.
+pub trait Evaluate {
+    /// The outcome of each individual, in the order given.
+    fn evaluate(&mut self, batch: &[Vec<f64>]) -> Vec<Outcome>;
+}
+
+impl Evaluate for Evaluator {
+    fn evaluate(&mut self, batch: &[Vec<f64>]) -> Vec<Outcome> {
+        batch.iter().map(|g| self.outcome(g)).collect()
+    }
+}
