@@ -419,8 +419,9 @@ pub fn live_traces(best: &Best) -> BTreeMap<String, Vec<f64>> {
 /// One line of optimiser progress for the page.
 pub fn progress_text(p: &crate::optimize::Progress) -> String {
     format!(
-        "generation {}: {}, {:.0} % feasible",
+        "generation {} of {}: {}, {:.0} % feasible",
         p.generation,
+        p.generations_planned,
         match p.best_km_per_m3 {
             Some(k) => format!("best {k:.1} km/m³"),
             None => "no feasible strategy yet".into(),

@@ -232,13 +232,47 @@ pub struct PointResult {
 
 /// Optimise one point.
 pub fn run_point(point: &Point, track: &Track) -> Result<PointResult, Error> {
+    let (genes, evaluations) = search_point(point, track)?;
+    point_result(point, track, genes.as_deref(), evaluations)
+}
+
+/// The GA of one point: its best feasible genes (None if none was found) and the laps it
+/// took. A worker sends these two back; [`point_result`] turns them into the point's
+/// result wherever it runs, so a study is the same whichever worker ran which point.
+pub fn search_point(point: &Point, track: &Track) -> Result<(Option<Vec<f64>>, u64), Error> {
     let mut o = Optimizer::new(&point.design, track, point.ga.clone())?;
     let p = o.step(point.ga.generations);
+    Ok((o.best_genes().map(<[f64]>::to_vec), p.evaluations))
+}
+
+/// A point's result from its GA's best genes ([`search_point`]): the lap re-simulated
+/// with the trace on a new evaluator of the point's design.
+pub fn point_result(
+    point: &Point,
+    track: &Track,
+    genes: Option<&[f64]>,
+    evaluations: u64,
+) -> Result<PointResult, Error> {
+    let best = match genes {
+        Some(g) => {
+            let mut e = crate::optimize::Evaluator::for_design(&point.design, track, &point.ga)?;
+            if g.len() != e.genome().len() {
+                return Err(DesignError::OutOfRange {
+                    field: format!("study point {:?}: genes", point.label),
+                    value: g.len() as f64,
+                    valid: format!("exactly {} genes", e.genome().len()),
+                }
+                .into());
+            }
+            Some(e.best(g))
+        }
+        None => None,
+    };
     Ok(PointResult {
         label: point.label.clone(),
         params: point.params.clone(),
-        best: o.best(),
-        evaluations: p.evaluations,
+        best,
+        evaluations,
     })
 }
 
@@ -591,4 +625,18 @@ pub fn sankey_links(e: &crate::sim::EnergyLedger) -> Vec<(&'static str, &'static
         ("wheel", "grade (net)", e.grade),
         ("wheel", "rotor freewheel", e.rotor_freewheel),
     ]
+}
+
+/// The page's progress line for a study: how many points are done and which are running
+/// (by their labels), e.g. "3 of 11 points done · running point 4 of 11: mass 115 kg".
+pub fn progress_text(done: usize, total: usize, running: &[(usize, &str)]) -> String {
+    let mut s = format!("{done} of {total} points done");
+    for (k, (i, label)) in running.iter().enumerate() {
+        s.push_str(if k == 0 { " · running " } else { ", " });
+        s.push_str(&format!("point {} of {total}: {label}", i + 1));
+    }
+    if done == total {
+        s.push_str(" · finished");
+    }
+    s
 }

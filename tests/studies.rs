@@ -77,3 +77,34 @@ fn breakdown_traction_and_regen_findings() {
         );
     }
 }
+
+#[test]
+fn a_point_searched_elsewhere_gives_the_same_result_and_bad_genes_are_refused() {
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let points = Study::Sections.points(&d, &quick());
+    let p = &points[1];
+    let here = mileage_studio::study::run_point(p, &t).unwrap();
+    // A pool worker searches and sends back the genes; the collector re-simulates them.
+    let (genes, evaluations) = mileage_studio::study::search_point(p, &t).unwrap();
+    let genes = genes.expect("a feasible best");
+    let there = mileage_studio::study::point_result(p, &t, Some(&genes), evaluations).unwrap();
+    assert_eq!(here.best, there.best);
+    assert_eq!(here.evaluations, there.evaluations);
+    let short = &genes[..genes.len() - 1];
+    let e = mileage_studio::study::point_result(p, &t, Some(short), evaluations).unwrap_err();
+    assert!(e.to_string().contains("genes"), "{e}");
+}
+
+#[test]
+fn study_progress_says_what_is_running() {
+    use mileage_studio::study::progress_text;
+    assert_eq!(
+        progress_text(2, 11, &[(3, "mass 115 kg"), (4, "mass 120 kg")]),
+        "2 of 11 points done · running point 4 of 11: mass 115 kg, point 5 of 11: mass 120 kg"
+    );
+    assert_eq!(
+        progress_text(11, 11, &[]),
+        "11 of 11 points done · finished"
+    );
+}

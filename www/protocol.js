@@ -5,7 +5,7 @@
 export const MSG = Object.freeze({
   // page → worker
   RUN: 'run', // run the optimiser
-  CANCEL: 'cancel', // stop it between generations (the best so far is kept)
+  CANCEL: 'cancel', // stop the optimiser between generations (the best so far is kept) or the study (the points done are kept)
   STUDY: 'study', // run a study
   // worker → page
   PROGRESS: 'progress', // one generation done
@@ -20,15 +20,15 @@ export const MSG = Object.freeze({
 
 // A track is passed as the core's track source: { name, text } (text empty: built-in).
 
-/** Page → worker: optimise `design` (JSON) on `track` with GA `settings` (an object). */
-export const run = (design, track, settings = {}) => ({ type: MSG.RUN, design, track, settings });
-/** Page → worker: cancel the optimiser. */
+/** Page → worker: optimise `design` (JSON) on `track` with GA `settings` (an object), the laps shared over `workers` pool workers. */
+export const run = (design, track, settings = {}, workers = 1) => ({ type: MSG.RUN, design, track, settings, workers });
+/** Page → worker: cancel the optimiser or the study. */
 export const cancel = () => ({ type: MSG.CANCEL });
-/** Page → worker: run study `name` for `design` on `track` with GA `settings`. */
-export const study = (name, design, track, settings = {}) => ({ type: MSG.STUDY, name, design, track, settings });
+/** Page → worker: run study `name` for `design` on `track` with GA `settings`, its points shared over `workers` pool workers. */
+export const study = (name, design, track, settings = {}, workers = 1) => ({ type: MSG.STUDY, name, design, track, settings, workers });
 
-/** Worker → page: `progress` (the core's, with its `text`) and the worker's wasm memory. */
-export const progress = (p, memoryBytes) => ({ type: MSG.PROGRESS, progress: p, memory_bytes: memoryBytes });
+/** Worker → page: `progress` (the core's, with its `text`), the worker's wasm memory and the pool's size. */
+export const progress = (p, memoryBytes, workers = 1) => ({ type: MSG.PROGRESS, progress: p, memory_bytes: memoryBytes, workers });
 /** Worker → page: the best strategy's live traces (`OptimizerHandle.bestTraces()`). */
 export const bestTraces = (traces) => ({ type: MSG.BEST_TRACES, traces });
 /** Worker → page: finished or cancelled, with the best (`OptimizerHandle.best()`, or null). */
@@ -37,10 +37,10 @@ export const done = (best, cancelled) => ({ type: MSG.DONE, best, cancelled });
 export const bound = (report) => ({ type: MSG.BOUND, bound: report });
 /** Worker → page: the optimiser failed with `message`. */
 export const error = (message) => ({ type: MSG.ERROR, message });
-/** Worker → page: `done` of `total` study points optimised. */
-export const studyProgress = (done, total) => ({ type: MSG.STUDY_PROGRESS, done, total });
-/** Worker → page: the study's table, its CSV and the core's one-line summary. */
-export const studyDone = (table, csv, summary) => ({ type: MSG.STUDY_DONE, table, csv, summary });
+/** Worker → page: `done` of `total` study points optimised, and the core's line on what is running. */
+export const studyProgress = (done, total, text) => ({ type: MSG.STUDY_PROGRESS, done, total, text });
+/** Worker → page: the study's table (of the points done), its CSV, the core's one-line summary, and whether it was cancelled. */
+export const studyDone = (table, csv, summary, cancelled = false) => ({ type: MSG.STUDY_DONE, table, csv, summary, cancelled });
 /** Worker → page: the study failed with `message`. */
 export const studyError = (message) => ({ type: MSG.STUDY_ERROR, message });
 

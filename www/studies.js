@@ -2,28 +2,38 @@
 // canvas, and as SVG) and its table saved as CSV.
 import { drawStudy, studySvg } from './pkg/mileage_studio.js';
 import { $, studio, view, download } from './state.js';
-import { MSG, study } from './protocol.js';
+import { MSG, study, cancel } from './protocol.js';
 import { send, on } from './jobs.js';
 
 let table = null, csv = '';
 
+const running = (yes) => {
+  $('study-run').disabled = yes; $('study-cancel').disabled = !yes;
+  $('study-bar').hidden = !yes;
+};
 $('study-run').addEventListener('click', () => {
-  $('study-run').disabled = true;
+  running(true);
+  $('study-bar').value = 0;
+  $('study-progress').textContent = 'starting the study…';
   // Always the full search (the command line's): a quicker one could reach another conclusion.
   send(study($('study-name').value, studio.designJson(), view.track, {}));
 });
-on(MSG.STUDY_PROGRESS, (m) => { $('study-progress').textContent = `point ${m.done} of ${m.total}`; });
+$('study-cancel').addEventListener('click', () => send(cancel()));
+on(MSG.STUDY_PROGRESS, (m) => {
+  $('study-bar').max = m.total; $('study-bar').value = m.done;
+  $('study-progress').textContent = m.text;
+});
 on(MSG.STUDY_DONE, (m) => {
   table = m.table; csv = m.csv;
-  $('study-run').disabled = false;
+  running(false);
   for (const id of ['study-csv', 'study-png', 'study-svg']) $(id).disabled = false;
-  $('study-progress').textContent = m.summary;
+  $('study-progress').textContent = (m.cancelled ? 'cancelled — the points done are kept. ' : '') + m.summary;
   $('study-findings').textContent = m.table.findings.join('\n');
   drawStudyPlot();
 });
 on(MSG.STUDY_ERROR, (m) => {
   $('study-progress').textContent = `error: ${m.message}`;
-  $('study-run').disabled = false;
+  running(false);
 });
 
 export function drawStudyPlot() { if (table) drawStudy('study-plot', table); }

@@ -1,6 +1,8 @@
-// The optimiser's worker: its own wasm instance drives the GA's stepped API, posts
-// progress after every generation, and yields so a cancel message can get in. The
-// messages are those of protocol.js.
+// The coordinating worker: drives the GA's stepped API and the studies, and shares the
+// laps out over a pool of workers (pool.js, one wasm instance each): each generation's
+// batch in contiguous pieces, a study's points one at a time to whichever worker is free.
+// Answers are put together in order, so the result is the same for any number of workers.
+// The messages with the page are those of protocol.js.
 import init, { OptimizerHandle, StudyHandle } from './pkg/mileage_studio.js';
 import * as msg from './protocol.js';
 
@@ -8,37 +10,98 @@ const ready = init();
 let wasm = null;
 ready.then((w) => { wasm = w; });
 let cancel = false;
-const yieldToMessages = () => new Promise((r) => setTimeout(r, 0));
+let stopStudy = null;
+
+// The pool: `workers` pool.js workers, each answering calls by id.
+let pool = [];
+let nextId = 0;
+function poolOf(n) {
+  n = Math.max(1, Math.min(16, n | 0 || 1));
+  while (pool.length > n) pool.pop().worker.terminate();
+  while (pool.length < n) {
+    const worker = new Worker(new URL('./pool.js', import.meta.url), { type: 'module' });
+    const pending = new Map();
+    worker.onmessage = (e) => {
+      const p = pending.get(e.data.id);
+      pending.delete(e.data.id);
+      if (p) (e.data.error ? p.reject(new Error(e.data.error)) : p.resolve(e.data));
+    };
+    worker.onerror = (e) => { for (const p of pending.values()) p.reject(new Error(e.message)); pending.clear(); };
+    const post = (m, transfer = []) => worker.postMessage(m, transfer);
+    const call = (m, transfer = []) => new Promise((resolve, reject) => {
+      const id = nextId++;
+      pending.set(id, { resolve, reject });
+      worker.postMessage({ ...m, id }, transfer);
+    });
+    pool.push({ worker, post, call, pending });
+  }
+  return pool;
+}
+// A worker stopped mid-call (a cancelled study point) is replaced on the next run.
+function retire(w) {
+  w.worker.terminate();
+  for (const p of w.pending.values()) p.reject(new Error('cancelled'));
+  pool = pool.filter((x) => x !== w);
+}
 
 async function runStudy(m) {
+  cancel = false;
   try {
     const st = new StudyHandle(m.name, m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
     const n = st.len();
-    for (let k = 0; k < n; k++) {
-      st.runNext();
-      postMessage(msg.studyProgress(k + 1, n));
-      await yieldToMessages();
-    }
-    postMessage(msg.studyDone(st.table(), st.csv(), st.summary()));
+    const workers = poolOf(m.workers);
+    for (const w of workers) w.post({ type: 'study', name: m.name, design: m.design, track: m.track, settings: m.settings });
+    const running = new Set();
+    const report = () => postMessage(msg.studyProgress(st.done(), n, st.progressText(Uint32Array.from(running))));
+    let next = 0;
+    const stopped = new Promise((resolve) => { stopStudy = resolve; });
+    const busy = new Set();
+    const all = Promise.all(workers.map(async (w) => {
+      while (!cancel && next < n) {
+        const i = next++;
+        running.add(i); busy.add(w); report();
+        const r = await w.call({ type: 'point', index: i });
+        busy.delete(w);
+        st.addPoint(i, r.genes ?? undefined, r.evaluations);
+        running.delete(i); report();
+      }
+    }));
+    const outcome = await Promise.race([all.then(() => 'done'), stopped.then(() => 'cancelled')]);
+    stopStudy = null;
+    if (outcome === 'cancelled') { for (const w of busy) retire(w); all.catch(() => {}); }
+    postMessage(msg.studyDone(st.table(), st.csv(), st.summary(), outcome === 'cancelled'));
     st.free();
-  } catch (err) { postMessage(msg.studyError(msg.messageOf(err))); }
+  } catch (err) { stopStudy = null; postMessage(msg.studyError(msg.messageOf(err))); }
 }
 
 async function runOptimiser(m) {
   cancel = false;
   try {
     const o = new OptimizerHandle(m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
-    let p, shown = null;
-    do {
-      p = o.step(1);
-      postMessage(msg.progress(p, wasm ? wasm.memory.buffer.byteLength : 0));
+    const workers = poolOf(m.workers);
+    for (const w of workers) w.post({ type: 'ga', design: m.design, track: m.track, settings: m.settings });
+    const g = o.genesPerIndividual();
+    let p = o.step(0), shown = null;
+    while (!p.finished && !cancel) {
+      const genes = o.ask();
+      if (!genes) break;
+      const n = genes.length / g;
+      const k = Math.min(workers.length, n);
+      const per = k ? Math.ceil(n / k) : 0;
+      const parts = await Promise.all(workers.slice(0, k).map((w, j) => {
+        const piece = genes.slice(j * per * g, Math.min(n, (j + 1) * per) * g);
+        return w.call({ type: 'eval', genes: piece }, [piece.buffer]);
+      }));
+      const outcomes = new Float64Array(3 * n);
+      parts.forEach((r, j) => outcomes.set(r.outcomes, 3 * j * per));
+      p = o.tell(outcomes);
+      postMessage(msg.progress(p, wasm ? wasm.memory.buffer.byteLength : 0, workers.length));
       // The best strategy's traces, each time it improves, for the page to draw.
       if (p.best_feasible_hydrogen_j !== null && p.best_feasible_hydrogen_j !== shown) {
         shown = p.best_feasible_hydrogen_j;
         postMessage(msg.bestTraces(o.bestTraces()));
       }
-      await yieldToMessages();
-    } while (!p.finished && !cancel);
+    }
     const best = o.best();
     postMessage(msg.done(best, cancel));
     // The DP bound: the least hydrogen any strategy could reach, and the gap to it.
@@ -51,7 +114,7 @@ async function runOptimiser(m) {
 
 onmessage = async (e) => {
   const m = e.data;
-  if (m.type === msg.MSG.CANCEL) { cancel = true; return; }
+  if (m.type === msg.MSG.CANCEL) { cancel = true; stopStudy?.(); return; }
   await ready;
   if (m.type === msg.MSG.STUDY) await runStudy(m);
   else if (m.type === msg.MSG.RUN) await runOptimiser(m);

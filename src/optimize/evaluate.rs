@@ -6,6 +6,9 @@
 
 use super::genome::{Decoded, Genome};
 use super::penalty::penalty_j;
+use super::result::Best;
+use super::settings::GaSettings;
+use crate::error::Error;
 use crate::motor::MotorSpec;
 use crate::sim::{LapResult, Simulator};
 use serde::{Deserialize, Serialize};
@@ -59,21 +62,59 @@ pub struct Evaluator {
     genome: Genome,
     motors: Vec<MotorSpec>,
     base_ratio: f64,
+    base_motor: String,
     /// The (motor index, ratio) the simulator is set to, so it is reconfigured only when
     /// an individual's powertrain genes differ from the last one's.
     configured: (Option<usize>, f64),
 }
 
 impl Evaluator {
-    /// An evaluator over a simulator set to the design (its ratio is the base ratio).
-    pub fn new(sim: Simulator, genome: Genome, motors: Vec<MotorSpec>) -> Evaluator {
+    /// The evaluator of a design on a track for these settings (their genome and
+    /// searched motors), as [`super::Optimizer::new`] builds it.
+    pub fn for_design(
+        design: &crate::Design,
+        track: &crate::Track,
+        settings: &GaSettings,
+    ) -> Result<Evaluator, Error> {
+        settings.validate()?;
+        let sim = Simulator::new(design, track)?;
+        let motors: Vec<MotorSpec> = settings
+            .motors
+            .iter()
+            .map(|id| crate::motor::find(id))
+            .collect::<Result<_, _>>()?;
+        let i_max = motors
+            .iter()
+            .map(|s| s.peak_current_a)
+            .fold(sim.motor().i_peak, f64::max);
+        let genome = Genome::new(settings, sim.track().length_m, i_max);
         let base_ratio = sim.gear_ratio();
-        Evaluator {
+        let base_motor = sim.motor().spec.id.clone();
+        Ok(Evaluator {
             sim,
             genome,
             motors,
             base_ratio,
+            base_motor,
             configured: (None, base_ratio),
+        })
+    }
+
+    /// Repaired genes as the GA reports its best: the strategy, gear ratio and motor they
+    /// decode to, and their lap with the trace.
+    pub fn best(&mut self, g: &[f64]) -> Best {
+        let result = self.simulate(g, true);
+        let d = self.genome.decode(g);
+        Best {
+            strategy: d.strategy,
+            gear_ratio: d.gear_ratio.unwrap_or(self.base_ratio),
+            motor: d
+                .motor
+                .and_then(|i| self.motors.get(i))
+                .map_or(self.base_motor.clone(), |s| s.id.clone()),
+            result,
+            searched_gear_ratio: d.gear_ratio.is_some(),
+            searched_motor: d.motor.is_some(),
         }
     }
 

@@ -10,7 +10,7 @@ use super::result::{Best, Progress};
 use super::rng::Rng;
 use super::settings::GaSettings;
 use crate::error::Error;
-use crate::sim::{LapResult, Simulator};
+use crate::sim::LapResult;
 use crate::strategy::Strategy;
 
 #[derive(Debug, Clone)]
@@ -70,7 +70,6 @@ pub struct Optimizer {
     eval: Evaluator,
     settings: GaSettings,
     genome: Genome,
-    base_motor: String,
     rng: Rng,
     pop: Vec<Individual>,
     generation: usize,
@@ -99,26 +98,14 @@ impl Optimizer {
         track: &crate::Track,
         settings: GaSettings,
     ) -> Result<Optimizer, Error> {
-        settings.validate()?;
-        let sim = Simulator::new(design, track)?;
-        let lap_m = sim.track().length_m;
-        let motors: Vec<crate::motor::MotorSpec> = settings
-            .motors
-            .iter()
-            .map(|id| crate::motor::find(id))
-            .collect::<Result<_, _>>()?;
-        let i_max = motors
-            .iter()
-            .map(|s| s.peak_current_a)
-            .fold(sim.motor().i_peak, f64::max);
-        let genome = Genome::new(&settings, lap_m, i_max);
-        let base_motor = sim.motor().spec.id.clone();
+        let eval = Evaluator::for_design(design, track, &settings)?;
+        let lap_m = eval.simulator().track().length_m;
+        let genome = eval.genome().clone();
         let rng = Rng::new(settings.seed);
         let mut o = Optimizer {
-            eval: Evaluator::new(sim, genome.clone(), motors),
+            eval,
             settings,
             genome,
-            base_motor,
             rng,
             pop: Vec::new(),
             generation: 0,
@@ -581,6 +568,7 @@ impl Optimizer {
             .map(|b| self.h2.scores(self.lap_m, b.hydrogen_j).km_per_m3);
         Progress {
             generation: self.generation,
+            generations_planned: self.settings.generations,
             evaluations: self.evaluations,
             best_fitness_j: self.pop[0].fitness,
             best_feasible_hydrogen_j: best.as_ref().map(|b| b.hydrogen_j),
@@ -598,19 +586,14 @@ impl Optimizer {
     /// `None` if no feasible strategy has been found.
     pub fn best(&mut self) -> Option<Best> {
         let b = self.best_feasible.clone()?;
-        let r = self.simulate_genes(&b.genes, true);
-        let d = self.genome.decode(&b.genes);
-        Some(Best {
-            strategy: d.strategy,
-            gear_ratio: d.gear_ratio.unwrap_or(self.eval.base_ratio()),
-            motor: d
-                .motor
-                .and_then(|i| self.eval.motors().get(i))
-                .map_or(self.base_motor.clone(), |s| s.id.clone()),
-            result: r,
-            searched_gear_ratio: d.gear_ratio.is_some(),
-            searched_motor: d.motor.is_some(),
-        })
+        self.evaluations += 1;
+        Some(self.eval.best(&b.genes))
+    }
+
+    /// The best feasible individual's genes (repaired), or `None`: with
+    /// [`Evaluator::best`] on another evaluator of the same design, the same [`Best`].
+    pub fn best_genes(&self) -> Option<&[f64]> {
+        self.best_feasible.as_ref().map(|b| b.genes.as_slice())
     }
 
     /// Generations run so far.

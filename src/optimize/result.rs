@@ -14,6 +14,8 @@ use serde::Serialize;
 pub struct Progress {
     /// Generations run so far.
     pub generation: usize,
+    /// Generations planned (the settings').
+    pub generations_planned: usize,
     /// Laps simulated so far.
     pub evaluations: u64,
     /// Best fitness (hydrogen + penalties), J.

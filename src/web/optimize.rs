@@ -1,9 +1,11 @@
-//! The optimiser's face: [`OptimizerHandle`] steps the GA from a Web Worker and reports
-//! the DP bound for its best; [`solve_bound`] solves the bound for a design alone.
+//! The optimiser's face: [`OptimizerHandle`] steps the GA from a Web Worker (or hands out
+//! each generation's laps, [`OptimizerHandle::ask`], to a pool of workers running
+//! [`EvaluatorHandle`]s) and reports the DP bound for its best; [`solve_bound`] solves the
+//! bound for a design alone.
 
 use super::{err, to_js, track_from};
 use crate::design::Design;
-use crate::optimize::{GaSettings, Optimizer};
+use crate::optimize::{Evaluator, GaSettings, Optimizer, Outcome};
 use crate::studio::{self, OptimiserResult};
 use crate::track::Track;
 use wasm_bindgen::prelude::*;
@@ -43,11 +45,38 @@ impl OptimizerHandle {
     /// line the page shows.
     pub fn step(&mut self, generations: usize) -> Result<JsValue, JsError> {
         let p = self.optimizer.step(generations);
-        let mut v = serde_json::to_value(&p).map_err(err)?;
-        if let Some(o) = v.as_object_mut() {
-            o.insert("text".into(), studio::progress_text(&p).into());
+        progress_js(&p)
+    }
+
+    /// The next generation's laps to simulate, flat (`genesPerIndividual()` genes per
+    /// individual, one after another), or undefined once the planned generations are done.
+    /// Asking again before `tell` gives the same batch.
+    pub fn ask(&mut self) -> Option<Vec<f64>> {
+        self.optimizer.ask().map(<[Vec<f64>]>::concat)
+    }
+
+    /// Genes per individual in `ask`'s batches.
+    #[wasm_bindgen(js_name = genesPerIndividual)]
+    pub fn genes_per_individual(&self) -> usize {
+        self.optimizer.genome().len()
+    }
+
+    /// Complete the generation `ask` gave with its outcomes (three numbers per individual,
+    /// in order, as `EvaluatorHandle.evaluate` returns them); returns the progress as `step`
+    /// does. A wrong count is an error and the batch stays waiting.
+    pub fn tell(&mut self, outcomes: &[f64]) -> Result<JsValue, JsError> {
+        let o: Vec<Outcome> = outcomes
+            .chunks_exact(3)
+            .map(|c| Outcome::from_array([c[0], c[1], c[2]]))
+            .collect();
+        if o.len() * 3 != outcomes.len() {
+            return Err(JsError::new(&format!(
+                "GA outcomes: {} numbers is not three per individual",
+                outcomes.len()
+            )));
         }
-        to_js(&v)
+        let p = self.optimizer.tell(&o).map_err(err)?;
+        progress_js(&p)
     }
 
     /// The best feasible strategy's live traces so far (`{position_m, time_s,
@@ -88,6 +117,58 @@ impl OptimizerHandle {
         )
         .map_err(err)?;
         to_js(&r)
+    }
+}
+
+/// A progress report for the page, with `text`, the line it shows.
+fn progress_js(p: &crate::optimize::Progress) -> Result<JsValue, JsError> {
+    let mut v = serde_json::to_value(p).map_err(err)?;
+    if let Some(o) = v.as_object_mut() {
+        o.insert("text".into(), studio::progress_text(p).into());
+    }
+    to_js(&v)
+}
+
+/// One worker's share of a GA's laps: the same design, track and settings as the
+/// optimiser's, so its outcomes equal the optimiser's own bit for bit.
+#[wasm_bindgen]
+pub struct EvaluatorHandle {
+    evaluator: Evaluator,
+}
+
+/// Exported to JavaScript.
+#[wasm_bindgen]
+impl EvaluatorHandle {
+    /// An evaluator for a design on a track (a built-in name, or a file's text), with the
+    /// optimiser's GA settings as JSON.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        design_json: &str,
+        track_name: &str,
+        track_text: &str,
+        settings_json: &str,
+    ) -> Result<EvaluatorHandle, JsError> {
+        let design = Design::from_json(design_json).map_err(err)?;
+        let track = track_from(track_name, track_text)?;
+        let s: GaSettings = serde_json::from_str(settings_json).map_err(err)?;
+        let evaluator = Evaluator::for_design(&design, &track, &s).map_err(err)?;
+        Ok(EvaluatorHandle { evaluator })
+    }
+
+    /// Simulate a flat batch of repaired genes (a slice of `OptimizerHandle.ask`'s, whole
+    /// individuals); returns three numbers per individual (hydrogen J, fitness J,
+    /// feasible 1/0) for `tell`.
+    pub fn evaluate(&mut self, genes: &[f64]) -> Result<Vec<f64>, JsError> {
+        let n = self.evaluator.genome().len();
+        if n == 0 || genes.len() % n != 0 {
+            return Err(JsError::new(&format!(
+                "GA batch: {} genes is not a whole number of individuals of {n}",
+                genes.len()
+            )));
+        }
+        let mut out = Vec::with_capacity(genes.len() / n * 3);
+        self.evaluator.evaluate_flat(genes, &mut out);
+        Ok(out)
     }
 }
 

@@ -1,5 +1,6 @@
-//! The studies' face: [`StudyHandle`] runs a study one point at a time (in the worker),
-//! and its table is drawn by the core on a canvas or as SVG.
+//! The studies' face: [`StudyHandle`] runs a study one point at a time (in a worker) —
+//! or a pool of workers each searches points (`searchPoint`) and one handle collects them
+//! (`addPoint`) — and its table is drawn by the core on a canvas or as SVG.
 
 use super::{canvas, err, to_js, track_from};
 use crate::design::Design;
@@ -31,7 +32,8 @@ pub struct StudyHandle {
     kind: crate::study::Study,
     points: Vec<crate::study::Point>,
     track: Track,
-    results: Vec<crate::study::PointResult>,
+    /// Per point, its result once done (in point order, whoever ran it).
+    results: Vec<Option<crate::study::PointResult>>,
 }
 
 /// Exported to JavaScript.
@@ -54,9 +56,9 @@ impl StudyHandle {
         let points = kind.points(&d, &s);
         Ok(StudyHandle {
             kind,
+            results: vec![None; points.len()],
             points,
             track: t,
-            results: Vec::new(),
         })
     }
 
@@ -71,28 +73,103 @@ impl StudyHandle {
         self.points.is_empty()
     }
 
-    /// Optimise the next point; returns how many are done.
+    /// Optimise the first point not done yet; returns how many are done.
     #[wasm_bindgen(js_name = runNext)]
     pub fn run_next(&mut self) -> Result<usize, JsError> {
-        if let Some(p) = self.points.get(self.results.len()) {
-            let r = crate::study::run_point(p, &self.track).map_err(err)?;
-            self.results.push(r);
+        if let Some(i) = self.results.iter().position(Option::is_none) {
+            let r = crate::study::run_point(&self.points[i], &self.track).map_err(err)?;
+            self.results[i] = Some(r);
         }
-        Ok(self.results.len())
+        Ok(self.done())
     }
 
-    /// The table of the points done so far.
+    /// Points done.
+    pub fn done(&self) -> usize {
+        self.results.iter().flatten().count()
+    }
+
+    /// The progress line while `running` (point indices) are being searched.
+    #[wasm_bindgen(js_name = progressText)]
+    pub fn progress_text(&self, running: Vec<u32>) -> String {
+        let r: Vec<(usize, &str)> = running
+            .iter()
+            .filter_map(|&i| {
+                self.points
+                    .get(i as usize)
+                    .map(|p| (i as usize, p.label.as_str()))
+            })
+            .collect();
+        crate::study::progress_text(self.done(), self.points.len(), &r)
+    }
+
+    /// Point `i`'s label in words (empty if there is no such point).
+    pub fn label(&self, i: usize) -> String {
+        self.points
+            .get(i)
+            .map_or(String::new(), |p| p.label.clone())
+    }
+
+    /// Run point `i`'s GA here (a pool worker): `{genes, evaluations}`, `genes` being its
+    /// best feasible genes (a Float64Array) or null, for another handle's `addPoint`.
+    #[wasm_bindgen(js_name = searchPoint)]
+    pub fn search_point(&self, i: usize) -> Result<JsValue, JsError> {
+        let p = self.point(i)?;
+        let (genes, evaluations) = crate::study::search_point(p, &self.track).map_err(err)?;
+        let o = js_sys::Object::new();
+        let g = match genes {
+            Some(g) => JsValue::from(js_sys::Float64Array::from(g.as_slice())),
+            None => JsValue::NULL,
+        };
+        js_sys::Reflect::set(&o, &"genes".into(), &g).map_err(|_| JsError::new("genes"))?;
+        js_sys::Reflect::set(&o, &"evaluations".into(), &(evaluations as f64).into())
+            .map_err(|_| JsError::new("evaluations"))?;
+        Ok(o.into())
+    }
+
+    /// Take point `i`'s result from a worker's `searchPoint` (its genes, or none if it
+    /// found no feasible strategy): the lap is re-simulated here, so the table is the same
+    /// whichever worker ran the point. Returns how many are done.
+    #[wasm_bindgen(js_name = addPoint)]
+    pub fn add_point(
+        &mut self,
+        i: usize,
+        genes: Option<Vec<f64>>,
+        evaluations: f64,
+    ) -> Result<usize, JsError> {
+        let p = self.point(i)?;
+        let r = crate::study::point_result(p, &self.track, genes.as_deref(), evaluations as u64)
+            .map_err(err)?;
+        self.results[i] = Some(r);
+        Ok(self.done())
+    }
+
+    /// The table of the points done so far, in point order.
     pub fn table(&self) -> Result<JsValue, JsError> {
-        to_js(&self.kind.table(&self.results))
+        to_js(&self.kind.table(&self.done_results()))
     }
 
     /// The table as CSV.
     pub fn csv(&self) -> String {
-        self.kind.table(&self.results).to_csv()
+        self.kind.table(&self.done_results()).to_csv()
     }
 
     /// One line for the page: the study, its points and its method.
     pub fn summary(&self) -> String {
-        crate::studio::study_summary(&self.kind.table(&self.results))
+        crate::studio::study_summary(&self.kind.table(&self.done_results()))
+    }
+}
+
+impl StudyHandle {
+    fn point(&self, i: usize) -> Result<&crate::study::Point, JsError> {
+        self.points.get(i).ok_or_else(|| {
+            JsError::new(&format!(
+                "study point {i} does not exist: this study has points 0..{}",
+                self.points.len()
+            ))
+        })
+    }
+
+    fn done_results(&self) -> Vec<crate::study::PointResult> {
+        self.results.iter().flatten().cloned().collect()
     }
 }

@@ -1,0 +1,60 @@
+// The pool of workers: the optimiser's result is the same bit for bit for 1 and 3
+// workers, and a running study can be cancelled, keeps its points done, and the next
+// study runs on a fresh pool.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { setup, open, score, strategy } from './harness.mjs';
+
+const browserOf = setup();
+
+async function optimiseWith(workers) {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  await page.fill('#workers', String(workers));
+  await page.dispatchEvent('#workers', 'change');
+  assert.equal(await page.inputValue('#workers'), String(workers));
+  await page.click('#opt-run');
+  await page.waitForFunction(() => /finished/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
+  const text = await page.textContent('#opt-progress');
+  assert.match(text, /generation 250 of 250/);
+  await page.click('#opt-apply');
+  const result = { strategy: await strategy(page), score: await score(page), progress: text.split(' — ')[0] };
+  assert.deepEqual(errors, []);
+  await ctx.close();
+  return result;
+}
+
+test('the optimiser gives the same best on 1 worker and on 3', async () => {
+  const one = await optimiseWith(1);
+  const three = await optimiseWith(3);
+  assert.deepEqual(three.strategy, one.strategy);
+  assert.equal(three.score, one.score);
+  assert.equal(three.progress, one.progress);
+});
+
+test('a study can be cancelled and keeps its points; the next one runs in full', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  await page.fill('#workers', '2');
+  await page.dispatchEvent('#workers', 'change');
+  await page.selectOption('#study-name', 'sections');
+  await page.click('#study-run');
+  assert.equal(await page.isDisabled('#study-cancel'), false);
+  // While it runs it says which points, by name, and the bar follows.
+  await page.waitForFunction(() => /running point \d+ of \d+: /.test(document.getElementById('study-progress').textContent), null, { timeout: 60000 });
+  await page.waitForFunction(() => /^[1-9]\d* of \d+ points done/.test(document.getElementById('study-progress').textContent), null, { timeout: 180000 });
+  assert.ok(await page.evaluate(() => document.getElementById('study-bar').value >= 1));
+  await page.click('#study-cancel');
+  await page.waitForFunction(() => /cancelled/.test(document.getElementById('study-progress').textContent), null, { timeout: 30000 });
+  const text = await page.textContent('#study-progress');
+  const kept = Number(text.match(/sections: (\d+) points?/)?.[1]);
+  assert.ok(kept >= 1, text);
+  assert.equal(await page.isDisabled('#study-run'), false);
+  assert.equal(await page.isDisabled('#study-cancel'), true);
+  // The next study runs to the end (the cancelled workers were replaced).
+  await page.selectOption('#study-name', 'time-limit');
+  await page.click('#study-run');
+  await page.waitForFunction(() => /time-limit: 6 points/.test(document.getElementById('study-progress').textContent), null, { timeout: 180000 });
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});

@@ -1,0 +1,29 @@
+// A pool worker: its own wasm instance simulates a share of a GA generation's laps
+// (EvaluatorHandle) or searches whole study points (StudyHandle.searchPoint) for the
+// coordinating worker (worker.js), which puts the answers together in order.
+import init, { EvaluatorHandle, StudyHandle } from './pkg/mileage_studio.js';
+
+const ready = init();
+let evaluator = null, study = null;
+
+onmessage = async (e) => {
+  const m = e.data;
+  await ready;
+  try {
+    if (m.type === 'ga') {
+      evaluator?.free();
+      evaluator = new EvaluatorHandle(m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
+    } else if (m.type === 'eval') {
+      const outcomes = evaluator.evaluate(m.genes);
+      postMessage({ id: m.id, outcomes }, [outcomes.buffer]);
+    } else if (m.type === 'study') {
+      study?.free();
+      study = new StudyHandle(m.name, m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
+    } else if (m.type === 'point') {
+      const r = study.searchPoint(m.index);
+      postMessage({ id: m.id, genes: r.genes, evaluations: r.evaluations });
+    }
+  } catch (err) {
+    postMessage({ id: m.id, error: String(err?.message ?? err) });
+  }
+};
