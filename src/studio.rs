@@ -387,6 +387,17 @@ pub fn bound_report(
     };
     let mut sim = Simulator::new(&d, track)?;
     let b = bound::solve(&mut sim, &BoundSettings::default())?;
+    Ok(bound_report_of(&d, &b, best_hydrogen_j))
+}
+
+/// The bound report of a bound already solved for `design` (the design the optimiser
+/// searched, or with its best applied), and the gap of `best_hydrogen_j` to it.
+pub fn bound_report_of(
+    design: &Design,
+    b: &bound::Bound,
+    best_hydrogen_j: Option<f64>,
+) -> BoundReport {
+    let d = design;
     let gap = best_hydrogen_j.map(|h| bound::gap(h, b.hydrogen_j, b.approximate));
     // "No strategy on this track can use less than X g per lap; this one uses Y % more."
     let grams = d.environment.hydrogen.mass_kg(b.hydrogen_j) * 1e3;
@@ -394,14 +405,14 @@ pub fn bound_report(
     if let Some(g) = &gap {
         text.push_str(&format!(" The optimiser's best uses {}.", g.text));
     }
-    Ok(BoundReport {
+    BoundReport {
         hydrogen_j: b.hydrogen_j,
         km_per_m3: b.km_per_m3,
         approximate: b.approximate,
         lap_time_s: b.result.lap_time_s,
         gap,
         text,
-    })
+    }
 }
 
 /// The live columns of an optimiser's best lap (empty if it has no trace): what the page

@@ -80,6 +80,9 @@ async function runOptimiser(m) {
     const o = new OptimizerHandle(m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
     const workers = poolOf(m.workers);
     for (const w of workers) w.post({ type: 'ga', design: m.design, track: m.track, settings: m.settings });
+    // The DP bound first, as the command line does: its policy seeds the search.
+    postMessage(msg.progress({ ...o.step(0), text: 'computing the bound (the least hydrogen any strategy could use) to start the search from…' }, 0, workers.length));
+    if (m.seedFromBound !== false) o.seedFromBound();
     const g = o.genesPerIndividual();
     let p = o.step(0), shown = null;
     while (!p.finished && !cancel) {

@@ -78,6 +78,9 @@ pub struct Optimizer {
     lap_m: f64,
     seed_strategy: Strategy,
     pending: Option<Pending>,
+    /// The DP bound's price of time (J of hydrogen per s), once seeded from it: the polish
+    /// then first descends hydrogen + λ · lap time, which has no boundary to stall on.
+    lambda_j_per_s: Option<f64>,
     h2: crate::hydrogen::HydrogenSettings,
 }
 
@@ -114,6 +117,7 @@ impl Optimizer {
             lap_m,
             seed_strategy: design.strategy.clone(),
             pending: None,
+            lambda_j_per_s: None,
             h2: design.environment.hydrogen,
         };
         o.init_population();
@@ -231,6 +235,9 @@ impl Optimizer {
     /// run, the same 3 % stronger (the projection tends to run a little slow), and the
     /// current of its pulses. Returns how many were seeded.
     pub fn seed_from_bound(&mut self, b: &super::bound::Bound) -> usize {
+        if b.lambda_j_per_s.is_finite() && b.lambda_j_per_s > 0.0 {
+            self.lambda_j_per_s = Some(b.lambda_j_per_s);
+        }
         let (m, ramps) = (
             self.genome.layout().motoring_sections(),
             self.settings.ramps,
@@ -464,26 +471,16 @@ impl Optimizer {
     /// and down by a step, keep any feasible improvement, and halve the steps when a sweep
     /// finds none. Deterministic; bounded by `polish_evaluations`.
     fn polish(&mut self) {
+        if let Some(lambda) = self.lambda_j_per_s {
+            self.polish_priced(lambda, self.settings.polish_evaluations as u64 / 2);
+        }
         let Some(mut best) = self.best_feasible.clone() else {
             return;
         };
-        let budget = self.settings.polish_evaluations as u64;
+        let budget =
+            self.settings.polish_evaluations as u64 / (1 + self.lambda_j_per_s.is_some() as u64);
         let start = self.evaluations;
-        // Initial steps: 16 m for positions and lengths, 2 A for currents, 0.4 for the ratio.
-        let mut steps: Vec<f64> = self
-            .genome
-            .bounds()
-            .iter()
-            .map(|g| {
-                if g.step >= 1.0 && g.hi - g.lo > 50.0 {
-                    16.0
-                } else if g.step >= 1.0 {
-                    1.0
-                } else {
-                    2.0
-                }
-            })
-            .collect();
+        let mut steps = self.polish_steps();
         while self.evaluations - start < budget {
             let mut improved = false;
             for k in 0..self.genome.len() {
@@ -538,6 +535,135 @@ impl Optimizer {
                 if !any {
                     break;
                 }
+            }
+        }
+        self.pop[0] = best.clone();
+        self.best_feasible = Some(best);
+    }
+
+    /// Initial polish steps: 16 m for positions and lengths, 2 A for currents, 0.4 for
+    /// the ratio.
+    fn polish_steps(&self) -> Vec<f64> {
+        self.genome
+            .bounds()
+            .iter()
+            .map(|g| {
+                if g.step >= 1.0 && g.hi - g.lo > 50.0 {
+                    16.0
+                } else if g.step >= 1.0 {
+                    1.0
+                } else {
+                    2.0
+                }
+            })
+            .collect()
+    }
+
+    /// The priced polish's moves, each a set of (gene, sign) moved together by their
+    /// steps (and the opposite way): every gene alone; a section's start with its end
+    /// kept (start and length opposite); a ramp tilted about its middle; current traded
+    /// between two sections.
+    fn polish_moves(&self) -> Vec<Vec<(usize, f64)>> {
+        let layout = *self.genome.layout();
+        let mut moves: Vec<Vec<(usize, f64)>> =
+            (0..self.genome.len()).map(|k| vec![(k, 1.0)]).collect();
+        let m = layout.motoring_sections();
+        for j in 0..m {
+            if let Some(s) = layout.start(j) {
+                moves.push(vec![(s, 1.0), (layout.length(j), -1.0)]);
+            }
+            if let Some(e) = layout.current_end(j) {
+                moves.push(vec![(layout.current(j), 1.0), (e, -1.0)]);
+            }
+        }
+        for a in 0..m {
+            for b in a + 1..m {
+                let mut mv = vec![(layout.current(a), 1.0), (layout.current(b), -1.0)];
+                mv.extend(layout.current_end(a).map(|k| (k, 1.0)));
+                mv.extend(layout.current_end(b).map(|k| (k, -1.0)));
+                moves.push(mv);
+            }
+        }
+        moves
+    }
+
+    /// Pattern search from the best feasible individual on hydrogen + λ · lap time (λ the
+    /// DP bound's price of time), over laps that finish with no fault but lateness; every
+    /// feasible lap met that uses less hydrogen becomes the best, and the priced optimum,
+    /// brought back on time, is the last candidate. At the constrained optimum the priced
+    /// objective is stationary, so this walks along the time limit instead of stalling
+    /// on it. Deterministic; at most `budget` laps and the five of the last correction.
+    fn polish_priced(&mut self, lambda: f64, budget: u64) {
+        let Some(mut best) = self.best_feasible.clone() else {
+            return;
+        };
+        let start = self.evaluations;
+        let priced = |r: &LapResult| r.energy_j.hydrogen + lambda * r.lap_time_s;
+        let mut cur = best.genes.clone();
+        let mut cur_l = {
+            let r = self.simulate_genes(&cur, false);
+            priced(&r)
+        };
+        let mut cur_late = false;
+        let mut steps = self.polish_steps();
+        let moves = self.polish_moves();
+        while self.evaluations - start < budget {
+            let mut improved = false;
+            for mv in &moves {
+                for dir in [1.0, -1.0] {
+                    if self.evaluations - start >= budget {
+                        break;
+                    }
+                    let mut g = cur.clone();
+                    for &(k, sign) in mv {
+                        g[k] += dir * sign * steps[k];
+                    }
+                    self.genome.repair(&mut g);
+                    if g == cur {
+                        continue;
+                    }
+                    let r = self.simulate_genes(&g, false);
+                    if !(r.feasible || only_late(&r)) {
+                        continue;
+                    }
+                    let h = r.energy_j.hydrogen;
+                    if r.feasible && h < best.hydrogen_j {
+                        best = Individual {
+                            genes: g.clone(),
+                            fitness: h,
+                            feasible: true,
+                            hydrogen_j: h,
+                        };
+                    }
+                    let l = priced(&r);
+                    if l < cur_l {
+                        (cur, cur_l, cur_late) = (g, l, !r.feasible);
+                        improved = true;
+                    }
+                }
+            }
+            if !improved {
+                let mut any = false;
+                for (st, g) in steps.iter_mut().zip(self.genome.bounds()) {
+                    let floor = if g.step > 0.0 { g.step } else { 0.01 };
+                    if *st > floor {
+                        *st = (*st / 2.0).max(floor);
+                        any = true;
+                    }
+                }
+                if !any {
+                    break;
+                }
+            }
+        }
+        if cur_late {
+            if let Some((genes, h)) = self.back_on_time(&cur, best.hydrogen_j) {
+                best = Individual {
+                    genes,
+                    fitness: h,
+                    feasible: true,
+                    hydrogen_j: h,
+                };
             }
         }
         self.pop[0] = best.clone();

@@ -16,6 +16,8 @@ pub struct OptimizerHandle {
     optimizer: Optimizer,
     design: Design,
     track: Track,
+    /// The DP bound of the design, once `seedFromBound` solved it.
+    bound: Option<crate::optimize::bound::Bound>,
 }
 
 /// Exported to JavaScript.
@@ -38,7 +40,21 @@ impl OptimizerHandle {
             optimizer,
             design,
             track,
+            bound: None,
         })
+    }
+
+    /// Solve the DP bound of the design first and seed the population from its policy
+    /// projected onto the sections, as `mileage optimize` does (so the page and the
+    /// command line find the same best); returns how many individuals were seeded.
+    #[wasm_bindgen(js_name = seedFromBound)]
+    pub fn seed_from_bound(&mut self) -> Result<usize, JsError> {
+        use crate::optimize::bound::{self, BoundSettings};
+        let mut sim = crate::Simulator::new(&self.design, &self.track).map_err(err)?;
+        let b = bound::solve(&mut sim, &BoundSettings::default()).map_err(err)?;
+        let n = self.optimizer.seed_from_bound(&b);
+        self.bound = Some(b);
+        Ok(n)
     }
 
     /// Run up to `generations` more generations; returns the progress, with `text`, the
@@ -109,6 +125,14 @@ impl OptimizerHandle {
     /// design alone (no gap) if nothing feasible was found.
     pub fn bound(&mut self) -> Result<JsValue, JsError> {
         let best = self.optimizer.best();
+        // The design's bound, solved before the search, holds unless the motor or the
+        // gear ratio was searched too (then the best's powertrain gets its own).
+        if let (Some(b), Some(best)) = (&self.bound, &best) {
+            if !best.searched_gear_ratio && !best.searched_motor {
+                let h = best.result.energy_j.hydrogen;
+                return to_js(&studio::bound_report_of(&self.design, b, Some(h)));
+            }
+        }
         let r = studio::bound_report(
             &self.design,
             &self.track,
