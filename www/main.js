@@ -4,7 +4,7 @@
 // file), map.js (track, map, profile, strip, drags), sections.js (the strategy table),
 // results.js (lap, traces, charts), logs.js (a logged lap and the calibration),
 // optimiser.js and studies.js (the worker's jobs, messages in protocol.js), history.js
-// (undo and redo over the core's history).
+// (undo and redo over the core's history), offline.js (the service worker, sw.js).
 import { $, studio } from './state.js';
 import { buildFields, showMigration } from './editor.js';
 import { showSummary, drawMap, pagePixel } from './map.js';
@@ -14,6 +14,7 @@ import { startOptimiser, memorySamples } from './optimiser.js';
 import { drawStudyPlot } from './studies.js';
 import { showLog } from './logs.js';
 import { showHistory } from './history.js';
+import './offline.js';
 
 // A resize or a new devicePixelRatio (zoom, another screen): the core sizes every canvas
 // again on the next draw.
