@@ -29,6 +29,7 @@
 //! - [`plot`]: the charts (studies, Sankey diagram, efficiency map), drawn with plotters.
 //! - [`fields`]: the editor's view of a design: grouped fields in user units with provenance.
 //! - [`studio`]: the studio's state and edits (design, track, drags, lap, views), natively.
+//! - [`share`]: share links, the design and track compressed into the URL fragment.
 //! - [`sim`]: the lap simulation, its violations, trace and energy ledger.
 //! - [`selfcheck`]: a fixed workload printed bit for bit (native vs wasm comparison).
 //! - [`log`]: a team's own logged laps (CSV, GPX, RaceChrono), map-matched onto a track.
@@ -80,6 +81,7 @@ pub mod optimize;
 pub mod plot;
 pub mod powertrain;
 pub mod selfcheck;
+pub mod share;
 pub mod sim;
 pub mod strategy;
 pub mod studio;

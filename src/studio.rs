@@ -21,6 +21,7 @@ use crate::log::{
 use crate::motor::EfficiencyMap;
 use crate::optimize::bound::{self, BoundSettings, Gap};
 use crate::optimize::Best;
+use crate::share::LinkNote;
 use crate::sim::{LapResult, Simulator, Trace, Violation, TRACE_COLUMNS};
 use crate::strategy::{Part, Section, Strategy};
 use crate::track::{Track, TrackOptions, TrackSummary, BUILTIN_TRACKS, DEFAULT_TRACK};
@@ -467,95 +468,6 @@ pub fn study_summary(t: &crate::study::Table) -> String {
     format!("{}: {} points ({})", t.study, t.rows.len(), t.method)
 }
 
-/// The design and the track a share link carries, in a URL fragment
-/// (`design=<base64url of the design file>[&track=<built-in name>]`).
-pub fn share_fragment(design_json: &str, track: &TrackSource) -> String {
-    let mut s = format!("design={}", base64url_encode(design_json.as_bytes()));
-    if track.text.is_empty() {
-        s.push_str("&track=");
-        for b in track.name.bytes() {
-            if b.is_ascii_alphanumeric() || b"-_.~".contains(&b) {
-                s.push(b as char);
-            } else {
-                s.push_str(&format!("%{b:02X}"));
-            }
-        }
-    }
-    s
-}
-
-/// Read a share link's fragment (with or without the leading `#`): the design file's
-/// text and the built-in track's name (the default track when the link names none).
-/// None when it carries no design or the design is not valid base64url UTF-8.
-pub fn parse_share_fragment(fragment: &str) -> Option<(String, String)> {
-    let fragment = fragment.strip_prefix('#').unwrap_or(fragment);
-    let mut design = None;
-    let mut track = DEFAULT_TRACK.to_string();
-    for pair in fragment.split('&') {
-        let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
-        match k {
-            "design" => design = String::from_utf8(base64url_decode(v)?).ok(),
-            "track" if !v.is_empty() => track = percent_decode(v)?,
-            _ => {}
-        }
-    }
-    Some((design?, track))
-}
-
-const B64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_";
-
-fn base64url_encode(bytes: &[u8]) -> String {
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let n = chunk
-            .iter()
-            .enumerate()
-            .fold(0u32, |n, (i, &b)| n | (b as u32) << (16 - 8 * i));
-        for i in 0..=chunk.len() {
-            out.push(B64[(n >> (18 - 6 * i) & 63) as usize] as char);
-        }
-    }
-    out
-}
-
-fn base64url_decode(text: &str) -> Option<Vec<u8>> {
-    let text = text.trim_end_matches('=');
-    let mut out = Vec::with_capacity(text.len() * 3 / 4);
-    let (mut n, mut bits) = (0u32, 0u32);
-    for c in text.bytes() {
-        // Accept the standard alphabet too (`+`, `/`).
-        let v = match c {
-            b'+' => 62,
-            b'/' => 63,
-            _ => B64.iter().position(|&b| b == c)? as u32,
-        };
-        n = n << 6 | v;
-        bits += 6;
-        if bits >= 8 {
-            bits -= 8;
-            out.push((n >> bits & 0xff) as u8);
-        }
-    }
-    Some(out)
-}
-
-fn percent_decode(text: &str) -> Option<String> {
-    let b = text.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'%' {
-            let hex = std::str::from_utf8(b.get(i + 1..i + 3)?).ok()?;
-            out.push(u8::from_str_radix(hex, 16).ok()?);
-            i += 3;
-        } else {
-            out.push(b[i]);
-            i += 1;
-        }
-    }
-    String::from_utf8(out).ok()
-}
-
 /// The studio: a design on a track with its simulator, the last lap, the drag in
 /// progress and the optimiser's overlay.
 #[derive(Debug, Clone)]
@@ -570,6 +482,7 @@ pub struct Studio {
     overlay: Option<BTreeMap<String, Vec<f64>>>,
     efficiency: Option<EfficiencyMap>,
     notes: Vec<String>,
+    link: Option<LinkNote>,
     log: Option<LoadedLog>,
     history: History,
 }
@@ -655,6 +568,7 @@ impl Studio {
             overlay: None,
             efficiency: None,
             notes: Vec::new(),
+            link: None,
             log: None,
             history: History::default(),
         })
@@ -691,23 +605,32 @@ impl Studio {
     }
 
     /// The studio a page opens with: the design and track of a share link's fragment
-    /// when it carries a usable design, else the saved state (as [`SavedState`] JSON,
-    /// see [`Studio::saved_state`]), else the defaults. Never fails; what fell back is
-    /// in [`Studio::notes`].
+    /// (see [`crate::share`]) when it carries a usable design, else the saved state (as
+    /// [`SavedState`] JSON, see [`Studio::saved_state`]), else the defaults. Never fails;
+    /// what fell back is in [`Studio::notes`], what became of the link in
+    /// [`Studio::link_note`] (a cut or garbled link keeps the saved work).
     pub fn open(share_fragment: &str, saved_state_json: Option<&str>) -> Studio {
         let mut notes = Vec::new();
-        if let Some((design, track)) = parse_share_fragment(share_fragment) {
-            match Studio::new(&design) {
+        let mut link = None;
+        match crate::share::decode(share_fragment) {
+            Ok(Some(shared)) => match Studio::new(&shared.design_json) {
                 Ok(_) => {
-                    let source = TrackSource {
-                        name: track,
-                        text: String::new(),
-                    };
-                    let (mut s, more) = Studio::restore(&design, &source);
+                    let (mut s, more) = Studio::restore(&shared.design_json, &shared.track);
+                    let track_note = (s.source != shared.track).then(|| more.join("; "));
+                    s.link = Some(LinkNote::loaded(&s.source, track_note.as_deref()));
                     s.notes = more;
                     return s;
                 }
-                Err(e) => notes.push(format!("share link not usable: {e}")),
+                Err(e) => {
+                    let why = format!("its design is not usable ({e})");
+                    notes.push(format!("share link not usable: {why}"));
+                    link = Some(LinkNote::refused(&why));
+                }
+            },
+            Ok(None) => {}
+            Err(e) => {
+                notes.push(format!("share link not usable: {e}"));
+                link = Some(LinkNote::refused(&e.to_string()));
             }
         }
         let saved = saved_state_json.and_then(|t| match serde_json::from_str::<SavedState>(t) {
@@ -725,7 +648,13 @@ impl Studio {
         };
         notes.extend(more);
         s.notes = notes;
+        s.link = link;
         s
+    }
+
+    /// What became of the share link the page was opened with (None without one).
+    pub fn link_note(&self) -> Option<&LinkNote> {
+        self.link.as_ref()
     }
 
     /// What [`Studio::open`] had to fall back on, in words (empty when all loaded).
@@ -1620,10 +1549,15 @@ impl Studio {
             .collect())
     }
 
-    /// The design and track as a share link's fragment (see [`share_fragment`]); an
-    /// imported track is not carried.
+    /// The design and track (an imported track's file too) as a share link's fragment,
+    /// compressed (see [`crate::share::encode`]).
     pub fn share_fragment(&self) -> String {
-        share_fragment(&self.design_json(), &self.source)
+        crate::share::encode(&self.design_json(), &self.source)
+    }
+
+    /// What the page says after "Copy link" (see [`crate::share::copy_note`]).
+    pub fn share_copy_note(&self, link_chars: usize, copied: bool) -> String {
+        crate::share::copy_note(&self.source, link_chars, copied)
     }
 }
 
@@ -1647,6 +1581,7 @@ impl Default for Studio {
             overlay: None,
             efficiency: None,
             notes: Vec::new(),
+            link: None,
             log: None,
             history: History::default(),
         }

@@ -5,10 +5,11 @@
 //! report, the Sankey flows, share links and the views the page shows.
 
 use mileage_studio::design::DEFAULT_DESIGN_JSON;
+use mileage_studio::share;
 use mileage_studio::strategy::{Part, Section};
 use mileage_studio::studio::{
-    self, apply_result, colour_bands, nearest_position_m, parse_share_fragment, share_fragment,
-    OptimiserResult, SavedState, Studio, TrackSource,
+    self, apply_result, colour_bands, nearest_position_m, OptimiserResult, SavedState, Studio,
+    TrackSource,
 };
 use mileage_studio::track::DEFAULT_TRACK;
 use proptest::prelude::*;
@@ -374,26 +375,26 @@ fn a_share_link_and_the_saved_state_reopen_the_studio() {
     let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
     s.set_field_text("vehicle.vehicle_mass_kg", "110").unwrap();
     let frag = s.share_fragment();
-    assert!(frag.starts_with("design=") && frag.ends_with(&format!("&track={DEFAULT_TRACK}")));
-    let (design, track) = parse_share_fragment(&format!("#{frag}")).unwrap();
-    assert_eq!(design, s.design_json());
-    assert_eq!(track, DEFAULT_TRACK);
-    // Every length of input round-trips (base64 padding cases), and names are escaped.
+    assert!(frag.starts_with("z="), "{frag}");
+    let shared = share::decode(&format!("#{frag}")).unwrap().unwrap();
+    assert_eq!(
+        serde_json::from_str::<serde_json::Value>(&shared.design_json).unwrap(),
+        serde_json::from_str::<serde_json::Value>(&s.design_json()).unwrap()
+    );
+    assert_eq!(shared.track, TrackSource::default_track());
+    // Every length of input round-trips, and names are carried as they are.
     for text in ["", "a", "ab", "abc", "abcd", "é ü ∆ 🚗"] {
-        let f = share_fragment(
-            text,
-            &TrackSource {
-                name: "my track/1".into(),
-                text: String::new(),
-            },
-        );
-        assert_eq!(
-            parse_share_fragment(&f),
-            Some((text.to_string(), "my track/1".to_string()))
-        );
+        let track = TrackSource {
+            name: "my track/1".into(),
+            text: String::new(),
+        };
+        let back = share::decode(&share::encode(text, &track))
+            .unwrap()
+            .unwrap();
+        assert_eq!((back.design_json.as_str(), back.track), (text, track));
     }
-    assert_eq!(parse_share_fragment("track=x"), None);
-    assert_eq!(parse_share_fragment("design=%%%"), None);
+    assert!(share::decode("track=x").is_err());
+    assert!(share::decode("design=%%%").is_err());
 
     let mut opened = Studio::open(&frag, None);
     assert!(opened.notes().is_empty(), "{:?}", opened.notes());
@@ -455,7 +456,7 @@ proptest! {
             prop_assert_eq!(hydrogen(&mut s), now);
         }
         let _ = Studio::open(&file, Some(&file));
-        let _ = parse_share_fragment(&file);
+        let _ = share::decode(&file);
     }
 }
 

@@ -118,9 +118,21 @@ $('design-file').addEventListener('change', async (e) => {
   } catch (err) { $('design-error').textContent = `${f.name}: ${messageOf(err)} (the current design is kept)`; return; }
   changed({ design: true });
 });
-$('share').addEventListener('click', () => {
-  $('share-link').value = `${location.origin}${location.pathname}#${studio.shareFragment()}`;
-  $('share-link').title = view.track.text ? 'an imported track is not carried by the link: import it again where you open it' : '';
+// Copy link: the core writes the fragment (design and track, compressed) and the note
+// saying how long the link is and what it carries; the page only copies it.
+$('share').addEventListener('click', async () => {
+  const link = `${location.origin}${location.pathname}#${studio.shareFragment()}`;
+  $('share-link').value = link;
+  let copied = true;
+  try { await navigator.clipboard.writeText(link); } catch { copied = false; $('share-link').select(); }
+  $('share-note').textContent = studio.shareCopyNote(link.length, copied);
 });
+// What became of the link this page was opened with (loaded, or refused and the work kept).
+const note = studio.linkNote();
+if (note) {
+  $('link-note').textContent = note.message;
+  $('link-note').classList.toggle('refused', !note.loaded);
+  $('link-note').hidden = false;
+}
 
 onChange((what) => { if (what.design) buildFields(); });

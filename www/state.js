@@ -14,7 +14,8 @@ export const $ = (id) => document.getElementById(id);
 export { messageOf };
 
 // A share link (the URL fragment, which never leaves the browser) wins over the saved
-// state; either falls back to the defaults in the core, which says what it did.
+// state; either falls back to the defaults in the core, which says what it did. A cut or
+// garbled link keeps the saved state (studio.linkNote() says so).
 export const studio = Studio.open(location.hash.slice(1), read(KEY, undefined));
 for (const note of studio.notes()) console.warn(note);
 
@@ -74,3 +75,8 @@ export function cssPoint(el, ev) {
 }
 
 sync();
+// The link is read once: its design is now saved as this browser's work (sync), and it
+// leaves the address so a reload keeps the edits made after it. A link pasted into the
+// address of the open page (only the fragment changes) is opened by a reload.
+if (location.hash) history.replaceState(null, '', location.pathname + location.search);
+addEventListener('hashchange', () => { if (location.hash) location.reload(); });

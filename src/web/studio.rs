@@ -54,10 +54,25 @@ impl Studio {
         self.0.saved_state()
     }
 
-    /// The share link's URL fragment (without `#`): the design and a built-in track.
+    /// The share link's URL fragment (without `#`): the design and the track (an imported
+    /// track's file too), compressed.
     #[wasm_bindgen(js_name = shareFragment)]
     pub fn share_fragment(&self) -> String {
         self.0.share_fragment()
+    }
+
+    /// What became of the share link the page opened with: `{loaded, message}`, or null
+    /// when there was none.
+    #[wasm_bindgen(js_name = linkNote)]
+    pub fn link_note(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.link_note())
+    }
+
+    /// What the page says after "Copy link": the link's length in characters and what it
+    /// carries; `copied` false when the browser refused the clipboard.
+    #[wasm_bindgen(js_name = shareCopyNote)]
+    pub fn share_copy_note(&self, link_chars: usize, copied: bool) -> String {
+        self.0.share_copy_note(link_chars, copied)
     }
 
     /// Replace the design; on error the previous design stays. Returns what migrating an

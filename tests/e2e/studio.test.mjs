@@ -169,7 +169,7 @@ test('a share link opened in a fresh browser context gives the same km/m³', asy
   const s = await score(page);
   await page.click('#share');
   const link = await page.inputValue('#share-link');
-  assert.match(link, /#design=/);
+  assert.match(link, /#z=/);
   await a.close();
   const b = await browserOf().newContext();
   const page2 = await b.newPage();
