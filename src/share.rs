@@ -186,11 +186,13 @@ pub struct LinkNote {
 }
 
 impl LinkNote {
-    /// The link loaded: what it brought.
-    pub fn loaded(track: &TrackSource, track_note: Option<&str>) -> LinkNote {
+    /// The link loaded: what it brought, and whether Undo brings back the work it replaced
+    /// (`undoable`).
+    pub fn loaded(track: &TrackSource, track_note: Option<&str>, undoable: bool) -> LinkNote {
         let mut message = format!(
-            "Opened the shared design on {}. It replaces the work this browser had; your edits from here on are saved as usual (the link has left the address bar, so a reload keeps them).",
-            describe_track(track)
+            "Opened the shared design on {}. It replaces the work this browser had{}; your edits from here on are saved as usual (the link has left the address bar, so a reload keeps them).",
+            describe_track(track),
+            if undoable { " (Undo brings that back)" } else { "" }
         );
         if let Some(n) = track_note {
             message.push_str(&format!(

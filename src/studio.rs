@@ -616,8 +616,21 @@ impl Studio {
             Ok(Some(shared)) => match Studio::new(&shared.design_json) {
                 Ok(_) => {
                     let (mut s, more) = Studio::restore(&shared.design_json, &shared.track);
+                    // The work this browser had stays one Undo away.
+                    let saved =
+                        saved_state_json.and_then(|t| serde_json::from_str::<SavedState>(t).ok());
+                    if let Some(saved) = saved {
+                        let (before, lost) = Studio::restore(&saved.design, &saved.track);
+                        if lost.is_empty() {
+                            s.record(before.snapshot(), "open the share link");
+                        }
+                    }
                     let track_note = (s.source != shared.track).then(|| more.join("; "));
-                    s.link = Some(LinkNote::loaded(&s.source, track_note.as_deref()));
+                    s.link = Some(LinkNote::loaded(
+                        &s.source,
+                        track_note.as_deref(),
+                        s.can_undo(),
+                    ));
                     s.notes = more;
                     return s;
                 }

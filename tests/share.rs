@@ -146,6 +146,35 @@ fn a_cut_or_garbled_link_is_refused_in_words_and_keeps_the_saved_work() {
 }
 
 #[test]
+fn the_work_a_link_replaced_is_one_undo_away() {
+    let mut before = Studio::default();
+    before
+        .set_field_text("vehicle.vehicle_mass_kg", "123")
+        .unwrap();
+    let mut linked = Studio::default();
+    linked
+        .set_field_text("vehicle.vehicle_mass_kg", "110")
+        .unwrap();
+    let mut opened = Studio::open(&linked.share_fragment(), Some(&before.saved_state()));
+    assert_eq!(hydrogen(&mut opened), hydrogen(&mut linked));
+    assert!(opened
+        .link_note()
+        .unwrap()
+        .message
+        .contains("(Undo brings that back)"));
+    assert_eq!(
+        opened.undo_label().as_deref(),
+        Some("undo: open the share link")
+    );
+    assert!(opened.undo());
+    assert_eq!(opened.design_json(), before.design_json());
+    // Nothing to bring back: no Undo, and the note does not offer one.
+    let fresh = Studio::open(&linked.share_fragment(), None);
+    assert!(!fresh.can_undo());
+    assert!(!fresh.link_note().unwrap().message.contains("Undo"));
+}
+
+#[test]
 fn a_link_of_the_first_format_still_opens() {
     let mut s = Studio::default();
     s.set_field_text("vehicle.vehicle_mass_kg", "108").unwrap();

@@ -89,6 +89,26 @@ test('a cut or garbled link says so on the page and keeps the current work', asy
   await b.close();
 });
 
+test('the work a link replaced comes back with Undo', async () => {
+  const a = await browserOf().newContext(clipboard);
+  const { page } = await open(a);
+  await setMass(page, 110);
+  const link = await copyLink(page);
+  await a.close();
+
+  const b = await browserOf().newContext();
+  const { page: p2, errors } = await open(b);
+  await setMass(p2, 123);
+  await p2.goto(link);
+  await p2.waitForFunction(() => window.studioReady === true);
+  assert.equal(await mass(p2), '110');
+  assert.match(await p2.textContent('#link-note'), /\(Undo brings that back\)/);
+  await p2.click('#undo');
+  assert.equal(await mass(p2), '123');
+  assert.deepEqual(errors, []);
+  await b.close();
+});
+
 test('an imported track travels in the link, compressed', async () => {
   const a = await browserOf().newContext(clipboard);
   const { page, errors } = await open(a);
@@ -109,4 +129,36 @@ test('an imported track travels in the link, compressed', async () => {
   assert.match(await p2.textContent('#link-note'), /the imported track silesia_ring_2025\.csv/);
   assert.deepEqual(e2, []);
   await b.close();
+});
+
+test('the link notes fit the screen at 1366×768, 1920×1080, 2× and 390 px (screenshots)', async () => {
+  const a = await browserOf().newContext(clipboard);
+  const { page } = await open(a);
+  const link = await copyLink(page);
+  await a.close();
+  mkdirSync(shots, { recursive: true });
+  const sizes = [
+    ['1366', { viewport: { width: 1366, height: 768 } }],
+    ['1920', { viewport: { width: 1920, height: 1080 } }],
+    ['2x', { viewport: { width: 1366, height: 768 }, deviceScaleFactor: 2 }],
+    ['390', { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true }],
+  ];
+  for (const [name, options] of sizes) {
+    const ctx = await browserOf().newContext({ ...options, ...clipboard });
+    const { page: p, errors } = await openLink(ctx, link);
+    // The note on opening is in the header, within the screen's width.
+    const width = await p.evaluate(() => document.documentElement.clientWidth);
+    const r = await p.locator('#link-note').boundingBox();
+    assert.ok(r.x >= 0 && r.x + r.width <= width + 0.5, `#link-note at ${name}: ${JSON.stringify(r)} in ${width}`);
+    await p.screenshot({ path: join(shots, `share-${name}.png`) });
+    // The copy note wraps within its panel.
+    await p.click('#share');
+    await p.waitForFunction(() => /^Link copied/.test(document.getElementById('share-note').textContent));
+    const [note, panel] = await Promise.all([p.locator('#share-note').boundingBox(), p.locator('#editor').boundingBox()]);
+    assert.ok(note.x + note.width <= panel.x + panel.width + 0.5, `#share-note at ${name}: ${JSON.stringify(note)} in ${JSON.stringify(panel)}`);
+    await p.locator('#share-note').scrollIntoViewIfNeeded();
+    await p.screenshot({ path: join(shots, `share-copy-${name}.png`) });
+    assert.deepEqual(errors, []);
+    await ctx.close();
+  }
 });
