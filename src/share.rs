@@ -142,7 +142,7 @@ fn base64_decode(text: &str) -> Result<Vec<u8>, ShareLinkError> {
         ShareLinkError::NotBase64(match e {
             base64::DecodeError::InvalidByte(at, b) => {
                 format!(
-                    "character {} is `{}`",
+                    "character {} is \"{}\"",
                     at + 1,
                     char::from(b).escape_default()
                 )
@@ -209,7 +209,10 @@ impl LinkNote {
     pub fn refused(why: &str) -> LinkNote {
         LinkNote {
             loaded: false,
-            message: format!("This share link cannot be opened: {why}. Your current work is kept."),
+            message: format!(
+                "This share link cannot be opened: {why}{} Your current work is kept.",
+                if why.ends_with(['.', '?']) { "" } else { "." }
+            ),
         }
     }
 }

@@ -122,7 +122,11 @@ fn a_cut_or_garbled_link_is_refused_in_words_and_keeps_the_saved_work() {
     let bad = format!("{}!{}", &frag[..20], &frag[21..]);
     assert_eq!(
         share::decode(&bad).unwrap_err().to_string(),
-        "it is not in the link alphabet (character 19 is `!`); was it cut or changed when it was copied?"
+        "it is not in the link alphabet (character 19 is \"!\"); was it cut or changed when it was copied?"
+    );
+    assert_eq!(
+        Studio::open(&bad, None).link_note().unwrap().message,
+        "This share link cannot be opened: it is not in the link alphabet (character 19 is \"!\"); was it cut or changed when it was copied? Your current work is kept."
     );
     // Something after # that is no link at all.
     assert!(matches!(

@@ -35,15 +35,14 @@ self.addEventListener('activate', (e) => {
 self.addEventListener('message', (e) => { if (e.data === 'skip-waiting') self.skipWaiting(); });
 
 // Cache first over this build's files; anything else of this origin from the network
-// (kept too, so it is there offline next time); the page itself for any navigation
-// (the share link is in the fragment, which requests never carry).
+// (kept too, so it is there offline next time); the page itself for a navigation to an
+// address not kept (`./?…`; the share link is in the fragment, which requests never carry).
 self.addEventListener('fetch', (e) => {
   const req = e.request;
   if (req.method !== 'GET' || new URL(req.url).origin !== self.location.origin) return;
   e.respondWith((async () => {
     const cache = await caches.open(CACHE);
-    const navigate = req.mode === 'navigate';
-    const hit = navigate ? await cache.match('./') : await cache.match(req);
+    const hit = (await cache.match(req)) ?? (req.mode === 'navigate' ? await cache.match('./') : undefined);
     if (hit) return hit;
     const res = await fetch(req);
     if (res.ok && res.type === 'basic') await cache.put(req, res.clone());

@@ -2,9 +2,9 @@
 // that keeps the page, its modules and the wasm so the studio works with no network.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { setup, open, score, root } from './harness.mjs';
+import { setup, open, score, root, url } from './harness.mjs';
 
 const browserOf = setup();
 const precache = join(root, 'www', 'pkg', 'precache.js');
@@ -50,6 +50,9 @@ test('once opened, the studio opens and simulates with no network', async () => 
   await ctx.setOffline(true);
   await page.reload();
   await page.waitForFunction(() => window.studioReady === true, null, { timeout: 30000 });
+  // An address the cache does not hold (a query) still opens the page offline.
+  await page.goto(`${url}?from=home-screen`);
+  await page.waitForFunction(() => window.studioReady === true, null, { timeout: 30000 });
   const before = await score(page);
   assert.match(before, /km\/m³/);
   // A mass edit simulates a lap (in wasm, from the cache).
@@ -78,6 +81,8 @@ test('a new build replaces the cache: the page offers it and the old cache is de
     writeFileSync(precache, original.replace(oldBuild, newBuild));
     await page.evaluate(async () => (await navigator.serviceWorker.getRegistration()).update());
     await page.waitForSelector('#update:not([hidden])', { timeout: 30000 });
+    mkdirSync(join(root, 'target', 'e2e'), { recursive: true });
+    await page.screenshot({ path: join(root, 'target', 'e2e', 'offline-update.png') });
     // Until the user chooses, the page keeps its build's cache (the new one is filled).
     assert.deepEqual((await cacheNames(page)).sort(), [`mileage-studio-${oldBuild}`, `mileage-studio-${newBuild}`].sort());
     await Promise.all([page.waitForNavigation(), page.click('#update-use')]);
