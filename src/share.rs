@@ -33,7 +33,7 @@ pub struct SharedStudio {
 /// Why a share link cannot be read, in words for the page.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ShareLinkError {
-    /// The fragment has no design (`z=` or `design=`).
+    /// The fragment is a link (see [`is_link`]) without a design (`z=` or `design=`).
     #[error("it carries no design (the part after # is `{0}`)")]
     NoDesign(String),
     /// Not base64url: a character outside `A–Z a–z 0–9 - _`, or a length no encoding has.
@@ -73,11 +73,21 @@ pub fn encode(design_json: &str, track: &TrackSource) -> String {
     format!("{KEY}={}", URL_SAFE_NO_PAD.encode(packed))
 }
 
-/// Read a link's fragment (with or without `#`): `Ok(None)` when there is none (an
-/// empty fragment), the design and track when it reads, else what is wrong with it.
+/// Whether a URL fragment (with or without `#`) is meant as a share link: it has a `z=`,
+/// `design=` or `track=` part. Any other fragment (an anchor in the page) is no link.
+pub fn is_link(fragment: &str) -> bool {
+    let fragment = fragment.strip_prefix('#').unwrap_or(fragment).trim();
+    fragment.split('&').any(|p| {
+        let key = p.split_once('=').map_or(p, |(k, _)| k);
+        key == KEY || key == "design" || key == "track"
+    })
+}
+
+/// Read a link's fragment (with or without `#`): `Ok(None)` when it is no link (empty,
+/// or see [`is_link`]), the design and track when it reads, else what is wrong with it.
 pub fn decode(fragment: &str) -> Result<Option<SharedStudio>, ShareLinkError> {
     let fragment = fragment.strip_prefix('#').unwrap_or(fragment).trim();
-    if fragment.is_empty() {
+    if !is_link(fragment) {
         return Ok(None);
     }
     let pairs: Vec<(&str, &str)> = fragment

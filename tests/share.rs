@@ -128,9 +128,13 @@ fn a_cut_or_garbled_link_is_refused_in_words_and_keeps_the_saved_work() {
         Studio::open(&bad, None).link_note().unwrap().message,
         "This share link cannot be opened: it is not in the link alphabet (character 19 is \"!\"); was it cut or changed when it was copied? Your current work is kept."
     );
-    // Something after # that is no link at all.
+    // Something after # that is no link at all (an anchor): not the link's business.
+    assert_eq!(share::decode("#results"), Ok(None));
+    assert!(!share::is_link("#results") && share::is_link("#z=") && share::is_link("z"));
+    assert!(Studio::open("#results", Some(&state)).link_note().is_none());
+    // A link of the first format cut before its design.
     assert!(matches!(
-        share::decode("#results"),
+        share::decode("track=x"),
         Err(ShareLinkError::NoDesign(_))
     ));
     // A link whose design the core refuses: said so, the saved work kept.

@@ -1,7 +1,7 @@
 // The page's state: the one core Studio (design, track, strategy, last lap, drag,
 // overlay: all held in wasm), what the page keeps of it (synced from the core here and
 // nowhere else), its persistence, and the change notifications the other modules follow.
-import init, { Studio } from './pkg/mileage_studio.js';
+import init, { Studio, isShareLink } from './pkg/mileage_studio.js';
 import { messageOf } from './protocol.js';
 
 await init();
@@ -78,5 +78,6 @@ sync();
 // The link is read once: its design is now saved as this browser's work (sync), and it
 // leaves the address so a reload keeps the edits made after it. A link pasted into the
 // address of the open page (only the fragment changes) is opened by a reload.
-if (location.hash) history.replaceState(null, '', location.pathname + location.search);
-addEventListener('hashchange', () => { if (location.hash) location.reload(); });
+// Any other fragment (an anchor in the page) is left alone.
+if (studio.linkNote()) history.replaceState(null, '', location.pathname + location.search);
+addEventListener('hashchange', () => { if (isShareLink(location.hash)) location.reload(); });

@@ -59,6 +59,13 @@ pub fn builtin_tracks() -> Vec<String> {
     BUILTIN_TRACKS.iter().map(|(n, _)| n.to_string()).collect()
 }
 
+/// Exported to JavaScript: whether a URL fragment (with or without `#`) is meant as a
+/// share link (`z=…`, or the first format's `design=…`); any other is an anchor.
+#[wasm_bindgen(js_name = isShareLink)]
+pub fn is_share_link(fragment: &str) -> bool {
+    crate::share::is_link(fragment)
+}
+
 /// Exported to JavaScript: the name of the default built-in track.
 #[wasm_bindgen(js_name = defaultTrack)]
 pub fn default_track() -> String {

@@ -85,6 +85,16 @@ test('a cut or garbled link says so on the page and keeps the current work', asy
   }
   mkdirSync(shots, { recursive: true });
   await p2.screenshot({ path: join(shots, 'share-refused.png') });
+  // An anchor in the page is no link: no note, no reload, the address keeps it.
+  await p2.reload();
+  await p2.waitForFunction(() => window.studioReady === true);
+  await p2.evaluate(() => { window.notReloaded = true; location.hash = 'results-panel'; });
+  await p2.goto(`${url}#editor`);
+  await p2.waitForFunction(() => window.studioReady === true);
+  assert.equal(p2.url(), `${url}#editor`);
+  assert.equal(await p2.evaluate(() => window.notReloaded), true);
+  assert.equal(await p2.isHidden('#link-note'), true);
+  assert.equal(await mass(p2), '123');
   assert.deepEqual(errors, []);
   await b.close();
 });
