@@ -1,6 +1,6 @@
 // The design editor: the core's field groups (in its order, user units, provenance), the
 // motor and fuel-cell pickers, and the design file (export, import, share link).
-import { $, studio, view, drafts, saveDrafts, changed, onChange, messageOf, download } from './state.js';
+import { $, studio, drafts, saveDrafts, changed, onChange, messageOf, download } from './state.js';
 
 export function buildFields() {
   const root = $('fields');
