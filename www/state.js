@@ -1,7 +1,7 @@
 // The page's state: the one core Studio (design, track, strategy, last lap, drag,
 // overlay: all held in wasm), what the page keeps of it (synced from the core here and
 // nowhere else), its persistence, and the change notifications the other modules follow.
-import init, { Studio } from './pkg/mileage_studio.js';
+import init, { Studio, isShareLink } from './pkg/mileage_studio.js';
 import { messageOf } from './protocol.js';
 
 await init();
@@ -14,7 +14,8 @@ export const $ = (id) => document.getElementById(id);
 export { messageOf };
 
 // A share link (the URL fragment, which never leaves the browser) wins over the saved
-// state; either falls back to the defaults in the core, which says what it did.
+// state; either falls back to the defaults in the core, which says what it did. A cut or
+// garbled link keeps the saved state (studio.linkNote() says so).
 export const studio = Studio.open(location.hash.slice(1), read(KEY, undefined));
 for (const note of studio.notes()) console.warn(note);
 
@@ -74,3 +75,9 @@ export function cssPoint(el, ev) {
 }
 
 sync();
+// The link is read once: its design is now saved as this browser's work (sync), and it
+// leaves the address so a reload keeps the edits made after it. A link pasted into the
+// address of the open page (only the fragment changes) is opened by a reload.
+// Any other fragment (an anchor in the page) is left alone.
+if (studio.linkNote()) history.replaceState(null, '', location.pathname + location.search);
+addEventListener('hashchange', () => { if (isShareLink(location.hash)) location.reload(); });
