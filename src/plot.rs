@@ -620,6 +620,20 @@ pub fn traces_with_log<DB: DrawingBackend>(
     overlay: Option<&dyn Columns>,
     logged_kmh: Option<&[f64]>,
 ) -> Result<Vec<&'static str>, String> {
+    traces_with_baseline(root, lap, x, overlay, logged_kmh, None)
+}
+
+/// [`traces_with_log`] with a pinned baseline lap drawn faint beneath the current one in
+/// every panel (its own x values, the same colours); `"baseline"` is then added to the
+/// names returned.
+pub fn traces_with_baseline<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    lap: &dyn Columns,
+    x: &str,
+    overlay: Option<&dyn Columns>,
+    logged_kmh: Option<&[f64]>,
+    baseline: Option<&dyn Columns>,
+) -> Result<Vec<&'static str>, String> {
     let mut drawn = vec!["simulated"];
     root.fill(&WHITE).map_err(e)?;
     let panels: [(&str, &[(&str, RGBColor)]); 3] = [
@@ -649,14 +663,22 @@ pub fn traces_with_log<DB: DrawingBackend>(
             .filter_map(|(n, _)| overlay.and_then(|o| o.get(n)))
             .collect();
         let logged = logged_kmh.filter(|l| k == 0 && l.iter().any(|v| v.is_finite()));
+        let bs: Vec<&[f64]> = lines
+            .iter()
+            .filter_map(|(n, _)| baseline.and_then(|b| b.get(n)))
+            .collect();
         let (y0, y1) = range(
-            ys.iter().chain(&os).flat_map(|c| c.iter().copied()).chain(
-                logged
-                    .into_iter()
-                    .flatten()
-                    .copied()
-                    .filter(|v| v.is_finite()),
-            ),
+            ys.iter()
+                .chain(&os)
+                .chain(&bs)
+                .flat_map(|c| c.iter().copied())
+                .chain(
+                    logged
+                        .into_iter()
+                        .flatten()
+                        .copied()
+                        .filter(|v| v.is_finite()),
+                ),
             false,
         );
         let mut chart = ChartBuilder::on(area)
@@ -682,6 +704,21 @@ pub fn traces_with_log<DB: DrawingBackend>(
             mesh.x_label_formatter(&|_| String::new());
         }
         mesh.draw().map_err(e)?;
+        if let Some(bx) = baseline.and_then(|b| b.get(x)) {
+            for (name, colour) in lines.iter() {
+                if let Some(y) = baseline.and_then(|b| b.get(name)) {
+                    chart
+                        .draw_series(LineSeries::new(
+                            bx.iter()
+                                .copied()
+                                .zip(y.iter().copied())
+                                .filter(|(xv, _)| *xv <= x_max),
+                            colour.mix(0.3).stroke_width(3),
+                        ))
+                        .map_err(e)?;
+                }
+            }
+        }
         if let (Some(logged), Some(sim)) = (logged, ys.first()) {
             // The difference shaded: one polygon per covered run, along the logged speed
             // and back along the simulated one.
@@ -768,12 +805,20 @@ pub fn traces_with_log<DB: DrawingBackend>(
             (false, true) => format!("{label} (shaded: logged − simulated)"),
             (false, false) => label.to_string(),
         };
+        let text = if k == 0 && baseline.is_some_and(|b| b.get(x).is_some()) {
+            format!("{text} (faint: the pinned baseline)")
+        } else {
+            text
+        };
         area.draw(&Text::new(
             text,
             ((TRACE_LEFT_PX + 4) as i32, 6),
             (FONT, 11).into_font(),
         ))
         .map_err(e)?;
+    }
+    if baseline.is_some_and(|b| b.get(x).is_some()) {
+        drawn.push("baseline");
     }
     Ok(drawn)
 }

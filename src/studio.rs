@@ -27,6 +27,9 @@ use crate::track::{Track, TrackOptions, TrackSummary, BUILTIN_TRACKS, DEFAULT_TR
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
+pub mod trust;
+pub use trust::{lap_verdict, LapVerdict, TrackRules};
+
 /// Shortest section a drag or the add-section form makes, m.
 pub const MIN_SECTION_M: f64 = 5.0;
 
@@ -152,6 +155,8 @@ pub struct ResultRow {
     pub text: String,
     /// Shown large (the score).
     pub big: bool,
+    /// The lap is not valid: this row says why instead of giving a score.
+    pub invalid: bool,
 }
 
 /// A violated constraint in words, with where it is on the lap.
@@ -572,6 +577,36 @@ pub struct Studio {
     notes: Vec<String>,
     log: Option<LoadedLog>,
     history: History,
+    /// The design and track an optimiser run started from (see [`Studio::begin_run`]).
+    run_origin: Option<(Design, TrackSource)>,
+    /// Each track's own strategy and rules, by [`trust::track_key`].
+    per_track: BTreeMap<String, TrackMemory>,
+    /// The starter put in when the design's strategy did not fit the track, why, and
+    /// whether its lap finishes.
+    fit: Option<(Strategy, String, bool)>,
+    /// The pinned baseline.
+    baseline: Option<Baseline>,
+}
+
+/// What the studio keeps of a track when another is loaded: the strategy and the rules
+/// last used on it (restored when it is loaded again).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackMemory {
+    /// The strategy last used on the track.
+    pub strategy: Strategy,
+    /// The event rules last used on it.
+    pub event: crate::design::EventRules,
+}
+
+/// A design, its strategy and its lap, pinned to compare later laps with.
+#[derive(Debug, Clone)]
+pub struct Baseline {
+    /// The design (its strategy included).
+    pub design: Design,
+    /// Where its track came from.
+    pub source: TrackSource,
+    /// Its lap, with the trace.
+    pub result: LapResult,
 }
 
 /// A logged lap held by the studio: the parsed log and its match onto the current track
@@ -591,6 +626,9 @@ pub struct SavedState {
     pub design: String,
     /// Where the track came from.
     pub track: TrackSource,
+    /// Each track's own strategy and rules (see [`TrackMemory`]), by track key.
+    #[serde(default)]
+    pub per_track: BTreeMap<String, TrackMemory>,
 }
 
 /// How many edits [`Studio::undo`] can go back.
@@ -657,6 +695,10 @@ impl Studio {
             notes: Vec::new(),
             log: None,
             history: History::default(),
+            run_origin: None,
+            per_track: BTreeMap::new(),
+            fit: None,
+            baseline: None,
         })
     }
 
@@ -675,12 +717,12 @@ impl Studio {
             }
         };
         if *track != s.source {
-            if let Err(e) = s.set_track_source(track.clone()) {
+            if let Err(e) = s.load_track(track.clone(), false) {
                 notes.push(format!(
                     "saved track `{}` not usable ({e}); the default track is loaded",
                     track.name
                 ));
-                if let Err(e) = s.set_track_source(TrackSource::default_track()) {
+                if let Err(e) = s.load_track(TrackSource::default_track(), false) {
                     notes.push(format!("default track: {e}"));
                 }
             }
@@ -720,7 +762,11 @@ impl Studio {
             }
         });
         let (mut s, more) = match saved {
-            Some(saved) => Studio::restore(&saved.design, &saved.track),
+            Some(saved) => {
+                let (mut s, more) = Studio::restore(&saved.design, &saved.track);
+                s.per_track = saved.per_track;
+                (s, more)
+            }
             None => (Studio::default(), Vec::new()),
         };
         notes.extend(more);
@@ -735,22 +781,35 @@ impl Studio {
 
     /// What the page saves ([`SavedState`] as JSON).
     pub fn saved_state(&self) -> String {
-        serde_json::json!({ "design": self.design_json(), "track": self.source }).to_string()
+        serde_json::json!({
+            "design": self.design_json(),
+            "track": self.source,
+            "per_track": self.per_track,
+        })
+        .to_string()
     }
 
     /// Rebuild for a design and track; a strategy that does not fit the track is replaced
-    /// by [`Strategy::starter`]. On error nothing changes.
+    /// by a starter ([`trust::finishing_starter`]). On error nothing changes.
     fn rebuild(
         &mut self,
         mut design: Design,
         track: Track,
         source: TrackSource,
     ) -> Result<(), Error> {
-        let sim = Simulator::new(&design, &track)?;
-        if sim.check_strategy(&design.strategy).is_err() {
-            design.strategy = Strategy::starter(track.length_m);
-        }
+        let mut sim = Simulator::new(&design, &track)?;
+        let fit = match sim.check_strategy(&design.strategy) {
+            Ok(()) => None,
+            Err(e) => {
+                let (starter, finishes) = trust::finishing_starter(&mut sim);
+                design.strategy = starter;
+                Some((design.strategy.clone(), e.to_string(), finishes))
+            }
+        };
         let track_changed = source != self.source;
+        if fit.is_some() || track_changed {
+            self.fit = fit;
+        }
         self.design = design;
         self.track = track;
         self.source = source;
@@ -801,7 +860,21 @@ impl Studio {
         } else {
             s.source.load()?
         };
+        // Leaving a track (an undone or redone change of track): what was used on it is
+        // kept for when it is loaded again.
+        let leaving = (s.source != self.source).then(|| {
+            (
+                self.track_key(),
+                TrackMemory {
+                    strategy: self.design.strategy.clone(),
+                    event: self.design.event.clone(),
+                },
+            )
+        });
         self.rebuild(s.design, track, s.source)?;
+        if let Some((k, m)) = leaving {
+            self.per_track.insert(k, m);
+        }
         self.migration = s.migration;
         Ok(())
     }
@@ -1085,19 +1158,13 @@ impl Studio {
     /// Import a track file's text (any supported format) named `name`; returns its
     /// summary. On error the track stays.
     pub fn set_track_text(&mut self, name: &str, text: &str) -> Result<TrackSummary, Error> {
-        let before = self.snapshot();
-        let t = Track::from_text(name, text, &TrackOptions::default())?;
-        let d = self.design.clone();
-        self.rebuild(
-            d,
-            t,
+        self.load_track(
             TrackSource {
                 name: name.into(),
                 text: text.into(),
             },
-        )?;
-        self.record(before, format!("track {name}"));
-        Ok(self.track.summary())
+            true,
+        )
     }
 
     /// Use a built-in track; returns its summary. On error the track stays.
@@ -1109,14 +1176,91 @@ impl Studio {
     }
 
     /// Load a track from its source (a built-in name or a file's text).
+    /// The strategy and the rules follow the track: the ones last used on it come back,
+    /// and a track never used before gets its own rules where they are known (see
+    /// [`trust::builtin_rules`]) and keeps the design's strategy if it fits it.
     pub fn set_track_source(&mut self, source: TrackSource) -> Result<TrackSummary, Error> {
+        self.load_track(source, true)
+    }
+
+    /// Load a track; with `follow`, the strategy and rules follow it (see
+    /// [`Studio::set_track_source`]), else the design stays as it is (a saved state
+    /// restored). One edit to undo.
+    fn load_track(&mut self, source: TrackSource, follow: bool) -> Result<TrackSummary, Error> {
         let before = self.snapshot();
         let t = source.load()?;
-        let d = self.design.clone();
         let label = format!("track {}", source.name);
+        let mut d = self.design.clone();
+        let (old_key, new_key) = (
+            self.track_key(),
+            trust::track_key(&source.name, &source.text),
+        );
+        if follow && old_key != new_key {
+            match self.per_track.get(&new_key) {
+                Some(m) => {
+                    d.strategy = m.strategy.clone();
+                    d.event = m.event.clone();
+                }
+                None => {
+                    if let Some(k) = trust::builtin_rules(&new_key) {
+                        d.event = trust::with_rules(&d.event, &k);
+                    }
+                }
+            }
+        }
+        let memory = TrackMemory {
+            strategy: self.design.strategy.clone(),
+            event: self.design.event.clone(),
+        };
         self.rebuild(d, t, source)?;
+        if follow && old_key != new_key {
+            self.per_track.insert(old_key, memory);
+        }
         self.record(before, label);
         Ok(self.track.summary())
+    }
+
+    /// The key this track's strategy and rules are kept under (see [`trust::track_key`]).
+    pub fn track_key(&self) -> String {
+        trust::track_key(&self.source.name, &self.source.text)
+    }
+
+    /// The rules in force on this track in words, with where they come from: the track's
+    /// own (known for the built-in tracks), edited, or carried over from another track
+    /// when this one has none known.
+    pub fn rules_text(&self) -> String {
+        let ev = &self.design.event;
+        let source = match trust::builtin_rules(&self.track_key()) {
+            Some(k)
+                if k.lap_time_limit_s == ev.lap_time_limit_s
+                    && k.laps == ev.laps
+                    && k.stops_m == ev.stops_m =>
+            {
+                k.source.to_string()
+            }
+            Some(k) => format!(
+                "edited on this page (the track's own: {:.1} s, {} laps; {})",
+                k.lap_time_limit_s, k.laps, k.source
+            ),
+            None => "none known for this track: these are the design's, check them against your event's rules".to_string(),
+        };
+        trust::rules_text(ev, &source)
+    }
+
+    /// When the design's strategy did not fit this track and a starter is in place (and
+    /// unchanged): why, in words, and that the optimiser can find one. None otherwise.
+    pub fn strategy_note(&self) -> Option<String> {
+        let (starter, why, finishes) = self.fit.as_ref()?;
+        (*starter == self.design.strategy).then(|| {
+            let starter = if *finishes {
+                "A starter strategy that finishes the lap is in place, not optimised"
+            } else {
+                "A starter strategy is in place, and it does not finish the lap"
+            };
+            format!(
+                "The design's strategy does not fit this track ({why}). {starter}: run the optimiser to find a strategy for this track."
+            )
+        })
     }
 
     /// The track summary.
@@ -1352,7 +1496,16 @@ impl Studio {
     }
 
     /// Apply an optimiser's result (see [`apply_result`]); on error nothing changes.
+    /// A result found for another design than the current one (see [`Studio::stale_text`])
+    /// is refused with that message.
     pub fn apply_result(&mut self, r: &OptimiserResult) -> Result<(), Error> {
+        if let Some(t) = self.stale_text() {
+            return Err(DesignError::Invalid {
+                field: "optimiser result".into(),
+                message: t,
+            }
+            .into());
+        }
         let before = self.snapshot();
         let d = apply_result(&self.design, r)?;
         self.set_design(d)?;
@@ -1362,6 +1515,10 @@ impl Studio {
             return Err(e.into());
         }
         self.record(before, "apply optimiser result");
+        // The run's design is now this one (its motor and gear ratio as applied).
+        if let Some((d, _)) = self.run_origin.as_mut() {
+            *d = self.design.clone();
+        }
         Ok(())
     }
 
@@ -1503,14 +1660,25 @@ impl Studio {
             .as_ref()
             .map(|o| o as &dyn crate::plot::Columns);
         let logged = self.log_overlay();
-        crate::plot::traces_svg(
-            t,
-            x_column,
-            overlay,
-            logged.as_ref().map(|o| o.speed_kmh.as_slice()),
-            width.clamp(100, 4000),
-            height.clamp(100, 4000),
-        )
+        let baseline = self
+            .baseline_trace()
+            .map(|b| b as &dyn crate::plot::Columns);
+        let (w, h) = (width.clamp(100, 4000), height.clamp(100, 4000));
+        let mut out = String::new();
+        {
+            use plotters::prelude::*;
+            let root = SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
+            crate::plot::traces_with_baseline(
+                &root,
+                t,
+                x_column,
+                overlay,
+                logged.as_ref().map(|o| o.speed_kmh.as_slice()),
+                baseline,
+            )?;
+            root.present().map_err(|e| e.to_string())?;
+        }
+        Ok(out)
     }
 
     /// The last lap's results as rows of text with units.
@@ -1520,24 +1688,36 @@ impl Studio {
             key,
             text,
             big: false,
+            invalid: false,
+        };
+        let verdict = lap_verdict(r);
+        // An invalid lap has no score: what is wrong takes its place, and the figures
+        // derived from the score are not shown.
+        let equivalents = if verdict.valid {
+            format!(
+                "{:.1} km/kWh · {:.0} km/L gasoline eq.",
+                r.km_per_kwh, r.gasoline_km_per_l
+            )
+        } else {
+            "no score: the lap does not count".to_string()
+        };
+        let lap_time = if r.completed {
+            format!("{:.1} s of {:.1} s", r.lap_time_s, r.lap_time_limit_s)
+        } else {
+            format!(
+                "none: stopped at {:.0} m of {:.0} m after {:.1} s (limit {:.1} s)",
+                r.distance_m, r.lap_length_m, r.lap_time_s, r.lap_time_limit_s
+            )
         };
         Ok(vec![
             ResultRow {
                 key: "score",
-                text: format!("{:.1} km/m³", r.km_per_m3),
+                text: verdict.text,
                 big: true,
+                invalid: !verdict.valid,
             },
-            row(
-                "",
-                format!(
-                    "{:.1} km/kWh · {:.0} km/L gasoline eq.",
-                    r.km_per_kwh, r.gasoline_km_per_l
-                ),
-            ),
-            row(
-                "lap time",
-                format!("{:.1} s of {:.1} s", r.lap_time_s, r.lap_time_limit_s),
-            ),
+            row("", equivalents),
+            row("lap time", lap_time),
             row(
                 "hydrogen",
                 format!(
@@ -1565,6 +1745,104 @@ impl Studio {
             row("fuel-cell cycles", r.power_cycles.to_string()),
             row("feasible", if r.feasible { "yes" } else { "no" }.into()),
         ])
+    }
+
+    /// The verdict on the last lap: its score, or what is wrong in words.
+    pub fn verdict(&self) -> Result<LapVerdict, Error> {
+        Ok(lap_verdict(self.last.as_ref().ok_or_else(no_lap)?))
+    }
+
+    /// The last lap's trace as CSV (a header of column names with units, one row per
+    /// node: [`Trace::to_csv`], as `mileage simulate --trace` writes it).
+    pub fn trace_csv(&self) -> Result<String, Error> {
+        Ok(self.trace()?.to_csv())
+    }
+
+    /// Note that an optimiser run starts now from the current design and track (the page
+    /// sends them to the worker): a result applied later is checked against them.
+    pub fn begin_run(&mut self) {
+        self.run_origin = Some((self.design.clone(), self.source.clone()));
+    }
+
+    /// What changed since the last optimiser run started, in words (empty: nothing, or no
+    /// run), the strategy aside (it is what the optimiser searches).
+    pub fn run_changes(&self) -> Vec<String> {
+        match &self.run_origin {
+            None => Vec::new(),
+            Some((d, src)) => trust::design_changes(
+                d,
+                &trust::track_key(&src.name, &src.text),
+                &self.design,
+                &self.track_key(),
+            ),
+        }
+    }
+
+    /// When the design or the track changed since the last optimiser run started: the
+    /// message the page shows instead of applying its result. None when it is current.
+    pub fn stale_text(&self) -> Option<String> {
+        let c = self.run_changes();
+        (!c.is_empty()).then(|| trust::stale_text(&c))
+    }
+
+    /// The verdict on an optimiser's result applied to the current design on this track
+    /// (simulated on a copy; the studio does not change): its score, or what is wrong.
+    pub fn result_verdict(&self, r: &OptimiserResult) -> Result<LapVerdict, Error> {
+        let d = apply_result(&self.design, r)?;
+        let mut sim = Simulator::new(&d, &self.track)?;
+        sim.check_strategy(&d.strategy)?;
+        Ok(lap_verdict(&sim.simulate(&d.strategy, false)))
+    }
+
+    /// Pin the last lap (with the design, strategy and track it came from) as the
+    /// baseline later laps are compared with.
+    pub fn pin_baseline(&mut self) -> Result<(), Error> {
+        let r = self.last.clone().ok_or_else(no_lap)?;
+        self.baseline = Some(Baseline {
+            design: self.design.clone(),
+            source: self.source.clone(),
+            result: r,
+        });
+        Ok(())
+    }
+
+    /// Forget the baseline.
+    pub fn clear_baseline(&mut self) {
+        self.baseline = None;
+    }
+
+    /// The pinned baseline.
+    pub fn baseline(&self) -> Option<&Baseline> {
+        self.baseline.as_ref()
+    }
+
+    /// The baseline's trace when it can be drawn with the last lap (same track).
+    pub fn baseline_trace(&self) -> Option<&Trace> {
+        self.baseline
+            .as_ref()
+            .filter(|b| trust::track_key(&b.source.name, &b.source.text) == self.track_key())
+            .and_then(|b| b.result.trace.as_ref())
+    }
+
+    /// The last lap against the baseline: Δ score, Δ lap time, Δ hydrogen (see
+    /// [`trust::baseline_rows`]); one row saying why not when the baseline is on another
+    /// track; empty without a baseline or a lap.
+    pub fn baseline_rows(&self) -> Vec<ResultRow> {
+        let (Some(b), Some(r)) = (self.baseline.as_ref(), self.last.as_ref()) else {
+            return Vec::new();
+        };
+        if trust::track_key(&b.source.name, &b.source.text) != self.track_key() {
+            return vec![ResultRow {
+                key: "baseline",
+                text: format!(
+                    "pinned on another track ({}): no comparison here",
+                    b.source.name
+                ),
+                big: false,
+                invalid: false,
+            }];
+        }
+        trust::baseline_rows(&b.result, r)
     }
 
     /// Each violated constraint of the last lap, in words, with its place.
@@ -1649,6 +1927,10 @@ impl Default for Studio {
             notes: Vec::new(),
             log: None,
             history: History::default(),
+            run_origin: None,
+            per_track: BTreeMap::new(),
+            fit: None,
+            baseline: None,
         }
     }
 }

@@ -4,7 +4,8 @@
 // file), map.js (track, map, profile, strip, drags), sections.js (the strategy table),
 // results.js (lap, traces, charts), logs.js (a logged lap and the calibration),
 // optimiser.js and studies.js (the worker's jobs, messages in protocol.js), history.js
-// (undo and redo over the core's history).
+// (undo and redo over the core's history), trust.js (the track's rules and notes, the
+// baseline, the traces as CSV).
 import { $, studio } from './state.js';
 import { buildFields, showMigration } from './editor.js';
 import { showSummary, drawMap, pagePixel } from './map.js';
@@ -14,6 +15,7 @@ import { startOptimiser, memorySamples } from './optimiser.js';
 import { drawStudyPlot } from './studies.js';
 import { showLog } from './logs.js';
 import { showHistory } from './history.js';
+import { showTrackNotes, showBaseline } from './trust.js';
 
 // A resize or a new devicePixelRatio (zoom, another screen): the core sizes every canvas
 // again on the next draw.
@@ -57,4 +59,6 @@ drawSections();
 run();
 showLog();
 showHistory();
+showTrackNotes();
+showBaseline();
 window.studioReady = true;

@@ -1,7 +1,9 @@
 // The optimiser, run in the worker: progress in the core's words, the best strategy's
 // traces dashed over the lap as it improves, Cancel, Apply (the core applies the result
-// to the design), and the DP bound with the gap to it.
-import { $, studio, view, changed, messageOf } from './state.js';
+// to the design), and the DP bound with the gap to it. The core knows the design a run
+// started from: a result found for another design is not applied (the core's message and
+// a Re-run button instead), and the finished result is judged on the current design.
+import { $, studio, view, changed, onChange, messageOf } from './state.js';
 import { MSG, run as runMessage, cancel } from './protocol.js';
 import { send, on } from './jobs.js';
 import { drawTraces } from './results.js';
@@ -19,7 +21,26 @@ on(MSG.DONE, (m) => {
   best = m.best; studio.setOverlay(null); drawTraces();
   $('opt-run').disabled = false; $('opt-cancel').disabled = true; $('opt-apply').disabled = !m.best;
   $('opt-progress').textContent += m.cancelled ? ' — cancelled (best so far kept)' : ' — finished';
+  if (m.best) showVerdict();
+  showStale();
 });
+// The best's lap on the design now on the page (the core simulates it): an invalid one
+// is said so next to the optimiser's own figure.
+function showVerdict() {
+  let v;
+  try { v = studio.resultVerdict(best); } catch (e) { v = { valid: false, text: messageOf(e) }; }
+  $('opt-progress').dataset.valid = String(v.valid);
+  if (!v.valid) $('opt-progress').textContent += ` · on the current design: ${v.text}`;
+}
+/** Whether the held result is stale: the core's message and the Re-run button. */
+function showStale() {
+  const t = best ? studio.staleText() : undefined;
+  $('opt-stale').textContent = t ?? '';
+  $('opt-rerun').hidden = !t;
+  return !!t;
+}
+onChange((what) => { if (!what.live && best) showStale(); });
+$('opt-rerun').addEventListener('click', () => startOptimiser());
 on(MSG.BOUND, (m) => { $('opt-progress').textContent += ` · ${m.bound.text}`; });
 on(MSG.ERROR, (m) => {
   $('opt-progress').textContent = `error: ${m.message}`;
@@ -28,13 +49,16 @@ on(MSG.ERROR, (m) => {
 
 export function startOptimiser(settings = {}) {
   memorySamples.length = 0;
+  best = null; showStale();
+  studio.beginRun();
+  $('opt-progress').textContent = 'starting…'; delete $('opt-progress').dataset.valid;
   $('opt-run').disabled = true; $('opt-cancel').disabled = false; $('opt-apply').disabled = true;
   send(runMessage(studio.designJson(), view.track, settings));
 }
 $('opt-run').addEventListener('click', () => startOptimiser());
 $('opt-cancel').addEventListener('click', () => send(cancel()));
 $('opt-apply').addEventListener('click', () => {
-  if (!best) return;
+  if (!best || showStale()) return;
   try {
     studio.applyResult(best);
     $('strategy-error').textContent = '';

@@ -20,10 +20,12 @@ export function run() {
   counters.runs++;
   const r = studio.simulate();
   hasLap = true;
-  $('results').replaceChildren(...studio.resultRows().flatMap(({ key, text, big }) => {
+  $('results').replaceChildren(...studio.resultRows().flatMap(({ key, text, big, invalid }) => {
     const a = document.createElement('span'); a.textContent = key;
     const b = document.createElement('span'); b.textContent = text; b.dataset.key = key;
     if (big) b.className = 'big';
+    // An invalid lap: the core's words of what is wrong stand where the score was.
+    if (invalid) { b.classList.add('invalid'); b.dataset.invalid = 'true'; }
     return [a, b];
   }));
   $('violations').replaceChildren(...studio.violations().map((v) => {

@@ -1,0 +1,321 @@
+//! What makes a result trustworthy on the page, in words: whether a lap's score counts
+//! (and if not, what is wrong with it), what changed in a design since an optimiser run
+//! started from it, the rules each built-in track is run under, and how the current lap
+//! compares with a pinned baseline. Pure functions over the core's types; the studio
+//! ([`super::Studio`]) holds the state they are applied to.
+
+use super::ResultRow;
+use crate::design::{Design, EventRules};
+use crate::fields;
+use crate::sim::{LapResult, Violation};
+use crate::track::BUILTIN_TRACKS;
+use serde::Serialize;
+
+/// Whether a lap's score counts and what the page shows where the score is.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LapVerdict {
+    /// The lap finished within every rule: its score counts.
+    pub valid: bool,
+    /// The score (`312.4 km/m³`) for a valid lap, else what is wrong in words
+    /// (`No valid lap: the car stops at 865 m — add a motoring section before it`).
+    pub text: String,
+}
+
+/// The verdict on a lap: its score when it finished with no violation, else the most
+/// telling problem in words (a stop before the end first, then the lap time, then a
+/// missed stop, then any other rule broken), with how many more there are.
+pub fn lap_verdict(r: &LapResult) -> LapVerdict {
+    if r.feasible && r.completed {
+        return LapVerdict {
+            valid: true,
+            text: format!("{:.1} km/m³", r.km_per_m3),
+        };
+    }
+    LapVerdict {
+        valid: false,
+        text: format!("No valid lap: {}", problem_text(r)),
+    }
+}
+
+/// The most telling problem of an invalid lap, in words (no "No valid lap" prefix).
+pub fn problem_text(r: &LapResult) -> String {
+    let v = &r.violations;
+    let stop = v.iter().find_map(|x| match *x {
+        Violation::Stall { at_m } => Some((at_m, false)),
+        Violation::CannotStart { at_m } => Some((at_m, true)),
+        _ => None,
+    });
+    let main = if let Some((at_m, at_rest)) = stop {
+        if at_rest {
+            format!(
+                "the car is at rest at {at_m:.0} m with nothing to drive it on — start a motoring section there"
+            )
+        } else {
+            format!("the car stops at {at_m:.0} m — add a motoring section before it")
+        }
+    } else if !r.completed {
+        format!(
+            "the car stops at {:.0} m — add a motoring section before it",
+            r.distance_m
+        )
+    } else if let Some((t, limit)) = v.iter().find_map(|x| match *x {
+        Violation::LapTime { time_s, limit_s } => Some((time_s, limit_s)),
+        _ => None,
+    }) {
+        format!(
+            "lap {t:.0} s, {:.0} s over the {limit:.1} s limit — motor more, or earlier",
+            t - limit
+        )
+    } else if let Some((at_m, kmh)) = v.iter().find_map(|x| match *x {
+        Violation::MissedStop { at_m, speed_kmh } => Some((at_m, speed_kmh)),
+        _ => None,
+    }) {
+        format!("the stop at {at_m:.0} m is passed at {kmh:.1} km/h — end a braking section there")
+    } else if let Some(first) = v.first() {
+        first.to_string()
+    } else {
+        "the lap breaks a rule".to_string()
+    };
+    let more = v.len().saturating_sub(1);
+    match more {
+        0 => main,
+        1 => format!("{main} (and 1 more problem, listed below)"),
+        n => format!("{main} (and {n} more problems, listed below)"),
+    }
+}
+
+/// What differs between the design an optimiser run started from and the design now,
+/// in words, one line each (`drag coefficient 0.3 → 0.35`, `track silesia-ring-2025 →
+/// synthetic-london-2016`). The strategy is left out: it is what the optimiser searches.
+pub fn design_changes(
+    started: &Design,
+    started_track: &str,
+    now: &Design,
+    now_track: &str,
+) -> Vec<String> {
+    let mut out = Vec::new();
+    if started_track != now_track {
+        out.push(format!("track {started_track} → {now_track}"));
+    }
+    let (mut a, b) = (started.clone(), now.clone());
+    a.strategy = b.strategy.clone();
+    if a == b {
+        return out;
+    }
+    let before = fields::field_views(&a);
+    let after = fields::field_views(&b);
+    for f in &after {
+        match before.iter().find(|g| g.key == f.key) {
+            Some(g) if g.value.to_bits() != f.value.to_bits() => {
+                let unit = if f.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {}", f.unit)
+                };
+                out.push(format!("{} {} → {}{unit}", f.label, g.value, f.value));
+            }
+            _ => {}
+        }
+    }
+    if a.motor != b.motor {
+        out.push("motor".into());
+    }
+    if a.fuel_cell != b.fuel_cell {
+        out.push("fuel cell".into());
+    }
+    a.provenance = b.provenance.clone();
+    if out.is_empty() && a != b {
+        out.push("design file".into());
+    }
+    out
+}
+
+/// The message when an optimiser's result was found for another design than the one now
+/// on the page: what changed, and what to do.
+pub fn stale_text(changes: &[String]) -> String {
+    format!(
+        "The design changed since this optimiser run started ({}): its strategy was found for the old design. Re-run the optimiser for the current design.",
+        changes.join(", ")
+    )
+}
+
+/// The rules an event on a track is run under, where they are known, and where they come
+/// from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrackRules {
+    /// Largest lap time, s.
+    pub lap_time_limit_s: f64,
+    /// Laps in a run.
+    pub laps: u32,
+    /// Mandatory stops, m from the lap line (0, the lap line, always).
+    pub stops_m: Vec<f64>,
+    /// Where these figures come from.
+    pub source: &'static str,
+}
+
+/// The rules known for a built-in track (by its built-in name), or None.
+pub fn builtin_rules(track: &str) -> Option<TrackRules> {
+    match track {
+        "synthetic-london-2016" => Some(TrackRules {
+            lap_time_limit_s: 322.5,
+            laps: 8,
+            stops_m: vec![0.0],
+            source: "the seed design: 8 laps in 43 min (London 2016)",
+        }),
+        // The schto173/ecomarathon_strategy_sim repository, where the track file comes
+        // from, runs an attempt as 11 laps in 35 min (`Race` in its config.py, its reading
+        // of the Shell Eco-marathon rules, article 226, for its prototype car).
+        "silesia-ring-2025" => Some(TrackRules {
+            lap_time_limit_s: 190.9,
+            laps: 11,
+            stops_m: vec![0.0],
+            source: "11 laps in 35 min (2100 s / 11 = 190.9 s), as the track file's source repository (schto173/ecomarathon_strategy_sim) runs an attempt for its prototype; not checked against the 2025 Urban Concept rules",
+        }),
+        _ => None,
+    }
+}
+
+/// The key a track's strategy and rules are kept under: a built-in's name, also for an
+/// imported file whose text is a built-in track's; else `file:` and the file's name.
+pub fn track_key(name: &str, text: &str) -> String {
+    if text.is_empty() {
+        return name.to_string();
+    }
+    match BUILTIN_TRACKS.iter().find(|(_, t)| t.trim() == text.trim()) {
+        Some((n, _)) => n.to_string(),
+        None => format!("file:{name}"),
+    }
+}
+
+/// `rules` with a track's known figures written in (the speed limit is the design's).
+pub fn with_rules(rules: &EventRules, known: &TrackRules) -> EventRules {
+    EventRules {
+        lap_time_limit_s: known.lap_time_limit_s,
+        laps: known.laps,
+        stops_m: known.stops_m.clone(),
+        ..rules.clone()
+    }
+}
+
+/// The rules in force in words, with where they come from.
+pub fn rules_text(rules: &EventRules, source: &str) -> String {
+    let stops: Vec<String> = rules.stops_m.iter().map(|s| format!("{s:.0} m")).collect();
+    format!(
+        "Rules on this track: lap-time limit {:.1} s, {} laps, stops at {}; source: {source}. Edit them under Event rules.",
+        rules.lap_time_limit_s,
+        rules.laps,
+        stops.join(", ")
+    )
+}
+
+/// The current lap against a pinned baseline, as result rows: Δ score, Δ lap time and Δ
+/// hydrogen (current − baseline). A difference of scores needs both laps valid; the rows
+/// say so otherwise.
+pub fn baseline_rows(base: &LapResult, now: &LapResult) -> Vec<ResultRow> {
+    let row = |key, text: String| ResultRow {
+        key,
+        text,
+        big: false,
+        invalid: false,
+    };
+    let (bv, nv) = (lap_verdict(base).valid, lap_verdict(now).valid);
+    let score = match (bv, nv) {
+        (true, true) => {
+            let d = now.km_per_m3 - base.km_per_m3;
+            format!(
+                "{d:+.1} km/m³ ({:+.1} %) against {:.1} km/m³",
+                100.0 * d / base.km_per_m3,
+                base.km_per_m3
+            )
+        }
+        (false, true) => "none: the baseline's lap is not valid".into(),
+        (_, false) => "none: this lap is not valid".into(),
+    };
+    let mut rows = vec![
+        row("Δ score", score),
+        row(
+            "Δ lap time",
+            format!(
+                "{:+.1} s against {:.1} s",
+                now.lap_time_s - base.lap_time_s,
+                base.lap_time_s
+            ),
+        ),
+        row(
+            "Δ hydrogen",
+            format!(
+                "{:+.3} g/lap against {:.3} g/lap",
+                (now.hydrogen_kg - base.hydrogen_kg) * 1e3,
+                base.hydrogen_kg * 1e3
+            ),
+        ),
+    ];
+    if !(base.completed && now.completed) {
+        rows[1]
+            .text
+            .push_str(" (a lap that stops short has no full lap time)");
+    }
+    rows
+}
+
+/// The verdict on one study point: its optimum's score, or why it has none (no valid lap
+/// found, or what is wrong with the one found). For the study tables and plots.
+pub fn point_verdict(p: &crate::study::PointResult) -> LapVerdict {
+    match &p.best {
+        Some(b) => lap_verdict(&b.result),
+        None => LapVerdict {
+            valid: false,
+            text: format!(
+                "No valid lap at {}: the optimiser found no strategy that finishes within the rules",
+                p.label
+            ),
+        },
+    }
+}
+
+/// A starting strategy for a track the design's strategy does not fit, that finishes the
+/// lap where it can: [`Strategy::starter`], then, while the car stops short, a motoring
+/// section at the starter's 30 A over the 120 m before where it stops (at most 16 times).
+/// Not optimised: the page offers the optimiser for that. Returns the strategy and
+/// whether its lap finishes.
+pub fn finishing_starter(sim: &mut crate::sim::Simulator) -> (crate::strategy::Strategy, bool) {
+    let lap = sim.track().length_m;
+    let mut s = crate::strategy::Strategy::starter(lap);
+    let mut last_at_m = f64::NEG_INFINITY;
+    for _ in 0..16 {
+        let r = sim.simulate(&s, false);
+        let stop = r
+            .violations
+            .iter()
+            .find_map(|v| match *v {
+                Violation::Stall { at_m } | Violation::CannotStart { at_m } => Some(at_m),
+                _ => None,
+            })
+            .or((!r.completed).then_some(r.distance_m));
+        let Some(at_m) = stop else {
+            return (s, true);
+        };
+        // A section that did not move the stop on does not help: stop trying.
+        if at_m <= last_at_m + 1.0 {
+            break;
+        }
+        last_at_m = at_m;
+        let start = (at_m - 120.0).max(0.0).round();
+        let mut next = s.clone();
+        let stops = sim.stops_m().to_vec();
+        let added = next.add_motor_section(
+            start,
+            (at_m - start).round().max(super::MIN_SECTION_M),
+            30.0,
+            lap,
+            &stops,
+            super::MIN_SECTION_M,
+        );
+        if !added || next == s || sim.check_strategy(&next).is_err() {
+            break;
+        }
+        s = next;
+    }
+    let done = sim.simulate(&s, false).completed;
+    (s, done)
+}

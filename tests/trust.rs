@@ -1,0 +1,304 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! Results a student can trust, natively (`mileage_studio::studio` and its `trust`
+//! module): an invalid lap shows what is wrong instead of a score, a stale optimiser
+//! result is refused, each track keeps its own rules and strategy (through a reload), a
+//! pinned baseline is compared with the lap, and the lap's traces come out as CSV.
+
+use mileage_studio::design::DEFAULT_DESIGN_JSON;
+use mileage_studio::strategy::Strategy;
+use mileage_studio::studio::{lap_verdict, OptimiserResult, Studio, TrackSource};
+use mileage_studio::track::DEFAULT_TRACK;
+
+const SILESIA: &str = "silesia-ring-2025";
+
+fn silesia_text() -> String {
+    let p = concat!(env!("CARGO_MANIFEST_DIR"), "/tracks/silesia_ring_2025.csv");
+    std::fs::read_to_string(p).expect("tracks/silesia_ring_2025.csv is in the repository")
+}
+
+fn score_row(s: &Studio) -> (String, bool) {
+    let rows = s.result_rows().unwrap();
+    let r = rows.iter().find(|r| r.key == "score").unwrap();
+    (r.text.clone(), r.invalid)
+}
+
+#[test]
+fn a_valid_lap_shows_its_score() {
+    let mut s = Studio::default();
+    s.simulate();
+    let v = s.verdict().unwrap();
+    assert!(v.valid, "{}", v.text);
+    let (text, invalid) = score_row(&s);
+    assert!(!invalid);
+    assert!(text.ends_with(" km/m³"), "{text}");
+}
+
+#[test]
+fn a_lap_over_the_time_limit_shows_by_how_much_instead_of_a_score() {
+    let mut s = Studio::default();
+    s.set_field("vehicle.drag_coefficient", 0.35).unwrap();
+    let r = s.simulate().clone();
+    assert!(r.completed && !r.feasible);
+    let (text, invalid) = score_row(&s);
+    eprintln!("drag 0.35: {text}");
+    assert!(invalid);
+    assert!(!text.contains("km/m³"), "{text}");
+    let over = format!("{:.0} s over the 322.5 s limit", r.lap_time_s - 322.5);
+    assert!(text.starts_with("No valid lap: lap "), "{text}");
+    assert!(text.contains(&over), "{text} lacks {over}");
+    // The figures derived from the score are not given either.
+    let rows = s.result_rows().unwrap();
+    assert!(rows.iter().all(|r| !r.text.contains("km/kWh")), "{rows:?}");
+}
+
+#[test]
+fn a_lap_that_stops_says_where_and_what_to_do() {
+    let mut s = Studio::default();
+    s.set_track_text("silesia_ring_2025.csv", &silesia_text())
+        .unwrap();
+    // The one-section starter on Silesia: the car stops on the way.
+    s.set_strategy(Strategy::starter(s.track().length_m))
+        .unwrap();
+    let r = s.simulate().clone();
+    assert!(!r.completed);
+    let (text, invalid) = score_row(&s);
+    eprintln!("silesia import: {text}");
+    assert!(invalid);
+    let at = format!("the car stops at {:.0} m", r.distance_m);
+    assert!(text.starts_with("No valid lap: "), "{text}");
+    assert!(text.contains(&at), "{text} lacks {at}");
+    assert!(text.contains("add a motoring section before it"), "{text}");
+    let rows = s.result_rows().unwrap();
+    let lap = rows.iter().find(|r| r.key == "lap time").unwrap();
+    assert!(lap.text.starts_with("none: stopped at"), "{}", lap.text);
+    assert!(!lap_verdict(&r).valid);
+}
+
+#[test]
+fn an_optimiser_result_for_a_changed_design_is_refused_with_what_changed() {
+    let mut s = Studio::default();
+    s.begin_run();
+    let result = OptimiserResult {
+        strategy: s.design().strategy.clone(),
+        gear_ratio: s.design().transmission.ratio_and_efficiency().unwrap().0,
+        motor: s.design().motor_spec().unwrap().id,
+    };
+    // The strategy is what the optimiser searches: changing it does not make the run stale.
+    assert!(s.add_section(1000.0, 100.0, 20.0).unwrap());
+    assert_eq!(s.stale_text(), None);
+    s.set_field("vehicle.drag_coefficient", 0.35).unwrap();
+    let t = s.stale_text().expect("the design changed");
+    eprintln!("{t}");
+    assert!(
+        t.contains("drag coefficient 0.") && t.contains("→ 0.35"),
+        "{t}"
+    );
+    assert!(t.contains("Re-run the optimiser"), "{t}");
+    let before = s.design_json();
+    let e = s.apply_result(&result).unwrap_err().to_string();
+    assert!(
+        e.contains("changed since this optimiser run started"),
+        "{e}"
+    );
+    assert_eq!(s.design_json(), before);
+    // Back to the design the run started from: the result applies.
+    s.undo();
+    assert_eq!(s.stale_text(), None);
+    s.apply_result(&result).unwrap();
+    // Another track is a change too.
+    s.begin_run();
+    s.use_builtin_track(SILESIA).unwrap();
+    assert!(s
+        .stale_text()
+        .unwrap()
+        .contains("track synthetic-london-2016 → silesia-ring-2025"));
+    // A new run from the current design is current again.
+    s.begin_run();
+    assert_eq!(s.stale_text(), None);
+}
+
+#[test]
+fn the_verdict_on_an_optimiser_result_is_that_of_the_current_design() {
+    let mut s = Studio::default();
+    let r = OptimiserResult {
+        strategy: s.design().strategy.clone(),
+        gear_ratio: s.design().transmission.ratio_and_efficiency().unwrap().0,
+        motor: s.design().motor_spec().unwrap().id,
+    };
+    assert!(s.result_verdict(&r).unwrap().valid);
+    s.set_field("vehicle.drag_coefficient", 0.35).unwrap();
+    let v = s.result_verdict(&r).unwrap();
+    assert!(
+        !v.valid && v.text.contains("over the 322.5 s limit"),
+        "{}",
+        v.text
+    );
+}
+
+#[test]
+fn each_track_brings_its_own_rules_and_edits_stay_with_the_track() {
+    let mut s = Studio::default();
+    assert_eq!(s.design().event.lap_time_limit_s, 322.5);
+    s.use_builtin_track(SILESIA).unwrap();
+    assert_eq!(s.design().event.lap_time_limit_s, 190.9);
+    assert_eq!(s.design().event.laps, 11);
+    let t = s.rules_text();
+    assert!(
+        t.contains("190.9 s, 11 laps") && t.contains("schto173"),
+        "{t}"
+    );
+    // The imported file of the same track is the same track.
+    s.use_builtin_track(DEFAULT_TRACK).unwrap();
+    assert_eq!(s.design().event.lap_time_limit_s, 322.5);
+    s.set_track_text("silesia_ring_2025.csv", &silesia_text())
+        .unwrap();
+    assert_eq!(s.design().event.lap_time_limit_s, 190.9);
+    // An edit of the rules stays with its track.
+    s.set_field("event.lap_time_limit_s", 200.0).unwrap();
+    assert!(
+        s.rules_text().contains("edited on this page"),
+        "{}",
+        s.rules_text()
+    );
+    s.use_builtin_track(DEFAULT_TRACK).unwrap();
+    assert_eq!(s.design().event.lap_time_limit_s, 322.5);
+    s.use_builtin_track(SILESIA).unwrap();
+    assert_eq!(s.design().event.lap_time_limit_s, 200.0);
+    // A track with no known rules keeps the design's and says so.
+    let oval = "distance_m,elevation_m,curvature_per_m\n0,0,0.01\n300,0,0.01\n628.3,0,0.01\n";
+    if s.set_track_text("oval.csv", oval).is_ok() {
+        assert!(s.rules_text().contains("none known"), "{}", s.rules_text());
+    }
+}
+
+#[test]
+fn each_track_keeps_its_own_strategy_through_a_reload() {
+    let mut s = Studio::default();
+    let london = s.design().strategy.clone();
+    assert_eq!(s.strategy_note(), None);
+    s.set_track_text("silesia_ring_2025.csv", &silesia_text())
+        .unwrap();
+    let note = s
+        .strategy_note()
+        .expect("London's strategy does not fit Silesia");
+    eprintln!("{note}");
+    assert!(note.contains("does not fit this track") && note.contains("run the optimiser"));
+    // The starter in its place finishes the lap (it is not optimised).
+    let lap = s.simulate().clone();
+    eprintln!(
+        "starter on Silesia: {:?} → {}",
+        s.design().strategy,
+        s.verdict().unwrap().text
+    );
+    assert!(lap.completed, "{:?}", lap.violations);
+    assert!(note.contains("finishes the lap"), "{note}");
+    // Back to London: its own strategy, not the starter.
+    s.use_builtin_track(DEFAULT_TRACK).unwrap();
+    assert_eq!(s.design().strategy, london);
+    assert_eq!(s.strategy_note(), None);
+    // A strategy made for Silesia comes back there, also after a reload.
+    s.use_builtin_track(SILESIA).unwrap();
+    let mut own = Strategy::starter(s.track().length_m);
+    own.sections[0] = mileage_studio::strategy::Section::motor(0.0, 300.0, 28.0);
+    s.set_strategy(own.clone()).unwrap();
+    assert_eq!(s.strategy_note(), None);
+    s.use_builtin_track(DEFAULT_TRACK).unwrap();
+    let saved = s.saved_state();
+    let mut r = Studio::open("", Some(&saved));
+    assert_eq!(r.design().strategy, london);
+    r.use_builtin_track(SILESIA).unwrap();
+    assert_eq!(r.design().strategy, own);
+    // Undo goes back to London with its strategy.
+    assert!(r.undo());
+    assert_eq!(r.track_source(), &TrackSource::default_track());
+    assert_eq!(r.design().strategy, london);
+}
+
+#[test]
+fn a_pinned_baseline_is_compared_with_the_lap_and_drawn_beneath_it() {
+    let mut s = Studio::default();
+    assert!(s.pin_baseline().is_err(), "no lap yet");
+    let base = s.simulate().clone();
+    let plain = s.traces_svg("position_m", 600, 400).unwrap();
+    s.pin_baseline().unwrap();
+    s.set_field("vehicle.vehicle_mass_kg", base_mass(&s) + 10.0)
+        .unwrap();
+    let now = s.simulate().clone();
+    let rows = s.baseline_rows();
+    let text = |k: &str| rows.iter().find(|r| r.key == k).unwrap().text.clone();
+    eprintln!("{rows:?}");
+    let d = now.km_per_m3 - base.km_per_m3;
+    assert!(
+        text("Δ score").starts_with(&format!("{d:+.1} km/m³")),
+        "{}",
+        text("Δ score")
+    );
+    assert!(text("Δ lap time").starts_with(&format!("{:+.1} s", now.lap_time_s - base.lap_time_s)));
+    assert!(text("Δ hydrogen").starts_with(&format!(
+        "{:+.3} g/lap",
+        (now.hydrogen_kg - base.hydrogen_kg) * 1e3
+    )));
+    // The baseline is drawn: more lines than the lap alone (one per trace panel line).
+    let with = s.traces_svg("position_m", 600, 400).unwrap();
+    assert!(
+        with.matches("<polyline").count() >= plain.matches("<polyline").count() + 4,
+        "{} vs {}",
+        with.matches("<polyline").count(),
+        plain.matches("<polyline").count()
+    );
+    // An invalid lap has no Δ score.
+    s.set_field("vehicle.drag_coefficient", 0.35).unwrap();
+    s.simulate();
+    assert!(s.baseline_rows()[0]
+        .text
+        .starts_with("none: this lap is not valid"));
+    // On another track there is nothing to compare.
+    s.use_builtin_track(SILESIA).unwrap();
+    s.simulate();
+    assert!(s.baseline_rows()[0].text.contains("another track"));
+    s.clear_baseline();
+    assert!(s.baseline_rows().is_empty());
+}
+
+fn base_mass(s: &Studio) -> f64 {
+    s.design().vehicle.vehicle_mass_kg
+}
+
+#[test]
+fn the_traces_come_out_as_csv_with_units_one_row_per_node() {
+    let mut s = Studio::default();
+    assert!(s.trace_csv().is_err(), "no lap yet");
+    s.simulate();
+    let csv = s.trace_csv().unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("position_m,"), "{header}");
+    assert!(header.contains("speed_kmh"));
+    assert_eq!(lines.count(), s.track().east_m.len());
+    assert_eq!(csv, s.last_lap().unwrap().trace.as_ref().unwrap().to_csv());
+}
+
+#[test]
+fn a_design_with_an_unchanged_run_is_never_stale_and_the_default_studio_has_no_run() {
+    let s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    assert_eq!(s.stale_text(), None);
+    assert!(s.run_changes().is_empty());
+}
+
+#[test]
+fn a_study_point_without_a_valid_lap_says_so() {
+    use mileage_studio::study::PointResult;
+    let p = PointResult {
+        label: "vehicle mass 115 kg".into(),
+        params: vec![("vehicle_mass_kg", 115.0)],
+        best: None,
+        evaluations: 0,
+    };
+    let v = mileage_studio::studio::trust::point_verdict(&p);
+    assert!(!v.valid);
+    assert!(
+        v.text.starts_with("No valid lap at vehicle mass 115 kg"),
+        "{}",
+        v.text
+    );
+}
