@@ -33,7 +33,8 @@ $('clear-baseline').addEventListener('click', () => { studio.clearBaseline(); sh
 $('traces-csv').addEventListener('click', () => {
   download('lap-traces.csv', new Blob([studio.traceCsv()], { type: 'text/csv' }));
 });
-$('strategy-optimise').addEventListener('click', () => startOptimiser());
+// (not while a run is going: Optimise is disabled then, and so is this in effect)
+$('strategy-optimise').addEventListener('click', () => { if (!$('opt-run').disabled) startOptimiser(); });
 
 onChange((what) => {
   if (what.live) { showBaseline(); return; }
