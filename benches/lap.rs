@@ -1,7 +1,8 @@
 #![cfg(not(target_arch = "wasm32"))]
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 //! Benchmarks of the lap simulation (native): one lap of the default design on the
-//! default track, without trace, for both powertrain configurations; and the one-off
+//! default track, without trace, for both powertrain configurations (the hybrid with its
+//! default optimal energy manager and the two rules); and the one-off
 //! cost of building a simulator (cornering map, fuel-cell table).
 //!
 //! Run with `cargo bench --bench lap`.
@@ -16,6 +17,11 @@ fn lap(c: &mut Criterion) {
     let track = Track::builtin(DEFAULT_TRACK).expect("default track");
     let base = Design::default_design();
     for (name, cfg, mgr) in [
+        (
+            "lap/parallel_hybrid_optimal (the default design)",
+            Configuration::ParallelHybrid,
+            base.powertrain.energy_manager,
+        ),
         (
             "lap/parallel_hybrid_constant_power",
             Configuration::ParallelHybrid,

@@ -1,11 +1,14 @@
 #![cfg(not(target_arch = "wasm32"))]
 #![allow(missing_docs)] // criterion_group! generates undocumented items
-//! Benchmarks of the optimiser (native): one GA generation at population 100, a whole
-//! default optimisation, and the DP bound; `cargo bench --bench optimize`.
+//! Benchmarks of the optimiser (native): one GA generation at population 100, a
+//! generation's batch of laps on one and on two threads (laps/s), a whole default
+//! optimisation, one study point, and the DP bound for both configurations;
+//! `cargo bench --bench optimize`.
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mileage_studio::optimize::bound::{self, BoundSettings};
-use mileage_studio::optimize::{GaSettings, Optimizer};
+use mileage_studio::optimize::{Evaluate, GaSettings, Optimizer};
+use mileage_studio::powertrain::Configuration;
 use mileage_studio::track::{Track, DEFAULT_TRACK};
 use mileage_studio::{Design, Simulator};
 use std::hint::black_box;
@@ -34,11 +37,55 @@ fn optimize(c: &mut Criterion) {
             black_box(o.best()).map(|b| b.result.hydrogen_kg)
         })
     });
+    let sections = mileage_studio::study::Study::Sections.points(&d, &GaSettings::default());
+    g.bench_function("one study point (sections, N = 4, full search)", |b| {
+        b.iter(|| {
+            mileage_studio::study::run_point(&sections[1], &t)
+                .expect("point")
+                .evaluations
+        })
+    });
+    g.finish();
+    // A generation's laps (the batch of the tenth generation, whatever its size) on one
+    // thread, and split in two halves on two (as `mileage optimize --threads 2` does).
+    let mut o = Optimizer::new(&d, &t, GaSettings::default()).expect("ga");
+    o.step(9);
+    let batch: Vec<Vec<f64>> = o.ask().expect("a generation").to_vec();
+    let e = o.evaluator().clone();
+    let mut g = c.benchmark_group("batch");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(batch.len() as u64));
+    let mut one = e.clone();
+    g.bench_function("a generation's laps, 1 thread", |b| {
+        b.iter(|| black_box(one.evaluate(&batch)).len())
+    });
+    let mut two = [e.clone(), e];
+    g.bench_function("a generation's laps, 2 threads", |b| {
+        b.iter(|| {
+            let half = batch.len().div_ceil(2);
+            std::thread::scope(|s| {
+                let [a, c] = &mut two;
+                let (x, y) = batch.split_at(half);
+                let h = s.spawn(move || a.evaluate(x).len());
+                c.evaluate(y).len() + h.join().expect("thread")
+            })
+        })
+    });
     g.finish();
     let mut g = c.benchmark_group("bound");
     g.sample_size(10);
     let mut sim = Simulator::new(&d, &t).expect("sim");
     g.bench_function("DP bound, default grid (hybrid design)", |b| {
+        b.iter(|| {
+            bound::solve(&mut sim, &BoundSettings::default())
+                .expect("bound")
+                .hydrogen_j
+        })
+    });
+    let mut fca = d.clone();
+    fca.powertrain.configuration = Configuration::FuelCellActive;
+    let mut sim = Simulator::new(&fca, &t).expect("sim");
+    g.bench_function("DP bound, default grid (fuel cell active)", |b| {
         b.iter(|| {
             bound::solve(&mut sim, &BoundSettings::default())
                 .expect("bound")

@@ -29,8 +29,11 @@ fn main() {
             } else {
                 "silesia"
             };
+            // SECTIONS=8 (say) adds that number of sections to the cases.
+            let extra: Option<usize> = std::env::var("SECTIONS").ok().and_then(|v| v.parse().ok());
             let cases: Vec<usize> = [4usize, 5]
                 .into_iter()
+                .chain(extra)
                 .filter(|n| {
                     wanted.is_empty()
                         || wanted
