@@ -20,6 +20,17 @@ pub enum Error {
     Strategy(#[from] StrategyError),
 }
 
+impl Error {
+    /// The message for a person at the page: a refused field edit's plain words alone
+    /// (they sit next to the field), any other error in full.
+    pub fn user_message(&self) -> String {
+        match self {
+            Error::Design(DesignError::Field { message, .. }) => message.clone(),
+            other => other.to_string(),
+        }
+    }
+}
+
 /// What is wrong with a track file or track data.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum TrackError {
@@ -207,6 +218,15 @@ pub enum DesignError {
         /// Dotted path of the field.
         field: String,
         /// What is wrong and what would be valid.
+        message: String,
+    },
+    /// A field edit the design refused, in plain words for the person at the field
+    /// (`Vehicle mass must be more than 0 and at most 2000 kg`), in the units it shows.
+    #[error("{message}")]
+    Field {
+        /// Dotted path of the field edited.
+        field: String,
+        /// What is wrong and what would be valid, in the field's own units.
         message: String,
     },
     /// A motor id that is not in the catalogue.

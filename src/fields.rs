@@ -70,8 +70,30 @@ const UNITS: &[(&str, &str, &str, f64)] = &[
     ("_c", "°C", "°C", 1.0),
 ];
 
+/// Labels people use, for the file names that read badly once their unit is cut off.
+const LABELS: &[(&str, &str)] = &[
+    ("dcdc_efficiency", "DC-DC efficiency"),
+    ("supercap_efficiency", "supercapacitor efficiency"),
+    ("supercap_max_voltage_v", "supercapacitor maximum voltage"),
+    ("supercap_usable_fraction", "supercapacitor usable fraction"),
+    ("cg_height_m", "CG height"),
+    ("cg_to_rear_axle_m", "CG to rear axle"),
+    ("lap_time_limit_s", "lap-time limit"),
+    ("friction_dry", "tyre friction, dry"),
+    ("friction_wet", "tyre friction, wet"),
+];
+
 /// (label, file unit, user unit, factor) for a field name.
 fn unit_of(name: &str) -> (String, &'static str, &'static str, f64) {
+    let (label, file, user, factor) = unit_of_name(name);
+    match LABELS.iter().find(|(n, _)| *n == name) {
+        Some((_, l)) => ((*l).to_string(), file, user, factor),
+        None => (label, file, user, factor),
+    }
+}
+
+/// (label, file unit, user unit, factor) from the name's unit suffix.
+fn unit_of_name(name: &str) -> (String, &'static str, &'static str, f64) {
     if name == "efficiency" {
         return ("efficiency".into(), "", "%", 100.0);
     }
@@ -239,9 +261,107 @@ pub fn field_views(design: &Design) -> Vec<FieldView> {
     out
 }
 
+/// The field's label with a capital first letter, as a sentence starts.
+fn capitalised(label: &str) -> String {
+    let mut c = label.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().chain(c).collect(),
+        None => String::new(),
+    }
+}
+
+/// ` kg`, or nothing for a plain number.
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
+/// The plain words for text in a number field that is not a number:
+/// `Vehicle mass: not a number; type a number of kg`.
+pub fn not_a_number_message(view: &FieldView) -> String {
+    if view.unit.is_empty() {
+        format!("{}: not a number; type a number", capitalised(&view.label))
+    } else {
+        format!(
+            "{}: not a number; type a number in {}",
+            capitalised(&view.label),
+            view.unit
+        )
+    }
+}
+
+/// A design check's range (`(0, 2000] kg`, `[0.3, 5] m`, `(0, 1.6) m (…)`) in words, in the
+/// field's user unit: `more than 0 and at most 2000 kg`. `None` for a range written
+/// otherwise.
+fn range_in_words(valid: &str, factor: f64, unit: &str) -> Option<String> {
+    let t = valid.trim();
+    let lo_open = match t.chars().next()? {
+        '(' => true,
+        '[' => false,
+        _ => return None,
+    };
+    let close = t.find([')', ']'])?;
+    let hi_open = t[close..].starts_with(')');
+    let (lo, hi) = t[1..close].split_once(',')?;
+    let lo: f64 = lo.trim().parse().ok()?;
+    let hi: f64 = hi.trim().parse().ok()?;
+    let (lo, hi) = (shown(lo * factor), shown(hi * factor));
+    Some(format!(
+        "{} {lo} and {} {hi}{}",
+        if lo_open { "more than" } else { "at least" },
+        if hi_open { "less than" } else { "at most" },
+        unit_suffix(unit)
+    ))
+}
+
+/// A dotted key as the design check writes it (`event.stops_m[0]`) in the editor's form
+/// (`event.stops_m.0`).
+fn editor_key(field: &str) -> String {
+    field.replace('[', ".").replace(']', "")
+}
+
+/// Plain words for a design refused after `view` was set to `user_value`: which field,
+/// and what would be valid in the units the field shows
+/// (`Vehicle mass must be more than 0 and at most 2000 kg`).
+fn refusal_message(design: &Design, view: &FieldView, user_value: f64, e: &Error) -> String {
+    let typed = format!("{}{}", shown(user_value), unit_suffix(view.unit));
+    if let Error::Design(DesignError::OutOfRange { field, valid, .. }) = e {
+        let key = editor_key(field);
+        if key == view.key {
+            return match range_in_words(valid, view.factor, view.unit) {
+                Some(words) => format!("{} must be {words}", capitalised(&view.label)),
+                None => format!("{} must be {valid}", capitalised(&view.label)),
+            };
+        }
+        if let Some(other) = field_views(design).into_iter().find(|f| f.key == key) {
+            let words =
+                range_in_words(valid, other.factor, other.unit).unwrap_or_else(|| valid.clone());
+            return format!(
+                "{} {typed} is refused: with it, {} would have to be {words}",
+                capitalised(&view.label),
+                other.label
+            );
+        }
+    }
+    let why = match e {
+        Error::Design(d) => d.to_string(),
+        other => other.to_string(),
+    };
+    // Name the other fields a check mentions by their labels, not their file keys.
+    let mut why = why;
+    for f in field_views(design) {
+        why = why.replace(&format!("`{}`", f.key), &f.label);
+    }
+    format!("{} {typed} is refused: {why}", capitalised(&view.label))
+}
+
 /// Set one field from a value in its user unit, and validate the design. On success the
-/// field's provenance becomes `edited`; on error the message names the field, the value
-/// as typed and the file's own check, and the design is unchanged.
+/// field's provenance becomes `edited`; on error the design is unchanged and the error
+/// ([`DesignError::Field`]) says in plain words, in the units the field shows, what
+/// would be valid (`Vehicle mass must be more than 0 and at most 2000 kg`).
 pub fn set_field(design: &Design, key: &str, user_value: f64) -> Result<Design, Error> {
     let view = field_views(design)
         .into_iter()
@@ -250,39 +370,32 @@ pub fn set_field(design: &Design, key: &str, user_value: f64) -> Result<Design, 
             field: key.into(),
             message: "no such editable field in this design".into(),
         })?;
-    let typed = format!(
-        "{} = {user_value}{}{}",
-        view.label,
-        if view.unit.is_empty() { "" } else { " " },
-        view.unit
-    );
-    let bad = |message: String| DesignError::Invalid {
+    let bad = |message: String| DesignError::Field {
         field: key.into(),
         message,
     };
     if !user_value.is_finite() {
-        return Err(bad(format!("{typed}: not a number; type a finite value")).into());
+        return Err(bad(not_a_number_message(&view)).into());
     }
     let si = user_value / view.factor;
     let number = if view.integer {
         if user_value.fract() != 0.0 || user_value < 0.0 {
-            return Err(bad(format!("{typed}: must be a whole number ≥ 0")).into());
+            return Err(bad(format!(
+                "{} must be a whole number (0, 1, 2, …)",
+                capitalised(&view.label)
+            ))
+            .into());
         }
         Value::from(user_value as u64)
     } else {
         serde_json::Number::from_f64(si)
             .map(Value::Number)
-            .ok_or_else(|| bad(format!("{typed}: not a number")))?
+            .ok_or_else(|| bad(not_a_number_message(&view)))?
     };
     let mut v = serde_json::to_value(design).map_err(|e| bad(e.to_string()))?;
     *get_mut(&mut v, key).ok_or_else(|| bad("no such field".into()))? = number;
-    let mut next = Design::from_value(v).map_err(|e| {
-        let why = match e {
-            Error::Design(d) => d.to_string(),
-            other => other.to_string(),
-        };
-        bad(format!("{typed} is refused; in the file's units {why}"))
-    })?;
+    let mut next =
+        Design::from_value(v).map_err(|e| bad(refusal_message(design, &view, user_value, &e)))?;
     next.provenance.insert(key.into(), "edited".into());
     Ok(next)
 }

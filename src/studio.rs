@@ -947,32 +947,46 @@ impl Studio {
     /// ignored, a decimal comma accepted); text that is not a number is refused with the
     /// field, the text and what to type.
     pub fn set_field_text(&mut self, key: &str, text: &str) -> Result<(), Error> {
+        let v = self.field_number(key, text)?;
+        self.set_field(key, v)
+    }
+
+    /// The number typed in a field (surrounding blanks ignored, a decimal comma read as a
+    /// point), or the plain words for text that is not one.
+    fn field_number(&self, key: &str, text: &str) -> Result<f64, Error> {
         let t = text.trim();
         let value = t
             .parse::<f64>()
             .or_else(|_| t.replace(',', ".").parse::<f64>());
         match value {
-            Ok(v) if v.is_finite() => self.set_field(key, v),
+            Ok(v) if v.is_finite() => Ok(v),
             _ => {
                 let view = fields::field_views(&self.design)
                     .into_iter()
                     .find(|f| f.key == key);
-                let message = match view {
-                    None => "no such editable field in this design".to_string(),
-                    Some(f) => format!(
-                        "{} = {t:?}{}{}: not a number; type a finite value",
-                        f.label,
-                        if f.unit.is_empty() { "" } else { " " },
-                        f.unit
-                    ),
-                };
-                Err(DesignError::Invalid {
-                    field: key.into(),
-                    message,
+                Err(match view {
+                    None => DesignError::Invalid {
+                        field: key.into(),
+                        message: "no such editable field in this design".to_string(),
+                    },
+                    Some(f) => DesignError::Field {
+                        field: key.into(),
+                        message: fields::not_a_number_message(&f),
+                    },
                 }
                 .into())
             }
         }
+    }
+
+    /// What setting a field from `text` would say, without setting it: `None` when the
+    /// design would take the value, else the plain words [`Studio::set_field_text`]
+    /// refuses it with. The page shows a refused entry's message again after a reload.
+    pub fn field_refusal(&self, key: &str, text: &str) -> Option<String> {
+        self.field_number(key, text)
+            .and_then(|v| fields::set_field(&self.design, key, v))
+            .err()
+            .map(|e| e.user_message())
     }
 
     /// Every editable field, in user units.

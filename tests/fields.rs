@@ -18,7 +18,7 @@ fn fields_are_grouped_in_user_units_with_provenance() {
     let e = view(&d, "powertrain.dcdc_efficiency");
     assert_eq!(
         (e.group, e.unit, e.label.as_str()),
-        ("Supercapacitor and converters", "%", "dcdc efficiency")
+        ("Supercapacitor and converters", "%", "DC-DC efficiency")
     );
     assert!((e.value - 90.0).abs() < 1e-9);
     assert_eq!(e.provenance.as_deref(), Some("seed Table 4.1"));
@@ -63,25 +63,38 @@ fn setting_a_field_converts_validates_and_marks_it_edited() {
     assert_eq!(n.provenance["powertrain.dcdc_efficiency"], "edited");
     let n = set_field(&d, "event.speed_limit_kmh", 40.0).unwrap();
     assert_eq!(n.event.speed_limit_kmh, 40.0);
-    // Refused: the message names the field as typed and the file's own range.
+    // Refused: plain words for the field, in the units it shows.
     let e = set_field(&d, "powertrain.dcdc_efficiency", 120.0)
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("dcdc efficiency = 120 %") && e.contains("valid range"),
+        e.ends_with("DC-DC efficiency must be more than 0 and at most 100 %"),
         "{e}"
     );
-    let e = set_field(&d, "vehicle.vehicle_mass_kg", -5.0)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("vehicle mass = -5 kg") && e.contains("(0, 2000] kg"),
-        "{e}"
+    let e = set_field(&d, "vehicle.vehicle_mass_kg", -5.0).unwrap_err();
+    assert_eq!(
+        e.user_message(),
+        "Vehicle mass must be more than 0 and at most 2000 kg"
+    );
+    let e = set_field(&d, "environment.hydrogen.reference_pressure_pa", 0.5).unwrap_err();
+    assert_eq!(
+        e.user_message(),
+        "Reference pressure must be at least 1 and at most 100000 kPa"
     );
     let e = set_field(&d, "vehicle.vehicle_mass_kg", f64::NAN)
         .unwrap_err()
-        .to_string();
-    assert!(e.contains("not a number"), "{e}");
+        .user_message();
+    assert_eq!(e, "Vehicle mass: not a number; type a number in kg");
+    assert!(!e.contains("NaN"), "{e}");
+    // A change that leaves another field out of range names that field by its label.
+    let e = set_field(&d, "vehicle.wheelbase_m", 0.4)
+        .unwrap_err()
+        .user_message();
+    assert!(
+        e.starts_with("Wheelbase 0.4 m is refused: with it, CG to rear axle would have to be"),
+        "{e}"
+    );
+    assert!(!e.contains('`') && !e.contains("_m"), "{e}");
     let e = set_field(&d, "transmission.stages.1.driven_teeth", 15.5)
         .unwrap_err()
         .to_string();

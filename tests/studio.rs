@@ -31,8 +31,11 @@ fn a_field_set_from_typed_text_changes_the_lap_and_bad_text_keeps_it() {
             .set_field_text("vehicle.vehicle_mass_kg", bad)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("vehicle.vehicle_mass_kg"), "{e}");
-        assert!(e.contains("not a number"), "{e}");
+        assert!(e.contains("Vehicle mass: not a number"), "{e}");
+        assert_eq!(
+            s.field_refusal("vehicle.vehicle_mass_kg", bad).as_deref(),
+            Some("Vehicle mass: not a number; type a number in kg")
+        );
         assert_eq!(hydrogen(&mut s), before, "{bad:?} changed the lap");
     }
     // Out of range: refused by the design's own check, with the value as typed.
@@ -40,7 +43,15 @@ fn a_field_set_from_typed_text_changes_the_lap_and_bad_text_keeps_it() {
         .set_field_text("powertrain.dcdc_efficiency", "120")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("dcdc efficiency = 120 %"), "{e}");
+    assert!(
+        e.contains("efficiency must be more than 0 and at most 100 %"),
+        "{e}"
+    );
+    assert_eq!(
+        s.field_refusal("vehicle.vehicle_mass_kg", "-5").as_deref(),
+        Some("Vehicle mass must be more than 0 and at most 2000 kg")
+    );
+    assert_eq!(s.field_refusal("vehicle.vehicle_mass_kg", "125"), None);
     assert_eq!(hydrogen(&mut s), before);
     s.set_field_text("vehicle.vehicle_mass_kg", " 130 ")
         .unwrap();

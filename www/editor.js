@@ -14,8 +14,17 @@ export function buildFields() {
     for (const f of g.fields) fs.append(fieldInput(f));
     if (fs.childElementCount > 1) root.append(fs);
   }
-  const bad = Object.keys(drafts);
-  if (bad.length) $('design-error').textContent = `unsaved entries refused by the core: ${bad.map((k) => `${k} = ${drafts[k]}`).join(', ')} (the last valid design is running)`;
+  // A refused entry kept from before a reload: its message again, under its field.
+  for (const key of Object.keys(drafts)) {
+    const input = root.querySelector(`input[data-key="${CSS.escape(key)}"]`);
+    if (input) showFieldError(input, studio.fieldRefusal(key, drafts[key]) ?? '');
+  }
+}
+
+// The core's plain words for a refused entry, right under its field.
+function showFieldError(input, message) {
+  const out = document.getElementById(`${input.id}-error`);
+  if (out) out.textContent = message;
 }
 
 function showProvenance(label, provenance) {
@@ -37,7 +46,12 @@ function fieldInput(f) {
   input.addEventListener('change', onField);
   const prov = document.createElement('small');
   prov.className = 'prov';
-  label.append(input, prov);
+  const error = document.createElement('small');
+  error.className = 'field-error';
+  error.id = `${id}-error`;
+  error.setAttribute('role', 'alert');
+  input.setAttribute('aria-describedby', error.id);
+  label.append(input, prov, error);
   showProvenance(label, f.provenance);
   return label;
 }
@@ -89,13 +103,14 @@ function onField(ev) {
     studio.setField(key, input.value);
     delete drafts[key]; saveDrafts();
     input.classList.remove('invalid');
+    showFieldError(input, '');
     $('design-error').textContent = '';
     const f = studio.fieldViews().find((x) => x.key === key);
     if (f) showProvenance(input.parentElement, f.provenance);
   } catch (e) {
     drafts[key] = input.value; saveDrafts();
     input.classList.add('invalid');
-    $('design-error').textContent = messageOf(e);
+    showFieldError(input, messageOf(e));
     return;
   }
   changed();

@@ -88,7 +88,7 @@ impl Studio {
     }
 
     /// Set one field (by key) from a value in the unit shown: a number, or the text the
-    /// user typed. On error (which names the field, the value and what is valid) the
+    /// user typed. On error (plain words for the field, in its units: what is valid) the
     /// design is unchanged.
     #[wasm_bindgen(js_name = setField)]
     pub fn set_field(&mut self, key: &str, value: JsValue) -> Result<(), JsError> {
@@ -97,7 +97,14 @@ impl Studio {
             (None, Some(text)) => self.0.set_field_text(key, &text),
             (None, None) => self.0.set_field(key, f64::NAN),
         }
-        .map_err(err)
+        .map_err(|e| JsError::new(&e.user_message()))
+    }
+
+    /// What setting field `key` from `text` would refuse it with, in plain words (the
+    /// message shown under the field), or null when the value would be taken.
+    #[wasm_bindgen(js_name = fieldRefusal)]
+    pub fn field_refusal(&self, key: &str, text: &str) -> Option<String> {
+        self.0.field_refusal(key, text)
     }
 
     /// Use a catalogue entry (by id) for `motor` or `fuel_cell`.

@@ -20,7 +20,7 @@ test('loads with no console error, shows the lap, and a mass change changes it',
   // An invalid value is refused at the field with the core's message; the lap stays.
   await page.fill('#f-vehicle-vehicle_mass_kg', '-5');
   await page.dispatchEvent('#f-vehicle-vehicle_mass_kg', 'change');
-  assert.match(await page.textContent('#design-error'), /vehicle\.vehicle_mass_kg/);
+  assert.equal(await page.textContent('#f-vehicle-vehicle_mass_kg-error'), 'Vehicle mass must be more than 0 and at most 2000 kg');
   assert.equal(await score(page), afterMass);
   mkdirSync(join(root, 'target', 'e2e'), { recursive: true });
   await page.screenshot({ path: join(root, 'target', 'e2e', 'main.png'), fullPage: true });
@@ -77,7 +77,7 @@ test('fields show user units and provenance; a refused value is kept across a re
   const { page, errors } = await open(ctx);
   const f = '#f-powertrain-dcdc_efficiency';
   assert.equal(await page.inputValue(f), '90');
-  assert.match(await page.locator(f).locator('xpath=..').textContent(), /dcdc efficiency \(%\).*seed Table 4\.1/);
+  assert.match(await page.locator(f).locator('xpath=..').textContent(), /DC-DC efficiency \(%\).*seed Table 4\.1/);
   assert.equal(await page.inputValue('#f-environment-hydrogen-reference_pressure_pa'), '101.325');
   const before = await score(page);
   await page.fill(f, '80'); await page.dispatchEvent(f, 'change');
@@ -85,7 +85,7 @@ test('fields show user units and provenance; a refused value is kept across a re
   assert.notEqual(worse, before);
   assert.match(await page.locator(f).locator('xpath=..').textContent(), /edited/);
   await page.fill(f, '120'); await page.dispatchEvent(f, 'change');
-  assert.match(await page.textContent('#design-error'), /dcdc efficiency = 120 %.*valid range/);
+  assert.equal(await page.textContent('#f-powertrain-dcdc_efficiency-error'), 'DC-DC efficiency must be more than 0 and at most 100 %');
   assert.equal(await score(page), worse);
   await page.reload();
   await page.waitForFunction(() => window.studioReady === true);
