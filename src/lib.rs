@@ -28,6 +28,7 @@
 //! - [`design`]: the versioned design file (JSON, `"schema": 2`, older schemas migrated) and its validation.
 //! - [`plot`]: the charts (studies, Sankey diagram, efficiency map), drawn with plotters.
 //! - [`fields`]: the editor's view of a design: grouped fields in user units with provenance.
+//! - [`glossary`]: the page's short glossary (km/m³, feasible, DP bound, …), tied to `docs/model.md`.
 //! - [`studio`]: the studio's state and edits (design, track, drags, lap, views), natively.
 //! - [`sim`]: the lap simulation, its violations, trace and energy ledger.
 //! - [`selfcheck`]: a fixed workload printed bit for bit (native vs wasm comparison).
@@ -72,6 +73,7 @@ pub mod design;
 pub mod error;
 pub mod fields;
 pub mod fuel_cell;
+pub mod glossary;
 pub mod hydrogen;
 pub mod log;
 pub mod math;

@@ -100,72 +100,221 @@ fn range(v: impl Iterator<Item = f64>, include_zero: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Lines with markers, one per named series.
+/// The colour of a point that found no feasible strategy.
+const INFEASIBLE: RGBColor = RGBColor(198, 40, 40);
+
+/// A line of the traces: its column, colour and legend name.
+type TraceLine = (&'static str, RGBColor, &'static str);
+
+/// A legend entry: its text, its colour and whether it is the infeasible cross.
+type LegendEntry = (String, RGBColor, bool);
+
+/// Rough width of `text` at 11 px (for laying out a legend strip; ~6 px a character).
+fn text_w(text: &str) -> f64 {
+    6.2 * text.chars().count() as f64
+}
+
+/// Rows of a legend strip `width_px` wide: entries placed left to right, wrapping.
+fn legend_rows(entries: &[LegendEntry], width_px: f64) -> Vec<Vec<(usize, f64)>> {
+    let mut rows: Vec<Vec<(usize, f64)>> = vec![Vec::new()];
+    let mut x = 8.0;
+    for (i, (name, _, _)) in entries.iter().enumerate() {
+        let w = 24.0 + text_w(name) + 14.0;
+        if x + w > width_px && rows.last().is_some_and(|r| !r.is_empty()) {
+            rows.push(Vec::new());
+            x = 8.0;
+        }
+        if let Some(r) = rows.last_mut() {
+            r.push((i, x));
+        }
+        x += w;
+    }
+    rows
+}
+
+/// A legend strip: its own area under the chart, so it never covers data.
+fn legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+) -> PlotResult {
+    let (w, _) = area.dim_in_pixel();
+    for (row, items) in legend_rows(entries, w as f64).iter().enumerate() {
+        let y = 9 + 16 * row as i32;
+        for &(i, x) in items {
+            let (name, c, cross) = &entries[i];
+            let x = x as i32;
+            if *cross {
+                area.draw(&Cross::new((x + 8, y), 4, c.stroke_width(2)))
+                    .map_err(e)?;
+            } else {
+                area.draw(&PathElement::new(
+                    vec![(x, y), (x + 16, y)],
+                    c.stroke_width(2),
+                ))
+                .map_err(e)?;
+            }
+            area.draw(&Text::new(
+                name.clone(),
+                (x + 22, y - 6),
+                (FONT, 11).into_font(),
+            ))
+            .map_err(e)?;
+        }
+    }
+    Ok(())
+}
+
+/// Tick text for a whole-number axis: whole numbers only.
+fn whole(v: &f64) -> String {
+    if (v - v.round()).abs() < 1e-6 {
+        format!("{:.0}", v)
+    } else {
+        String::new()
+    }
+}
+
+/// Tick text for any other axis.
+fn plain(v: &f64) -> String {
+    let s = format!("{v}");
+    if s.len() > 7 {
+        short(*v)
+    } else {
+        s
+    }
+}
+
+/// How a line chart's axes count: whole numbers (sections, gear ratios, power cycles)
+/// get whole-number ticks.
+#[derive(Debug, Clone, Copy, Default)]
+struct Whole {
+    x: bool,
+    y: bool,
+}
+
+/// Lines with markers, one per named series; points with no feasible strategy drawn as
+/// red crosses along the bottom at their x (`infeasible_x`), with a legend strip of its
+/// own under the chart when there is more than one series or any infeasible point.
 fn lines<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     x_desc: &str,
     y_desc: &str,
     series: &[(String, Vec<(f64, f64)>)],
+    infeasible_x: &[f64],
+    whole_axes: Whole,
 ) -> PlotResult {
     let all = || series.iter().flat_map(|(_, p)| p.iter());
-    if all().next().is_none() {
-        return message(root, &format!("{title}: no feasible points"));
+    if all().next().is_none() && infeasible_x.is_empty() {
+        return message(root, &format!("{title}: no points"));
     }
-    let (x0, x1) = range(all().map(|p| p.0), false);
-    let (y0, y1) = range(all().map(|p| p.1), false);
-    let mut chart = ChartBuilder::on(root)
+    let mut entries: Vec<LegendEntry> = Vec::new();
+    if series.len() > 1 {
+        for (k, (name, _)) in series.iter().enumerate() {
+            entries.push((name.clone(), PALETTE[k % PALETTE.len()], false));
+        }
+    }
+    if !infeasible_x.is_empty() {
+        entries.push(("no feasible strategy".into(), INFEASIBLE, true));
+    }
+    let (w, h) = root.dim_in_pixel();
+    let strip = if entries.is_empty() {
+        0
+    } else {
+        4 + 16 * legend_rows(&entries, w as f64).len() as u32
+    };
+    let (plot, strip_area) = root.split_vertically(h.saturating_sub(strip));
+    let xs = all().map(|p| p.0).chain(infeasible_x.iter().copied());
+    let (mut x0, mut x1) = range(xs, false);
+    if whole_axes.x {
+        let (lo, hi) = (
+            all()
+                .map(|p| p.0)
+                .chain(infeasible_x.iter().copied())
+                .fold(f64::INFINITY, f64::min),
+            all()
+                .map(|p| p.0)
+                .chain(infeasible_x.iter().copied())
+                .fold(f64::NEG_INFINITY, f64::max),
+        );
+        if lo.is_finite() && hi.is_finite() {
+            (x0, x1) = (lo.floor() - 0.5, hi.ceil() + 0.5);
+        }
+    }
+    let (mut y0, mut y1) = range(all().map(|p| p.1), false);
+    if whole_axes.y {
+        (y0, y1) = (y0.floor().min(y0), y1.ceil().max(y1));
+    }
+    let x_ticks = if whole_axes.x {
+        ((x1 - x0).round() as usize).clamp(2, 16)
+    } else {
+        8
+    };
+    let y_ticks = if whole_axes.y {
+        ((y1 - y0).round() as usize).clamp(2, 8)
+    } else {
+        6
+    };
+    let mut chart = ChartBuilder::on(&plot)
         .caption(title, (FONT, 14))
         .margin(8)
-        .x_label_area_size(34)
+        .x_label_area_size(if x_desc.is_empty() { 22 } else { 34 })
         .y_label_area_size(56)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
+    let xf = if whole_axes.x { whole } else { plain };
+    let yf = if whole_axes.y { whole } else { plain };
     chart
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .x_labels(x_ticks)
+        .y_labels(y_ticks)
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
         .label_style((FONT, 11))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(e)?;
-    for (k, (name, pts)) in series.iter().enumerate() {
+    for (k, (_, pts)) in series.iter().enumerate() {
         let c = PALETTE[k % PALETTE.len()];
         chart
             .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
-            .map_err(e)?
-            .label(name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2)));
+            .map_err(e)?;
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
             .map_err(e)?;
     }
-    if series.len() > 1 {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(200, 200, 200))
-            .label_font((FONT, 11))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(e)?;
+    let y_cross = y0 + 0.05 * (y1 - y0);
+    chart
+        .draw_series(
+            infeasible_x
+                .iter()
+                .map(|&x| Cross::new((x, y_cross), 4, INFEASIBLE.stroke_width(2))),
+        )
+        .map_err(e)?;
+    if !entries.is_empty() {
+        legend(&strip_area, &entries)?;
     }
     Ok(())
 }
 
-/// Horizontal bars with their labels and values.
+/// Horizontal bars with their labels and values; an item without a value (no feasible
+/// strategy) is named as such, in red, with no bar.
 fn bars<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     x_desc: &str,
-    items: &[(String, f64)],
+    items: &[(String, Option<f64>)],
 ) -> PlotResult {
-    let items: Vec<&(String, f64)> = items.iter().filter(|(_, v)| v.is_finite()).collect();
+    let items: Vec<(&String, Option<f64>)> = items
+        .iter()
+        .map(|(l, v)| (l, v.filter(|v| v.is_finite())))
+        .collect();
     if items.is_empty() {
         return message(root, &format!("{title}: nothing to draw"));
     }
     let n = items.len();
-    let (x0, x1) = range(items.iter().map(|(_, v)| *v), true);
+    let (x0, x1) = range(items.iter().filter_map(|(_, v)| *v), true);
     let mut chart = ChartBuilder::on(root)
         .caption(title, (FONT, 14))
         .margin(8)
@@ -178,24 +327,33 @@ fn bars<DB: DrawingBackend>(
         .disable_y_mesh()
         .y_labels(0)
         .x_desc(x_desc)
+        .x_label_formatter(&plain)
         .label_style((FONT, 11))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(e)?;
     chart
-        .draw_series(items.iter().enumerate().map(|(i, (_, v))| {
+        .draw_series(items.iter().enumerate().filter_map(|(i, (_, v))| {
+            let v = (*v)?;
             let top = (n - 1 - i) as f64;
-            let c = if *v < 0.0 { PALETTE[2] } else { PALETTE[1] };
-            Rectangle::new([(0.0, top + 0.18), (*v, top + 0.82)], c.mix(0.55).filled())
+            let c = if v < 0.0 { PALETTE[2] } else { PALETTE[1] };
+            Some(Rectangle::new(
+                [(0.0, top + 0.18), (v, top + 0.82)],
+                c.mix(0.55).filled(),
+            ))
         }))
         .map_err(e)?;
     chart
         .draw_series(items.iter().enumerate().map(|(i, (l, v))| {
             let top = (n - 1 - i) as f64;
+            let (text, colour) = match v {
+                Some(v) => (format!("{l}: {}", short(*v)), BLACK),
+                None => (format!("{l}: no feasible strategy"), INFEASIBLE),
+            };
             Text::new(
-                format!("{l}: {}", short(*v)),
+                text,
                 (x0 + 0.01 * (x1 - x0), top + 0.72),
-                (FONT, 11).into_font(),
+                (FONT, 11).into_font().color(&colour),
             )
         }))
         .map_err(e)?;
@@ -237,6 +395,20 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
         t.col(n)
             .ok_or_else(|| format!("{} table has no `{n}`", t.study))
     };
+    // x of the rows (of `rows`) with no value in column `y`: points with no feasible
+    // strategy, drawn as such.
+    let infeasible = |x: usize, y: usize, rows: &[usize]| -> Vec<f64> {
+        rows.iter()
+            .filter_map(|&r| {
+                let row = &t.rows[r];
+                match (row.get(x).copied().flatten(), row.get(y).copied().flatten()) {
+                    (Some(a), None) if a.is_finite() => Some(a),
+                    _ => None,
+                }
+            })
+            .collect()
+    };
+    let value = |r: usize, c: usize| t.rows.get(r).and_then(|row| row.get(c).copied().flatten());
     match t.study.as_str() {
         "gear" => {
             // One curve per motor and configuration (the label without its ratio).
@@ -261,36 +433,43 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                 root,
                 "Score against overall gear ratio (each point re-optimised)",
                 "gear ratio (motor turns per wheel turn)",
-                "km/m³",
+                "score, km/m³",
                 &series,
+                &infeasible(x, y, &all),
+                Whole { x: true, y: false },
             )
         }
         "sections" => {
             let (upper, lower) = root.split_vertically(root.dim_in_pixel().1 * 3 / 5);
             let x = col("sections")?;
+            let (h2, cycles) = (col("hydrogen_g")?, col("power_cycles")?);
             lines(
                 &upper,
                 "Hydrogen against the number of active sections",
                 "",
                 "hydrogen, g/lap",
-                &[("hydrogen".into(), t.xy(x, col("hydrogen_g")?, &all))],
+                &[("hydrogen".into(), t.xy(x, h2, &all))],
+                &infeasible(x, h2, &all),
+                Whole { x: true, y: false },
             )?;
             lines(
                 &lower,
                 "",
                 "active sections (including the braking one)",
                 "fuel-cell power cycles",
-                &[("power cycles".into(), t.xy(x, col("power_cycles")?, &all))],
+                &[("power cycles".into(), t.xy(x, cycles, &all))],
+                &infeasible(x, cycles, &all),
+                Whole { x: true, y: true },
             )
         }
         "sensitivity" => {
             let y = col("hydrogen_change_pct")?;
-            let items: Vec<(String, f64)> = t
+            let items: Vec<(String, Option<f64>)> = t
                 .labels
                 .iter()
-                .zip(&t.rows)
-                .filter(|(l, _)| l.as_str() != "baseline")
-                .filter_map(|(l, r)| r.get(y).copied().flatten().map(|v| (l.clone(), v)))
+                .enumerate()
+                .filter(|(_, l)| l.as_str() != "baseline")
+                .map(|(r, l)| (l.clone(), value(r, y)))
                 .collect();
             bars(
                 root,
@@ -307,6 +486,8 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                 "lap-time limit, s",
                 "hydrogen, g/lap",
                 &[("hydrogen".into(), t.xy(x, y, &all))],
+                &infeasible(x, y, &all),
+                Whole::default(),
             )
         }
         "breakdown" => {
@@ -322,41 +503,199 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                 .collect();
             sankey(root, "Energy breakdown of the optimum, J per lap", &links)
         }
-        _ => {
-            // One bar per (row, column) for small tables (regen, supercap, traction).
-            let mut items = Vec::new();
-            for (l, r) in t.labels.iter().zip(&t.rows) {
-                for (c, v) in t.columns.iter().zip(r) {
-                    if let Some(v) = v {
-                        items.push((format!("{l} · {}", c.replace('_', " ")), *v));
-                    }
-                }
-            }
+        "regen" => {
+            let y = col("hydrogen_g")?;
+            let items: Vec<(String, Option<f64>)> = t
+                .labels
+                .iter()
+                .enumerate()
+                .map(|(r, l)| (l.clone(), value(r, y)))
+                .collect();
             bars(
                 root,
-                &format!("{} study", t.study),
-                "value (unit in each label)",
+                "Regeneration: hydrogen per lap",
+                "hydrogen, g/lap",
+                &items,
+            )
+        }
+        // One unit per chart: the energies in J (the capacitance and the fuel cell's
+        // power are in the findings).
+        "supercap" => {
+            let items = vec![
+                (
+                    "highest stored energy".to_string(),
+                    value(0, col("supercap_max_j")?),
+                ),
+                (
+                    "lowest stored energy".to_string(),
+                    value(0, col("supercap_min_j")?),
+                ),
+                (
+                    "usable capacity needed".to_string(),
+                    value(0, col("required_capacity_j")?),
+                ),
+            ];
+            bars(
+                root,
+                "Supercapacitor energy over the lap (relative to the start)",
+                "energy, J",
+                &items,
+            )
+        }
+        "traction" => {
+            let items = vec![
+                (
+                    "peak tractive force".to_string(),
+                    value(0, col("peak_tractive_n")?),
+                ),
+                (
+                    "grip available, dry road".to_string(),
+                    value(0, col("available_dry_n")?),
+                ),
+                (
+                    "grip available, wet road".to_string(),
+                    value(0, col("available_wet_n")?),
+                ),
+            ];
+            bars(
+                root,
+                "Traction: force at the driven wheel",
+                "force, N",
+                &items,
+            )
+        }
+        other => {
+            // A study this build does not chart: its first column, in that column's unit.
+            let name = t.columns.first().cloned().unwrap_or_default();
+            let items: Vec<(String, Option<f64>)> = t
+                .labels
+                .iter()
+                .enumerate()
+                .map(|(r, l)| (l.clone(), value(r, 0)))
+                .collect();
+            bars(
+                root,
+                &format!("{other} study"),
+                &name.replace('_', " "),
                 &items,
             )
         }
     }
 }
 
-/// A Sankey diagram of energy links (from, to, J) on `root`: sources on the left, each
-/// node a bar as tall as the energy through it, each link a band of its energy.
-/// Non-positive links are left out.
-pub fn sankey<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    title: &str,
+/// A box on a chart, in pixels from the top-left corner.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PxBox {
+    /// Left edge, px.
+    pub x: f64,
+    /// Top edge, px.
+    pub y: f64,
+    /// Width, px.
+    pub w: f64,
+    /// Height, px.
+    pub h: f64,
+}
+
+impl PxBox {
+    /// Whether the two boxes share any area (touching edges do not count).
+    pub fn intersects(&self, o: &PxBox) -> bool {
+        self.x < o.x + o.w && o.x < self.x + self.w && self.y < o.y + o.h && o.y < self.y + self.h
+    }
+
+    /// Whether the box lies inside a `w`×`h` area.
+    pub fn inside(&self, w: f64, h: f64) -> bool {
+        self.x >= 0.0 && self.y >= 0.0 && self.x + self.w <= w && self.y + self.h <= h
+    }
+}
+
+/// One node of a laid-out Sankey diagram.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SankeyNode {
+    /// Its name (`motor loss`).
+    pub name: String,
+    /// The energy through it, J.
+    pub energy_j: f64,
+    /// Its share of the sources' energy, %.
+    pub share_pct: f64,
+    /// Its column (0: the sources).
+    pub column: usize,
+    /// Its bar.
+    pub bar: PxBox,
+    /// Its label's box (every line of it), placed clear of every other label and bar.
+    pub label: PxBox,
+    /// The label's lines, top to bottom.
+    pub lines: Vec<String>,
+}
+
+/// A Sankey diagram laid out in pixels: the nodes with their bars and label boxes, and
+/// one band per link (a closed outline, px).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SankeyLayout {
+    /// The nodes, in order of first appearance in the links.
+    pub nodes: Vec<SankeyNode>,
+    /// Each positive link's band.
+    pub bands: Vec<Vec<(f64, f64)>>,
+}
+
+/// Font size of the Sankey labels, px, and their line height.
+const SANKEY_FONT_PX: f64 = 11.0;
+const SANKEY_LINE_PX: f64 = 13.0;
+
+/// A generous estimate of a text's width at [`SANKEY_FONT_PX`] (wider than the common
+/// sans-serif faces draw it, so a box holds its text).
+pub fn label_width_px(text: &str) -> f64 {
+    text.chars()
+        .map(|c| match c {
+            '0'..='9' => 7.0,
+            ' ' | '.' | ',' | '(' | ')' | '-' | 'i' | 'l' | 'j' | 't' | 'f' | 'r' => 4.2,
+            'm' | 'w' | 'M' | 'W' | '%' => 10.0,
+            c if c.is_uppercase() => 8.0,
+            _ => 6.8,
+        })
+        .sum()
+}
+
+/// An energy in words for a label: `96.3 kJ` or `850 J`.
+fn energy_words(j: f64) -> String {
+    if j.abs() >= 10_000.0 {
+        format!("{:.1} kJ", j / 1000.0)
+    } else {
+        format!("{j:.0} J")
+    }
+}
+
+/// Words of `name` wrapped to lines no wider than `max_px` (a word wider stays whole).
+fn wrap(name: &str, max_px: f64) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in name.split(' ') {
+        match lines.last_mut() {
+            Some(l) if label_width_px(&format!("{l} {word}")) <= max_px => {
+                l.push(' ');
+                l.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}
+
+/// Lay out a Sankey diagram of energy links (from, to, J) on a `width_px`×`height_px`
+/// area: sources on the left, each node a bar as tall as the energy through it, each
+/// link a band of its energy; each node's label (name, energy, share) placed beside its
+/// bar where it overlaps no other label and no bar, wrapped to fit between the columns,
+/// moved up or down when it must be (a leader line then joins it to its bar).
+/// Non-positive links are left out; `None` when nothing is left.
+pub fn sankey_layout(
+    width_px: f64,
+    height_px: f64,
     links: &[(String, String, f64)],
-) -> PlotResult {
-    root.fill(&WHITE).map_err(e)?;
+) -> Option<SankeyLayout> {
     let links: Vec<&(String, String, f64)> = links
         .iter()
         .filter(|l| l.2.is_finite() && l.2 > 0.0)
         .collect();
     if links.is_empty() {
-        return message(root, "no energy to draw");
+        return None;
     }
     // Nodes in order of first appearance, with depth = longest path from a source.
     let mut names: Vec<&str> = Vec::new();
@@ -384,12 +723,36 @@ pub fn sankey<DB: DrawingBackend>(
         .filter(|&k| depth[k] == 0)
         .map(|k| value[k])
         .sum();
+    let share: Vec<f64> = value
+        .iter()
+        .map(|v| 100.0 * v / source_total.max(1e-9))
+        .collect();
+    let detail: Vec<String> = (0..names.len())
+        .map(|k| format!("{} · {:.1} %", energy_words(value[k]), share[k]))
+        .collect();
     let columns = depth.iter().copied().max().unwrap_or(0) + 1;
-    let (w, h) = root.dim_in_pixel();
-    let (w, h) = (w as f64, h as f64);
-    let (top, bottom, left, label_w) = (26.0, 8.0, 8.0, 200.0);
-    let gap = 6.0;
-    let col_x = |d: usize| left + d as f64 * (w - left - label_w) / (columns - 1).max(1) as f64;
+    let (w, h) = (width_px, height_px);
+    let (top, bottom, left, node_w, gap, pad) = (26.0, 6.0, 8.0, 10.0, 6.0, 4.0);
+    // The last column's labels sit to its right: room for the widest of them.
+    // Two lines each (name over figures) when they stack in the height, else one line.
+    let last: Vec<usize> = (0..names.len())
+        .filter(|&k| depth[k] == columns - 1)
+        .collect();
+    let two_lines_fit = 2.0 * SANKEY_LINE_PX * last.len() as f64 <= h - top - bottom - 8.0;
+    let last_label_w = last
+        .iter()
+        .map(|&k| {
+            if two_lines_fit {
+                label_width_px(names[k]).max(label_width_px(&detail[k]))
+            } else {
+                label_width_px(&format!("{} {}", names[k], detail[k]))
+            }
+        })
+        .fold(0.0, f64::max)
+        + 2.0 * pad
+        + 4.0;
+    let span = (w - left - node_w - last_label_w).max(node_w);
+    let col_x = |d: usize| left + d as f64 * span / (columns - 1).max(1) as f64;
     // Scale: the fullest column fits the height.
     let scale = (0..columns)
         .map(|d| {
@@ -400,7 +763,8 @@ pub fn sankey<DB: DrawingBackend>(
                 .sum();
             (h - top - bottom - gap * (n - 1.0).max(0.0)) / total.max(1e-9)
         })
-        .fold(f64::INFINITY, f64::min);
+        .fold(f64::INFINITY, f64::min)
+        .max(0.0);
     let mut y = vec![0.0; names.len()];
     for d in 0..columns {
         let mut at = top;
@@ -409,17 +773,19 @@ pub fn sankey<DB: DrawingBackend>(
             at += value[k] * scale + gap;
         }
     }
-    root.draw(&Text::new(
-        title.to_string(),
-        (8, 6),
-        (FONT, 14).into_font(),
-    ))
-    .map_err(e)?;
+    let bars: Vec<PxBox> = (0..names.len())
+        .map(|k| PxBox {
+            x: col_x(depth[k]),
+            y: y[k],
+            w: node_w,
+            h: (value[k] * scale).max(1.0),
+        })
+        .collect();
     // Bands.
     let mut out_at = y.clone();
     let mut in_at = y.clone();
-    let node_w = 10.0;
-    for (i, l) in links.iter().enumerate() {
+    let mut bands = Vec::new();
+    for l in &links {
         let (a, b) = (idx(&l.0), idx(&l.1));
         let th = l.2 * scale;
         let (x0, x1) = (col_x(depth[a]) + node_w, col_x(depth[b]));
@@ -427,12 +793,12 @@ pub fn sankey<DB: DrawingBackend>(
         out_at[a] += th;
         in_at[b] += th;
         let steps = 24;
-        let curve = |ya: f64, yb: f64| -> Vec<(i32, i32)> {
+        let curve = |ya: f64, yb: f64| -> Vec<(f64, f64)> {
             (0..=steps)
                 .map(|s| {
                     let u = s as f64 / steps as f64;
                     let f = u * u * (3.0 - 2.0 * u);
-                    ((x0 + (x1 - x0) * u) as i32, (ya + (yb - ya) * f) as i32)
+                    (x0 + (x1 - x0) * u, ya + (yb - ya) * f)
                 })
                 .collect()
         };
@@ -440,30 +806,204 @@ pub fn sankey<DB: DrawingBackend>(
         let mut lower = curve(s0 + th, t0 + th);
         lower.reverse();
         pts.extend(lower);
+        bands.push(pts);
+    }
+    // Labels: the biggest nodes first; each in the first free place near its bar.
+    let mut order: Vec<usize> = (0..names.len()).collect();
+    order.sort_by(|&a, &b| value[b].total_cmp(&value[a]));
+    let mut placed: Vec<PxBox> = bars.clone();
+    let mut labels: Vec<(PxBox, Vec<String>)> = vec![
+        (
+            PxBox {
+                x: 0.0,
+                y: 0.0,
+                w: 0.0,
+                h: 0.0
+            },
+            Vec::new()
+        );
+        names.len()
+    ];
+    // The last column's labels first: stacked in the order of their bars to its right
+    // (nothing else is there), each as near its bar's middle as the others allow.
+    let mut stack: Vec<(usize, Vec<String>, f64)> = last
+        .iter()
+        .map(|&k| {
+            let lines = if two_lines_fit {
+                vec![names[k].to_string(), detail[k].clone()]
+            } else {
+                vec![format!("{} {}", names[k], detail[k])]
+            };
+            let lh = SANKEY_LINE_PX * lines.len() as f64;
+            (k, lines, bars[k].y + 0.5 * bars[k].h - 0.5 * lh)
+        })
+        .collect();
+    stack.sort_by(|a, b| a.2.total_cmp(&b.2));
+    let mut floor = top;
+    for item in stack.iter_mut() {
+        item.2 = item.2.max(floor);
+        floor = item.2 + SANKEY_LINE_PX * item.1.len() as f64;
+    }
+    let mut ceiling = h - 1.0;
+    for item in stack.iter_mut().rev() {
+        let lh = SANKEY_LINE_PX * item.1.len() as f64;
+        item.2 = item.2.min(ceiling - lh).max(top);
+        ceiling = item.2;
+    }
+    for (k, lines, y_top) in stack {
+        let lw = lines.iter().map(|l| label_width_px(l)).fold(0.0, f64::max);
+        let b = PxBox {
+            x: bars[k].x + bars[k].w + pad,
+            y: y_top,
+            w: lw,
+            h: SANKEY_LINE_PX * lines.len() as f64,
+        };
+        placed.push(b);
+        labels[k] = (b, lines);
+    }
+    for &k in order.iter().filter(|&&k| depth[k] + 1 < columns) {
+        let bar = bars[k];
+        // Room beside the bar: up to the next column's bars, or the edge.
+        let gap_room = if depth[k] + 1 < columns {
+            col_x(depth[k] + 1) - (bar.x + bar.w) - 2.0 * pad
+        } else {
+            w - (bar.x + bar.w) - 2.0 * pad
+        }
+        .max(40.0);
+        // The label's forms, widest first: one line; the name wrapped to the room between
+        // the columns over the figures; one word a line over the energy over the share.
+        let one = format!("{} {}", names[k], detail[k]);
+        let mut wrapped = wrap(names[k], gap_room);
+        wrapped.push(detail[k].clone());
+        let mut narrow: Vec<String> = names[k].split(' ').map(str::to_string).collect();
+        narrow.push(energy_words(value[k]));
+        narrow.push(format!("{:.1} %", share[k]));
+        let forms = [vec![one], wrapped, narrow];
+        let mut best: Option<(f64, PxBox, Vec<String>)> = None;
+        for right in [true, false] {
+            for lines in &forms {
+                let lw = lines.iter().map(|l| label_width_px(l)).fold(0.0, f64::max);
+                let lh = SANKEY_LINE_PX * lines.len() as f64;
+                let x = if right {
+                    bar.x + bar.w + pad
+                } else {
+                    bar.x - pad - lw
+                };
+                let centre = bar.y + 0.5 * bar.h - 0.5 * lh;
+                // Offsets from the bar's middle, nearest first.
+                for step in 0..=(h as usize) {
+                    let dy = if step % 2 == 0 { 1.0 } else { -1.0 } * step.div_ceil(2) as f64 * 2.0;
+                    let b = PxBox {
+                        x,
+                        y: centre + dy,
+                        w: lw,
+                        h: lh,
+                    };
+                    if b.y < top || !b.inside(w, h) || placed.iter().any(|p| p.intersects(&b)) {
+                        continue;
+                    }
+                    // Nearest to the bar's middle, on its right, in fewest lines.
+                    let cost = dy.abs() + if right { 0.0 } else { 30.0 } + 6.0 * lines.len() as f64;
+                    if best.as_ref().is_none_or(|(c, _, _)| cost < *c) {
+                        best = Some((cost, b, lines.clone()));
+                    }
+                    break;
+                }
+            }
+        }
+        let (label, lines) = match best {
+            Some((_, b, l)) => (b, l),
+            // Nowhere free (a very small chart): beside the bar regardless.
+            None => {
+                let text = format!("{} {}", names[k], detail[k]);
+                (
+                    PxBox {
+                        x: bar.x + bar.w + pad,
+                        y: (bar.y + 0.5 * bar.h - 0.5 * SANKEY_LINE_PX).max(top),
+                        w: label_width_px(&text),
+                        h: SANKEY_LINE_PX,
+                    },
+                    vec![text],
+                )
+            }
+        };
+        placed.push(label);
+        labels[k] = (label, lines);
+    }
+    let nodes = (0..names.len())
+        .map(|k| SankeyNode {
+            name: names[k].to_string(),
+            energy_j: value[k],
+            share_pct: share[k],
+            column: depth[k],
+            bar: bars[k],
+            label: labels[k].0,
+            lines: labels[k].1.clone(),
+        })
+        .collect();
+    Some(SankeyLayout { nodes, bands })
+}
+
+/// A Sankey diagram of energy links (from, to, J) on `root`, as [`sankey_layout`] lays it
+/// out: sources on the left, each node a bar as tall as the energy through it, each link
+/// a band of its energy, every label clear of the others and of the bars.
+pub fn sankey<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    links: &[(String, String, f64)],
+) -> PlotResult {
+    root.fill(&WHITE).map_err(e)?;
+    let (w, h) = root.dim_in_pixel();
+    let Some(layout) = sankey_layout(w as f64, h as f64, links) else {
+        return message(root, "no energy to draw");
+    };
+    root.draw(&Text::new(
+        title.to_string(),
+        (8, 6),
+        (FONT, 14).into_font(),
+    ))
+    .map_err(e)?;
+    for (i, band) in layout.bands.iter().enumerate() {
+        let pts: Vec<(i32, i32)> = band.iter().map(|&(x, y)| (x as i32, y as i32)).collect();
         let c = PALETTE[(i + 1) % PALETTE.len()];
         root.draw(&Polygon::new(pts, c.mix(0.35).filled()))
             .map_err(e)?;
     }
-    // Nodes and labels.
-    for k in 0..names.len() {
-        let x = col_x(depth[k]);
-        let y0 = y[k];
-        let y1 = y0 + (value[k] * scale).max(1.0);
+    for n in &layout.nodes {
+        let b = n.bar;
         root.draw(&Rectangle::new(
-            [(x as i32, y0 as i32), ((x + node_w) as i32, y1 as i32)],
+            [
+                (b.x as i32, b.y as i32),
+                ((b.x + b.w) as i32, (b.y + b.h) as i32),
+            ],
             PALETTE[0].filled(),
         ))
         .map_err(e)?;
-        let share = 100.0 * value[k] / source_total.max(1e-9);
-        root.draw(&Text::new(
-            format!("{} {:.0} J ({share:.1} %)", names[k], value[k]),
-            (
-                (x + node_w + 3.0) as i32,
-                (0.5 * (y0 + y1) - 6.0).max(top) as i32,
-            ),
-            (FONT, 11).into_font(),
-        ))
-        .map_err(e)?;
+        let l = n.label;
+        // A label moved off its bar's height gets a leader line to it.
+        if l.y > b.y + b.h || l.y + l.h < b.y {
+            let (bx, lx) = if l.x >= b.x + b.w {
+                (b.x + b.w, l.x - 1.0)
+            } else {
+                (b.x, l.x + l.w + 1.0)
+            };
+            root.draw(&PathElement::new(
+                vec![
+                    (bx as i32, (b.y + 0.5 * b.h) as i32),
+                    (lx as i32, (l.y + 0.5 * l.h) as i32),
+                ],
+                RGBColor(150, 150, 150).stroke_width(1),
+            ))
+            .map_err(e)?;
+        }
+        for (i, line) in n.lines.iter().enumerate() {
+            root.draw(&Text::new(
+                line.clone(),
+                (l.x as i32, (l.y + 1.0 + SANKEY_LINE_PX * i as f64) as i32),
+                (FONT, SANKEY_FONT_PX).into_font(),
+            ))
+            .map_err(e)?;
+        }
     }
     Ok(())
 }
@@ -622,16 +1162,20 @@ pub fn traces_with_log<DB: DrawingBackend>(
 ) -> Result<Vec<&'static str>, String> {
     let mut drawn = vec!["simulated"];
     root.fill(&WHITE).map_err(e)?;
-    let panels: [(&str, &[(&str, RGBColor)]); 3] = [
-        ("speed, km/h", &[("speed_kmh", PALETTE[0])]),
+    // Each panel: its axis (what, unit) and its lines (column, colour, legend name).
+    let panels: [(&str, &[TraceLine]); 3] = [
+        ("speed, km/h", &[("speed_kmh", PALETTE[0], "speed")]),
         (
-            "power, W: motor, fuel cell",
+            "power, W",
             &[
-                ("motor_power_w", PALETTE[1]),
-                ("fuel_cell_power_w", PALETTE[4]),
+                ("motor_power_w", PALETTE[1], "motor input"),
+                ("fuel_cell_power_w", PALETTE[4], "fuel-cell output"),
             ],
         ),
-        ("supercap energy, J", &[("supercap_energy_j", PALETTE[2])]),
+        (
+            "supercapacitor energy, J (0 = at the lap's start)",
+            &[("supercap_energy_j", PALETTE[2], "stored energy")],
+        ),
     ];
     let xs = lap.get(x).ok_or_else(|| format!("no trace column `{x}`"))?;
     let ox = overlay.and_then(|o| o.get(x));
@@ -643,10 +1187,10 @@ pub fn traces_with_log<DB: DrawingBackend>(
     let (b, c) = rest.split_vertically(each);
     for (k, (area, (label, lines))) in [a, b, c].iter().zip(panels).enumerate() {
         let last = k == 2;
-        let ys: Vec<&[f64]> = lines.iter().filter_map(|(n, _)| lap.get(n)).collect();
+        let ys: Vec<&[f64]> = lines.iter().filter_map(|(n, _, _)| lap.get(n)).collect();
         let os: Vec<&[f64]> = lines
             .iter()
-            .filter_map(|(n, _)| overlay.and_then(|o| o.get(n)))
+            .filter_map(|(n, _, _)| overlay.and_then(|o| o.get(n)))
             .collect();
         let logged = logged_kmh.filter(|l| k == 0 && l.iter().any(|v| v.is_finite()));
         let (y0, y1) = range(
@@ -705,7 +1249,7 @@ pub fn traces_with_log<DB: DrawingBackend>(
                 }))
                 .map_err(e)?;
         }
-        for ((_, colour), y) in lines.iter().zip(&ys) {
+        for ((_, colour, _), y) in lines.iter().zip(&ys) {
             let series = chart
                 .draw_series(LineSeries::new(
                     xs.iter().copied().zip(y.iter().copied()),
@@ -752,7 +1296,7 @@ pub fn traces_with_log<DB: DrawingBackend>(
             drawn.push("logged");
         }
         if let Some(ox) = ox {
-            for ((_, colour), y) in lines.iter().zip(&os) {
+            for ((_, colour, _), y) in lines.iter().zip(&os) {
                 chart
                     .draw_series(DashedLineSeries::new(
                         ox.iter().copied().zip(y.iter().copied()).step_by(3),
@@ -768,12 +1312,30 @@ pub fn traces_with_log<DB: DrawingBackend>(
             (false, true) => format!("{label} (shaded: logged − simulated)"),
             (false, false) => label.to_string(),
         };
+        let x_title = (TRACE_LEFT_PX + 4) as f64;
+        let mut x_key = x_title + label_width_px(&text) * 0.85 + 10.0;
         area.draw(&Text::new(
             text,
-            ((TRACE_LEFT_PX + 4) as i32, 6),
+            (x_title as i32, 6),
             (FONT, 11).into_font(),
         ))
         .map_err(e)?;
+        // The legend: a swatch and a name for every line of the panel.
+        for (_, colour, name) in lines.iter() {
+            let x = x_key as i32;
+            area.draw(&PathElement::new(
+                vec![(x, 11), (x + 14, 11)],
+                colour.stroke_width(3),
+            ))
+            .map_err(e)?;
+            area.draw(&Text::new(
+                (*name).to_string(),
+                (x + 18, 6),
+                (FONT, 11).into_font(),
+            ))
+            .map_err(e)?;
+            x_key += 18.0 + label_width_px(name) * 0.85 + 12.0;
+        }
     }
     Ok(drawn)
 }

@@ -53,6 +53,49 @@ pub const MAP_COLOURINGS: [(&str, &str); 3] = [
     ("motor_power_w", "motor power"),
 ];
 
+/// The unit of each map colouring, in the order of [`MAP_COLOURINGS`].
+pub const MAP_COLOURING_UNITS: [&str; 3] = ["km/h", "m", "W"];
+
+/// Distance between the map's distance marks, m; every fifth is labelled.
+pub const MAP_MARK_EVERY_M: f64 = 100.0;
+
+/// Distance between the map's arrows of the direction of travel, m.
+pub const MAP_ARROW_EVERY_M: f64 = 300.0;
+
+/// The colour of band `k` of `bands` on the map: blue (lowest) through green and yellow
+/// to red (highest), hues 240° to 0°.
+pub fn band_colour(k: usize, bands: usize) -> String {
+    let t = (k as f64 + 0.5) / bands.max(1) as f64;
+    format!("hsl({:.1}, 70%, 45%)", 240.0 - 240.0 * t)
+}
+
+/// The colour the map draws motoring sections in: magenta, a hue (300°) the colour scale
+/// (240° … 0°) never uses.
+pub const MOTORING_COLOUR: &str = "rgba(190, 0, 190, 0.5)";
+
+/// What the map needs to be read at a glance: the colour scale of what it is coloured by,
+/// the distance marks and the direction of travel.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MapGuide {
+    /// What the colour shows, with its unit (`speed, km/h`).
+    pub title: String,
+    /// The band colours, lowest value first (CSS colours).
+    pub colours: Vec<String>,
+    /// The scale's low end in words (`12.3 km/h`); empty before a lap.
+    pub low_text: String,
+    /// The scale's high end in words.
+    pub high_text: String,
+    /// The colour of motoring sections, one the scale does not use.
+    pub motoring_colour: String,
+    /// What that colour means.
+    pub motoring_text: String,
+    /// Distance marks every [`MAP_MARK_EVERY_M`]: (node index, label; empty for an
+    /// unlabelled tick).
+    pub marks: Vec<(usize, String)>,
+    /// Nodes with an arrow of the direction of travel (pointing to the next nodes).
+    pub arrows: Vec<usize>,
+}
+
 /// Resolution of the efficiency map the page shows: speeds × torques.
 pub const EFFICIENCY_MAP_GRID: (usize, usize) = (48, 36);
 
@@ -1195,6 +1238,77 @@ impl Studio {
         };
         values.resize(nodes, f64::NAN);
         Ok(colour_bands(&values, bands))
+    }
+
+    /// The map's guide for colouring by `column` in `bands` bands: the scale (its
+    /// colours and the values at its ends, the same range [`Studio::map_bands`] uses), the
+    /// motoring colour, distance marks and arrows of the direction of travel.
+    pub fn map_guide(&self, column: &str, bands: usize) -> Result<MapGuide, Error> {
+        let bands = bands.clamp(1, 256);
+        let k = MAP_COLOURINGS
+            .iter()
+            .position(|(c, _)| *c == column)
+            .ok_or_else(|| DesignError::Invalid {
+                field: "map colouring".into(),
+                message: format!(
+                    "`{column}`: the map can be coloured by {}",
+                    MAP_COLOURINGS.map(|c| c.1).join(", ")
+                ),
+            })?;
+        let unit = MAP_COLOURING_UNITS[k];
+        let (lo, hi) = match self.last {
+            None => (f64::NAN, f64::NAN),
+            Some(_) => self
+                .trace_column(column)?
+                .iter()
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v), b.max(v))
+                }),
+        };
+        let words = |v: f64| {
+            if !v.is_finite() {
+                String::new()
+            } else if v.abs() >= 100.0 {
+                format!("{v:.0} {unit}")
+            } else {
+                format!("{v:.1} {unit}")
+            }
+        };
+        let step = self.track.step_m.max(1e-9);
+        let nodes = self.track.east_m.len();
+        let length = self.track.length_m;
+        let marks = (1..)
+            .map(|j| j as f64 * MAP_MARK_EVERY_M)
+            .take_while(|d| *d < length - 0.5 * MAP_MARK_EVERY_M)
+            .map(|d| {
+                let node = ((d / step).round() as usize).min(nodes.saturating_sub(1));
+                let every5 = (d / MAP_MARK_EVERY_M).round() as usize % 5 == 0;
+                (
+                    node,
+                    if every5 {
+                        format!("{d:.0} m")
+                    } else {
+                        String::new()
+                    },
+                )
+            })
+            .collect();
+        let arrows = (0..)
+            .map(|j| 0.5 * MAP_ARROW_EVERY_M + j as f64 * MAP_ARROW_EVERY_M)
+            .take_while(|d| *d < length - 10.0)
+            .map(|d| ((d / step).round() as usize).min(nodes.saturating_sub(1)))
+            .collect();
+        Ok(MapGuide {
+            title: format!("{}, {unit}", MAP_COLOURINGS[k].1),
+            colours: (0..bands).map(|b| band_colour(b, bands)).collect(),
+            low_text: words(lo),
+            high_text: words(hi),
+            motoring_colour: MOTORING_COLOUR.into(),
+            motoring_text: "motoring section".into(),
+            marks,
+            arrows,
+        })
     }
 
     /// The section and part at a lap position within `tolerance_m` of an edge.

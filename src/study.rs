@@ -121,7 +121,7 @@ impl Study {
                                 1.0
                             };
                             v.push(p(
-                                format!("{} {:?} {ratio}:1", m.id, cfg),
+                                format!("{} {} {ratio}:1", m.id, configuration_name(cfg)),
                                 d,
                                 ga.clone(),
                                 vec![("gear_ratio", ratio as f64), ("hybrid", cfg_code)],
@@ -156,7 +156,7 @@ impl Study {
                         for &x in values {
                             let mut d = base.clone();
                             set(&mut d, x);
-                            v.push(p(format!("{name} = {x}"), d, ga.clone(), vec![(name, x)]));
+                            v.push(p(param_label(name, x), d, ga.clone(), vec![(name, x)]));
                         }
                     };
                 add("vehicle_mass_kg", &[70.0, 85.0, 115.0, 135.0], &|d, x| {
@@ -452,10 +452,12 @@ impl Study {
                         "cornering is {:.1} % of tyre drag (rolling + cornering; the seed: ≈11 %)",
                         100.0 * e.cornering / (e.cornering + e.rolling)
                     ));
+                    let columns = vec!["energy_j".into(), "share_of_hydrogen_pct".into()];
+                    findings.extend(row_findings(self, &columns, &rows, &labels));
                     return Table {
                         study: self.name(),
                         method: self.method(),
-                        columns: vec!["energy_j".into(), "share_of_hydrogen_pct".into()],
+                        columns,
                         rows,
                         labels,
                         findings,
@@ -521,15 +523,242 @@ impl Study {
                     .collect(),
             ),
         };
+        let columns: Vec<String> = columns.into_iter().map(str::to_string).collect();
+        let labels: Vec<String> = results.iter().map(|r| r.label.clone()).collect();
+        findings.extend(row_findings(self, &columns, &rows, &labels));
         Table {
             study: self.name(),
             method: self.method(),
-            columns: columns.into_iter().map(str::to_string).collect(),
+            columns,
             rows,
-            labels: results.iter().map(|r| r.label.clone()).collect(),
+            labels,
             findings,
         }
     }
+}
+
+/// A configuration as people say it (`fuel cell active`, `parallel hybrid`).
+pub fn configuration_name(c: Configuration) -> &'static str {
+    match c {
+        Configuration::FuelCellActive => "fuel cell active",
+        Configuration::ParallelHybrid => "parallel hybrid",
+    }
+}
+
+/// A sensitivity point's label in words and the units people use
+/// (`vehicle mass 70 kg`, `DC-DC efficiency 84 %`).
+pub fn param_label(name: &str, value: f64) -> String {
+    let pct = |v: f64| format!("{:.0} %", v * 100.0);
+    match name {
+        "vehicle_mass_kg" => format!("vehicle mass {value} kg"),
+        "rolling_resistance" => format!("rolling resistance {value}"),
+        "dcdc_efficiency" => format!("DC-DC efficiency {}", pct(value)),
+        "supercap_efficiency" => format!("supercapacitor efficiency {}", pct(value)),
+        "drag_coefficient" => format!("drag coefficient {value}"),
+        other => format!("{} {value}", other.replace('_', " ")),
+    }
+}
+
+/// A number to three significant figures or so, for findings.
+fn num(v: f64) -> String {
+    let a = v.abs();
+    if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 10.0 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+/// The findings a study's rows support, in words (the ones [`Study::table`] adds to
+/// what it finds on the laps themselves): the best point, the largest effect, what the
+/// lap needs, and which points found no feasible strategy. Every study gets at least one
+/// line; a table of infeasible points says so.
+pub fn row_findings(
+    study: Study,
+    columns: &[String],
+    rows: &[Vec<Option<f64>>],
+    labels: &[String],
+) -> Vec<String> {
+    let col = |n: &str| columns.iter().position(|c| c == n);
+    let at = |r: &Vec<Option<f64>>, c: Option<usize>| c.and_then(|c| r.get(c).copied().flatten());
+    let label = |i: usize| labels.get(i).map_or("", String::as_str);
+    let h2 = col("hydrogen_g");
+    let km = col("km_per_m3");
+    let mut out = Vec::new();
+    // The point that uses least hydrogen (`None` when none is feasible).
+    let best = |c: Option<usize>| {
+        rows.iter()
+            .enumerate()
+            .filter_map(|(i, r)| at(r, c).map(|v| (i, v)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    };
+    match study {
+        Study::Sections => {
+            if let Some((i, g)) = best(h2) {
+                let cycles = at(&rows[i], col("power_cycles"));
+                out.push(format!(
+                    "least hydrogen with {}: {} g per lap ({} km/m³){}",
+                    label(i),
+                    num(g),
+                    at(&rows[i], km).map_or("–".into(), num),
+                    cycles.map_or(String::new(), |c| format!(
+                        ", {c:.0} fuel-cell power cycles"
+                    ))
+                ));
+            }
+        }
+        Study::Gear => {
+            // The best ratio per motor and configuration, best first.
+            let mut groups: Vec<(String, usize, f64)> = Vec::new();
+            for (i, r) in rows.iter().enumerate() {
+                let Some(v) = at(r, km) else { continue };
+                let key = label(i)
+                    .rsplit_once(' ')
+                    .map_or(label(i), |(a, _)| a)
+                    .to_string();
+                match groups.iter_mut().find(|g| g.0 == key) {
+                    Some(g) if v > g.2 => *g = (key, i, v),
+                    Some(_) => {}
+                    None => groups.push((key, i, v)),
+                }
+            }
+            groups.sort_by(|a, b| b.2.total_cmp(&a.2));
+            if let Some((_, i, v)) = groups.first() {
+                out.push(format!("best: {} with {} km/m³", label(*i), num(*v)));
+            }
+            for (k, i, v) in groups.iter().skip(1) {
+                let ratio = label(*i).rsplit_once(' ').map_or("", |(_, r)| r);
+                out.push(format!("{k}: best at {ratio}, {} km/m³", num(*v)));
+            }
+        }
+        Study::Sensitivity => {
+            let change = col("hydrogen_change_pct");
+            let biggest = rows
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| label(*i) != "baseline")
+                .filter_map(|(i, r)| at(r, change).map(|v| (i, v)))
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+            if let Some((i, v)) = biggest {
+                out.push(format!(
+                    "largest effect: {} changes hydrogen by {v:+.1} % from the baseline",
+                    label(i)
+                ));
+            }
+            if let Some(b) = rows.first().and_then(|r| at(r, h2)) {
+                out.push(format!("baseline: {} g of hydrogen per lap", num(b)));
+            }
+        }
+        Study::TimeLimit => {
+            let limit = col("lap_time_limit_s");
+            let feasible: Vec<(f64, f64)> = rows
+                .iter()
+                .filter_map(|r| Some((at(r, limit)?, at(r, h2)?)))
+                .collect();
+            if let (Some(a), Some(b)) = (feasible.first(), feasible.last()) {
+                if feasible.len() > 1 {
+                    out.push(format!(
+                        "from a {} s to a {} s limit, hydrogen goes from {} g to {} g per lap ({:+.1} %)",
+                        num(a.0),
+                        num(b.0),
+                        num(a.1),
+                        num(b.1),
+                        100.0 * (b.1 - a.1) / a.1
+                    ));
+                }
+            }
+        }
+        Study::Supercap => {
+            let cap = rows.first().and_then(|r| at(r, col("required_capacity_j")));
+            let farad = rows
+                .first()
+                .and_then(|r| at(r, col("required_capacitance_f")));
+            if cap.is_some_and(|j| j.abs() < 1e-6) {
+                out.push("the supercapacitor is never charged or drawn on in this lap (the fuel cell supplies the motor directly): it needs no storage".to_string());
+            } else if let (Some(j), Some(f)) = (cap, farad) {
+                out.push(format!(
+                    "the lap needs {} J of usable storage: a supercapacitor of at least {} F",
+                    num(j),
+                    num(f)
+                ));
+            }
+            if let Some(w) = rows
+                .first()
+                .and_then(|r| at(r, col("fuel_cell_power_w")))
+                .filter(|w| *w > 0.0)
+            {
+                out.push(format!("the fuel cell runs at {} W while on", num(w)));
+            }
+        }
+        Study::Regen => {
+            if let Some((i, g)) = best(h2) {
+                out.push(format!(
+                    "least hydrogen with {}: {} g per lap",
+                    label(i),
+                    num(g)
+                ));
+            }
+        }
+        Study::Traction => {
+            let c = |n: &str| rows.first().and_then(|r| at(r, col(n)));
+            if let (Some(peak), Some(wet)) = (c("peak_tractive_n"), c("available_wet_n")) {
+                out.push(format!(
+                    "peak tractive force {} N against {} N available on a wet road: {}",
+                    num(peak),
+                    num(wet),
+                    if peak <= wet {
+                        "no wheel spin"
+                    } else {
+                        "the wheel would spin"
+                    }
+                ));
+            }
+        }
+        Study::Breakdown => {
+            if let (Some(i), Some(share)) = (
+                labels.iter().position(|l| l == "hydrogen → fuel-cell loss"),
+                col("share_of_hydrogen_pct"),
+            ) {
+                if let Some(v) = at(&rows[i], Some(share)) {
+                    out.push(format!(
+                        "the fuel cell loses {v:.1} % of the hydrogen's energy"
+                    ));
+                }
+            }
+        }
+    }
+    // Infeasible points, by name (they are drawn as such, not left out).
+    let score = h2.or(km).or_else(|| col("energy_j"));
+    let missing: Vec<&str> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| score.is_some() && at(r, score).is_none())
+        .map(|(i, _)| label(i))
+        .collect();
+    if !missing.is_empty() {
+        let shown: Vec<&str> = missing.iter().copied().take(6).collect();
+        out.push(format!(
+            "{} of {} points found no feasible strategy: {}{}",
+            missing.len(),
+            rows.len(),
+            shown.join(", "),
+            if missing.len() > shown.len() {
+                ", …"
+            } else {
+                ""
+            }
+        ));
+    }
+    if out.is_empty() {
+        out.push(if rows.is_empty() {
+            "no point has been run".to_string()
+        } else {
+            "no feasible strategy found at any point".to_string()
+        });
+    }
+    out
 }
 
 /// Numeric code of a sensitivity parameter (the label column names it).

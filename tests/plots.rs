@@ -40,9 +40,96 @@ fn sankey_of_a_lap_has_a_band_per_flow_and_labels_its_energies() {
     ] {
         assert!(svg.contains(name), "{name}");
     }
-    let aero = format!("aerodynamic drag {:.0} J", r.energy_j.aero);
-    assert!(svg.contains(&aero), "{aero}");
-    assert!(svg.contains("hydrogen") && svg.contains("(100.0 %)"));
+    let layout = plot::sankey_layout(640.0, 360.0, &links).unwrap();
+    let aero = layout
+        .nodes
+        .iter()
+        .find(|n| n.name == "aerodynamic drag")
+        .unwrap();
+    assert_eq!(aero.energy_j, r.energy_j.aero);
+    assert!(svg.contains("hydrogen") && svg.contains("100.0 %"));
+}
+
+/// The Sankey links of a lap of `design` on `track`.
+fn lap_links(d: &Design, t: &Track) -> Vec<(String, String, f64)> {
+    let mut sim = Simulator::new(d, t).unwrap();
+    let r = sim.simulate(&d.strategy, false);
+    sankey_links(&r.energy_j)
+        .into_iter()
+        .map(|(a, b, j)| (a.to_string(), b.to_string(), j))
+        .collect()
+}
+
+#[test]
+fn no_sankey_label_overlaps_another_label_or_a_bar() {
+    let london = Track::builtin(DEFAULT_TRACK).unwrap();
+    let silesia = Track::builtin("silesia-ring-2025").unwrap();
+    let base = Design::default_design();
+    let mut hybrid = base.clone();
+    hybrid.powertrain.configuration = mileage_studio::powertrain::Configuration::ParallelHybrid;
+    let mut regen = hybrid.clone();
+    regen.powertrain.regeneration = true;
+    let mut heavy = base.clone();
+    heavy.vehicle.vehicle_mass_kg = 160.0;
+    let mut cases = vec![
+        ("default lap", lap_links(&base, &london)),
+        ("hybrid", lap_links(&hybrid, &london)),
+        ("hybrid with regeneration", lap_links(&regen, &london)),
+        ("160 kg", lap_links(&heavy, &london)),
+    ];
+    // Silesia with the default design's strategy may stall; its ledger still draws.
+    cases.push(("Silesia", lap_links(&base, &silesia)));
+    for (name, links) in &cases {
+        // The page's canvas keeps its 640×420 aspect at any width from 440 px (the
+        // results column at 1366×768 is about 460 px wide) to 640 px; an SVG export may
+        // be any size.
+        let page = (440..=640).map(|w| (w as f64, (w as f64 * 420.0 / 640.0).round()));
+        let aspect = [(640.0, 480.0), (800.0, 340.0)].into_iter();
+        for (w, h) in page.chain(aspect) {
+            let l = plot::sankey_layout(w, h, links).unwrap();
+            let mut boxes: Vec<(String, plot::PxBox)> = Vec::new();
+            for n in &l.nodes {
+                boxes.push((format!("bar {}", n.name), n.bar));
+                boxes.push((format!("label {}", n.name), n.label));
+                assert!(
+                    n.label.inside(w, h),
+                    "{name} {w}: {} outside: {:?}",
+                    n.name,
+                    n.label
+                );
+                assert!(!n.lines.is_empty());
+                // The box holds every line.
+                let widest = n
+                    .lines
+                    .iter()
+                    .map(|t| plot::label_width_px(t))
+                    .fold(0.0, f64::max);
+                assert!(n.label.w >= widest && n.label.h >= 13.0 * n.lines.len() as f64);
+            }
+            for (i, (a, ba)) in boxes.iter().enumerate() {
+                for (b, bb) in &boxes[i + 1..] {
+                    if a.starts_with("bar") && b.starts_with("bar") {
+                        continue;
+                    }
+                    assert!(
+                        !ba.intersects(bb),
+                        "{name} at {w}×{h}: {a} {ba:?} overlaps {b} {bb:?}"
+                    );
+                }
+            }
+        }
+    }
+    // The pairs the issue saw collide, on the default lap at the page's size.
+    let l = plot::sankey_layout(640.0, 340.0, &cases[0].1).unwrap();
+    let label = |n: &str| l.nodes.iter().find(|x| x.name == n).map(|x| x.label);
+    for (a, b) in [
+        ("motor loss", "transmission loss"),
+        ("grade (net)", "rotor freewheel"),
+    ] {
+        if let (Some(x), Some(y)) = (label(a), label(b)) {
+            assert!(!x.intersects(&y), "{a} and {b}");
+        }
+    }
 }
 
 #[test]
@@ -63,16 +150,16 @@ fn a_gear_table_draws_one_curve_per_motor_and_skips_infeasible_points() {
             vec![Some(8.0), Some(1.0), Some(0.85), Some(220.0)],
         ],
         labels: vec![
-            "a ParallelHybrid 6:1".into(),
-            "a ParallelHybrid 8:1".into(),
-            "a ParallelHybrid 10:1".into(),
-            "b ParallelHybrid 6:1".into(),
-            "b ParallelHybrid 8:1".into(),
+            "a parallel hybrid 6:1".into(),
+            "a parallel hybrid 8:1".into(),
+            "a parallel hybrid 10:1".into(),
+            "b parallel hybrid 6:1".into(),
+            "b parallel hybrid 8:1".into(),
         ],
     };
     let svg = plot::study_svg(&t, 520, 300).unwrap();
     save("gear.svg", &svg);
-    assert!(svg.contains("a ParallelHybrid") && svg.contains("b ParallelHybrid"));
+    assert!(svg.contains("a parallel hybrid") && svg.contains("b parallel hybrid"));
     // Two curves, four markers (the infeasible point is left out), plus the legend line.
     assert_eq!(count(&svg, "circle"), 4);
     assert!(count(&svg, "polyline") >= 2);
@@ -108,9 +195,95 @@ fn sensitivity_and_other_studies_draw_bars() {
         rows: vec![vec![Some(21100.0)]],
         labels: vec!["optimum".into()],
     };
-    assert!(plot::study_svg(&s, 520, 200)
-        .unwrap()
-        .contains("optimum · required capacity j: 21100"));
+    let s = TableView {
+        columns: vec![
+            "supercap_max_j".into(),
+            "supercap_min_j".into(),
+            "required_capacity_j".into(),
+            "required_capacitance_f".into(),
+            "fuel_cell_power_w".into(),
+        ],
+        rows: vec![vec![
+            Some(9000.0),
+            Some(-12100.0),
+            Some(21100.0),
+            Some(3.2),
+            Some(400.0),
+        ]],
+        ..s
+    };
+    let svg = plot::study_svg(&s, 520, 200).unwrap();
+    // One unit on the axis: the energies in J, not the farads or watts beside them.
+    assert!(
+        svg.contains("usable capacity needed: 21100") && svg.contains("energy, J"),
+        "{svg}"
+    );
+    assert!(!svg.contains("3.200") && !svg.contains("400.0"), "{svg}");
+}
+
+/// The tick labels of an SVG chart (its text elements that are numbers).
+fn numbers(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>').and_then(|(_, r)| r.split_once("</text>")))
+        .map(|(x, _)| x.trim().to_string())
+        .filter(|x| x.parse::<f64>().is_ok())
+        .collect()
+}
+
+#[test]
+fn whole_number_axes_get_whole_number_ticks_and_infeasible_points_show() {
+    let t = TableView {
+        study: "sections".into(),
+        columns: vec![
+            "sections".into(),
+            "hydrogen_g".into(),
+            "power_cycles".into(),
+        ],
+        rows: (3..=8)
+            .map(|n| {
+                let h = (n != 7).then_some(0.9 - 0.01 * n as f64);
+                vec![Some(n as f64), h, h.map(|_| (n % 3) as f64)]
+            })
+            .collect(),
+        labels: (3..=8).map(|n| format!("{n} sections")).collect(),
+    };
+    let svg = plot::study_svg(&t, 640, 360).unwrap();
+    save("sections.svg", &svg);
+    let ticks = numbers(&svg);
+    for n in ["3", "4", "5", "6", "7", "8"] {
+        assert!(ticks.iter().any(|x| x == n), "tick {n}: {ticks:?}");
+    }
+    // Whole numbers on the sections and power-cycle axes, decimals only for hydrogen.
+    let fractional: Vec<&String> = ticks
+        .iter()
+        .filter(|x| x.contains('.') && !x.starts_with("0."))
+        .collect();
+    assert!(fractional.is_empty(), "{fractional:?}");
+    assert_eq!(
+        count(&svg, "circle"),
+        10,
+        "five feasible points on each chart"
+    );
+    assert!(svg.contains("no feasible strategy"));
+    // The legend sits in its own strip, below every plotted point.
+    let legend_y: f64 = svg
+        .split("<text")
+        .find(|t| t.contains("no feasible strategy"))
+        .and_then(|t| t.split("y=\"").nth(1))
+        .and_then(|t| t.split('"').next())
+        .and_then(|y| y.parse().ok())
+        .unwrap();
+    let circle_ys: Vec<f64> = svg
+        .split("<circle")
+        .skip(1)
+        .filter_map(|c| c.split("cy=\"").nth(1)?.split('"').next()?.parse().ok())
+        .collect();
+    let top_chart_max = circle_ys.iter().take(5).copied().fold(0.0, f64::max);
+    assert!(
+        legend_y > top_chart_max,
+        "legend at {legend_y}, points down to {top_chart_max}"
+    );
 }
 
 #[test]
@@ -189,6 +362,17 @@ fn traces_draw_four_lines_and_the_overlay_dashed() {
         .count();
     assert_eq!(long, 4);
     assert!(out.contains("time, s") && out.contains("speed, km/h"));
+    // Every line has a legend entry, every panel its unit; the stored energy's zero is
+    // the lap's start.
+    for name in [
+        "motor input",
+        "fuel-cell output",
+        "stored energy",
+        "power, W",
+        "(0 = at the lap",
+    ] {
+        assert!(out.contains(name), "{name}");
+    }
     // The optimiser's best so far, dashed: many short segments, and the label says so.
     let overlay: BTreeMap<String, Vec<f64>> = [
         "time_s",

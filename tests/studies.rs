@@ -77,3 +77,182 @@ fn breakdown_traction_and_regen_findings() {
         );
     }
 }
+
+/// A study kind, its columns, rows and labels, and one finding it must give.
+type Case = (
+    Study,
+    Vec<String>,
+    Vec<Vec<Option<f64>>>,
+    Vec<String>,
+    &'static str,
+);
+
+#[test]
+fn every_study_kind_has_findings_from_its_rows_and_infeasible_points_are_named() {
+    use mileage_studio::study::row_findings;
+    let cols = |c: &[&str]| c.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let labels = |l: &[&str]| l.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let cases: Vec<Case> = vec![
+        (
+            Study::Sections,
+            cols(&["sections", "hydrogen_g", "km_per_m3", "power_cycles"]),
+            vec![
+                vec![Some(3.0), Some(0.80), Some(240.0), Some(2.0)],
+                vec![Some(4.0), Some(0.78), Some(246.0), Some(3.0)],
+                vec![Some(5.0), None, None, None],
+            ],
+            labels(&["3 sections", "4 sections", "5 sections"]),
+            "least hydrogen with 4 sections: 0.78 g per lap (246 km/m³), 3 fuel-cell power cycles",
+        ),
+        (
+            Study::Gear,
+            cols(&["gear_ratio", "hybrid", "hydrogen_g", "km_per_m3"]),
+            vec![
+                vec![Some(6.0), Some(0.0), Some(0.8), Some(230.0)],
+                vec![Some(8.0), Some(0.0), Some(0.75), Some(245.0)],
+                vec![Some(6.0), Some(1.0), Some(0.9), Some(210.0)],
+            ],
+            labels(&[
+                "m fuel cell active 6:1",
+                "m fuel cell active 8:1",
+                "m parallel hybrid 6:1",
+            ]),
+            "best: m fuel cell active 8:1 with 245 km/m³",
+        ),
+        (
+            Study::Sensitivity,
+            cols(&[
+                "parameter_code",
+                "parameter_value",
+                "hydrogen_g",
+                "km_per_m3",
+                "hydrogen_change_pct",
+            ]),
+            vec![
+                vec![Some(0.0), None, Some(0.8), Some(240.0), Some(0.0)],
+                vec![Some(1.0), Some(70.0), Some(0.72), Some(260.0), Some(-10.0)],
+                vec![Some(3.0), Some(0.84), Some(0.84), Some(230.0), Some(5.0)],
+            ],
+            labels(&["baseline", "vehicle mass 70 kg", "DC-DC efficiency 84 %"]),
+            "largest effect: vehicle mass 70 kg changes hydrogen by -10.0 % from the baseline",
+        ),
+        (
+            Study::TimeLimit,
+            cols(&["lap_time_limit_s", "hydrogen_g", "km_per_m3", "lap_time_s"]),
+            vec![
+                vec![Some(290.0), Some(0.9), Some(200.0), Some(289.0)],
+                vec![Some(322.5), Some(0.8), Some(240.0), Some(322.0)],
+            ],
+            labels(&["limit 290 s", "limit 322.5 s"]),
+            "from a 290 s to a 322 s limit, hydrogen goes from 0.90 g to 0.80 g per lap (-11.1 %)",
+        ),
+        (
+            Study::Supercap,
+            cols(&[
+                "supercap_max_j",
+                "supercap_min_j",
+                "required_capacity_j",
+                "required_capacitance_f",
+                "fuel_cell_power_w",
+            ]),
+            vec![vec![
+                Some(9000.0),
+                Some(-12100.0),
+                Some(21100.0),
+                Some(3.2),
+                Some(400.0),
+            ]],
+            labels(&["optimum"]),
+            "the lap needs 21100 J of usable storage: a supercapacitor of at least 3.20 F",
+        ),
+        (
+            Study::Regen,
+            cols(&["regeneration", "hydrogen_g", "km_per_m3"]),
+            vec![
+                vec![Some(0.0), Some(0.8), Some(240.0)],
+                vec![Some(1.0), Some(0.79), Some(242.0)],
+            ],
+            labels(&["mechanical braking", "regenerative braking"]),
+            "least hydrogen with regenerative braking: 0.79 g per lap",
+        ),
+        (
+            Study::Traction,
+            cols(&[
+                "peak_tractive_n",
+                "peak_at_m",
+                "available_dry_n",
+                "available_wet_n",
+            ]),
+            vec![vec![Some(120.0), Some(10.0), Some(700.0), Some(450.0)]],
+            labels(&["optimum"]),
+            "peak tractive force 120 N against 450 N available on a wet road: no wheel spin",
+        ),
+        (
+            Study::Breakdown,
+            cols(&["energy_j", "share_of_hydrogen_pct"]),
+            vec![
+                vec![Some(50000.0), Some(52.0)],
+                vec![Some(46000.0), Some(48.0)],
+            ],
+            labels(&["hydrogen → fuel-cell loss", "hydrogen → fuel-cell output"]),
+            "the fuel cell loses 52.0 % of the hydrogen's energy",
+        ),
+    ];
+    assert_eq!(cases.len(), STUDY_NAMES.len(), "one case per study");
+    for (s, c, r, l, want) in &cases {
+        let f = row_findings(*s, c, r, l);
+        assert!(f.iter().any(|x| x == want), "{}: {f:?}", s.name());
+        for x in &f {
+            assert!(
+                !x.contains('_') && !x.contains("Hybrid"),
+                "{}: {x}",
+                s.name()
+            );
+        }
+    }
+    let (s, c, r, l, _) = &cases[0];
+    assert!(row_findings(*s, c, r, l)
+        .contains(&"1 of 3 points found no feasible strategy: 5 sections".to_string()));
+    // Nothing feasible: still a finding, saying so.
+    let f = row_findings(
+        Study::Supercap,
+        &cases[4].1,
+        &[vec![None; 5]],
+        &labels(&["optimum"]),
+    );
+    assert!(
+        f.iter().any(|x| x.contains("no feasible strategy")),
+        "{f:?}"
+    );
+}
+
+#[test]
+fn point_labels_use_human_names_and_units() {
+    let d = design();
+    let labels: Vec<String> = Study::Sensitivity
+        .points(&d, &quick())
+        .into_iter()
+        .map(|p| p.label)
+        .collect();
+    for want in [
+        "vehicle mass 70 kg",
+        "DC-DC efficiency 84 %",
+        "supercapacitor efficiency 80 %",
+        "drag coefficient 0.14",
+    ] {
+        assert!(labels.iter().any(|l| l == want), "{want}: {labels:?}");
+    }
+    assert!(
+        labels
+            .iter()
+            .all(|l| !l.contains('_') && !l.contains(" = ")),
+        "{labels:?}"
+    );
+    let gear = Study::Gear.points(&d, &quick());
+    assert!(gear
+        .iter()
+        .any(|p| p.label.contains("fuel cell active 3:1")));
+    assert!(gear
+        .iter()
+        .all(|p| !p.label.contains("FuelCellActive") && !p.label.contains("ParallelHybrid")));
+}

@@ -803,3 +803,40 @@ fn the_history_is_bounded_and_an_opened_studio_starts_without_one() {
     );
     assert!(!o.can_undo() && !o.can_redo());
 }
+
+#[test]
+fn the_map_guide_gives_the_scale_distance_marks_and_direction() {
+    use mileage_studio::studio::{band_colour, MOTORING_COLOUR};
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    s.simulate();
+    let g = s.map_guide("speed_kmh", 32).unwrap();
+    assert_eq!(g.title, "speed, km/h");
+    assert_eq!(g.colours.len(), 32);
+    assert_eq!(g.colours[0], band_colour(0, 32));
+    assert!(
+        g.low_text.ends_with(" km/h") && g.high_text.ends_with(" km/h"),
+        "{g:?}"
+    );
+    let length = s.track().length_m;
+    assert_eq!(
+        g.marks.len(),
+        ((length - 50.0) / 100.0).floor() as usize,
+        "{length}"
+    );
+    let step = s.track().step_m;
+    for (i, (node, text)) in g.marks.iter().enumerate() {
+        let d = 100.0 * (i + 1) as f64;
+        assert!((*node as f64 * step - d).abs() <= step, "{d}");
+        assert_eq!(text.is_empty(), (i + 1) % 5 != 0, "{d}: {text:?}");
+    }
+    assert!(g.marks.iter().any(|m| m.1 == "500 m"));
+    assert!(!g.arrows.is_empty());
+    // Motoring is drawn in a hue the scale (240° … 0°) never takes.
+    assert!(MOTORING_COLOUR.starts_with("rgba(190, 0, 190"));
+    for c in &g.colours {
+        let hue: f64 = c[4..c.find(',').unwrap()].parse().unwrap();
+        assert!((0.0..=240.0).contains(&hue), "{c}");
+    }
+    assert_eq!(s.map_guide("elevation_m", 8).unwrap().title, "elevation, m");
+    assert!(s.map_guide("colour", 8).is_err());
+}

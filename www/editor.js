@@ -27,8 +27,20 @@ function showFieldError(input, message) {
   if (out) out.textContent = message;
 }
 
+// Where a value comes from: a small "source" tag, the details on hover (and for screen
+// readers), not a line of text under every field.
+function sourceTag(into, provenance) {
+  into.replaceChildren();
+  if (!provenance) return;
+  const tag = document.createElement('span');
+  tag.className = 'source-tag'; tag.textContent = 'source'; tag.title = provenance; tag.tabIndex = 0;
+  const details = document.createElement('span');
+  details.className = 'sr-only'; details.textContent = `: ${provenance}`;
+  into.append(tag, details);
+}
+
 function showProvenance(label, provenance) {
-  label.querySelector('.prov').textContent = provenance ?? '';
+  sourceTag(label.querySelector('.prov'), provenance);
   label.title = provenance ? `source: ${provenance}` : 'no recorded source';
 }
 
@@ -75,7 +87,7 @@ function componentPicker(title, c) {
   label.append(sel);
   const prov = document.createElement('p');
   prov.className = 'muted';
-  prov.textContent = c.provenance ? `provenance: ${c.provenance}` : '';
+  sourceTag(prov, c.provenance);
   const btn = document.createElement('button');
   btn.textContent = `Customise this ${title.toLowerCase()}`;
   btn.addEventListener('click', () => edit(() => studio.customiseComponent(c.key), sel));

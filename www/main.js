@@ -14,6 +14,7 @@ import { startOptimiser, memorySamples } from './optimiser.js';
 import { drawStudyPlot } from './studies.js';
 import { showLog } from './logs.js';
 import { showHistory } from './history.js';
+import './glossary.js';
 
 // A resize or a new devicePixelRatio (zoom, another screen): the core sizes every canvas
 // again on the next draw.
@@ -48,7 +49,7 @@ window.studioBench = { lap: () => studio.simulate(), laps: (n, trace) => studio.
 
 // Frames keep coming while the optimiser runs (shown so a test and a user can see it).
 let frames = 0;
-(function tick() { frames++; $('frames').textContent = `frames drawn: ${frames}`; requestAnimationFrame(tick); })();
+(function tick() { frames++; $('frames').textContent = `frames drawn: ${frames}`; requestAnimationFrame(tick); })(); // #frames is hidden: for tests only
 
 buildFields();
 showMigration();

@@ -57,22 +57,41 @@ export function drawMap() {
   const g = $('map').getContext('2d'), { px } = nodes(mapSize), n = px.length / 2;
   const at = (i) => [px[2 * i], px[2 * i + 1]];
   // One path per colour band: a few strokes instead of one per metre.
-  const bands = studio.mapBands($('colour-by').value, BANDS);
-  g.lineWidth = 4; g.lineCap = 'round';
+  const column = $('colour-by').value;
+  const bands = studio.mapBands(column, BANDS);
+  const guide = studio.mapGuide(column, BANDS);
+  showScale(guide);
+  // Motoring sections under the coloured line, in a colour the scale does not use.
+  g.lineCap = 'round';
+  g.lineWidth = 11; g.strokeStyle = guide.motoring_colour;
+  for (const s of view.sections) {
+    if (s.kind !== 'motor') continue;
+    g.beginPath();
+    for (let i = s.start_node; i <= Math.min(n - 1, s.end_node); i++) { const [a, b] = at(i); if (i === s.start_node) g.moveTo(a, b); else g.lineTo(a, b); }
+    g.stroke();
+  }
+  g.lineWidth = 4;
   const paths = Array.from({ length: BANDS }, () => new Path2D());
   for (let i = 0; i + 1 < n; i++) {
     const [a, b] = at(i), [p, q] = at(i + 1);
     const path = paths[bands[i]];
     path.moveTo(a, b); path.lineTo(p, q);
   }
-  paths.forEach((path, k) => { g.strokeStyle = `hsl(${240 - 240 * (k + 0.5) / BANDS}, 70%, 45%)`; g.stroke(path); });
-  // Motoring sections on top, the lap line and the stop.
-  g.lineWidth = 9; g.strokeStyle = 'rgba(255,140,0,0.55)';
-  for (const s of view.sections) {
-    if (s.kind !== 'motor') continue;
+  paths.forEach((path, k) => { g.strokeStyle = guide.colours[k]; g.stroke(path); });
+  // Distance marks (a tick across the line, every fifth labelled) and arrows of the
+  // direction of travel, where the core puts them.
+  const unit = (i) => { const [a, b] = at(Math.max(0, i - 1)), [p, q] = at(Math.min(n - 1, i + 1)); const l = Math.hypot(p - a, q - b) || 1; return [(p - a) / l, (q - b) / l]; };
+  g.strokeStyle = '#1b1f24'; g.fillStyle = '#1b1f24'; g.lineWidth = 1.5; g.font = '10px system-ui';
+  for (const [i, text] of guide.marks) {
+    const [x, y] = at(i), [ux, uy] = unit(i);
+    g.beginPath(); g.moveTo(x - 6 * uy, y + 6 * ux); g.lineTo(x + 6 * uy, y - 6 * ux); g.stroke();
+    if (text) g.fillText(text, x + 9 * uy + 2, y - 9 * ux + 3);
+  }
+  for (const i of guide.arrows) {
+    const [x, y] = at(i), [ux, uy] = unit(i);
     g.beginPath();
-    for (let i = s.start_node; i <= Math.min(n - 1, s.end_node); i++) { const [a, b] = at(i); if (i === s.start_node) g.moveTo(a, b); else g.lineTo(a, b); }
-    g.stroke();
+    g.moveTo(x + 7 * ux, y + 7 * uy); g.lineTo(x - 5 * ux + 5 * uy, y - 5 * uy - 5 * ux); g.lineTo(x - 5 * ux - 5 * uy, y - 5 * uy + 5 * ux);
+    g.closePath(); g.fill();
   }
   // With a logged lap: the stretch where the logged and simulated speeds differ most
   // (the core's comparison).
@@ -96,6 +115,18 @@ export function drawMap() {
   drawStrip();
   drawProfile();
 }
+// The colour scale under the map: what the colour shows, its low and high ends, and the
+// motoring colour (all the core's words and colours).
+function showScale(guide) {
+  const bar = $('map-scale-bar');
+  bar.style.background = `linear-gradient(to right, ${guide.colours.join(', ')})`;
+  $('map-scale-title').textContent = `${guide.title}:`;
+  $('map-scale-low').textContent = guide.low_text;
+  $('map-scale-high').textContent = guide.high_text;
+  $('map-motoring-swatch').style.background = guide.motoring_colour;
+  $('map-motoring-text').textContent = `${guide.motoring_text}; ticks every 100 m, arrows: direction of travel`;
+}
+
 /** Mark a node of the lap on the map (a hover on the traces). */
 export function markNode(i) { marker = i; drawMap(); }
 /** Mark a lap position on the map (a violation's place). */

@@ -53,6 +53,12 @@ pub fn default_design_json() -> String {
     crate::design::DEFAULT_DESIGN_JSON.to_string()
 }
 
+/// Exported to JavaScript: the glossary, `[{id, term, text, model_heading}]`.
+#[wasm_bindgen]
+pub fn glossary() -> Result<JsValue, JsError> {
+    to_js(crate::glossary::GLOSSARY)
+}
+
 /// Exported to JavaScript: names of the built-in tracks.
 #[wasm_bindgen(js_name = builtinTracks)]
 pub fn builtin_tracks() -> Vec<String> {

@@ -256,6 +256,14 @@ impl Studio {
         self.0.map_metres_per_px(px, width, height)
     }
 
+    /// The map's guide for colouring by `column` in `bands` bands: `{title, colours,
+    /// low_text, high_text, motoring_colour, motoring_text, marks: [[node, label]],
+    /// arrows: [node]}`.
+    #[wasm_bindgen(js_name = mapGuide)]
+    pub fn map_guide(&self, column: &str, bands: usize) -> Result<JsValue, JsError> {
+        to_js(&self.0.map_guide(column, bands).map_err(err)?)
+    }
+
     /// The colour band (`0..bands`) of every node by a trace column of the last lap.
     #[wasm_bindgen(js_name = mapBands)]
     pub fn map_bands(&self, column: &str, bands: usize) -> Result<Uint8Array, JsError> {
