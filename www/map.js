@@ -85,7 +85,8 @@ export function drawMap() {
   for (const [i, text] of guide.marks) {
     const [x, y] = at(i), [ux, uy] = unit(i);
     g.beginPath(); g.moveTo(x - 6 * uy, y + 6 * ux); g.lineTo(x + 6 * uy, y - 6 * ux); g.stroke();
-    if (text) g.fillText(text, x + 9 * uy + 2, y - 9 * ux + 3);
+    // The label on the outer side of the tick, clear of the line.
+    if (text) { const w = g.measureText(text).width, dx = 12 * uy, dy = -12 * ux; g.fillText(text, Math.max(2, Math.min(mapSize.width - w - 2, x + dx - (dx < 0 ? w : 0))), Math.max(10, Math.min(mapSize.height - 3, y + dy + (dy > 0 ? 8 : 0)))); }
   }
   for (const i of guide.arrows) {
     const [x, y] = at(i), [ux, uy] = unit(i);
