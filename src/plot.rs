@@ -277,9 +277,25 @@ fn lines<DB: DrawingBackend>(
         .map_err(e)?;
     for (k, (_, pts)) in series.iter().enumerate() {
         let c = PALETTE[k % PALETTE.len()];
-        chart
-            .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
-            .map_err(e)?;
+        // The line breaks where a point between two others found no feasible strategy.
+        let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for (i, &p) in pts.iter().enumerate() {
+            let gap = i > 0
+                && infeasible_x
+                    .iter()
+                    .any(|&x| (x - pts[i - 1].0) * (x - p.0) < 0.0);
+            if gap {
+                runs.push(Vec::new());
+            }
+            if let Some(r) = runs.last_mut() {
+                r.push(p);
+            }
+        }
+        for run in runs {
+            chart
+                .draw_series(LineSeries::new(run, c.stroke_width(2)))
+                .map_err(e)?;
+        }
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
             .map_err(e)?;

@@ -265,6 +265,13 @@ fn whole_number_axes_get_whole_number_ticks_and_infeasible_points_show() {
         10,
         "five feasible points on each chart"
     );
+    // Each line breaks at the infeasible point: 3..6 and 8 on each of the two charts.
+    let runs = svg
+        .split("<polyline")
+        .skip(1)
+        .filter(|p| p.contains("stroke=\"#0F3D5E\"") && p.contains("stroke-width=\"2\""))
+        .count();
+    assert_eq!(runs, 4, "{svg}");
     assert!(svg.contains("no feasible strategy"));
     // The legend sits in its own strip, below every plotted point.
     let legend_y: f64 = svg
