@@ -651,11 +651,24 @@ pub struct SankeyLayout {
     pub nodes: Vec<SankeyNode>,
     /// Each positive link's band.
     pub bands: Vec<Vec<(f64, f64)>>,
+    /// The labels' font size, px (their line height is 2 px more).
+    pub font_px: f64,
 }
 
-/// Font size of the Sankey labels, px, and their line height.
+/// The Sankey labels' font size on an area `width_px` wide: 11 px; 9 px below 440 px and
+/// 8 px below 380 px (a phone), where the columns stand closer.
+pub fn sankey_font_px(width_px: f64) -> f64 {
+    if width_px < 380.0 {
+        8.0
+    } else if width_px < 440.0 {
+        9.0
+    } else {
+        SANKEY_FONT_PX
+    }
+}
+
+/// Font size of the Sankey labels on a chart 440 px wide or more, px.
 const SANKEY_FONT_PX: f64 = 11.0;
-const SANKEY_LINE_PX: f64 = 13.0;
 
 /// A generous estimate of a text's width at [`SANKEY_FONT_PX`] (wider than the common
 /// sans-serif faces draw it, so a box holds its text).
@@ -713,6 +726,10 @@ pub fn sankey_layout(
     if links.is_empty() {
         return None;
     }
+    let font_px = sankey_font_px(width_px);
+    let line_px = font_px + 2.0;
+    let scale_f = font_px / SANKEY_FONT_PX;
+    let tw = |t: &str| label_width_px(t) * scale_f;
     // Nodes in order of first appearance, with depth = longest path from a source.
     let mut names: Vec<&str> = Vec::new();
     for l in &links {
@@ -754,14 +771,14 @@ pub fn sankey_layout(
     let last: Vec<usize> = (0..names.len())
         .filter(|&k| depth[k] == columns - 1)
         .collect();
-    let two_lines_fit = 2.0 * SANKEY_LINE_PX * last.len() as f64 <= h - top - bottom - 8.0;
+    let two_lines_fit = 2.0 * line_px * last.len() as f64 <= h - top - bottom - 8.0;
     let last_label_w = last
         .iter()
         .map(|&k| {
             if two_lines_fit {
-                label_width_px(names[k]).max(label_width_px(&detail[k]))
+                tw(names[k]).max(tw(&detail[k]))
             } else {
-                label_width_px(&format!("{} {}", names[k], detail[k]))
+                tw(&format!("{} {}", names[k], detail[k]))
             }
         })
         .fold(0.0, f64::max)
@@ -850,7 +867,7 @@ pub fn sankey_layout(
             } else {
                 vec![format!("{} {}", names[k], detail[k])]
             };
-            let lh = SANKEY_LINE_PX * lines.len() as f64;
+            let lh = line_px * lines.len() as f64;
             (k, lines, bars[k].y + 0.5 * bars[k].h - 0.5 * lh)
         })
         .collect();
@@ -858,21 +875,21 @@ pub fn sankey_layout(
     let mut floor = top;
     for item in stack.iter_mut() {
         item.2 = item.2.max(floor);
-        floor = item.2 + SANKEY_LINE_PX * item.1.len() as f64;
+        floor = item.2 + line_px * item.1.len() as f64;
     }
     let mut ceiling = h - 1.0;
     for item in stack.iter_mut().rev() {
-        let lh = SANKEY_LINE_PX * item.1.len() as f64;
+        let lh = line_px * item.1.len() as f64;
         item.2 = item.2.min(ceiling - lh).max(top);
         ceiling = item.2;
     }
     for (k, lines, y_top) in stack {
-        let lw = lines.iter().map(|l| label_width_px(l)).fold(0.0, f64::max);
+        let lw = lines.iter().map(|l| tw(l)).fold(0.0, f64::max);
         let b = PxBox {
             x: bars[k].x + bars[k].w + pad,
             y: y_top,
             w: lw,
-            h: SANKEY_LINE_PX * lines.len() as f64,
+            h: line_px * lines.len() as f64,
         };
         placed.push(b);
         labels[k] = (b, lines);
@@ -889,7 +906,7 @@ pub fn sankey_layout(
         // The label's forms, widest first: one line; the name wrapped to the room between
         // the columns over the figures; one word a line over the energy over the share.
         let one = format!("{} {}", names[k], detail[k]);
-        let mut wrapped = wrap(names[k], gap_room);
+        let mut wrapped = wrap(names[k], gap_room / scale_f);
         wrapped.push(detail[k].clone());
         let mut narrow: Vec<String> = names[k].split(' ').map(str::to_string).collect();
         narrow.push(energy_words(value[k]));
@@ -898,8 +915,8 @@ pub fn sankey_layout(
         let mut best: Option<(f64, PxBox, Vec<String>)> = None;
         for right in [true, false] {
             for lines in &forms {
-                let lw = lines.iter().map(|l| label_width_px(l)).fold(0.0, f64::max);
-                let lh = SANKEY_LINE_PX * lines.len() as f64;
+                let lw = lines.iter().map(|l| tw(l)).fold(0.0, f64::max);
+                let lh = line_px * lines.len() as f64;
                 let x = if right {
                     bar.x + bar.w + pad
                 } else {
@@ -935,9 +952,9 @@ pub fn sankey_layout(
                 (
                     PxBox {
                         x: bar.x + bar.w + pad,
-                        y: (bar.y + 0.5 * bar.h - 0.5 * SANKEY_LINE_PX).max(top),
-                        w: label_width_px(&text),
-                        h: SANKEY_LINE_PX,
+                        y: (bar.y + 0.5 * bar.h - 0.5 * line_px).max(top),
+                        w: tw(&text),
+                        h: line_px,
                     },
                     vec![text],
                 )
@@ -957,7 +974,11 @@ pub fn sankey_layout(
             lines: labels[k].1.clone(),
         })
         .collect();
-    Some(SankeyLayout { nodes, bands })
+    Some(SankeyLayout {
+        nodes,
+        bands,
+        font_px,
+    })
 }
 
 /// A Sankey diagram of energy links (from, to, J) on `root`, as [`sankey_layout`] lays it
@@ -1015,8 +1036,11 @@ pub fn sankey<DB: DrawingBackend>(
         for (i, line) in n.lines.iter().enumerate() {
             root.draw(&Text::new(
                 line.clone(),
-                (l.x as i32, (l.y + 1.0 + SANKEY_LINE_PX * i as f64) as i32),
-                (FONT, SANKEY_FONT_PX).into_font(),
+                (
+                    l.x as i32,
+                    (l.y + 1.0 + (layout.font_px + 2.0) * i as f64) as i32,
+                ),
+                (FONT, layout.font_px).into_font(),
             ))
             .map_err(e)?;
         }

@@ -80,10 +80,10 @@ fn no_sankey_label_overlaps_another_label_or_a_bar() {
     // Silesia with the default design's strategy may stall; its ledger still draws.
     cases.push(("Silesia", lap_links(&base, &silesia)));
     for (name, links) in &cases {
-        // The page's canvas keeps its 640×420 aspect at any width from 440 px (the
+        // The page's canvas keeps its 640×420 aspect at any width from a phone's 340 px (the
         // results column at 1366×768 is about 460 px wide) to 640 px; an SVG export may
         // be any size.
-        let page = (440..=640).map(|w| (w as f64, (w as f64 * 420.0 / 640.0).round()));
+        let page = (340..=640).map(|w| (w as f64, (w as f64 * 420.0 / 640.0).round()));
         let aspect = [(640.0, 480.0), (800.0, 340.0)].into_iter();
         for (w, h) in page.chain(aspect) {
             let l = plot::sankey_layout(w, h, links).unwrap();
@@ -102,9 +102,10 @@ fn no_sankey_label_overlaps_another_label_or_a_bar() {
                 let widest = n
                     .lines
                     .iter()
-                    .map(|t| plot::label_width_px(t))
+                    .map(|t| plot::label_width_px(t) * l.font_px / 11.0)
                     .fold(0.0, f64::max);
-                assert!(n.label.w >= widest && n.label.h >= 13.0 * n.lines.len() as f64);
+                let tall = (l.font_px + 2.0) * n.lines.len() as f64;
+                assert!(n.label.w >= widest - 1e-9 && n.label.h >= tall - 1e-9);
             }
             for (i, (a, ba)) in boxes.iter().enumerate() {
                 for (b, bb) in &boxes[i + 1..] {

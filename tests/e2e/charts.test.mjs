@@ -159,7 +159,7 @@ test('at 1366×768 the score and the map are in view together, and the sections 
 });
 
 test('on a 390 px phone nothing scrolls sideways and the score comes first', async () => {
-  const ctx = await browserOf().newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true });
+  const ctx = await browserOf().newContext({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true, acceptDownloads: true });
   const { page, errors } = await open(ctx);
   const over = await page.evaluate(() => [...document.querySelectorAll('body *')].filter((e) => { const r = e.getBoundingClientRect(); return r.width > 0 && r.right > 390.5; }).map((e) => `${e.tagName}#${e.id}.${e.className} ${Math.round(e.getBoundingClientRect().right)}`).slice(0, 12));
   assert.deepEqual(over, []);
@@ -171,6 +171,13 @@ test('on a 390 px phone nothing scrolls sideways and the score comes first', asy
   assert.ok(s.y < editor.y && s.y < map.y, `score at ${s.y}, editor at ${editor.y}, map at ${map.y}`);
   assert.ok(s.y + s.height <= 844, 'the score is on the first screen');
   await page.screenshot({ path: join(shots, 'phone-390.png') });
+  // The Sankey at the phone's width: still no label over another or over a bar.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#sankey-svg')]);
+  const svg = await (await import('node:fs/promises')).readFile(await download.path(), 'utf8');
+  const width = Number(svg.match(/<svg width="(\d+)"/)[1]);
+  assert.ok(width < 380, `the Sankey is ${width} px wide`);
+  assert.deepEqual((await overlapsIn(ctx, svg)).out, []);
+  await page.locator('#sankey').screenshot({ path: join(shots, 'sankey-390.png') });
   assert.deepEqual(errors, []);
   await ctx.close();
 });
