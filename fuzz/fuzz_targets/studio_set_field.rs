@@ -10,8 +10,9 @@
 //! `TEXT` is parsed as a number as the studio reads typed text (blanks ignored, a decimal
 //! comma accepted; anything else is NaN, which `set_field` must refuse).
 //!
-//! Checks, for each edit: on error, the error names the key (`DesignError::Invalid` with
-//! `field == KEY`); on success, the new design validates and saves/loads equal
+//! Checks, for each edit: on error, the error names the key (`DesignError::Invalid`, or
+//! `DesignError::Field` for a refused value in plain words, with `field == KEY`); on
+//! success, the new design validates and saves/loads equal
 //! (`check_design`), the key's provenance is `edited`, the field reads back as typed
 //! (12 significant digits, the editor's display precision), every other field and
 //! provenance entry is unchanged; and the studio can build a simulator for the design
@@ -73,7 +74,9 @@ fuzz_target!(|data: &[u8]| {
             .or_else(|_| t.replace(',', ".").parse::<f64>())
             .unwrap_or(f64::NAN);
         match set_field(&design, &key, value) {
-            Err(Error::Design(DesignError::Invalid { field, .. })) => {
+            Err(Error::Design(
+                DesignError::Invalid { field, .. } | DesignError::Field { field, .. },
+            )) => {
                 assert_eq!(field, key, "the error names another field");
             }
             Err(e) => panic!("set_field({key:?}, {value}) gave an error of another kind: {e:?}"),
