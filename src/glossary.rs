@@ -72,7 +72,7 @@ pub const GLOSSARY: &[Term] = &[
         id: "source",
         term: "source",
         text: "Where a design value comes from (a datasheet, the source paper's table, an estimate, or edited here). Hover the tag to read it.",
-        model_heading: "source paper",
+        model_heading: "provenance",
     },
 ];
 
