@@ -14,12 +14,33 @@ export function buildFields() {
     for (const f of g.fields) fs.append(fieldInput(f));
     if (fs.childElementCount > 1) root.append(fs);
   }
-  const bad = Object.keys(drafts);
-  if (bad.length) $('design-error').textContent = `unsaved entries refused by the core: ${bad.map((k) => `${k} = ${drafts[k]}`).join(', ')} (the last valid design is running)`;
+  // A refused entry kept from before a reload: its message again, under its field.
+  for (const key of Object.keys(drafts)) {
+    const input = root.querySelector(`input[data-key="${CSS.escape(key)}"]`);
+    if (input) showFieldError(input, studio.fieldRefusal(key, drafts[key]) ?? '');
+  }
+}
+
+// The core's plain words for a refused entry, right under its field.
+function showFieldError(input, message) {
+  const out = document.getElementById(`${input.id}-error`);
+  if (out) out.textContent = message;
+}
+
+// Where a value comes from: a small "source" tag, the details on hover (and for screen
+// readers), not a line of text under every field.
+function sourceTag(into, provenance) {
+  into.replaceChildren();
+  if (!provenance) return;
+  const tag = document.createElement('span');
+  tag.className = 'source-tag'; tag.textContent = 'source'; tag.title = provenance; tag.tabIndex = 0;
+  const details = document.createElement('span');
+  details.className = 'sr-only'; details.textContent = `: ${provenance}`;
+  into.append(tag, details);
 }
 
 function showProvenance(label, provenance) {
-  label.querySelector('.prov').textContent = provenance ?? '';
+  sourceTag(label.querySelector('.prov'), provenance);
   label.title = provenance ? `source: ${provenance}` : 'no recorded source';
 }
 
@@ -37,7 +58,12 @@ function fieldInput(f) {
   input.addEventListener('change', onField);
   const prov = document.createElement('small');
   prov.className = 'prov';
-  label.append(input, prov);
+  const error = document.createElement('small');
+  error.className = 'field-error';
+  error.id = `${id}-error`;
+  error.setAttribute('role', 'alert');
+  input.setAttribute('aria-describedby', error.id);
+  label.append(input, prov, error);
   showProvenance(label, f.provenance);
   return label;
 }
@@ -61,7 +87,7 @@ function componentPicker(title, c) {
   label.append(sel);
   const prov = document.createElement('p');
   prov.className = 'muted';
-  prov.textContent = c.provenance ? `provenance: ${c.provenance}` : '';
+  sourceTag(prov, c.provenance);
   const btn = document.createElement('button');
   btn.textContent = `Customise this ${title.toLowerCase()}`;
   btn.addEventListener('click', () => edit(() => studio.customiseComponent(c.key), sel));
@@ -83,19 +109,23 @@ function edit(f, field) {
 
 function onField(ev) {
   const input = ev.target;
+  // Chromium fires `change` on a focused input removed when the fields are rebuilt (a
+  // track switch): its value belongs to the state before, so it is not applied.
+  if (!input.isConnected) return;
   const key = input.dataset.key;
   try {
     // The core reads the text as typed, in the unit shown.
     studio.setField(key, input.value);
     delete drafts[key]; saveDrafts();
     input.classList.remove('invalid');
+    showFieldError(input, '');
     $('design-error').textContent = '';
     const f = studio.fieldViews().find((x) => x.key === key);
     if (f) showProvenance(input.parentElement, f.provenance);
   } catch (e) {
     drafts[key] = input.value; saveDrafts();
     input.classList.add('invalid');
-    $('design-error').textContent = messageOf(e);
+    showFieldError(input, messageOf(e));
     return;
   }
   changed();

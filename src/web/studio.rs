@@ -103,7 +103,7 @@ impl Studio {
     }
 
     /// Set one field (by key) from a value in the unit shown: a number, or the text the
-    /// user typed. On error (which names the field, the value and what is valid) the
+    /// user typed. On error (plain words for the field, in its units: what is valid) the
     /// design is unchanged.
     #[wasm_bindgen(js_name = setField)]
     pub fn set_field(&mut self, key: &str, value: JsValue) -> Result<(), JsError> {
@@ -112,7 +112,14 @@ impl Studio {
             (None, Some(text)) => self.0.set_field_text(key, &text),
             (None, None) => self.0.set_field(key, f64::NAN),
         }
-        .map_err(err)
+        .map_err(|e| JsError::new(&e.user_message()))
+    }
+
+    /// What setting field `key` from `text` would refuse it with, in plain words (the
+    /// message shown under the field), or null when the value would be taken.
+    #[wasm_bindgen(js_name = fieldRefusal)]
+    pub fn field_refusal(&self, key: &str, text: &str) -> Option<String> {
+        self.0.field_refusal(key, text)
     }
 
     /// Use a catalogue entry (by id) for `motor` or `fuel_cell`.
@@ -262,6 +269,14 @@ impl Studio {
     #[wasm_bindgen(js_name = mapMetresPerPx)]
     pub fn map_metres_per_px(&self, px: f64, width: f64, height: f64) -> f64 {
         self.0.map_metres_per_px(px, width, height)
+    }
+
+    /// The map's guide for colouring by `column` in `bands` bands: `{title, colours,
+    /// low_text, high_text, motoring_colour, motoring_text, marks: [[node, label]],
+    /// arrows: [node]}`.
+    #[wasm_bindgen(js_name = mapGuide)]
+    pub fn map_guide(&self, column: &str, bands: usize) -> Result<JsValue, JsError> {
+        to_js(&self.0.map_guide(column, bands).map_err(err)?)
     }
 
     /// The colour band (`0..bands`) of every node by a trace column of the last lap.
