@@ -473,3 +473,29 @@ fn optimize_gives_the_same_best_on_one_thread_and_on_two() {
     assert!(one["evaluations"].as_u64().unwrap() > 300);
     assert_eq!(one, two);
 }
+
+#[test]
+fn a_design_moved_to_silesia_takes_its_rules_as_in_the_page() {
+    let dir = std::env::temp_dir().join(format!("mileage-cli-r-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("s.json");
+    std::fs::write(&p, r#"[{"kind":"motor","start_m":0,"length_m":300,"current_a":30},{"kind":"brake","start_m":1300}]"#).unwrap();
+    let o = mileage(&[
+        "simulate",
+        "--track",
+        "silesia-ring-2025",
+        "--strategy",
+        p.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["lap_time_limit_s"], 190.9);
+    assert!(String::from_utf8_lossy(&o.stderr)
+        .contains("rules of silesia-ring-2025: lap-time limit 190.9 s, 11 laps"));
+    // On its own track the design keeps its rules, and says nothing.
+    let o = mileage(&["simulate", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["lap_time_limit_s"], 322.5);
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("rules of"));
+}

@@ -5,7 +5,7 @@
 use crate::args::Common;
 use mileage_studio::design::{Design, DEFAULT_DESIGN_JSON};
 use mileage_studio::log::{Log, MatchedLog};
-use mileage_studio::studio::{match_onto, TrackSource};
+use mileage_studio::studio::{match_onto, trust, TrackSource};
 use mileage_studio::track::{Track, TrackOptions, BUILTIN_TRACKS};
 use std::path::{Path, PathBuf};
 
@@ -48,6 +48,22 @@ pub fn load_design_source(common: &Common) -> Result<(Design, Track, TrackSource
     };
     let (tr, src) =
         load_track_source(common.track.as_deref().unwrap_or(&d.track), base.as_deref())?;
+    // As in the page: a design moved to another track takes that track's own rules where
+    // they are known (lap-time limit, laps, stops), and says so.
+    let mut d = d;
+    let (old_key, new_key) = (
+        trust::track_key(&d.track, ""),
+        trust::track_key(&src.name, &src.text),
+    );
+    if common.track.is_some() && old_key != new_key {
+        if let Some(k) = trust::builtin_rules(&new_key) {
+            d.event = trust::with_rules(&d.event, &k);
+            eprintln!(
+                "rules of {new_key}: lap-time limit {} s, {} laps ({})",
+                k.lap_time_limit_s, k.laps, k.source
+            );
+        }
+    }
     Ok((d, tr, src))
 }
 
