@@ -1,5 +1,5 @@
-// The pool of workers: the optimiser's result is the same bit for bit for 1 and 3
-// workers, and a running study can be cancelled, keeps its points done, and the next
+// The pool of workers: the optimiser (which says it computes the bound first) gives the
+// same result bit for bit for 1 and 3 workers, and a running study can be cancelled, keeps its points done, and the next
 // study runs on a fresh pool.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -14,6 +14,8 @@ async function optimiseWith(workers) {
   await page.dispatchEvent('#workers', 'change');
   assert.equal(await page.inputValue('#workers'), String(workers));
   await page.click('#opt-run');
+  // The DP bound is solved first (to seed the search), and the page says so meanwhile.
+  await page.waitForFunction(() => /computing the bound/.test(document.getElementById('opt-progress').textContent), null, { timeout: 30000 });
   await page.waitForFunction(() => /finished/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
   const text = await page.textContent('#opt-progress');
   assert.match(text, /generation 250 of 250/);
