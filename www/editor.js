@@ -90,18 +90,28 @@ function componentPicker(title, c) {
   sourceTag(prov, c.provenance);
   const btn = document.createElement('button');
   btn.textContent = `Customise this ${title.toLowerCase()}`;
+  // A refused pick or customisation is explained right under the picker.
+  const error = document.createElement('p');
+  error.className = 'error';
+  error.id = `${sel.id}-error`;
+  error.setAttribute('role', 'alert');
+  sel.setAttribute('aria-describedby', error.id);
   btn.addEventListener('click', () => edit(() => studio.customiseComponent(c.key), sel));
   sel.addEventListener('change', () => { if (sel.value) edit(() => studio.pickComponent(c.key, sel.value), sel); });
-  return [label, prov, btn];
+  return [label, error, prov, btn];
 }
 
+// An edit by a control other than a number field (a picker): its message goes under the
+// control when it has a place for one, else under the fields.
 function edit(f, field) {
+  const out = (field && document.getElementById(`${field.id}-error`)) || $('design-error');
   try {
     f();
-    $('design-error').textContent = '';
+    out.textContent = '';
+    field?.classList.remove('invalid');
   } catch (e) {
     field?.classList.add('invalid');
-    $('design-error').textContent = messageOf(e);
+    out.textContent = messageOf(e);
     return;
   }
   changed({ design: true });
@@ -143,9 +153,9 @@ $('design-file').addEventListener('change', async (e) => {
   const text = await f.text();
   try {
     studio.setDesign(text);
-    $('design-error').textContent = '';
+    $('design-file-error').textContent = '';
     showMigration();
-  } catch (err) { $('design-error').textContent = `${f.name}: ${messageOf(err)} (the current design is kept)`; return; }
+  } catch (err) { $('design-file-error').textContent = `${f.name}: ${messageOf(err)} (the current design is kept)`; return; }
   changed({ design: true });
 });
 // Copy link: the core writes the fragment (design and track, compressed) and the note

@@ -9,7 +9,7 @@ function step(f) {
   // The page now shows the core's state: entries it refused belong to the state left.
   for (const k of Object.keys(drafts)) delete drafts[k];
   saveDrafts();
-  for (const id of ['design-error', 'track-error', 'strategy-error']) $(id).textContent = '';
+  for (const id of ['design-error', 'design-file-error', 'track-error', 'strategy-error']) $(id).textContent = '';
   showMigration();
   changed({ design: true, track: true });
 }

@@ -116,7 +116,10 @@ test('a schema-1 design file is migrated on import and says so', async () => {
   await page.waitForFunction(() => /schema 1 .*migrated to schema 2/.test(document.getElementById('design-note').textContent));
   assert.equal(await page.inputValue('#f-vehicle-vehicle_mass_kg'), '120');
   await page.setInputFiles('#design-file', join(dir, 'future.json'));
-  await page.waitForFunction(() => /newer Mileage Studio/.test(document.getElementById('design-error').textContent));
+  // The refusal is said right under the import control (not under the fields).
+  await page.waitForFunction(() => /newer Mileage Studio/.test(document.getElementById('design-file-error').textContent));
+  const [control, message] = await Promise.all(['#design-file', '#design-file-error'].map((s) => page.locator(s).boundingBox()));
+  assert.ok(message.y - (control.y + control.height) < 40, `message ${message.y - control.y - control.height} px below the control`);
   assert.equal(await page.inputValue('#f-vehicle-vehicle_mass_kg'), '120');
   assert.deepEqual(errors, []);
   await ctx.close();
