@@ -1395,34 +1395,56 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
             text
         };
         let x_title = (TRACE_LEFT_PX + 4) as f64;
-        let mut x_key = x_title + label_width_px(&text) * 0.85 + 10.0;
         area.draw(&Text::new(
-            text,
+            text.clone(),
             (x_title as i32, 6),
             (FONT, 11).into_font(),
         ))
         .map_err(e)?;
         // The legend: a swatch and a name for every line of the panel.
-        for (_, colour, name) in lines.iter() {
-            let x = x_key as i32;
+        let names: Vec<&str> = lines.iter().map(|(_, _, n)| *n).collect();
+        let width = area.dim_in_pixel().0 as f64;
+        for ((_, colour, name), (x, y)) in
+            lines.iter().zip(trace_legend_layout(&text, &names, width))
+        {
+            let (x, y) = (x as i32, y as i32);
             area.draw(&PathElement::new(
-                vec![(x, 11), (x + 14, 11)],
+                vec![(x, y + 5), (x + 14, y + 5)],
                 colour.stroke_width(3),
             ))
             .map_err(e)?;
             area.draw(&Text::new(
                 (*name).to_string(),
-                (x + 18, 6),
+                (x + 18, y),
                 (FONT, 11).into_font(),
             ))
             .map_err(e)?;
-            x_key += 18.0 + label_width_px(name) * 0.85 + 12.0;
         }
     }
     if baseline.is_some_and(|b| b.get(x).is_some()) {
         drawn.push("baseline");
     }
     Ok(drawn)
+}
+
+/// Where a trace panel's legend entries go (the top-left of each swatch and name, px):
+/// on the title's line after it, and on further lines under it when the panel is too
+/// narrow, so that no entry runs past `width_px`.
+pub fn trace_legend_layout(title: &str, names: &[&str], width_px: f64) -> Vec<(f64, f64)> {
+    let x_title = (TRACE_LEFT_PX + 4) as f64;
+    let (mut x, mut y) = (x_title + label_width_px(title) * 0.85 + 10.0, 6.0);
+    names
+        .iter()
+        .map(|name| {
+            let w = 18.0 + label_width_px(name) * 0.85;
+            if x + w > width_px && x > x_title {
+                (x, y) = (x_title, y + 13.0);
+            }
+            let at = (x, y);
+            x += w + 12.0;
+            at
+        })
+        .collect()
 }
 
 /// Draw on an SVG document `width × height` and return it.

@@ -422,3 +422,25 @@ fn traces_draw_four_lines_and_the_overlay_dashed() {
     );
     assert_eq!(plot::trace_x_at_pixel(-5.0, w, 300.0), 0.0);
 }
+
+#[test]
+fn trace_legends_wrap_inside_a_phone_wide_panel() {
+    let title = "supercapacitor energy, J (0 = at the lap's start) (faint: the pinned baseline)";
+    let names = ["stored energy"];
+    for width in [340.0, 390.0, 640.0, 1200.0] {
+        for (title, names) in [
+            (title, &names[..]),
+            ("power, W", &["motor input", "fuel-cell output"][..]),
+        ] {
+            let at = plot::trace_legend_layout(title, names, width);
+            for ((x, y), name) in at.iter().zip(names) {
+                let right = x + 18.0 + plot::label_width_px(name) * 0.85;
+                assert!(right <= width, "{name} ends at {right} px of {width}");
+                assert!(*y >= 6.0);
+            }
+        }
+    }
+    // Wide enough, the legend stays on the title's line.
+    let wide = plot::trace_legend_layout("power, W", &["motor input", "fuel-cell output"], 1200.0);
+    assert!(wide.iter().all(|&(_, y)| y == 6.0));
+}

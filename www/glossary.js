@@ -12,9 +12,10 @@ for (const t of terms) {
   dd.textContent = t.text;
   list.append(dt, dd);
 }
-for (const el of document.querySelectorAll('[data-term]')) {
-  const t = terms.find((x) => x.id === el.dataset.term);
-  if (!t) continue;
+/** A "?" link to term `id`'s entry (null if there is no such entry). */
+export function termLink(id) {
+  const t = terms.find((x) => x.id === id);
+  if (!t) return null;
   const a = document.createElement('a');
   a.className = 'q'; a.href = `#g-${t.id}`; a.textContent = '?';
   a.title = `${t.term}: ${t.text}`;
@@ -27,5 +28,9 @@ for (const el of document.querySelectorAll('[data-term]')) {
     for (const x of list.querySelectorAll('.current')) x.classList.remove('current');
     dt.classList.add('current');
   });
-  el.append(a);
+  return a;
+}
+for (const el of document.querySelectorAll('[data-term]')) {
+  const a = termLink(el.dataset.term);
+  if (a) el.append(a);
 }
