@@ -6,6 +6,7 @@ import { traceAxes } from './pkg/mileage_studio.js';
 import { $, studio, onChange, download } from './state.js';
 import { drawMap, markNode, markAt } from './map.js';
 import { drawSections } from './sections.js';
+import { termLink } from './glossary.js';
 
 for (const [column, label] of traceAxes()) {
   const o = document.createElement('option');

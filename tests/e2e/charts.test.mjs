@@ -209,6 +209,11 @@ test('a glossary reached from ? marks, sources as tags, no developer leftovers',
   const dt = await box(page, '#g-dp-bound');
   assert.ok(dt.y >= 0 && dt.y < 768, 'the entry is scrolled into view');
   await page.evaluate(() => scrollTo(0, 0));
+  // The score's unit has its ? right beside the score (on the score's row).
+  const sq = page.locator('#results a.q[href="#g-km-per-m3"]');
+  assert.equal(await sq.count(), 1);
+  const [qb, sb] = [await sq.boundingBox(), await box(page, '[data-key="score"]')];
+  assert.ok(Math.abs(qb.y - sb.y) < 30 && qb.x < sb.x, 'the ? sits on the score\'s row, before it');
   // Provenance is a small "source" tag with the details on hover, not text under the field.
   const field = page.locator('#f-powertrain-dcdc_efficiency').locator('xpath=..');
   const tag = field.locator('.source-tag');
