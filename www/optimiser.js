@@ -53,8 +53,14 @@ export function startOptimiser(settings = {}) {
   studio.beginRun();
   $('opt-progress').textContent = 'starting…'; delete $('opt-progress').dataset.valid;
   $('opt-run').disabled = true; $('opt-cancel').disabled = false; $('opt-apply').disabled = true;
-  send(runMessage(studio.designJson(), view.track, settings));
+  // From the bound (the DP solved first, its policy seeding the search) as `mileage
+  // optimize` does, or without it as `mileage optimize --no-bound`: quicker, a little
+  // further from the optimum, the bound then solved after the search for the gap.
+  send({ ...runMessage(studio.designJson(), view.track, settings), seedFromBound: $('opt-from-bound').checked });
 }
+const FROM_BOUND = 'mileage-studio.from-bound';
+$('opt-from-bound').checked = localStorage.getItem(FROM_BOUND) !== 'no';
+$('opt-from-bound').addEventListener('change', (e) => localStorage.setItem(FROM_BOUND, e.target.checked ? 'yes' : 'no'));
 $('opt-run').addEventListener('click', () => startOptimiser());
 $('opt-cancel').addEventListener('click', () => send(cancel()));
 $('opt-apply').addEventListener('click', () => {

@@ -81,8 +81,10 @@ async function runOptimiser(m) {
     const workers = poolOf(m.workers);
     for (const w of workers) w.post({ type: 'ga', design: m.design, track: m.track, settings: m.settings });
     // The DP bound first, as the command line does: its policy seeds the search.
-    postMessage(msg.progress({ ...o.step(0), text: 'computing the bound (the least hydrogen any strategy could use) to start the search from…' }, 0, workers.length));
-    if (m.seedFromBound !== false) o.seedFromBound();
+    if (m.seedFromBound !== false) {
+      postMessage(msg.progress({ ...o.step(0), text: 'computing the bound (the least hydrogen any strategy could use) to start the search from…' }, 0, workers.length));
+      o.seedFromBound();
+    }
     const g = o.genesPerIndividual();
     let p = o.step(0), shown = null;
     while (!p.finished && !cancel) {
@@ -107,7 +109,8 @@ async function runOptimiser(m) {
     }
     const best = o.best();
     postMessage(msg.done(best, cancel));
-    // The DP bound: the least hydrogen any strategy could reach, and the gap to it.
+    // The DP bound: the least hydrogen any strategy could reach, and the gap to it
+    // (solved now unless it was solved to start from).
     if (best) postMessage(msg.bound(o.bound()));
     o.free();
   } catch (err) {

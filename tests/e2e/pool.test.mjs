@@ -60,3 +60,26 @@ test('a study can be cancelled and keeps its points; the next one runs in full',
   assert.deepEqual(errors, []);
   await ctx.close();
 });
+
+test('without the bound the search starts at once (as --no-bound), and the choice is kept', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  assert.equal(await page.isChecked('#opt-from-bound'), true);
+  await page.uncheck('#opt-from-bound');
+  await page.reload();
+  await page.waitForFunction(() => window.studioReady === true);
+  assert.equal(await page.isChecked('#opt-from-bound'), false);
+  // Every text the progress line shows during the run.
+  await page.evaluate(() => {
+    window.seen = [];
+    new MutationObserver(() => window.seen.push(document.getElementById('opt-progress').textContent))
+      .observe(document.getElementById('opt-progress'), { childList: true, characterData: true, subtree: true });
+  });
+  await page.click('#opt-run');
+  await page.waitForFunction(() => /finished/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
+  const seen = await page.evaluate(() => window.seen);
+  assert.ok(seen.some((t) => /generation 1 of 250/.test(t)), 'it reports generations');
+  assert.ok(!seen.some((t) => /computing the bound/.test(t)), 'no bound before the search');
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
