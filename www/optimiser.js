@@ -41,7 +41,14 @@ function showStale() {
 }
 onChange((what) => { if (!what.live && best) showStale(); });
 $('opt-rerun').addEventListener('click', () => startOptimiser());
-on(MSG.BOUND, (m) => { $('opt-progress').textContent += ` · ${m.bound.text}`; });
+// The bound after the search: "computing the bound…" while it runs, then its words.
+let beforeBound = null;
+on(MSG.BOUND, (m) => {
+  const p = $('opt-progress');
+  if (m.bound.pending) { beforeBound = p.textContent; p.textContent += ' · computing the bound…'; return; }
+  p.textContent = `${beforeBound ?? p.textContent} · ${m.bound.text}`;
+  beforeBound = null;
+});
 on(MSG.ERROR, (m) => {
   $('opt-progress').textContent = `error: ${m.message}`;
   $('opt-run').disabled = false; $('opt-cancel').disabled = true;

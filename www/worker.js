@@ -110,8 +110,11 @@ async function runOptimiser(m) {
     const best = o.best();
     postMessage(msg.done(best, cancel));
     // The DP bound: the least hydrogen any strategy could reach, and the gap to it
-    // (solved now unless it was solved to start from).
-    if (best) postMessage(msg.bound(o.bound()));
+    // (solved now unless it was solved to start from, and then said so while it runs).
+    if (best) {
+      if (m.seedFromBound === false) postMessage(msg.bound({ pending: true }));
+      postMessage(msg.bound(o.bound()));
+    }
     o.free();
   } catch (err) {
     postMessage(msg.error(msg.messageOf(err)));

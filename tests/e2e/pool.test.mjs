@@ -79,7 +79,11 @@ test('without the bound the search starts at once (as --no-bound), and the choic
   await page.waitForFunction(() => /finished/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
   const seen = await page.evaluate(() => window.seen);
   assert.ok(seen.some((t) => /generation 1 of 250/.test(t)), 'it reports generations');
-  assert.ok(!seen.some((t) => /computing the bound/.test(t)), 'no bound before the search');
+  assert.ok(!seen.some((t) => /computing the bound \(/.test(t)), 'no bound before the search');
+  // The bound follows the search, said so while it runs, then in words.
+  await page.waitForFunction(() => /finished · No strategy on this track can use less than/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
+  const after = await page.evaluate(() => window.seen);
+  assert.ok(after.some((t) => /finished · computing the bound…$/.test(t)), 'computing the bound… after the search');
   assert.deepEqual(errors, []);
   await ctx.close();
 });
