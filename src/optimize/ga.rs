@@ -523,18 +523,8 @@ impl Optimizer {
                     }
                 }
             }
-            if !improved {
-                let mut any = false;
-                for (st, g) in steps.iter_mut().zip(self.genome.bounds()) {
-                    let floor = if g.step > 0.0 { g.step } else { 0.01 };
-                    if *st > floor {
-                        *st = (*st / 2.0).max(floor);
-                        any = true;
-                    }
-                }
-                if !any {
-                    break;
-                }
+            if !improved && !self.halve_steps(&mut steps) {
+                break;
             }
         }
         self.pop[0] = best.clone();
@@ -557,6 +547,20 @@ impl Optimizer {
                 }
             })
             .collect()
+    }
+
+    /// Halve every polish step down to its gene's own step (0.01 for a continuous gene);
+    /// false when all are there already (the search has converged).
+    fn halve_steps(&self, steps: &mut [f64]) -> bool {
+        let mut any = false;
+        for (st, g) in steps.iter_mut().zip(self.genome.bounds()) {
+            let floor = if g.step > 0.0 { g.step } else { 0.01 };
+            if *st > floor {
+                *st = (*st / 2.0).max(floor);
+                any = true;
+            }
+        }
+        any
     }
 
     /// The priced polish's moves, each a set of (gene, sign) moved together by their
@@ -642,18 +646,8 @@ impl Optimizer {
                     }
                 }
             }
-            if !improved {
-                let mut any = false;
-                for (st, g) in steps.iter_mut().zip(self.genome.bounds()) {
-                    let floor = if g.step > 0.0 { g.step } else { 0.01 };
-                    if *st > floor {
-                        *st = (*st / 2.0).max(floor);
-                        any = true;
-                    }
-                }
-                if !any {
-                    break;
-                }
+            if !improved && !self.halve_steps(&mut steps) {
+                break;
             }
         }
         if cur_late {

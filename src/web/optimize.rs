@@ -32,9 +32,7 @@ impl OptimizerHandle {
         track_text: &str,
         settings_json: &str,
     ) -> Result<OptimizerHandle, JsError> {
-        let design = Design::from_json(design_json).map_err(err)?;
-        let track = track_from(track_name, track_text)?;
-        let s: GaSettings = serde_json::from_str(settings_json).map_err(err)?;
+        let (design, track, s) = inputs(design_json, track_name, track_text, settings_json)?;
         let optimizer = Optimizer::new(&design, &track, s).map_err(err)?;
         Ok(OptimizerHandle {
             optimizer,
@@ -144,6 +142,20 @@ impl OptimizerHandle {
     }
 }
 
+/// The design, the track (a built-in name, or a file's text) and the GA settings (JSON)
+/// the optimiser and its pool's evaluators are built from.
+fn inputs(
+    design_json: &str,
+    track_name: &str,
+    track_text: &str,
+    settings_json: &str,
+) -> Result<(Design, Track, GaSettings), JsError> {
+    let design = Design::from_json(design_json).map_err(err)?;
+    let track = track_from(track_name, track_text)?;
+    let s: GaSettings = serde_json::from_str(settings_json).map_err(err)?;
+    Ok((design, track, s))
+}
+
 /// A progress report for the page, with `text`, the line it shows.
 fn progress_js(p: &crate::optimize::Progress) -> Result<JsValue, JsError> {
     let mut v = serde_json::to_value(p).map_err(err)?;
@@ -172,9 +184,7 @@ impl EvaluatorHandle {
         track_text: &str,
         settings_json: &str,
     ) -> Result<EvaluatorHandle, JsError> {
-        let design = Design::from_json(design_json).map_err(err)?;
-        let track = track_from(track_name, track_text)?;
-        let s: GaSettings = serde_json::from_str(settings_json).map_err(err)?;
+        let (design, track, s) = inputs(design_json, track_name, track_text, settings_json)?;
         let evaluator = Evaluator::for_design(&design, &track, &s).map_err(err)?;
         Ok(EvaluatorHandle { evaluator })
     }
