@@ -570,33 +570,7 @@ fn calibration_in_the_studio_fits_refuses_in_words_and_writes_the_design() {
     assert!(s.use_calibration("2025-05-24").is_err());
     // A synthetic London log with the car coasting where the current is zero, made by the
     // simulator with C_rr 0.0028 and C_D 0.21 (exactly: no noise), at 2 Hz by distance.
-    let mut truth = s.design().clone();
-    truth.tyres.rolling_resistance = 0.0028;
-    truth.vehicle.drag_coefficient = 0.21;
-    let strategy = mileage_studio::Strategy::from_json(
-        r#"[{"kind":"motor","start_m":0,"length_m":250,"current_a":28},
-            {"kind":"motor","start_m":560,"length_m":335,"current_a":38},
-            {"kind":"motor","start_m":1485,"length_m":345,"current_a":16},
-            {"kind":"brake","start_m":2190}]"#,
-    )
-    .unwrap();
-    let lap = mileage_studio::Simulator::new(&truth, s.track())
-        .unwrap()
-        .simulate(&strategy, true);
-    let t = lap.trace.unwrap();
-    let (x, time) = (t.column("position_m").unwrap(), t.column("time_s").unwrap());
-    let (v, i) = (
-        t.column("speed_kmh").unwrap(),
-        t.column("motor_current_a").unwrap(),
-    );
-    let mut text = String::from("time_s,distance_m,speed_kmh,current_a\n");
-    let mut k = 0;
-    for j in 0..x.len() {
-        if time[j] >= 0.5 * k as f64 {
-            text.push_str(&format!("{},{},{},{}\n", time[j], x[j], v[j], i[j]));
-            k += 1;
-        }
-    }
+    let text = synthetic_log(&s);
     s.set_log_text("synthetic.csv", &text).unwrap();
     let c = s.calibrate(vec![], false).unwrap().clone();
     assert!(

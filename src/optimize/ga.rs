@@ -316,8 +316,20 @@ impl Optimizer {
     /// Run `generations` more generations (stopping at the planned total) and report.
     /// The laps run on this thread.
     pub fn step(&mut self, generations: usize) -> Progress {
-        let mut own = self.eval.clone();
-        self.step_with(generations, &mut own)
+        for _ in 0..generations {
+            if self.ask().is_none() {
+                break;
+            }
+            let outcomes = match &self.pending {
+                Some(p) => self.eval.evaluate(&p.batch),
+                None => break,
+            };
+            if self.tell(&outcomes).is_err() {
+                self.pending = None;
+                break;
+            }
+        }
+        self.progress()
     }
 
     /// As [`Optimizer::step`], with each generation's laps simulated by `eval` (threads,
