@@ -185,3 +185,38 @@ fn no_strategy_beats_the_bound_on_a_flat_oval() {
 fn no_strategy_beats_the_bound_on_a_hilly_loop() {
     both("hilly loop", &hilly_loop(1500, 6.0), 1500.0 / (22.0 / 3.6));
 }
+
+/// The λ search prices several multipliers in one backward pass; each lane's solution
+/// is the one a pass of its multiplier alone gives, bit for bit (value, lap time and
+/// every control), including a short chunk (its spare lanes repeat the last multiplier).
+#[test]
+fn multipliers_solved_together_match_each_alone() {
+    for cfg in [Configuration::FuelCellActive, Configuration::ParallelHybrid] {
+        let mut d = design();
+        d.powertrain.configuration = cfg;
+        let t = flat_oval(1200, 40.0);
+        let sim = Simulator::new(&d, &t).unwrap();
+        let s = BoundSettings {
+            speed_step_mps: 0.2,
+            current_step_a: 10.0,
+            ..Default::default()
+        };
+        let objective = bound::Objective::of(&sim, 2.0);
+        let lambdas: Vec<f64> = (0..11).map(|k| 40.0 * k as f64).collect();
+        let together = bound::solve_many(&sim, &s, &lambdas, &objective);
+        assert_eq!(together.len(), lambdas.len());
+        for (sol, &lambda) in together.iter().zip(&lambdas) {
+            let alone = bound::solve_priced(&sim, &s, lambda, &objective);
+            assert_eq!(sol.lambda_j_per_s, lambda);
+            assert_eq!(
+                sol.value_j.to_bits(),
+                alone.value_j.to_bits(),
+                "{cfg:?} λ={lambda}"
+            );
+            assert_eq!(sol.lap_time_s.to_bits(), alone.lap_time_s.to_bits());
+            assert_eq!(sol.controls, alone.controls);
+        }
+        // The multipliers differ, and so do their laps: a larger λ never laps slower.
+        assert!(together[10].lap_time_s < together[1].lap_time_s);
+    }
+}

@@ -37,7 +37,9 @@ pub struct BoundSettings {
     pub speed_step_mps: f64,
     /// Motor current step, A (levels from one step up to the peak current).
     pub current_step_a: f64,
-    /// Bisection iterations on the time multiplier.
+    /// Precision of the search on the time multiplier, in halvings: it stops once its
+    /// bracket is narrower than `2^-n` of its first width or 0.1 % of λ, whichever is
+    /// wider.
     pub bisection_iterations: usize,
 }
 
@@ -254,7 +256,7 @@ impl Objective {
     }
 
     /// The step's cost for motor energy `e_m` (J) over `dt` (s), J.
-    #[inline]
+    #[inline(always)]
     fn step_j(&self, e_m: f64, dt: f64) -> f64 {
         match self {
             Objective::Hydrogen { eta_d, fc } => {
@@ -288,6 +290,45 @@ pub fn solve_priced(
     lambda: f64,
     objective: &Objective,
 ) -> DpSolution {
+    solve_many(sim, s, &[lambda], objective)
+        .pop()
+        .expect("one solution per multiplier")
+}
+
+/// Solve the DP for several multipliers λ (J/s) in one backward pass: each state's
+/// transitions (the step physics and the step objective, which do not depend on λ) are
+/// computed once and priced for every λ. Each solution is the one [`solve_priced`] would
+/// give for its λ alone, bit for bit.
+pub fn solve_many(
+    sim: &Simulator,
+    s: &BoundSettings,
+    lambdas: &[f64],
+    objective: &Objective,
+) -> Vec<DpSolution> {
+    const L: usize = LAMBDAS_PER_PASS;
+    if lambdas.len() == 1 {
+        return solve_lanes::<1>(sim, s, [lambdas[0]], objective).to_vec();
+    }
+    let mut out = Vec::with_capacity(lambdas.len());
+    for chunk in lambdas.chunks(L) {
+        // A short chunk repeats its last multiplier in the spare lanes.
+        let lanes: [f64; L] = std::array::from_fn(|l| chunk[l.min(chunk.len() - 1)]);
+        let sols = solve_lanes::<L>(sim, s, lanes, objective);
+        out.extend(sols.into_iter().take(chunk.len()));
+    }
+    out
+}
+
+/// [`solve_many`] for `NL` multipliers, one per lane: the cost-to-go of one state for
+/// every lane sits in one array, so a transition is priced for all of them in one
+/// branch-free loop where the two grid speeds it falls between are reachable in every
+/// lane (everywhere but the last few metres before the stop).
+fn solve_lanes<const NL: usize>(
+    sim: &Simulator,
+    s: &BoundSettings,
+    lambdas: [f64; NL],
+    objective: &Objective,
+) -> [DpSolution; NL] {
     let track = sim.track();
     let n = track.steps();
     let ds = track.step_m;
@@ -304,33 +345,30 @@ pub fn solve_priced(
     let m_coast = sim.coast_mass_kg();
     let lap = track.length_m;
     const INF: f64 = f64::INFINITY;
-    // Cost-to-go at node i+1 (next) and i (cur), over the speed grid.
-    let mut next = vec![INF; nv];
-    next[0] = 0.0; // at rest at the lap line
-    let mut cur = vec![INF; nv];
-    // Cost-to-go at every node (row i+1 is what node i looks ahead to).
-    let mut table = vec![INF; (n + 1) * nv];
-    table[n * nv..].copy_from_slice(&next);
-    let interp = |vals: &[f64], v: f64| -> f64 {
+    // Cost-to-go at every node for every λ: row i (nv states, each with its lanes) is
+    // node i's; row n is "at rest at the lap line".
+    let mut table = vec![[INF; NL]; (n + 1) * nv];
+    table[n * nv] = [0.0; NL];
+    // Whether every state of a row is reachable in every lane (the fast path's test).
+    let mut finite_row = vec![false; n + 1];
+    // Where speed `v` falls on the grid: (cell, weight of the next cell), or `None` past
+    // the top (exactly on the last grid speed: that cell, weight 0).
+    let locate = |v: f64| -> Option<(usize, f64)> {
         let f = v / dv;
         let j = f as usize;
         if j + 1 >= nv {
-            return if j < nv && (f - j as f64) < 1e-9 {
-                vals[j]
-            } else {
-                INF
-            };
+            return (j < nv && (f - j as f64) < 1e-9).then_some((j, 0.0));
         }
-        let t = f - j as f64;
-        let (a, b) = (vals[j], vals[j + 1]);
-        // Next to an unreachable grid speed take the reachable neighbour: optimistic, as
-        // a lower bound should be (strict rules erode the reachable set a cell a step).
-        match (a.is_finite(), b.is_finite()) {
-            (true, true) => a + t * (b - a),
-            (true, false) => a,
-            (false, true) => b,
-            (false, false) => INF,
-        }
+        Some((j, f - j as f64))
+    };
+    // The interpolated cost-to-go of lane `l` in row `vals`.
+    let interp_at = |vals: &[[f64; NL]], cell: Option<(usize, f64)>, l: usize| -> f64 {
+        let Some((j, t)) = cell else {
+            return INF;
+        };
+        let a = vals[j][l];
+        let b = if j + 1 < nv { vals[j + 1][l] } else { a };
+        interp_pair(a, b, t)
     };
     // Suffix maxima over the rest of the lap of the speed-independent resistance and of
     // |curvature|: braking to the stop from (x, v) keeps a constant deceleration
@@ -344,80 +382,142 @@ pub fn solve_priced(
         kappa_ahead[i] = kappa_ahead[i + 1].max(track.curvature_per_m[i].abs());
     }
     let cmap = sim.cornering_map();
-    // The best control at node `i` and speed `v` against the cost-to-go `ahead` of node
-    // i+1: (its cost, and the control with its next speed, step time and step objective).
-    let best_at = |i: usize, v: f64, ahead: &[f64]| -> (f64, Option<(Control, f64, f64, f64)>) {
-        let remaining = lap - i as f64 * ds;
-        let mut best = INF;
-        let mut choice = None;
-        if v > 0.0 {
-            let worst_ahead = static_ahead[i] + sim.aero_n(v) + cmap.drag_n(v, kappa_ahead[i]);
-            if m_coast * v * v / (2.0 * remaining) - worst_ahead >= 0.0 {
-                // Braking draws no motor energy; the hybrid may still charge meanwhile.
-                let t_brake = 2.0 * remaining / v;
-                let h = objective.step_j(0.0, t_brake);
-                best = h + lambda * t_brake;
-                choice = Some((Control::Brake, 0.0, t_brake, h));
-            }
+    // Braking to the stop from node `i` at `v`, if allowed: (its time, its objective).
+    let brake_at = |i: usize, v: f64| -> Option<(f64, f64)> {
+        if v <= 0.0 {
+            return None;
         }
+        let remaining = lap - i as f64 * ds;
+        let worst_ahead = static_ahead[i] + sim.aero_n(v) + cmap.drag_n(v, kappa_ahead[i]);
+        (m_coast * v * v / (2.0 * remaining) - worst_ahead >= 0.0).then(|| {
+            // Braking draws no motor energy; the hybrid may still charge meanwhile.
+            let t_brake = 2.0 * remaining / v;
+            (t_brake, objective.step_j(0.0, t_brake))
+        })
+    };
+    // Every transition out of node `i` at `v` that stays on the grid: (control, next
+    // speed, step time, step objective).
+    let transitions = |i: usize, v: f64, out: &mut Vec<(Control, f64, f64, f64)>| {
+        out.clear();
         let vv = v * v;
         let res = sim.resistances(i, v, vv);
         for k in 0..=currents.len() {
-            let Some((ctl, st)) = evaluate(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
-            else {
-                continue;
+            let (ctl, st) = match transition(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
+            {
+                Transition::Taken(ctl, st) => (ctl, st),
+                Transition::Dropped => continue,
+                // The motor's voltage rises with current: every larger current is out of
+                // reach too.
+                Transition::Limited => break,
             };
             let (v1, dt, e_m) = (st.v_next_mps, st.dt_s, st.motor_energy_j);
             if v1 > v_max {
                 continue;
             }
-            let h = objective.step_j(e_m, dt);
-            let cost = h + lambda * dt + interp(ahead, v1);
-            if cost < best {
-                best = cost;
-                choice = Some((ctl, v1, dt, h));
-            }
+            out.push((ctl, v1, dt, objective.step_j(e_m, dt)));
         }
-        (best, choice)
     };
+    let mut moves = Vec::with_capacity(currents.len() + 1);
     for i in (0..n).rev() {
+        let (done, rest) = table.split_at_mut((i + 1) * nv);
+        let ahead = &rest[..nv];
+        let cur = &mut done[i * nv..];
+        let fast = finite_row[i + 1];
         for (j, slot) in cur.iter_mut().enumerate() {
-            *slot = best_at(i, j as f64 * dv, &next).0;
+            let v = j as f64 * dv;
+            let mut best = match brake_at(i, v) {
+                Some((t, h)) => lambdas.map(|l| h + l * t),
+                None => [INF; NL],
+            };
+            transitions(i, v, &mut moves);
+            for &(_, v1, dt, h) in &moves {
+                // Past the grid's top the cost-to-go is infinite: never better.
+                let Some((j1, t)) = locate(v1) else {
+                    continue;
+                };
+                let a = &ahead[j1];
+                let b = if j1 + 1 < nv { &ahead[j1 + 1] } else { a };
+                if fast {
+                    // Both grid values finite in every lane: plain interpolation (the
+                    // same arithmetic as `interp_pair`'s first line).
+                    for l in 0..NL {
+                        let cost = h + lambdas[l] * dt + (a[l] + t * (b[l] - a[l]));
+                        best[l] = if cost < best[l] { cost } else { best[l] };
+                    }
+                } else {
+                    for l in 0..NL {
+                        let cost = h + lambdas[l] * dt + interp_pair(a[l], b[l], t);
+                        if cost < best[l] {
+                            best[l] = cost;
+                        }
+                    }
+                }
+            }
+            *slot = best;
         }
-        table[i * nv..(i + 1) * nv].copy_from_slice(&cur);
-        std::mem::swap(&mut cur, &mut next);
+        finite_row[i] = cur[..nv].iter().all(|c| c.iter().all(|x| x.is_finite()));
     }
     // Forward from rest at the actual (continuous) speed: at each node take the control
     // that minimises step cost + interpolated cost-to-go of the next node.
-    let mut controls = Vec::with_capacity(n);
-    let value_j = next[0];
-    let (mut v, mut objective, mut time) = (0.0f64, 0.0f64, 0.0f64);
-    let mut complete = false;
-    for i in 0..n {
-        let (_, choice) = best_at(i, v, &table[(i + 1) * nv..(i + 2) * nv]);
-        let Some((ctl, v1, dt, h)) = choice else {
-            break;
-        };
-        if ctl == Control::Brake {
+    std::array::from_fn(|l| {
+        let lambda = lambdas[l];
+        let mut controls = Vec::with_capacity(n);
+        let value_j = table[0][l];
+        let (mut v, mut objective, mut time) = (0.0f64, 0.0f64, 0.0f64);
+        let mut complete = false;
+        for i in 0..n {
+            let ahead = &table[(i + 1) * nv..(i + 2) * nv];
+            let mut best = INF;
+            let mut choice = None;
+            if let Some((t, h)) = brake_at(i, v) {
+                best = h + lambda * t;
+                choice = Some((Control::Brake, 0.0, t, h));
+            }
+            transitions(i, v, &mut moves);
+            for &(ctl, v1, dt, h) in &moves {
+                let cost = h + lambda * dt + interp_at(ahead, locate(v1), l);
+                if cost < best {
+                    best = cost;
+                    choice = Some((ctl, v1, dt, h));
+                }
+            }
+            let Some((ctl, v1, dt, h)) = choice else {
+                break;
+            };
             objective += h;
             time += dt;
-            controls.extend(std::iter::repeat_n(Control::Brake, n - i));
-            complete = true;
-            break;
+            if ctl == Control::Brake {
+                controls.extend(std::iter::repeat_n(Control::Brake, n - i));
+                complete = true;
+                break;
+            }
+            controls.push(ctl);
+            v = v1;
         }
-        objective += h;
-        time += dt;
-        controls.push(ctl);
-        v = v1;
+        DpSolution {
+            lambda_j_per_s: lambda,
+            objective_j: objective,
+            lap_time_s: if complete { time } else { INF },
+            controls,
+            complete,
+            value_j,
+        }
+    })
+}
+
+/// The cost-to-go a fraction `t` of the way from grid value `a` to grid value `b`. Next
+/// to an unreachable grid speed (infinite) it takes the reachable neighbour: optimistic,
+/// as a lower bound should be (strict rules erode the reachable set a cell a step).
+#[inline(always)]
+fn interp_pair(a: f64, b: f64, t: f64) -> f64 {
+    let v = a + t * (b - a);
+    if v.is_finite() {
+        return v;
     }
-    let time = if complete { time } else { INF };
-    DpSolution {
-        lambda_j_per_s: lambda,
-        objective_j: objective,
-        lap_time_s: time,
-        controls,
-        complete,
-        value_j,
+    match (a.is_finite(), b.is_finite()) {
+        (true, _) => a,
+        (false, true) => b,
+        (false, false) => f64::INFINITY,
     }
 }
 
@@ -555,74 +655,119 @@ pub fn project_with(
     Some(Strategy { sections: out })
 }
 
+/// Multipliers priced together in one backward pass of the λ search ([`solve_many`]).
+pub const LAMBDAS_PER_PASS: usize = 8;
+
+/// The λ search stops once its bracket is narrower than this fraction of λ. Between the
+/// bracket's ends the dual value `V(λ) − λ·T_limit` (concave, slope `T(λ) − T_limit`)
+/// changes by at most the width times the lap-time gap at its ends, a fraction of a
+/// second: well under a joule on a bound of tens of kilojoules.
+const LAMBDA_TOLERANCE: f64 = 1e-3;
+
+/// A warm λ search (at another store price) spreads its first pass over `λ/WARM … λ·WARM`.
+const WARM: f64 = 1.02;
+
 /// One λ search at a fixed step objective: the DP solution for the smallest multiplier
-/// whose optimum meets the limit, the best dual value `V(λ) − λ·limit` over the
-/// multipliers tried (each one a lower bound, weak duality), and the final bracket.
-fn bisect_lambda(
+/// found whose optimum meets the limit, the best dual value `V(λ) − λ·limit` over the
+/// multipliers tried (each one a lower bound, weak duality), and that multiplier.
+///
+/// Each pass solves [`LAMBDAS_PER_PASS`] multipliers at once: the first λ = 0 (a generous
+/// limit may already be met) and, cold, 50 J/s doubling upwards, or, warm (`around`), a
+/// spread over `λ/1.02 … 1.02λ` (stepping down 3 % a lane if all of it meets the limit).
+/// Until one meets the limit the next pass doubles on
+/// (16 doublings past 50 J/s at most, then an error); then each pass spreads its
+/// multipliers evenly inside the bracket (largest failing, smallest meeting), cutting it
+/// ninefold, until it is narrower than the wider of `2^-bisection_iterations` of where it
+/// started and [`LAMBDA_TOLERANCE`] of λ, or the optimum is within 0.05 s of the limit.
+fn search_lambda(
     sim: &Simulator,
     s: &BoundSettings,
     objective: &Objective,
     limit: f64,
     around: Option<f64>,
 ) -> Result<(DpSolution, f64, f64), Error> {
+    const L: usize = LAMBDAS_PER_PASS;
     let mut dual = f64::NEG_INFINITY;
-    let mut run = |lambda: f64| {
-        let sol = solve_priced(sim, s, lambda, objective);
-        if sol.value_j.is_finite() {
-            dual = dual.max(sol.value_j - lambda * limit);
+    let mut fastest = f64::INFINITY;
+    // The largest λ that misses the limit and the smallest that meets it, with its solution.
+    let mut lo = 0.0f64;
+    let mut best: Option<DpSolution> = None;
+    let mut run = |lambdas: &[f64], lo: &mut f64, best: &mut Option<DpSolution>| {
+        for sol in solve_many(sim, s, lambdas, objective) {
+            if sol.value_j.is_finite() {
+                dual = dual.max(sol.value_j - sol.lambda_j_per_s * limit);
+            }
+            fastest = fastest.min(sol.lap_time_s);
+            let meets = sol.complete && sol.lap_time_s <= limit;
+            let hi = best.as_ref().map_or(f64::INFINITY, |b| b.lambda_j_per_s);
+            if meets && sol.lambda_j_per_s < hi {
+                *best = Some(sol);
+            } else if !meets && sol.lambda_j_per_s < hi {
+                *lo = lo.max(sol.lambda_j_per_s);
+            }
         }
-        sol
+        // A multiplier above the smallest meeting one that missed (the forward pass is
+        // not exactly monotone) does not narrow the bracket.
+        if let Some(b) = best.as_ref() {
+            if *lo >= b.lambda_j_per_s {
+                *lo = 0.0;
+            }
+        }
     };
-    // A λ of 0 may already meet the limit (a generous limit).
-    let zero = run(0.0);
-    if zero.complete && zero.lap_time_s <= limit {
-        return Ok((zero, dual, 0.0));
-    }
-    let (mut lo, mut hi) = match around {
-        Some(l) if l > 0.0 => (l / 1.25, l * 1.25),
-        _ => (0.0, 50.0),
+    let first: Vec<f64> = match around {
+        Some(l) if l > 0.0 => std::iter::once(0.0)
+            .chain((0..L - 1).map(|k| l / WARM + (l * WARM - l / WARM) * k as f64 / (L - 2) as f64))
+            .collect(),
+        _ => std::iter::once(0.0)
+            .chain((0..L - 1).map(|k| 50.0 * 2f64.powi(k as i32)))
+            .collect(),
     };
-    let mut best = run(hi);
-    let mut grow = 0;
-    while best.lap_time_s > limit && grow < 16 {
-        lo = hi;
-        hi *= 2.0;
-        best = run(hi);
-        grow += 1;
+    run(&first, &mut lo, &mut best);
+    let mut top = first[L - 1];
+    while best.is_none() && top < 50.0 * 2f64.powi(16) {
+        let next: Vec<f64> = (1..=L).map(|k| top * 2f64.powi(k as i32)).collect();
+        top = next[L - 1];
+        run(&next, &mut lo, &mut best);
     }
-    if best.lap_time_s > limit {
+    // A warm start whose every multiplier met the limit: step down from the lowest
+    // (a few percent a lane) rather than spread over all of (0, λ).
+    let mut down = 0;
+    while around.is_some() && lo == 0.0 && down < 4 {
+        let Some(hi) = best.as_ref().map(|b| b.lambda_j_per_s).filter(|l| *l > 0.0) else {
+            break;
+        };
+        let lower: Vec<f64> = (1..=L).map(|k| hi * (1.0 - 0.03 * k as f64)).collect();
+        run(&lower, &mut lo, &mut best);
+        down += 1;
+    }
+    let Some(mut sol) = best else {
         return Err(DesignError::Invalid {
             field: "event.lap_time_limit_s".into(),
             message: format!(
-                "no strategy on the bound's grid meets {limit} s (fastest found {:.1} s)",
-                best.lap_time_s
+                "no strategy on the bound's grid meets {limit} s (fastest found {fastest:.1} s)"
             ),
         }
         .into());
-    }
-    if lo > 0.0 {
-        let low = run(lo);
-        if low.lap_time_s <= limit {
-            // The warm bracket was too high: widen it downwards.
-            hi = lo;
-            best = low;
-            lo = 0.0;
-        }
-    }
-    for _ in 0..s.bisection_iterations {
-        let mid = 0.5 * (lo + hi);
-        let sol = run(mid);
-        if sol.lap_time_s <= limit {
-            hi = mid;
-            best = sol;
-            if limit - best.lap_time_s < 0.05 {
-                break; // within 0.05 s of the limit: close enough
+    };
+    if sol.lambda_j_per_s > 0.0 {
+        let width0 = sol.lambda_j_per_s - lo;
+        let tol = (width0 * 0.5f64.powi(s.bisection_iterations as i32))
+            .max(LAMBDA_TOLERANCE * sol.lambda_j_per_s);
+        loop {
+            let hi = sol.lambda_j_per_s;
+            if hi - lo <= tol || limit - sol.lap_time_s < 0.05 {
+                break;
             }
-        } else {
-            lo = mid;
+            let inner: Vec<f64> = (1..=L)
+                .map(|k| lo + (hi - lo) * k as f64 / (L + 1) as f64)
+                .collect();
+            let mut found = Some(sol);
+            run(&inner, &mut lo, &mut found);
+            sol = found.expect("the bracket's top stays");
         }
     }
-    Ok((best, dual, hi))
+    let lambda = sol.lambda_j_per_s;
+    Ok((sol, dual, lambda))
 }
 
 /// The bound (docs/model.md#bounds-that-hold): the largest dual value found over the
@@ -635,13 +780,27 @@ fn bisect_lambda(
 /// is then set, a few rounds, to the optimal energy manager's price on the demand of the
 /// DP's own strategy (any price gives a valid bound; these make it tight).
 pub fn solve(sim: &mut Simulator, s: &BoundSettings) -> Result<Bound, Error> {
+    solve_from(sim, s, None)
+}
+
+/// [`solve`], its searches started from another grid's bound (`warm`) of the same design
+/// and track: λ near that bound's, and for the hybrid its store price. Any start gives a
+/// valid bound; a near one saves passes.
+pub fn solve_from(
+    sim: &mut Simulator,
+    s: &BoundSettings,
+    warm: Option<&Bound>,
+) -> Result<Bound, Error> {
     validate(s)?;
     let limit = sim.lap_time_limit_s();
     let pt = sim.powertrain().clone();
     let fc_active = pt.configuration == Configuration::FuelCellActive;
-    let mut mu = initial_price(sim);
+    let mut mu = warm
+        .and_then(|b| b.store_price)
+        .unwrap_or_else(|| initial_price(sim));
+    let around = warm.map(|b| b.lambda_j_per_s).filter(|l| *l > 0.0);
     let (mut best, mut dual, mut lambda) =
-        bisect_lambda(sim, s, &Objective::of(sim, mu), limit, None)?;
+        search_lambda(sim, s, &Objective::of(sim, mu), limit, around)?;
     let mut best_mu = mu;
     if !fc_active {
         let mut scratch = crate::powertrain::optimal::Scratch::default();
@@ -664,7 +823,7 @@ pub fn solve(sim: &mut Simulator, s: &BoundSettings) -> Result<Bound, Error> {
                 break;
             }
             mu = report.price;
-            let (sol, d, l) = bisect_lambda(sim, s, &Objective::of(sim, mu), limit, Some(lambda))?;
+            let (sol, d, l) = search_lambda(sim, s, &Objective::of(sim, mu), limit, Some(lambda))?;
             if d > dual {
                 (best, dual, lambda, best_mu) = (sol, d, l, mu);
             }
@@ -712,7 +871,7 @@ pub fn solve_with_refinement(
         current_step_a: s.current_step_a / 2.0,
         ..*s
     };
-    let fine = solve(sim, &fine_s)?;
+    let fine = solve_from(sim, &fine_s, Some(&coarse))?;
     let err = 100.0 * (coarse.hydrogen_j - fine.hydrogen_j).abs() / fine.hydrogen_j.max(1e-9);
     let lower = if coarse.hydrogen_j <= fine.hydrogen_j {
         &coarse
@@ -747,18 +906,47 @@ pub fn evaluate(
     res: &Resistances,
     current: Option<f64>,
 ) -> Option<(Control, Step)> {
+    match transition(sim, i, v, vv, res, current) {
+        Transition::Taken(control, st) => Some((control, st)),
+        Transition::Dropped | Transition::Limited => None,
+    }
+}
+
+/// What became of one control at one state.
+// Built and matched at once in the DP's inner loop (inlined): boxing the step would cost
+// an allocation per transition.
+#[allow(clippy::large_enum_variant)]
+enum Transition {
+    /// The control and its step.
+    Taken(Control, Step),
+    /// Out of reach: the car stalls or cannot start, or the motor gives no torque.
+    Dropped,
+    /// Over the motor's current or voltage limit.
+    Limited,
+}
+
+/// [`evaluate`], saying why a control is dropped.
+#[inline(always)]
+fn transition(
+    sim: &Simulator,
+    i: usize,
+    v: f64,
+    vv: f64,
+    res: &Resistances,
+    current: Option<f64>,
+) -> Transition {
     let (control, step_control) = match current {
         None => (Control::Coast, StepControl::Coast),
         Some(a) => (Control::Motor(a), StepControl::Motor(a)),
     };
     let st = sim.step_with(i, v, vv, res, step_control);
-    if st.end != StepEnd::Reached {
-        return None;
+    if current.is_some() && st.limited_to_a.is_some() {
+        return Transition::Limited;
     }
-    if current.is_some() && (!st.engaged || st.limited_to_a.is_some()) {
-        return None;
+    if st.end != StepEnd::Reached || (current.is_some() && !st.engaged) {
+        return Transition::Dropped;
     }
-    Some((control, st))
+    Transition::Taken(control, st)
 }
 
 /// One step of the DP's physics at node `i`, speed `v` and a motor current (`None`:
