@@ -1,7 +1,8 @@
 //! The GA's distance to the exact DP bound over seeds, with and without seeding from the
 //! bound's policy: `cargo run --release --example ga_quality -- [CASES]`, where CASES
 //! picks from `london-hybrid-4`, `london-fca-5`, `silesia-hybrid-4`, … (all by default).
-//! Prints each run's gap and the median per case.
+//! Prints each run's gap and the median per case. Environment: SEEDED_ONLY, POLISH,
+//! GENERATIONS, STALL (generations without gain before stopping), SECTIONS.
 use mileage_studio::optimize::bound::{self, BoundSettings};
 use mileage_studio::optimize::{GaSettings, Optimizer};
 use mileage_studio::powertrain::Configuration;
@@ -61,9 +62,14 @@ fn main() {
                             .ok()
                             .and_then(|v| v.parse().ok())
                             .unwrap_or(GaSettings::default().generations);
+                        let stall = std::env::var("STALL")
+                            .ok()
+                            .and_then(|v| v.parse().ok())
+                            .unwrap_or(GaSettings::default().stall_generations);
                         let s = GaSettings {
                             sections: n,
                             seed,
+                            stall_generations: stall,
                             polish_evaluations: polish,
                             generations,
                             ..Default::default()

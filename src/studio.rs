@@ -478,16 +478,23 @@ pub fn live_traces(best: &Best) -> BTreeMap<String, Vec<f64>> {
 
 /// One line of optimiser progress for the page.
 pub fn progress_text(p: &crate::optimize::Progress) -> String {
-    format!(
-        "generation {} of {}: {}, {:.0} % feasible",
-        p.generation,
-        p.generations_planned,
-        match p.best_km_per_m3 {
-            Some(k) => format!("best {k:.1} km/m³"),
-            None => "no feasible strategy yet".into(),
-        },
-        p.feasible_share * 100.0
-    )
+    let best = match p.best_km_per_m3 {
+        Some(k) => format!("best {k:.1} km/m³"),
+        None => "no feasible strategy yet".into(),
+    };
+    match p.converged_at {
+        Some(g) => format!(
+            "converged at generation {g} of {} (the best stopped improving): {best}, {:.0} % feasible",
+            p.generations_planned,
+            p.feasible_share * 100.0
+        ),
+        None => format!(
+            "generation {} of {}: {best}, {:.0} % feasible",
+            p.generation,
+            p.generations_planned,
+            p.feasible_share * 100.0
+        ),
+    }
 }
 
 /// A track summary in words for the page: name, format, length, closure, direction,

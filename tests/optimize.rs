@@ -493,3 +493,47 @@ fn ask_and_tell_by_hand_equals_step_and_a_wrong_count_is_refused() {
     assert_eq!(o.progress(), p1);
     assert_eq!(o.best(), stepped.best());
 }
+
+/// The search stops breeding once the best has not improved for `stall_generations`
+/// generations, says so, and polishes as after its last planned generation; with 0 it
+/// runs every planned generation. Stopping early is deterministic (a second run stops at
+/// the same generation with the same best).
+#[test]
+fn a_converged_search_stops_early_and_says_so() {
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let run = |stall: usize| {
+        let s = GaSettings {
+            population: 40,
+            generations: 400,
+            polish_evaluations: 300,
+            stall_generations: stall,
+            ..Default::default()
+        };
+        let mut o = Optimizer::new(&d, &t, s).unwrap();
+        let p = o.step(usize::MAX);
+        let best = o.best().unwrap();
+        (p, o.converged_at(), best.result.energy_j.hydrogen.to_bits())
+    };
+    let (p, at, h) = run(10);
+    let g = at.expect("converged before 400 generations");
+    assert!(g < 400 && p.generation == g && p.finished, "{g} {p:?}");
+    assert_eq!(p.converged_at, Some(g));
+    let text = mileage_studio::studio::progress_text(&p);
+    assert!(
+        text.starts_with(&format!("converged at generation {g} of 400")),
+        "{text}"
+    );
+    assert_eq!(
+        run(10),
+        (p.clone(), at, h),
+        "stopping early is deterministic"
+    );
+    let (full, at_full, _) = run(0);
+    assert_eq!(
+        (full.generation, at_full, full.converged_at),
+        (400, None, None)
+    );
+    assert!(full.evaluations > p.evaluations);
+    assert!(mileage_studio::studio::progress_text(&full).starts_with("generation 400 of 400"));
+}

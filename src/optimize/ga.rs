@@ -82,7 +82,15 @@ pub struct Optimizer {
     /// then first descends hydrogen + λ · lap time, which has no boundary to stall on.
     lambda_j_per_s: Option<f64>,
     h2: crate::hydrogen::HydrogenSettings,
+    /// The best feasible hydrogen at its last real gain, J, and that generation.
+    gain: (f64, usize),
+    /// The generation at which the search converged, if it stopped early.
+    converged_at: Option<usize>,
 }
+
+/// A fall of the best feasible hydrogen smaller than this fraction is no gain for
+/// [`GaSettings::stall_generations`].
+const GAIN: f64 = 1e-5;
 
 /// Whether the lap's only fault is being over the time limit.
 fn only_late(r: &LapResult) -> bool {
@@ -119,6 +127,8 @@ impl Optimizer {
             pending: None,
             lambda_j_per_s: None,
             h2: design.environment.hydrogen,
+            gain: (f64::INFINITY, 0),
+            converged_at: None,
         };
         o.init_population();
         Ok(o)
@@ -356,7 +366,7 @@ impl Optimizer {
     /// generations are done. Breeds the generation on the first call; asking again before
     /// [`Optimizer::tell`] returns the same batch.
     pub fn ask(&mut self) -> Option<&[Vec<f64>]> {
-        if self.generation >= self.settings.generations {
+        if self.done() {
             return None;
         }
         if self.pending.is_none() {
@@ -400,10 +410,35 @@ impl Optimizer {
         self.pop = next;
         self.sort_and_track();
         self.generation += 1;
-        if self.generation == self.settings.generations {
+        if let Some(h) = self.best_feasible.as_ref().map(|b| b.hydrogen_j) {
+            if h < self.gain.0 * (1.0 - GAIN) {
+                self.gain = (h, self.generation);
+            }
+        }
+        let stall = self.settings.stall_generations;
+        if stall > 0
+            && self.generation < self.settings.generations
+            && self.gain.0.is_finite()
+            && self.generation - self.gain.1 >= stall
+        {
+            self.converged_at = Some(self.generation);
+        }
+        if self.done() {
             self.polish();
         }
         Ok(self.progress())
+    }
+
+    /// Whether breeding is over: the planned generations are done, or the search
+    /// converged ([`GaSettings::stall_generations`]).
+    fn done(&self) -> bool {
+        self.generation >= self.settings.generations || self.converged_at.is_some()
+    }
+
+    /// The generation at which the search converged and stopped breeding, if it did
+    /// ([`GaSettings::stall_generations`]).
+    pub fn converged_at(&self) -> Option<usize> {
+        self.converged_at
     }
 
     /// Breed the next generation: elites, then children by tournament, crossover and
@@ -710,7 +745,8 @@ impl Optimizer {
             best_strategy: strategy,
             best_gear_ratio: ratio,
             best_motor: motor,
-            finished: self.generation >= self.settings.generations,
+            finished: self.done(),
+            converged_at: self.converged_at,
         }
     }
 

@@ -34,8 +34,11 @@ pub struct Progress {
     pub best_gear_ratio: Option<f64>,
     /// Its motor id, when searched.
     pub best_motor: Option<String>,
-    /// Whether the planned generations are done.
+    /// Whether the search is done: every planned generation, or converged early.
     pub finished: bool,
+    /// The generation at which the best stopped improving and breeding stopped, if the
+    /// search converged before its planned generations.
+    pub converged_at: Option<usize>,
 }
 
 /// The best feasible design point found.

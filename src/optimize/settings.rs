@@ -30,6 +30,11 @@ pub struct GaSettings {
     pub mutation_scale_end: f64,
     /// Best individuals copied unchanged into the next generation.
     pub elitism: usize,
+    /// Stop breeding once the best feasible hydrogen has not fallen by more than a
+    /// hundred-thousandth for this many generations in a row (the search has converged;
+    /// the polish then runs as after the last planned generation); 0 runs every planned
+    /// generation.
+    pub stall_generations: usize,
     /// Laps the final local polish may spend on the best feasible individual (a pattern
     /// search over each gene at shrinking steps; 0 to skip).
     pub polish_evaluations: usize,
@@ -74,6 +79,7 @@ impl Default for GaSettings {
             mutation_scale_start: 0.15,
             mutation_scale_end: 0.01,
             elitism: 2,
+            stall_generations: 30,
             polish_evaluations: 3000,
             current_step_a: 0.1,
             ramps: true,

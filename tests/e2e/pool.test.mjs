@@ -18,7 +18,9 @@ async function optimiseWith(workers) {
   await page.waitForFunction(() => /computing the bound/.test(document.getElementById('opt-progress').textContent), null, { timeout: 30000 });
   await page.waitForFunction(() => /finished/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
   const text = await page.textContent('#opt-progress');
-  assert.match(text, /generation 250 of 250/);
+  // Seeded from the bound, the search converges well before its 250 generations, says
+  // so, and polishes.
+  assert.match(text, /converged at generation \d+ of 250 \(the best stopped improving\)/);
   await page.click('#opt-apply');
   const result = { strategy: await strategy(page), score: await score(page), progress: text.split(' — ')[0] };
   assert.deepEqual(errors, []);

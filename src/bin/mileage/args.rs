@@ -33,6 +33,10 @@ pub struct GaArgs {
     /// One constant current per section (the seed's form) instead of a linear ramp.
     #[arg(long)]
     pub constant_current: bool,
+    /// Stop once the best has not improved for this many generations, then polish
+    /// (0: run every generation) [default: 30].
+    #[arg(long)]
+    pub stall_generations: Option<usize>,
 }
 
 impl GaArgs {
@@ -45,6 +49,7 @@ impl GaArgs {
             generations: self.generations.unwrap_or(d.generations),
             population: self.population.unwrap_or(d.population),
             ramps: !self.constant_current,
+            stall_generations: self.stall_generations.unwrap_or(d.stall_generations),
             ..d
         }
     }

@@ -129,6 +129,7 @@ pub fn run(a: Args) -> Result<(), String> {
             "seconds": elapsed,
             "threads": threads,
             "stopped_early": stopped_early,
+            "converged_at_generation": last.converged_at,
             "strategy": best.strategy,
             "gear_ratio": best.gear_ratio,
             "motor": best.motor,
@@ -153,10 +154,13 @@ pub fn run(a: Args) -> Result<(), String> {
         last.generation,
         last.evaluations,
         if threads == 1 { "" } else { "s" },
-        if stopped_early {
-            " (stopped early: best so far)"
-        } else {
-            ""
+        match (stopped_early, last.converged_at) {
+            (true, _) => " (stopped early: best so far)".to_string(),
+            (false, Some(_)) => format!(
+                " (converged: no gain in the last {} generations)",
+                o.settings().stall_generations
+            ),
+            (false, None) => String::new(),
         }
     );
     println!("best: gear {:.2}:1, motor {}", best.gear_ratio, best.motor);
