@@ -494,15 +494,23 @@ fn ask_and_tell_by_hand_equals_step_and_a_wrong_count_is_refused() {
     assert_eq!(o.best(), stepped.best());
 }
 
-/// The search stops breeding once the best has not improved for `stall_generations`
-/// generations, says so, and polishes as after its last planned generation; with 0 it
-/// runs every planned generation. Stopping early is deterministic (a second run stops at
-/// the same generation with the same best).
+/// Seeded from the DP bound, the search stops breeding once the best has not improved
+/// for `stall_generations` generations, says so, and polishes as after its last planned
+/// generation; with 0 it runs every planned generation, and so does an unseeded search.
+/// Stopping early is deterministic (a second run stops at the same generation with the
+/// same best).
 #[test]
 fn a_converged_search_stops_early_and_says_so() {
     let d = design();
     let t = Track::builtin(DEFAULT_TRACK).unwrap();
-    let run = |stall: usize| {
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    let coarse = BoundSettings {
+        speed_step_mps: 0.2,
+        current_step_a: 10.0,
+        ..Default::default()
+    };
+    let b = bound::solve(&mut sim, &coarse).unwrap();
+    let run = |stall: usize, seeded: bool| {
         let s = GaSettings {
             population: 40,
             generations: 400,
@@ -511,11 +519,14 @@ fn a_converged_search_stops_early_and_says_so() {
             ..Default::default()
         };
         let mut o = Optimizer::new(&d, &t, s).unwrap();
+        if seeded {
+            assert!(o.seed_from_bound(&b) > 0);
+        }
         let p = o.step(usize::MAX);
         let best = o.best().unwrap();
         (p, o.converged_at(), best.result.energy_j.hydrogen.to_bits())
     };
-    let (p, at, h) = run(10);
+    let (p, at, h) = run(10, true);
     let g = at.expect("converged before 400 generations");
     assert!(g < 400 && p.generation == g && p.finished, "{g} {p:?}");
     assert_eq!(p.converged_at, Some(g));
@@ -525,15 +536,17 @@ fn a_converged_search_stops_early_and_says_so() {
         "{text}"
     );
     assert_eq!(
-        run(10),
+        run(10, true),
         (p.clone(), at, h),
         "stopping early is deterministic"
     );
-    let (full, at_full, _) = run(0);
-    assert_eq!(
-        (full.generation, at_full, full.converged_at),
-        (400, None, None)
-    );
-    assert!(full.evaluations > p.evaluations);
-    assert!(mileage_studio::studio::progress_text(&full).starts_with("generation 400 of 400"));
+    for (stall, seeded) in [(0, true), (10, false)] {
+        let (full, at_full, _) = run(stall, seeded);
+        assert_eq!(
+            (full.generation, at_full, full.converged_at),
+            (400, None, None)
+        );
+        assert!(full.evaluations > p.evaluations);
+        assert!(mileage_studio::studio::progress_text(&full).starts_with("generation 400 of 400"));
+    }
 }

@@ -682,26 +682,30 @@ const WARM: f64 = 1.02;
 fn search_lambda(
     sim: &Simulator,
     s: &BoundSettings,
-    objective: &Objective,
+    mu0: f64,
     limit: f64,
     around: Option<f64>,
+    reprice: &mut dyn FnMut(&DpSolution, f64) -> Option<f64>,
 ) -> Result<(DpSolution, f64, f64), Error> {
     const L: usize = LAMBDAS_PER_PASS;
     let mut dual = f64::NEG_INFINITY;
     let mut fastest = f64::INFINITY;
-    // The largest λ that misses the limit and the smallest that meets it, with its solution.
+    let mut mu = mu0;
+    let mut objective = Objective::of(sim, mu);
+    // The largest λ that misses the limit and the smallest that meets it, with its
+    // solution and the store price it was solved at.
     let mut lo = 0.0f64;
-    let mut best: Option<DpSolution> = None;
-    let mut run = |lambdas: &[f64], lo: &mut f64, best: &mut Option<DpSolution>| {
-        for sol in solve_many(sim, s, lambdas, objective) {
+    let mut best: Option<(DpSolution, f64)> = None;
+    let mut run = |lambdas: &[f64], lo: &mut f64, best: &mut Option<(DpSolution, f64)>| {
+        for sol in solve_many(sim, s, lambdas, &objective) {
             if sol.value_j.is_finite() {
                 dual = dual.max(sol.value_j - sol.lambda_j_per_s * limit);
             }
             fastest = fastest.min(sol.lap_time_s);
             let meets = sol.complete && sol.lap_time_s <= limit;
-            let hi = best.as_ref().map_or(f64::INFINITY, |b| b.lambda_j_per_s);
+            let hi = best.as_ref().map_or(f64::INFINITY, |b| b.0.lambda_j_per_s);
             if meets && sol.lambda_j_per_s < hi {
-                *best = Some(sol);
+                *best = Some((sol, mu));
             } else if !meets && sol.lambda_j_per_s < hi {
                 *lo = lo.max(sol.lambda_j_per_s);
             }
@@ -709,8 +713,15 @@ fn search_lambda(
         // A multiplier above the smallest meeting one that missed (the forward pass is
         // not exactly monotone) does not narrow the bracket.
         if let Some(b) = best.as_ref() {
-            if *lo >= b.lambda_j_per_s {
+            if *lo >= b.0.lambda_j_per_s {
                 *lo = 0.0;
+            }
+            // The hybrid's store price follows the best lap found so far: every later
+            // pass is priced at it (any price gives a valid bound; this one makes it
+            // tight without a search of its own).
+            if let Some(m) = reprice(&b.0, mu) {
+                mu = m;
+                objective = Objective::of(sim, mu);
             }
         }
     };
@@ -733,14 +744,18 @@ fn search_lambda(
     // (a few percent a lane) rather than spread over all of (0, λ).
     let mut down = 0;
     while around.is_some() && lo == 0.0 && down < 4 {
-        let Some(hi) = best.as_ref().map(|b| b.lambda_j_per_s).filter(|l| *l > 0.0) else {
+        let Some(hi) = best
+            .as_ref()
+            .map(|b| b.0.lambda_j_per_s)
+            .filter(|l| *l > 0.0)
+        else {
             break;
         };
         let lower: Vec<f64> = (1..=L).map(|k| hi * (1.0 - 0.03 * k as f64)).collect();
         run(&lower, &mut lo, &mut best);
         down += 1;
     }
-    let Some(mut sol) = best else {
+    let Some((mut sol, mut sol_mu)) = best else {
         return Err(DesignError::Invalid {
             field: "event.lap_time_limit_s".into(),
             message: format!(
@@ -761,13 +776,12 @@ fn search_lambda(
             let inner: Vec<f64> = (1..=L)
                 .map(|k| lo + (hi - lo) * k as f64 / (L + 1) as f64)
                 .collect();
-            let mut found = Some(sol);
+            let mut found = Some((sol, sol_mu));
             run(&inner, &mut lo, &mut found);
-            sol = found.expect("the bracket's top stays");
+            (sol, sol_mu) = found.expect("the bracket's top stays");
         }
     }
-    let lambda = sol.lambda_j_per_s;
-    Ok((sol, dual, lambda))
+    Ok((sol, dual, sol_mu))
 }
 
 /// The bound (docs/model.md#bounds-that-hold): the largest dual value found over the
@@ -777,8 +791,9 @@ fn search_lambda(
 /// For fuel cell active the step objective is the step's hydrogen. For the hybrid each
 /// step's hydrogen is priced against the charge it leaves in the store and minimised
 /// over fuel-cell powers; the price starts where the fuel cell starts to serve demand and
-/// is then set, a few rounds, to the optimal energy manager's price on the demand of the
-/// DP's own strategy (any price gives a valid bound; these make it tight).
+/// then follows the λ search, set after each pass to the optimal energy manager's price on
+/// the demand of the best DP lap so far (any price gives a valid bound; these make it
+/// tight).
 pub fn solve(sim: &mut Simulator, s: &BoundSettings) -> Result<Bound, Error> {
     solve_from(sim, s, None)
 }
@@ -798,37 +813,51 @@ pub fn solve_from(
     let mut mu = warm
         .and_then(|b| b.store_price)
         .unwrap_or_else(|| initial_price(sim));
-    let around = warm.map(|b| b.lambda_j_per_s).filter(|l| *l > 0.0);
-    let (mut best, mut dual, mut lambda) =
-        search_lambda(sim, s, &Objective::of(sim, mu), limit, around)?;
-    let mut best_mu = mu;
-    if !fc_active {
-        let mut scratch = crate::powertrain::optimal::Scratch::default();
-        for _ in 0..3 {
-            let strategy = controls_to_strategy(&best.controls, sim.track().step_m);
-            let (_, steps) = sim.simulate_recorded(&strategy);
-            let e_m: Vec<f64> = steps.iter().map(|r| r.step.motor_energy_j).collect();
-            let dt: Vec<f64> = steps.iter().map(|r| r.step.dt_s).collect();
-            let (_, report) = crate::powertrain::hybrid_optimal(
-                &e_m,
-                &dt,
-                pt.dcdc_efficiency,
-                pt.supercap_efficiency,
-                sim.fuel_cell(),
-                0.0,
-                &mut scratch,
-                None,
-            );
-            if (report.price - mu).abs() <= 1e-3 * mu {
-                break;
-            }
-            mu = report.price;
-            let (sol, d, l) = search_lambda(sim, s, &Objective::of(sim, mu), limit, Some(lambda))?;
-            if d > dual {
-                (best, dual, lambda, best_mu) = (sol, d, l, mu);
-            }
+    let mut around = warm.map(|b| b.lambda_j_per_s).filter(|l| *l > 0.0);
+    // The hybrid's store price: the optimal energy manager's on the demand of a DP lap
+    // (none for fuel cell active), if it moved by more than 0.1 % from `mu`.
+    let mut scratch = crate::powertrain::optimal::Scratch::default();
+    // A copy to simulate DP laps on while the search reads the original.
+    let mut resim = (!fc_active).then(|| sim.clone());
+    let mut reprice = |sol: &DpSolution, mu: f64| -> Option<f64> {
+        let resim = resim.as_mut()?;
+        if !sol.complete {
+            return None;
+        }
+        let strategy = controls_to_strategy(&sol.controls, resim.track().step_m);
+        let (_, steps) = resim.simulate_recorded(&strategy);
+        let e_m: Vec<f64> = steps.iter().map(|r| r.step.motor_energy_j).collect();
+        let dt: Vec<f64> = steps.iter().map(|r| r.step.dt_s).collect();
+        let (_, report) = crate::powertrain::hybrid_optimal(
+            &e_m,
+            &dt,
+            pt.dcdc_efficiency,
+            pt.supercap_efficiency,
+            resim.fuel_cell(),
+            0.0,
+            &mut scratch,
+            None,
+        );
+        ((report.price - mu).abs() > 1e-3 * mu).then_some(report.price)
+    };
+    let (mut best, mut dual, mut best_mu) = (None, f64::NEG_INFINITY, mu);
+    // One search re-prices the store as it goes; another follows only if the price
+    // still moves on its best lap (a few at most).
+    for _ in 0..3 {
+        let (sol, d, sol_mu) = search_lambda(sim, s, mu, limit, around, &mut reprice)?;
+        let next = reprice(&sol, sol_mu);
+        if d > dual || best.is_none() {
+            dual = dual.max(d);
+            best_mu = sol_mu;
+            around = Some(sol.lambda_j_per_s).filter(|l| *l > 0.0);
+            best = Some(sol);
+        }
+        match next {
+            Some(m) => mu = m,
+            None => break,
         }
     }
+    let best = best.expect("the search ran");
     let strategy = controls_to_strategy(&best.controls, sim.track().step_m);
     let result = sim.simulate(&strategy, true);
     // A true lower bound needs every strategy the simulator accepts inside the DP's

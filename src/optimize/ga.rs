@@ -86,6 +86,8 @@ pub struct Optimizer {
     gain: (f64, usize),
     /// The generation at which the search converged, if it stopped early.
     converged_at: Option<usize>,
+    /// Whether the population holds the DP bound's policy ([`Optimizer::seed_from_bound`]).
+    seeded_from_bound: bool,
 }
 
 /// A fall of the best feasible hydrogen smaller than this fraction is no gain for
@@ -129,6 +131,7 @@ impl Optimizer {
             h2: design.environment.hydrogen,
             gain: (f64::INFINITY, 0),
             converged_at: None,
+            seeded_from_bound: false,
         };
         o.init_population();
         Ok(o)
@@ -275,7 +278,9 @@ impl Optimizer {
         if let Some(s) = super::bound::project_with(&b.controls, step_m, m, ramps, false) {
             seeds.push(s);
         }
-        self.seed(&seeds)
+        let n = self.seed(&seeds);
+        self.seeded_from_bound = n > 0;
+        n
     }
 
     fn simulate_genes(&mut self, g: &[f64], trace: bool) -> LapResult {
@@ -415,8 +420,12 @@ impl Optimizer {
                 self.gain = (h, self.generation);
             }
         }
+        // Only a search seeded from the bound stops early: it starts at the optimum's
+        // shape and the polish finishes it. An unseeded one keeps to its plan, since its
+        // mutation step anneals over the planned generations and it still gains late.
         let stall = self.settings.stall_generations;
         if stall > 0
+            && self.seeded_from_bound
             && self.generation < self.settings.generations
             && self.gain.0.is_finite()
             && self.generation - self.gain.1 >= stall

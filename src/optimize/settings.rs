@@ -30,10 +30,11 @@ pub struct GaSettings {
     pub mutation_scale_end: f64,
     /// Best individuals copied unchanged into the next generation.
     pub elitism: usize,
-    /// Stop breeding once the best feasible hydrogen has not fallen by more than a
-    /// hundred-thousandth for this many generations in a row (the search has converged;
-    /// the polish then runs as after the last planned generation); 0 runs every planned
-    /// generation.
+    /// When seeded from the DP bound, stop breeding once the best feasible hydrogen has
+    /// not fallen by more than a hundred-thousandth for this many generations in a row
+    /// (the search has converged; the polish then runs as after the last planned
+    /// generation); 0 runs every planned generation. An unseeded search always runs
+    /// every planned generation.
     pub stall_generations: usize,
     /// Laps the final local polish may spend on the best feasible individual (a pattern
     /// search over each gene at shrinking steps; 0 to skip).
