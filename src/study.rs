@@ -239,8 +239,18 @@ pub fn run_point(point: &Point, track: &Track) -> Result<PointResult, Error> {
 /// The GA of one point: its best feasible genes (None if none was found) and the laps it
 /// took. A worker sends these two back; [`point_result`] turns them into the point's
 /// result wherever it runs, so a study is the same whichever worker ran which point.
+///
+/// The search is the one `mileage optimize` runs on the point's design: it starts from
+/// the design's own DP bound (the default grid) and stops once converged, so a point
+/// scores what optimising its design alone scores. A point whose bound cannot be solved
+/// (no lap on the bound's grid meets the limit) is searched unseeded, over every planned
+/// generation.
 pub fn search_point(point: &Point, track: &Track) -> Result<(Option<Vec<f64>>, u64), Error> {
     let mut o = Optimizer::new(&point.design, track, point.ga.clone())?;
+    let mut sim = crate::Simulator::new(&point.design, track)?;
+    if let Ok(b) = crate::optimize::bound::solve(&mut sim, &Default::default()) {
+        o.seed_from_bound(&b);
+    }
     let p = o.step(point.ga.generations);
     Ok((o.best_genes().map(<[f64]>::to_vec), p.evaluations))
 }

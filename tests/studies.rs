@@ -287,3 +287,30 @@ fn point_labels_use_human_names_and_units() {
         .iter()
         .all(|p| !p.label.contains("FuelCellActive") && !p.label.contains("ParallelHybrid")));
 }
+
+/// A study point runs the search `mileage optimize` runs on its design — seeded from the
+/// design's own DP bound and stopped once converged — so it scores exactly what
+/// optimising that design alone scores.
+#[test]
+fn a_point_scores_what_optimising_its_design_alone_scores() {
+    use mileage_studio::optimize::bound::{self, BoundSettings};
+    use mileage_studio::optimize::Optimizer;
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let ga = GaSettings {
+        generations: 250,
+        stall_generations: 10,
+        ..quick()
+    };
+    let points = Study::Sections.points(&d, &ga);
+    let p = &points[2];
+    let (genes, evaluations) = mileage_studio::study::search_point(p, &t).unwrap();
+    let mut o = Optimizer::new(&p.design, &t, p.ga.clone()).unwrap();
+    let mut sim = mileage_studio::Simulator::new(&p.design, &t).unwrap();
+    let b = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
+    assert!(o.seed_from_bound(&b) > 0);
+    let progress = o.step(usize::MAX);
+    assert!(progress.converged_at.is_some(), "{progress:?}");
+    assert_eq!(genes.as_deref(), o.best_genes());
+    assert_eq!(evaluations, progress.evaluations);
+}
