@@ -162,8 +162,9 @@ pub struct Scratch {
     d: Vec<f64>,
     /// Hydrogen power at the demand on the curve, W (0 outside the running range).
     h_d: Vec<f64>,
-    /// Steps with a non-zero demand.
-    active: Vec<u32>,
+    /// The steps with a non-zero demand, packed in lap order: (demand W, hydrogen power
+    /// at the demand W, duration s) — what the price search sweeps many times a lap.
+    active: Vec<[f64; 3]>,
     /// The schedule, W per step.
     schedule: Vec<f64>,
     /// Two-state programme: per step, where the best way into each state came from.
@@ -211,12 +212,12 @@ pub fn hybrid_optimal(
         };
         s.d.push(d);
         let inside = d > p_min && d < p_max;
-        s.h_d
-            .push(if inside { fc.hydrogen_power_w(d) } else { 0.0 });
+        let h_d = if inside { fc.hydrogen_power_w(d) } else { 0.0 };
+        s.h_d.push(h_d);
         if d == 0.0 {
             idle_t += dt[i];
         } else {
-            s.active.push(i as u32);
+            s.active.push([d, h_d, dt[i]]);
         }
     }
     let start_cost = start_cost_j.max(0.0);
@@ -228,9 +229,8 @@ pub fn hybrid_optimal(
             return schedule_with_starts(s, dt, &th, start_cost);
         }
         let mut end = th.choose(0.0, 0.0).2 * idle_t;
-        for &i in &s.active {
-            let i = i as usize;
-            end += th.choose(s.d[i], s.h_d[i]).2 * dt[i];
+        for &[d, h_d, dt] in &s.active {
+            end += th.choose(d, h_d).2 * dt;
         }
         end
     };
@@ -308,11 +308,11 @@ pub fn hybrid_optimal(
         lower_bound_j: 0.0,
     };
     if s.certify {
-        report.lower_bound_j = dual_value(s, dt, hull, &th_hi, idle_t);
+        report.lower_bound_j = dual_value(s, hull, &th_hi, idle_t);
         if lo < hi {
             report.lower_bound_j = report
                 .lower_bound_j
-                .max(dual_value(s, dt, hull, &th_lo, idle_t));
+                .max(dual_value(s, hull, &th_lo, idle_t));
         }
     }
     // The schedule: the feasible price's choices, then the steps whose choice at the
@@ -389,17 +389,15 @@ fn trim(s: &mut Scratch, dt: &[f64], fc: &FuelCell, c: f64, excess: f64) -> f64 
 /// The dual value at a price: the least Lagrangian cost of every step on the curve's
 /// convex hull (each step alone), a lower bound on the hydrogen of any schedule that
 /// keeps the charge, J (weak duality; the hull lies under the curve).
-fn dual_value(s: &Scratch, dt: &[f64], hull: &HydrogenHull, th: &Thresholds, idle_t: f64) -> f64 {
+fn dual_value(s: &Scratch, hull: &HydrogenHull, th: &Thresholds, idle_t: f64) -> f64 {
     let mut v = th.dual_rate(0.0, 0.0) * idle_t;
-    for &i in &s.active {
-        let i = i as usize;
-        let d = s.d[i];
+    for &[d, _, dt] in &s.active {
         let hull_d = if d > th.lo.0 && d < th.hi.0 {
             hull.at(d)
         } else {
             0.0
         };
-        v += th.dual_rate(d, hull_d) * dt[i];
+        v += th.dual_rate(d, hull_d) * dt;
     }
     v
 }
