@@ -667,15 +667,17 @@ const LAMBDA_TOLERANCE: f64 = 1e-3;
 /// A warm λ search (at another store price) spreads its first pass over `λ/WARM … λ·WARM`.
 const WARM: f64 = 1.02;
 
-/// One λ search at a fixed step objective: the DP solution for the smallest multiplier
-/// found whose optimum meets the limit, the best dual value `V(λ) − λ·limit` over the
-/// multipliers tried (each one a lower bound, weak duality), and that multiplier.
+/// One λ search, its steps priced at the store price `mu0` and then at whatever `reprice`
+/// returns after each pass (the hybrid's price following the best lap; fuel cell active
+/// ignores the price): the DP solution for the smallest multiplier found whose optimum
+/// meets the limit, the best dual value `V(λ, μ) − λ·limit` over every pair tried (each
+/// one a lower bound, weak duality), and the price that solution was solved at.
 ///
 /// Each pass solves [`LAMBDAS_PER_PASS`] multipliers at once: the first λ = 0 (a generous
 /// limit may already be met) and, cold, 50 J/s doubling upwards, or, warm (`around`), a
 /// spread over `λ/1.02 … 1.02λ` (stepping down 3 % a lane if all of it meets the limit).
-/// Until one meets the limit the next pass doubles on
-/// (16 doublings past 50 J/s at most, then an error); then each pass spreads its
+/// Until one meets the limit the next pass doubles on (to 50·2²² J/s at most, then an
+/// error); then each pass (`bisection_iterations` at most) spreads its
 /// multipliers evenly inside the bracket (largest failing, smallest meeting), cutting it
 /// ninefold, until it is narrower than the wider of `2^-bisection_iterations` of where it
 /// started and [`LAMBDA_TOLERANCE`] of λ, or the optimum is within 0.05 s of the limit.
@@ -768,7 +770,10 @@ fn search_lambda(
         let width0 = sol.lambda_j_per_s - lo;
         let tol = (width0 * 0.5f64.powi(s.bisection_iterations as i32))
             .max(LAMBDA_TOLERANCE * sol.lambda_j_per_s);
-        loop {
+        // Each pass cuts the bracket ninefold unless a lane below an earlier failing one
+        // meets the limit (the forward pass is not exactly monotone) and reopens it: a
+        // cap on the passes keeps that from going on.
+        for _ in 0..s.bisection_iterations {
             let hi = sol.lambda_j_per_s;
             if hi - lo <= tol || limit - sol.lap_time_s < 0.05 {
                 break;
