@@ -2,7 +2,8 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 //! Benchmarks of the optimiser (native): one GA generation at population 100, a
 //! generation's batch of laps on one and on two threads (laps/s), a whole default
-//! optimisation, one study point, and the DP bound for both configurations;
+//! optimisation (unseeded, and as `mileage optimize` runs it: bound first, seeded,
+//! stopped once converged), one study point, and the DP bound for both configurations;
 //! `cargo bench --bench optimize`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -33,6 +34,18 @@ fn optimize(c: &mut Criterion) {
     g.bench_function("whole default optimisation", |b| {
         b.iter(|| {
             let mut o = Optimizer::new(&d, &t, GaSettings::default()).expect("ga");
+            o.step(usize::MAX);
+            black_box(o.best()).map(|b| b.result.hydrogen_kg)
+        })
+    });
+    // As `mileage optimize --threads 1` and the page run it: the DP bound first, the
+    // population seeded from its policy, stopped once converged.
+    g.bench_function("whole default optimisation from the bound", |b| {
+        b.iter(|| {
+            let mut sim = Simulator::new(&d, &t).expect("sim");
+            let bound = bound::solve(&mut sim, &BoundSettings::default()).expect("bound");
+            let mut o = Optimizer::new(&d, &t, GaSettings::default()).expect("ga");
+            o.seed_from_bound(&bound);
             o.step(usize::MAX);
             black_box(o.best()).map(|b| b.result.hydrogen_kg)
         })
