@@ -236,6 +236,15 @@ impl Motor {
         self.k * i - self.b * w
     }
 
+    /// The generating current that returns the most electrical power at speed `w`, A
+    /// (negative): the electrical power `U·I = (R + c_L·ω)·I² + k·ω·I` is least at
+    /// `I = −k·ω / (2 (R + c_L·ω))`. A larger braking current returns less (the winding's
+    /// loss grows as its square) and beyond twice this one the motor draws power.
+    #[inline]
+    pub fn best_generating_current_a(&self, w: f64) -> f64 {
+        -self.k * w / (2.0 * (self.r + self.c_l * w))
+    }
+
     /// Current that gives torque `t` at speed `w`, A.
     #[inline]
     pub fn current_for_torque_a(&self, w: f64, t: f64) -> f64 {

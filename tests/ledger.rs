@@ -164,3 +164,57 @@ fn default_design_completes_the_default_lap() {
     );
     assert!(r.traction.peak_tractive_n < r.traction.available_wet_n);
 }
+
+/// Regeneration never costs energy: every regenerating step returns power at its start
+/// (the motor brakes at no more than the current that returns the most), so on the same
+/// strategy the hybrid with regeneration uses no more hydrogen than with the mechanical
+/// brake alone, on the default lap and on Silesia, braking early and late.
+#[test]
+fn regeneration_never_costs_energy_on_the_same_strategy() {
+    use mileage_studio::{Section, Strategy};
+    let silesia = |brake: f64| Strategy {
+        sections: vec![
+            Section::motor(0.0, 220.0, 30.0),
+            Section::motor(500.0, 200.0, 20.0),
+            Section::motor(950.0, 150.0, 20.0),
+            Section::Brake { start_m: brake },
+        ],
+    };
+    let london = |brake: f64| {
+        let mut s = design().strategy;
+        if let Some(last) = s.sections.last_mut() {
+            *last = Section::Brake { start_m: brake };
+        }
+        s
+    };
+    let cases = [
+        (DEFAULT_TRACK, london(2150.0)),
+        (DEFAULT_TRACK, london(2180.0)),
+        ("silesia-ring-2025", silesia(1250.0)),
+        ("silesia-ring-2025", silesia(1300.0)),
+    ];
+    for (track, strategy) in cases {
+        let t = Track::builtin(track).unwrap();
+        let mut d = design();
+        let plain = Simulator::new(&d, &t).unwrap().simulate(&strategy, false);
+        d.powertrain.regeneration = true;
+        let mut sim = Simulator::new(&d, &t).unwrap();
+        let (regen, steps) = sim.simulate_recorded(&strategy);
+        assert!(
+            plain.completed && regen.completed,
+            "{track}: {:?}",
+            regen.violations
+        );
+        check_closes(&regen);
+        assert!(regen.energy_j.regen_at_wheel > 0.0, "{track}");
+        for r in steps.iter().filter(|r| r.step.regen_n > 0.0) {
+            assert!(r.step.motor_power_start_w <= 0.0, "{track}: {:?}", r.step);
+        }
+        assert!(
+            regen.energy_j.hydrogen <= plain.energy_j.hydrogen,
+            "{track}: {} J with regeneration, {} J without",
+            regen.energy_j.hydrogen,
+            plain.energy_j.hydrogen
+        );
+    }
+}

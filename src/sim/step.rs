@@ -189,9 +189,16 @@ impl Simulator {
                 let mut fb = need.max(0.0);
                 let mut f_regen = 0.0;
                 if c.regen && fb > 0.0 && v > 0.0 {
-                    // The motor takes what it can (peak current) through the transmission.
+                    // The motor takes what it can through the transmission: no more than
+                    // its peak current, nor more than the current that returns the most
+                    // power (beyond it a larger braking current returns less, and at
+                    // twice it the motor would draw power to brake); the mechanical brake
+                    // takes the rest.
                     let t_needed = fb * c.r_w * c.eta_t / c.n_t;
-                    let i_gen = m.current_for_torque_a(w0, -t_needed).max(-m.i_peak);
+                    let i_gen = m
+                        .current_for_torque_a(w0, -t_needed)
+                        .max(-m.i_peak)
+                        .max(m.best_generating_current_a(w0));
                     let t_gen = m.torque_nm(w0, i_gen).min(0.0);
                     f_regen = (-t_gen * c.n_t / (c.r_w * c.eta_t)).min(fb);
                     if f_regen > 0.0 {
