@@ -402,13 +402,9 @@ fn solve_lanes<const NL: usize>(
         let vv = v * v;
         let res = sim.resistances(i, v, vv);
         for k in 0..=currents.len() {
-            let (ctl, st) = match transition(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
-            {
-                Transition::Taken(ctl, st) => (ctl, st),
-                Transition::Dropped => continue,
-                // The motor's voltage rises with current: every larger current is out of
-                // reach too.
-                Transition::Limited => break,
+            let Some((ctl, st)) = evaluate(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
+            else {
+                continue;
             };
             let (v1, dt, e_m) = (st.v_next_mps, st.dt_s, st.motor_energy_j);
             if v1 > v_max {
@@ -940,47 +936,18 @@ pub fn evaluate(
     res: &Resistances,
     current: Option<f64>,
 ) -> Option<(Control, Step)> {
-    match transition(sim, i, v, vv, res, current) {
-        Transition::Taken(control, st) => Some((control, st)),
-        Transition::Dropped | Transition::Limited => None,
-    }
-}
-
-/// What became of one control at one state.
-// Built and matched at once in the DP's inner loop (inlined): boxing the step would cost
-// an allocation per transition.
-#[allow(clippy::large_enum_variant)]
-enum Transition {
-    /// The control and its step.
-    Taken(Control, Step),
-    /// Out of reach: the car stalls or cannot start, or the motor gives no torque.
-    Dropped,
-    /// Over the motor's current or voltage limit.
-    Limited,
-}
-
-/// [`evaluate`], saying why a control is dropped.
-#[inline(always)]
-fn transition(
-    sim: &Simulator,
-    i: usize,
-    v: f64,
-    vv: f64,
-    res: &Resistances,
-    current: Option<f64>,
-) -> Transition {
     let (control, step_control) = match current {
         None => (Control::Coast, StepControl::Coast),
         Some(a) => (Control::Motor(a), StepControl::Motor(a)),
     };
     let st = sim.step_with(i, v, vv, res, step_control);
-    if current.is_some() && st.limited_to_a.is_some() {
-        return Transition::Limited;
+    if st.end != StepEnd::Reached {
+        return None;
     }
-    if st.end != StepEnd::Reached || (current.is_some() && !st.engaged) {
-        return Transition::Dropped;
+    if current.is_some() && (!st.engaged || st.limited_to_a.is_some()) {
+        return None;
     }
-    Transition::Taken(control, st)
+    Some((control, st))
 }
 
 /// One step of the DP's physics at node `i`, speed `v` and a motor current (`None`:
