@@ -603,6 +603,11 @@ pub fn param_label(name: &str, value: f64) -> String {
     }
 }
 
+/// Points of a sections study whose hydrogen is within this many percent of the least
+/// are named as equal: about the GA's spread from seed to seed (its gap to the bound over
+/// five seeds spans 0.1 % on the default lap and up to 0.6 % on Silesia).
+pub const NEAR_PCT: f64 = 0.5;
+
 /// A number to three significant figures or so, for findings.
 fn num(v: f64) -> String {
     let a = v.abs();
@@ -651,6 +656,30 @@ pub fn row_findings(
                         ", {c:.0} fuel-cell power cycles"
                     ))
                 ));
+                // Points this close are equal as far as the search can tell: name them,
+                // and which of them switches the fuel cell least (the paper's reason for
+                // four sections).
+                let near: Vec<usize> = rows
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, r)| at(r, h2).is_some_and(|v| v <= g * (1.0 + NEAR_PCT / 100.0)))
+                    .map(|(i, _)| i)
+                    .collect();
+                if near.len() > 1 {
+                    let names: Vec<&str> = near.iter().map(|&i| label(i)).collect();
+                    let fewest = near
+                        .iter()
+                        .filter_map(|&i| at(&rows[i], col("power_cycles")).map(|c| (i, c)))
+                        .min_by(|a, b| a.1.total_cmp(&b.1));
+                    out.push(format!(
+                        "within {NEAR_PCT} % of the least, about the search's spread from seed to seed: {}{}",
+                        names.join(", "),
+                        fewest.map_or(String::new(), |(i, c)| format!(
+                            "; the fewest fuel-cell power cycles among them: {} ({c:.0})",
+                            label(i)
+                        ))
+                    ));
+                }
             }
         }
         Study::Gear => {

@@ -314,3 +314,36 @@ fn a_point_scores_what_optimising_its_design_alone_scores() {
     assert_eq!(genes.as_deref(), o.best_genes());
     assert_eq!(evaluations, progress.evaluations);
 }
+
+/// Sections whose hydrogen is within `NEAR_PCT` of the least are named as equal, with
+/// the one that switches the fuel cell least among them; a clear winner gets no such line.
+#[test]
+fn sections_within_the_search_spread_are_named_with_the_fewest_cycles() {
+    use mileage_studio::study::{row_findings, NEAR_PCT};
+    let cols: Vec<String> = ["sections", "hydrogen_g", "km_per_m3", "power_cycles"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let labels: Vec<String> = (3..=6).map(|n| format!("{n} sections")).collect();
+    let row = |n: f64, g: f64, c: f64| vec![Some(n), Some(g), Some(200.0 / g), Some(c)];
+    let rows = vec![
+        row(3.0, 0.700, 2.0),
+        row(4.0, 0.6412, 3.0),
+        row(5.0, 0.6400, 4.0),
+        row(6.0, 0.6405, 5.0),
+    ];
+    let f = row_findings(Study::Sections, &cols, &rows, &labels);
+    assert_eq!(
+        f[1],
+        format!(
+            "within {NEAR_PCT} % of the least, about the search's spread from seed to seed: 4 sections, 5 sections, 6 sections; the fewest fuel-cell power cycles among them: 4 sections (3)"
+        )
+    );
+    let clear = vec![
+        row(3.0, 0.700, 2.0),
+        row(4.0, 0.640, 3.0),
+        row(5.0, 0.660, 4.0),
+    ];
+    let f = row_findings(Study::Sections, &cols, &clear, &labels[..3]);
+    assert!(!f.iter().any(|l| l.starts_with("within")), "{f:?}");
+}
