@@ -237,6 +237,29 @@ fn default_ga_is_within_two_percent_of_the_bound_on_the_default_design() {
     assert!(flat > ga.energy_j.hydrogen);
 }
 
+/// Seeded from the bound, as `mileage optimize` runs it, the search ends within the issue's
+/// 1 % of the exact bound with five sections on the default lap (it stopped at 1.01 % before
+/// the priced polish walked a paying move at doubling strides).
+#[test]
+fn seeded_search_with_five_sections_is_within_one_percent_of_the_bound() {
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    let b = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
+    assert!(!b.approximate);
+    let s = GaSettings {
+        sections: 5,
+        ..Default::default()
+    };
+    let mut o = Optimizer::new(&d, &t, s).unwrap();
+    o.seed_from_bound(&b);
+    o.step(usize::MAX);
+    let ga = o.best().unwrap().result;
+    assert!(ga.feasible && ga.lap_time_s <= d.event.lap_time_limit_s);
+    let g = bound::gap(ga.energy_j.hydrogen, b.hydrogen_j, b.approximate);
+    assert!(g.gap_pct < 1.0, "{}", g.text);
+}
+
 fn probe(sim: &Simulator, i: usize, v: f64, current: Option<f64>) -> Option<(f64, bool, f64)> {
     mileage_studio::optimize::bound::probe_step(sim, i, v, current)
 }

@@ -652,7 +652,9 @@ impl Optimizer {
     /// feasible lap met that uses less hydrogen becomes the best, and the priced optimum,
     /// brought back on time, is the last candidate. At the constrained optimum the priced
     /// objective is stationary, so this walks along the time limit instead of stalling
-    /// on it. Deterministic; at most `budget` laps and the five of the last correction.
+    /// on it. A move that pays is tried again at twice its stride, while it pays (a line
+    /// search along it), so a long way is walked in a few laps. Deterministic; at most
+    /// `budget` laps and the five of the last correction.
     fn polish_priced(&mut self, lambda: f64, budget: u64) {
         let Some(mut best) = self.best_feasible.clone() else {
             return;
@@ -671,34 +673,40 @@ impl Optimizer {
             let mut improved = false;
             for mv in &moves {
                 for dir in [1.0, -1.0] {
-                    if self.evaluations - start >= budget {
-                        break;
-                    }
-                    let mut g = cur.clone();
-                    for &(k, sign) in mv {
-                        g[k] += dir * sign * steps[k];
-                    }
-                    self.genome.repair(&mut g);
-                    if g == cur {
-                        continue;
-                    }
-                    let r = self.simulate_genes(&g, false);
-                    if !(r.feasible || only_late(&r)) {
-                        continue;
-                    }
-                    let h = r.energy_j.hydrogen;
-                    if r.feasible && h < best.hydrogen_j {
-                        best = Individual {
-                            genes: g.clone(),
-                            fitness: h,
-                            feasible: true,
-                            hydrogen_j: h,
-                        };
-                    }
-                    let l = priced(&r);
-                    if l < cur_l {
+                    // A move that pays is tried again at twice the stride, while it pays.
+                    let mut stride = 1.0;
+                    loop {
+                        if self.evaluations - start >= budget {
+                            break;
+                        }
+                        let mut g = cur.clone();
+                        for &(k, sign) in mv {
+                            g[k] += dir * sign * stride * steps[k];
+                        }
+                        self.genome.repair(&mut g);
+                        if g == cur {
+                            break;
+                        }
+                        let r = self.simulate_genes(&g, false);
+                        if !(r.feasible || only_late(&r)) {
+                            break;
+                        }
+                        let h = r.energy_j.hydrogen;
+                        if r.feasible && h < best.hydrogen_j {
+                            best = Individual {
+                                genes: g.clone(),
+                                fitness: h,
+                                feasible: true,
+                                hydrogen_j: h,
+                            };
+                        }
+                        let l = priced(&r);
+                        if l >= cur_l {
+                            break;
+                        }
                         (cur, cur_l, cur_late) = (g, l, !r.feasible);
                         improved = true;
+                        stride *= 2.0;
                     }
                 }
             }
