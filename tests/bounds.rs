@@ -220,3 +220,37 @@ fn multipliers_solved_together_match_each_alone() {
         assert!(together[10].lap_time_s < together[1].lap_time_s);
     }
 }
+
+/// The λ search keeps each state's step physics after its first pass and reads them on
+/// every later one (at other multipliers and, for the hybrid, other store prices): a
+/// cached pass gives what a pass that computes them gives, bit for bit.
+#[test]
+fn a_pass_on_cached_step_physics_matches_one_that_computes_them() {
+    for cfg in [Configuration::FuelCellActive, Configuration::ParallelHybrid] {
+        let mut d = design();
+        d.powertrain.configuration = cfg;
+        let t = hilly_loop(900, 6.0);
+        let sim = Simulator::new(&d, &t).unwrap();
+        let s = BoundSettings {
+            speed_step_mps: 0.2,
+            current_step_a: 10.0,
+            ..Default::default()
+        };
+        let mut cache = bound::StepCache::new();
+        // The first pass fills the cache, at one multiplier and price.
+        let first = bound::Objective::of(&sim, 2.0);
+        bound::solve_many_cached(&sim, &s, &[100.0], &first, Some(&mut cache));
+        assert!(cache.is_filled());
+        // Later passes read it, at others.
+        let later = bound::Objective::of(&sim, 2.6);
+        let lambdas = [0.0, 60.0, 250.0];
+        let cached = bound::solve_many_cached(&sim, &s, &lambdas, &later, Some(&mut cache));
+        let computed = bound::solve_many(&sim, &s, &lambdas, &later);
+        for (a, b) in cached.iter().zip(&computed) {
+            assert_eq!(a.value_j.to_bits(), b.value_j.to_bits(), "{cfg:?}");
+            assert_eq!(a.lap_time_s.to_bits(), b.lap_time_s.to_bits(), "{cfg:?}");
+            assert_eq!(a.controls, b.controls, "{cfg:?}");
+        }
+        assert!(computed[2].lap_time_s < computed[1].lap_time_s);
+    }
+}

@@ -269,6 +269,29 @@ impl Objective {
             Objective::Priced(p) => p.step_cost_j(e_m, dt),
         }
     }
+
+    /// What a cache keeps of a step (`e_m` J over `dt` s, both already single precision)
+    /// so that [`Objective::cost_of_kept`] gives its cost: fuel cell active the cost
+    /// itself (no price in it), the hybrid its demand (the price changes between passes).
+    #[inline(always)]
+    fn kept(&self, e_m: f64, dt: f64) -> f64 {
+        let x = match self {
+            Objective::Hydrogen { .. } => self.step_j(e_m, dt),
+            Objective::Priced(p) if dt > 0.0 => p.demand_w(e_m, dt),
+            Objective::Priced(_) => 0.0,
+        };
+        x as f32 as f64
+    }
+
+    /// The cost of a step kept as `x` ([`Objective::kept`]) over `dt` s, J.
+    #[inline(always)]
+    fn cost_of_kept(&self, x: f64, dt: f64) -> f64 {
+        match self {
+            Objective::Hydrogen { .. } => x,
+            Objective::Priced(p) if dt > 0.0 => p.cost_at_demand_j(x, dt),
+            Objective::Priced(_) => 0.0,
+        }
+    }
 }
 
 /// The price at which the hybrid's fuel cell starts to serve demand (1/η at its best
@@ -305,18 +328,68 @@ pub fn solve_many(
     lambdas: &[f64],
     objective: &Objective,
 ) -> Vec<DpSolution> {
+    solve_many_cached(sim, s, lambdas, objective, None)
+}
+
+/// [`solve_many`], reading each state's step physics from `cache` once it holds them for
+/// this grid (and filling it on the first pass that finds it empty, if it fits in
+/// [`StepCache::MAX_BYTES`]): the same solutions bit for bit, whatever the objective's
+/// price.
+pub fn solve_many_cached(
+    sim: &Simulator,
+    s: &BoundSettings,
+    lambdas: &[f64],
+    objective: &Objective,
+    mut cache: Option<&mut StepCache>,
+) -> Vec<DpSolution> {
     const L: usize = LAMBDAS_PER_PASS;
     if lambdas.len() == 1 {
-        return solve_lanes::<1>(sim, s, [lambdas[0]], objective).to_vec();
+        return solve_lanes::<1>(sim, s, [lambdas[0]], objective, cache).to_vec();
     }
     let mut out = Vec::with_capacity(lambdas.len());
     for chunk in lambdas.chunks(L) {
         // A short chunk repeats its last multiplier in the spare lanes.
         let lanes: [f64; L] = std::array::from_fn(|l| chunk[l.min(chunk.len() - 1)]);
-        let sols = solve_lanes::<L>(sim, s, lanes, objective);
+        let sols = solve_lanes::<L>(sim, s, lanes, objective, cache.as_deref_mut());
         out.extend(sols.into_iter().take(chunk.len()));
     }
     out
+}
+
+/// The step physics of every grid state's transitions, kept between the backward passes
+/// of a bound's λ searches: they do not depend on λ or on the store price, and were most
+/// of a pass. Per state, one slot per control (coast, then each current): the next speed
+/// (NaN: no such transition), the step time and what the step's cost is computed from
+/// (fuel cell active: the hydrogen itself; the hybrid: the demand, priced anew each pass);
+/// and the time to brake to the stop (NaN: not allowed). Single precision, which the backward pass uses
+/// whether or not it caches (a relative 6·10⁻⁸, far under the grid's own error), so a
+/// cached pass is the uncached one bit for bit.
+#[derive(Debug, Default)]
+pub struct StepCache {
+    moves: Vec<[f32; 3]>,
+    brake: Vec<f32>,
+    /// (steps, grid speeds, controls) of the grid it was filled on.
+    shape: (usize, usize, usize),
+}
+
+impl StepCache {
+    /// The most memory a cache may take, bytes: the default grid on a 2.2 km lap takes
+    /// about 70 MB; a finer grid is solved without one.
+    pub const MAX_BYTES: usize = 96 << 20;
+
+    /// An empty cache (filled by the first pass that uses it).
+    pub fn new() -> StepCache {
+        StepCache::default()
+    }
+
+    fn filled_for(&self, shape: (usize, usize, usize)) -> bool {
+        self.shape == shape && !self.brake.is_empty()
+    }
+
+    /// Whether a pass has filled it.
+    pub fn is_filled(&self) -> bool {
+        !self.brake.is_empty()
+    }
 }
 
 /// [`solve_many`] for `NL` multipliers, one per lane: the cost-to-go of one state for
@@ -328,6 +401,7 @@ fn solve_lanes<const NL: usize>(
     s: &BoundSettings,
     lambdas: [f64; NL],
     objective: &Objective,
+    cache: Option<&mut StepCache>,
 ) -> [DpSolution; NL] {
     let track = sim.track();
     let n = track.steps();
@@ -414,6 +488,21 @@ fn solve_lanes<const NL: usize>(
         }
     };
     let mut moves = Vec::with_capacity(currents.len() + 1);
+    let nk = currents.len() + 1;
+    let shape = (n, nv, nk);
+    // The cache to read (already filled for this grid) or to fill on this pass.
+    let (mut reading, mut filling) = (None, None);
+    if let Some(c) = cache {
+        if c.filled_for(shape) {
+            reading = Some(&*c);
+        } else if (n * nv * (nk * 12 + 4)) <= StepCache::MAX_BYTES {
+            c.moves = vec![[f32::NAN; 3]; n * nv * nk];
+            c.brake = vec![f32::NAN; n * nv];
+            c.shape = shape;
+            filling = Some(c);
+        }
+    }
+    let single = |x: f64| x as f32 as f64;
     for i in (0..n).rev() {
         let (done, rest) = table.split_at_mut((i + 1) * nv);
         let ahead = &rest[..nv];
@@ -421,11 +510,59 @@ fn solve_lanes<const NL: usize>(
         let fast = finite_row[i + 1];
         for (j, slot) in cur.iter_mut().enumerate() {
             let v = j as f64 * dv;
-            let mut best = match brake_at(i, v) {
-                Some((t, h)) => lambdas.map(|l| h + l * t),
-                None => [INF; NL],
+            let state = i * nv + j;
+            // The state's brake time and transitions (next speed, step time, motor
+            // energy), in single precision, from the cache or the physics.
+            let t_brake = match &reading {
+                Some(c) => c.brake[state] as f64,
+                None => brake_at(i, v).map_or(f64::NAN, |(t, _)| single(t)),
             };
-            transitions(i, v, &mut moves);
+            let mut best = if t_brake.is_nan() {
+                [INF; NL]
+            } else {
+                let h = objective.step_j(0.0, t_brake);
+                lambdas.map(|l| h + l * t_brake)
+            };
+            moves.clear();
+            match &reading {
+                Some(c) => {
+                    for m in &c.moves[state * nk..(state + 1) * nk] {
+                        if !m[0].is_nan() {
+                            let dt = m[1] as f64;
+                            let h = objective.cost_of_kept(m[2] as f64, dt);
+                            moves.push((Control::Coast, m[0] as f64, dt, h));
+                        }
+                    }
+                }
+                None => {
+                    let vv = v * v;
+                    let res = sim.resistances(i, v, vv);
+                    for k in 0..nk {
+                        let Some((ctl, st)) =
+                            evaluate(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
+                        else {
+                            continue;
+                        };
+                        let (v1, dt, e_m) = (
+                            single(st.v_next_mps),
+                            single(st.dt_s),
+                            single(st.motor_energy_j),
+                        );
+                        if v1 > v_max {
+                            continue;
+                        }
+                        let x = objective.kept(e_m, dt);
+                        let h = objective.cost_of_kept(x, dt);
+                        if let Some(c) = filling.as_deref_mut() {
+                            c.moves[state * nk + k] = [v1 as f32, dt as f32, x as f32];
+                        }
+                        moves.push((ctl, v1, dt, h));
+                    }
+                    if let Some(c) = filling.as_deref_mut() {
+                        c.brake[state] = t_brake as f32;
+                    }
+                }
+            }
             for &(_, v1, dt, h) in &moves {
                 // Past the grid's top the cost-to-go is infinite: never better.
                 let Some((j1, t)) = locate(v1) else {
@@ -684,6 +821,7 @@ fn search_lambda(
     limit: f64,
     around: Option<f64>,
     reprice: &mut dyn FnMut(&DpSolution, f64) -> Option<f64>,
+    cache: &mut StepCache,
 ) -> Result<(DpSolution, f64, f64), Error> {
     const L: usize = LAMBDAS_PER_PASS;
     let mut dual = f64::NEG_INFINITY;
@@ -695,7 +833,7 @@ fn search_lambda(
     let mut lo = 0.0f64;
     let mut best: Option<(DpSolution, f64)> = None;
     let mut run = |lambdas: &[f64], lo: &mut f64, best: &mut Option<(DpSolution, f64)>| {
-        for sol in solve_many(sim, s, lambdas, &objective) {
+        for sol in solve_many_cached(sim, s, lambdas, &objective, Some(&mut *cache)) {
             if sol.value_j.is_finite() {
                 dual = dual.max(sol.value_j - sol.lambda_j_per_s * limit);
             }
@@ -842,10 +980,12 @@ pub fn solve_from(
         ((report.price - mu).abs() > 1e-3 * mu).then_some(report.price)
     };
     let (mut best, mut dual, mut best_mu) = (None, f64::NEG_INFINITY, mu);
+    // The step physics, computed on the first pass and read by every later one.
+    let mut cache = StepCache::new();
     // One search re-prices the store as it goes; another follows only if the price
     // still moves on its best lap (a few at most).
     for _ in 0..3 {
-        let (sol, d, sol_mu) = search_lambda(sim, s, mu, limit, around, &mut reprice)?;
+        let (sol, d, sol_mu) = search_lambda(sim, s, mu, limit, around, &mut reprice, &mut cache)?;
         let next = reprice(&sol, sol_mu);
         if d > dual || best.is_none() {
             dual = dual.max(d);

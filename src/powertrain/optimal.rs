@@ -142,7 +142,20 @@ impl StorePrice {
         if dt <= 0.0 {
             return 0.0;
         }
-        let d = e_m / (self.eta_d * dt);
+        self.cost_at_demand_j(self.demand_w(e_m, dt), dt)
+    }
+
+    /// The fuel-cell power that would meet motor energy `e_m` (J) over `dt` (s > 0) with
+    /// no store flow, W: what [`StorePrice::cost_at_demand_j`] prices.
+    #[inline]
+    pub fn demand_w(&self, e_m: f64, dt: f64) -> f64 {
+        e_m / (self.eta_d * dt)
+    }
+
+    /// [`StorePrice::step_cost_j`] of a step of demand `d` (W, from
+    /// [`StorePrice::demand_w`]) over `dt` (s > 0), J.
+    #[inline(always)]
+    pub fn cost_at_demand_j(&self, d: f64, dt: f64) -> f64 {
         let hull_d = if d > self.th.lo.0 && d < self.th.hi.0 {
             self.hull.at(d)
         } else {
