@@ -13,7 +13,8 @@
 //! `h` convex on the running range that minimum is the demand clamped between two
 //! thresholds, `p = clamp(d, p_lo(μ), p_hi(μ))` with `h'(p_lo) = μ c` and `h'(p_hi) = μ`,
 //! or off, whichever is cheaper. The end charge grows with `μ`; a bracketing search finds
-//! the price where it crosses zero, and the steps whose choice differs across the final
+//! the price where it crosses zero (on running sums over the steps sorted by demand,
+//! its bracket checked by sweeps), and the steps whose choice differs across the final
 //! bracket are switched, in lap order, while the charge holds. For any `μ ≥ 0` the
 //! separated minimum is a lower bound on the hydrogen (weak duality), so the manager can
 //! certify how far its schedule is from optimal ([`OptimalReport::lower_bound_j`]).
@@ -178,6 +179,11 @@ pub struct Scratch {
     /// The steps with a non-zero demand, packed in lap order: (demand W, hydrogen power
     /// at the demand W, duration s) — what the price search sweeps many times a lap.
     active: Vec<[f64; 3]>,
+    /// `active` sorted by demand, and the running sums over it of the durations (s)
+    /// and of duration × demand (J), from 0: what [`fast_end`] sums from.
+    sorted: Vec<[f64; 3]>,
+    sum_t: Vec<f64>,
+    sum_dt_d: Vec<f64>,
     /// The schedule, W per step.
     schedule: Vec<f64>,
     /// Two-state programme: per step, where the best way into each state came from.
@@ -234,12 +240,35 @@ pub fn hybrid_optimal(
         }
     }
     let start_cost = start_cost_j.max(0.0);
+    // With no start cost the end charge at a price can be summed from the steps sorted by
+    // demand (`fast_end`); the bracket it finds is checked by two sweeps, and searched
+    // again by sweeps if they disagree (as they may where the curve leaves its hull).
+    let sorted = start_cost == 0.0 && c < 1.0;
+    if sorted {
+        s.sorted.clear();
+        s.sorted.extend_from_slice(&s.active);
+        s.sorted.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        s.sum_t.clear();
+        s.sum_dt_d.clear();
+        let (mut t, mut td) = (0.0, 0.0);
+        s.sum_t.push(t);
+        s.sum_dt_d.push(td);
+        for &[d, _, dt] in &s.sorted {
+            t += dt;
+            td += dt * d;
+            s.sum_t.push(t);
+            s.sum_dt_d.push(td);
+        }
+    }
     // The end charge at a price, J (the only figure the search needs); with no start
-    // cost the idle steps share one decision.
-    let end_at = |s: &mut Scratch, mu: f64| -> f64 {
+    // cost the idle steps share one decision. `fast`: from the sorted sums.
+    let end_at = |s: &mut Scratch, mu: f64, fast: bool| -> f64 {
         let th = Thresholds::at(hull, mu, c);
         if start_cost > 0.0 {
             return schedule_with_starts(s, dt, &th, start_cost);
+        }
+        if fast {
+            return fast_end(s, &th, idle_t);
         }
         let mut end = th.choose(0.0, 0.0).2 * idle_t;
         for &[d, h_d, dt] in &s.active {
@@ -259,20 +288,25 @@ pub fn hybrid_optimal(
         mu1 / c * (1.0 - 1e-9),
     ];
     probes.sort_by(f64::total_cmp);
-    let (mut lo, mut e_lo) = (0.0, end_at(s, 0.0));
-    let (mut hi, mut e_hi) = (mu_max, end_at(s, mu_max));
-    let feasible = e_hi >= 0.0;
-    if e_lo >= 0.0 {
-        // Off all lap already keeps the charge (no demand, or regeneration only).
-        hi = 0.0;
-    } else if !feasible {
-        lo = hi;
-    } else {
+    let e_zero = end_at(s, 0.0, false);
+    let e_max = end_at(s, mu_max, false);
+    let feasible = e_max >= 0.0;
+    let demand_j: f64 = e_m.iter().map(|e| e.abs()).sum();
+    let search = |s: &mut Scratch, fast: bool| -> (f64, f64, f64, f64) {
+        let (mut lo, mut e_lo) = (0.0, e_zero);
+        let (mut hi, mut e_hi) = (mu_max, e_max);
+        if e_lo >= 0.0 {
+            // Off all lap already keeps the charge (no demand, or regeneration only).
+            hi = 0.0;
+            return (lo, e_lo, hi, e_hi);
+        } else if !feasible {
+            return (hi, e_hi, hi, e_hi);
+        }
         for &mu in probes.iter().chain(&[mu1 / c * (1.0 + 1e-9)]) {
             if mu <= lo || mu >= hi {
                 continue;
             }
-            let e = end_at(s, mu);
+            let e = end_at(s, mu, fast);
             if e >= 0.0 {
                 (hi, e_hi) = (mu, e);
                 break;
@@ -284,7 +318,6 @@ pub fn hybrid_optimal(
         // at most (hi − lo) × (charge moved) over the optimum (each switched step is
         // optimal at `lo`), so stop once that is under a millionth of the lap's demand,
         // or the feasible end overshoots by under a joule.
-        let demand_j: f64 = e_m.iter().map(|e| e.abs()).sum();
         let (mut side, mut f_lo, mut f_hi) = (0i8, e_lo, e_hi);
         for _ in 0..60 {
             if e_hi <= 1.0 || (hi - lo) * (e_hi - e_lo) <= 1e-6 * demand_j {
@@ -297,7 +330,7 @@ pub fn hybrid_optimal(
                 side = 0;
                 0.5 * (lo + hi)
             };
-            let e = end_at(s, mid);
+            let e = end_at(s, mid, fast);
             if e >= 0.0 {
                 (hi, e_hi, f_hi) = (mid, e, e);
                 if side > 0 {
@@ -311,6 +344,16 @@ pub fn hybrid_optimal(
                 }
                 side = side.min(0) - 1;
             }
+        }
+        (lo, e_lo, hi, e_hi)
+    };
+    let (mut lo, _, mut hi, _) = search(s, sorted);
+    if sorted && feasible && lo < hi {
+        // The sums round differently from a sweep: keep their bracket only if a sweep
+        // agrees on both ends, else search again by sweeps.
+        let ok = end_at(s, hi, false) >= 0.0 && (lo == 0.0 || end_at(s, lo, false) < 0.0);
+        if !ok {
+            (lo, _, hi, _) = search(s, false);
         }
     }
     let th_hi = Thresholds::at(hull, hi, c);
@@ -365,6 +408,49 @@ pub fn hybrid_optimal(
     let schedule = &s.schedule;
     let flows = hybrid_run(e_m, dt, eta_d, eta_sc, fc, |i, _| schedule[i], trace);
     (flows, report)
+}
+
+/// The end charge at thresholds `th` (J), summed from the steps sorted by demand in a few
+/// binary searches instead of a sweep: each class of steps (none or regeneration, below
+/// the charging threshold, between the thresholds, above the discharging one) runs or is
+/// off by one test on the demand, so its charge is a difference of running sums. Between
+/// the thresholds a step runs when its hydrogen per watt is under the price, which on a
+/// convex curve holds above one demand and not below it.
+fn fast_end(s: &Scratch, th: &Thresholds, idle_t: f64) -> f64 {
+    let (mu, c) = (th.mu, th.c);
+    let ((lo_p, lo_h), (hi_p, hi_h)) = (th.lo, th.hi);
+    let srt = &s.sorted;
+    let (st, sd) = (&s.sum_t, &s.sum_dt_d);
+    let sum = |a: usize, b: usize| (st[b] - st[a], sd[b] - sd[a]);
+    let ia = srt.partition_point(|x| x[0] < 0.0);
+    let ib = srt.partition_point(|x| x[0] <= lo_p).max(ia);
+    let ic = srt.partition_point(|x| x[0] < hi_p).max(ib);
+    let m = srt.len();
+    let mut e = 0.0;
+    // No demand or regeneration: at the charging threshold or off, all alike.
+    let (t, td) = sum(0, ia);
+    e += if lo_h - mu * c * lo_p < 0.0 {
+        c * lo_p * (t + idle_t) - c * td
+    } else {
+        -c * td
+    };
+    // Up to the charging threshold: running (charging up to it) above a demand d_B.
+    let kb = if mu > 0.0 {
+        let d_b = (lo_h - mu * c * lo_p) / (mu * (1.0 - c));
+        ia + srt[ia..ib].partition_point(|x| x[0] <= d_b)
+    } else {
+        ib
+    };
+    let td_off = sum(ia, kb).1;
+    let (t_on, td_on) = sum(kb, ib);
+    e += -td_off + c * (lo_p * t_on - td_on);
+    // Between the thresholds: following the demand above the lowest demand that pays.
+    let kc = ib + srt[ib..ic].partition_point(|x| x[1] >= mu * x[0]);
+    e -= sum(ib, kc).1;
+    // Above the discharging threshold: all running at it, or all off.
+    let (t, td) = sum(ic, m);
+    e += if hi_h < mu * hi_p { hi_p * t - td } else { -td };
+    e
 }
 
 /// Take the charge left over after the split (`excess`, J; at most one step's flow) off
@@ -498,4 +584,49 @@ fn schedule_with_starts(s: &mut Scratch, dt: &[f64], th: &Thresholds, start_cost
         }
     }
     end_j
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The end charge summed from the sorted steps is the sweep's at every price, on a lap
+    /// with regeneration, coasting, demand under, between and over the thresholds.
+    #[test]
+    fn sorted_sums_give_the_sweeps_end_charge() {
+        let d = crate::Design::default_design();
+        let fc = FuelCell::new(d.fuel_cell_spec().unwrap()).unwrap();
+        let (eta_d, eta_sc) = (0.9, 0.95);
+        // Motor energy per step, J, over 0.1–0.3 s steps: regeneration to beyond rated.
+        let n = 600;
+        let dt: Vec<f64> = (0..n)
+            .map(|i| 0.1 + 0.2 * ((i * 7) % 11) as f64 / 10.0)
+            .collect();
+        let e_m: Vec<f64> = (0..n)
+            .map(|i| match i % 5 {
+                0 => 0.0,
+                1 => -20.0 * ((i % 3) as f64 + 0.5),
+                _ => dt[i] * fc.rated_power_w() * 1.3 * ((i * 13) % 97) as f64 / 97.0,
+            })
+            .collect();
+        let mut s = Scratch::default();
+        hybrid_optimal(&e_m, &dt, eta_d, eta_sc, &fc, 0.0, &mut s, None);
+        assert!(!s.sorted.is_empty() && s.sorted.len() == s.active.len());
+        let idle_t: f64 = (0..n).filter(|&i| s.d[i] == 0.0).map(|i| dt[i]).sum();
+        let c = eta_sc * eta_d * eta_d;
+        let hull = fc.hydrogen_hull();
+        for k in 0..400 {
+            let mu = 6.0 * k as f64 / 400.0;
+            let th = Thresholds::at(hull, mu, c);
+            let mut sweep = th.choose(0.0, 0.0).2 * idle_t;
+            for &[d, h_d, dt] in &s.active {
+                sweep += th.choose(d, h_d).2 * dt;
+            }
+            let fast = fast_end(&s, &th, idle_t);
+            assert!(
+                (fast - sweep).abs() <= 1e-9 * (1.0 + sweep.abs()),
+                "μ = {mu}: sums {fast} J, sweep {sweep} J"
+            );
+        }
+    }
 }
