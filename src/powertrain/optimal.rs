@@ -243,11 +243,15 @@ pub fn hybrid_optimal(
     // With no start cost the end charge at a price can be summed from the steps sorted by
     // demand (`fast_end`); the bracket it finds is checked by two sweeps, and searched
     // again by sweeps if they disagree (as they may where the curve leaves its hull).
-    let sorted = start_cost == 0.0 && c < 1.0;
+    let sorted = start_cost == 0.0 && c < 1.0 && s.active.iter().all(|x| !x[0].is_nan());
     if sorted {
         s.sorted.clear();
         s.sorted.extend_from_slice(&s.active);
-        s.sorted.sort_by(|a, b| a[0].total_cmp(&b[0]));
+        // No demand is NaN (checked above), so this is a total order; a stable sort finds
+        // the lap's runs of rising and falling demand, and `partial_cmp` is cheaper than
+        // `total_cmp` in wasm.
+        s.sorted
+            .sort_by(|a, b| a[0].partial_cmp(&b[0]).unwrap_or(std::cmp::Ordering::Equal));
         s.sum_t.clear();
         s.sum_dt_d.clear();
         let (mut t, mut td) = (0.0, 0.0);
