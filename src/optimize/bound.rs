@@ -333,8 +333,9 @@ pub fn solve_many(
 
 /// [`solve_many`], reading each state's step physics from `cache` once it holds them for
 /// this grid (and filling it on the first pass that finds it empty, if it fits in
-/// [`StepCache::MAX_BYTES`]): the same solutions bit for bit, whatever the objective's
-/// price.
+/// [`StepCache::MAX_BYTES`] and the memory is there): the same solutions bit for bit,
+/// whatever the objective's price. A cache belongs to one simulator and one set of
+/// settings: only the grid's shape is checked, so pass a new one for any other.
 pub fn solve_many_cached(
     sim: &Simulator,
     s: &BoundSettings,
@@ -496,10 +497,17 @@ fn solve_lanes<const NL: usize>(
         if c.filled_for(shape) {
             reading = Some(&*c);
         } else if (n * nv * (nk * 12 + 4)) <= StepCache::MAX_BYTES {
-            c.moves = vec![[f32::NAN; 3]; n * nv * nk];
-            c.brake = vec![f32::NAN; n * nv];
-            c.shape = shape;
-            filling = Some(c);
+            // Memory refused (a browser tab near its limit) leaves the cache empty and the
+            // passes computing their physics, rather than aborting the module.
+            let (mut moves, mut brake) = (Vec::new(), Vec::new());
+            if moves.try_reserve_exact(n * nv * nk).is_ok()
+                && brake.try_reserve_exact(n * nv).is_ok()
+            {
+                moves.resize(n * nv * nk, [f32::NAN; 3]);
+                brake.resize(n * nv, f32::NAN);
+                (c.moves, c.brake, c.shape) = (moves, brake, shape);
+                filling = Some(c);
+            }
         }
     }
     let single = |x: f64| x as f32 as f64;
