@@ -85,7 +85,8 @@ pub struct HydrogenHull {
     /// Slope of segment `k` (vertex `k` to `k + 1`), W/W, increasing.
     pub slope: Vec<f64>,
     /// Largest gap between the curve and its hull over the samples, as a fraction of the
-    /// curve: 0 for a convex curve (the catalogue's h1000xp-class has ≈ 0).
+    /// curve: 0 for a convex curve (the catalogue's h1000xp-class: 2.8 %, at 14 W, where
+    /// `p/η(p)` bends the wrong way between the curve's sparse low-power points).
     pub max_gap: f64,
     /// The hull on the efficiency table's uniform grid (`k·dp`, W), for a lookup
     /// without search.

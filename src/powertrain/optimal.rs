@@ -20,9 +20,11 @@
 //! certify how far its schedule is from optimal ([`OptimalReport::lower_bound_j`]).
 //!
 //! The thresholds sit on the lower convex hull of `h` ([`HydrogenHull`]): for a convex
-//! curve (the catalogue's) the schedule is optimal; for a user's curve that is not, it is
-//! optimal for the hull, the hydrogen is always counted on the real curve, and the
-//! certificate still bounds the gap.
+//! curve the schedule is optimal; for a curve that is not, it is optimal for the hull, the
+//! hydrogen is always counted on the real curve, and the certificate still bounds the gap.
+//! The catalogue's curve is convex but between its sparse table points at low power
+//! (`h = p/η(p)` with `η` linear between them): up to 2.8 % over its hull at 14 W, 0.8 %
+//! at 61 W; the certificate puts the default lap's schedule within 0.02 % of optimal.
 
 // The loops walk several per-step arrays (demand, hydrogen, durations, schedule) in step;
 // an index reads better than a four-way zip.
