@@ -470,24 +470,33 @@ fn solve_lanes<const NL: usize>(
             (t_brake, objective.step_j(0.0, t_brake))
         })
     };
-    // Every transition out of node `i` at `v` that stays on the grid: (control, next
-    // speed, step time, step objective).
-    let transitions = |i: usize, v: f64, out: &mut Vec<(Control, f64, f64, f64)>| {
-        out.clear();
-        let vv = v * v;
-        let res = sim.resistances(i, v, vv);
-        for k in 0..=currents.len() {
-            let Some((ctl, st)) = evaluate(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
-            else {
-                continue;
-            };
-            let (v1, dt, e_m) = (st.v_next_mps, st.dt_s, st.motor_energy_j);
-            if v1 > v_max {
-                continue;
+    // Every transition out of node `i` at `v` that stays on the grid: (the control's slot,
+    // control, next speed, step time, motor energy), rounded to single precision as the
+    // backward pass keeps them when `round`.
+    let single = |x: f64| x as f32 as f64;
+    let transitions =
+        |i: usize, v: f64, round: bool, out: &mut Vec<(usize, Control, f64, f64, f64)>| {
+            out.clear();
+            let vv = v * v;
+            let res = sim.resistances(i, v, vv);
+            for k in 0..=currents.len() {
+                let Some((ctl, st)) =
+                    evaluate(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
+                else {
+                    continue;
+                };
+                let (mut v1, mut dt, mut e_m) = (st.v_next_mps, st.dt_s, st.motor_energy_j);
+                if round {
+                    (v1, dt, e_m) = (single(v1), single(dt), single(e_m));
+                }
+                if v1 > v_max {
+                    continue;
+                }
+                out.push((k, ctl, v1, dt, e_m));
             }
-            out.push((ctl, v1, dt, objective.step_j(e_m, dt)));
-        }
-    };
+        };
+    let step_cost = |e_m: f64, dt: f64| objective.step_j(e_m, dt);
+    let mut raw = Vec::with_capacity(currents.len() + 1);
     let mut moves = Vec::with_capacity(currents.len() + 1);
     let nk = currents.len() + 1;
     let shape = (n, nv, nk);
@@ -510,7 +519,6 @@ fn solve_lanes<const NL: usize>(
             }
         }
     }
-    let single = |x: f64| x as f32 as f64;
     for i in (0..n).rev() {
         let (done, rest) = table.split_at_mut((i + 1) * nv);
         let ahead = &rest[..nv];
@@ -543,22 +551,8 @@ fn solve_lanes<const NL: usize>(
                     }
                 }
                 None => {
-                    let vv = v * v;
-                    let res = sim.resistances(i, v, vv);
-                    for k in 0..nk {
-                        let Some((ctl, st)) =
-                            evaluate(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
-                        else {
-                            continue;
-                        };
-                        let (v1, dt, e_m) = (
-                            single(st.v_next_mps),
-                            single(st.dt_s),
-                            single(st.motor_energy_j),
-                        );
-                        if v1 > v_max {
-                            continue;
-                        }
+                    transitions(i, v, true, &mut raw);
+                    for &(k, ctl, v1, dt, e_m) in &raw {
                         let x = objective.kept(e_m, dt);
                         let h = objective.cost_of_kept(x, dt);
                         if let Some(c) = filling.as_deref_mut() {
@@ -614,8 +608,9 @@ fn solve_lanes<const NL: usize>(
                 best = h + lambda * t;
                 choice = Some((Control::Brake, 0.0, t, h));
             }
-            transitions(i, v, &mut moves);
-            for &(ctl, v1, dt, h) in &moves {
+            transitions(i, v, false, &mut raw);
+            for &(_, ctl, v1, dt, e_m) in &raw {
+                let h = step_cost(e_m, dt);
                 let cost = h + lambda * dt + interp_at(ahead, locate(v1), l);
                 if cost < best {
                     best = cost;
