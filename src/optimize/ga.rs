@@ -527,14 +527,23 @@ impl Optimizer {
     /// and down by a step, keep any feasible improvement, and halve the steps when a sweep
     /// finds none. Deterministic; bounded by `polish_evaluations`.
     fn polish(&mut self) {
+        // Seeded from the bound, four fifths of the budget go to the priced polish: the
+        // plain one after it rarely finds more (default lap, 5 seeds: giving the priced
+        // one 1,920 of 2,400 laps instead of 1,500 of 3,000 ended 0.91 % from the bound
+        // instead of 0.95 % with 5 sections, and no worse anywhere else).
+        let total = self.settings.polish_evaluations as u64;
+        let priced = if self.lambda_j_per_s.is_some() {
+            total * 4 / 5
+        } else {
+            0
+        };
         if let Some(lambda) = self.lambda_j_per_s {
-            self.polish_priced(lambda, self.settings.polish_evaluations as u64 / 2);
+            self.polish_priced(lambda, priced);
         }
         let Some(mut best) = self.best_feasible.clone() else {
             return;
         };
-        let budget =
-            self.settings.polish_evaluations as u64 / (1 + self.lambda_j_per_s.is_some() as u64);
+        let budget = total - priced;
         let start = self.evaluations;
         let mut steps = self.polish_steps();
         while self.evaluations - start < budget {

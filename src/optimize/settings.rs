@@ -37,7 +37,8 @@ pub struct GaSettings {
     /// every planned generation.
     pub stall_generations: usize,
     /// Laps the final local polish may spend on the best feasible individual (a pattern
-    /// search over each gene at shrinking steps; 0 to skip).
+    /// search over each gene at shrinking steps; 0 to skip). Seeded from the DP bound,
+    /// four fifths of them go to the priced polish first.
     pub polish_evaluations: usize,
     /// Current resolution, A (0 for continuous).
     pub current_step_a: f64,
@@ -81,7 +82,7 @@ impl Default for GaSettings {
             mutation_scale_end: 0.01,
             elitism: 2,
             stall_generations: 30,
-            polish_evaluations: 3000,
+            polish_evaluations: 2400,
             current_step_a: 0.1,
             ramps: true,
             min_section_m: 5.0,
