@@ -362,9 +362,9 @@ pub fn solve_many_cached(
 /// of a pass. Per state, one slot per control (coast, then each current): the next speed
 /// (NaN: no such transition), the step time and what the step's cost is computed from
 /// (fuel cell active: the hydrogen itself; the hybrid: the demand, priced anew each pass);
-/// and the time to brake to the stop (NaN: not allowed). Single precision, which the backward pass uses
-/// whether or not it caches (a relative 6·10⁻⁸, far under the grid's own error), so a
-/// cached pass is the uncached one bit for bit.
+/// and the time to brake to the stop (NaN: not allowed). Single precision, which the
+/// backward pass uses whether or not it caches (a relative 6·10⁻⁸, far under the grid's
+/// own error), so a cached pass is the uncached one bit for bit.
 #[derive(Debug, Default)]
 pub struct StepCache {
     moves: Vec<[f32; 3]>,
@@ -546,26 +546,26 @@ fn solve_lanes<const NL: usize>(
                         if !m[0].is_nan() {
                             let dt = m[1] as f64;
                             let h = objective.cost_of_kept(m[2] as f64, dt);
-                            moves.push((Control::Coast, m[0] as f64, dt, h));
+                            moves.push((m[0] as f64, dt, h));
                         }
                     }
                 }
                 None => {
                     transitions(i, v, true, &mut raw);
-                    for &(k, ctl, v1, dt, e_m) in &raw {
+                    for &(k, _, v1, dt, e_m) in &raw {
                         let x = objective.kept(e_m, dt);
                         let h = objective.cost_of_kept(x, dt);
                         if let Some(c) = filling.as_deref_mut() {
                             c.moves[state * nk + k] = [v1 as f32, dt as f32, x as f32];
                         }
-                        moves.push((ctl, v1, dt, h));
+                        moves.push((v1, dt, h));
                     }
                     if let Some(c) = filling.as_deref_mut() {
                         c.brake[state] = t_brake as f32;
                     }
                 }
             }
-            for &(_, v1, dt, h) in &moves {
+            for &(v1, dt, h) in &moves {
                 // Past the grid's top the cost-to-go is infinite: never better.
                 let Some((j1, t)) = locate(v1) else {
                     continue;

@@ -274,13 +274,10 @@ pub fn hybrid_optimal(
             return schedule_with_starts(s, dt, &th, start_cost);
         }
         if fast {
-            return fast_end(s, &th, idle_t);
+            fast_end(s, &th, idle_t)
+        } else {
+            sweep_end(s, &th, idle_t)
         }
-        let mut end = th.choose(0.0, 0.0).2 * idle_t;
-        for &[d, h_d, dt] in &s.active {
-            end += th.choose(d, h_d).2 * dt;
-        }
-        end
     };
     // The end charge jumps where whole classes of steps switch on: at μ₁ = 1/η_best the
     // fuel cell starts to serve demand, at μ₁/c it starts to charge the store while the
@@ -298,16 +295,16 @@ pub fn hybrid_optimal(
     let e_max = end_at(s, mu_max, false);
     let feasible = e_max >= 0.0;
     let demand_j: f64 = e_m.iter().map(|e| e.abs()).sum();
-    let search = |s: &mut Scratch, fast: bool| -> (f64, f64, f64, f64) {
+    // The bracket (μ_lo, μ_hi) of the price, the end charge from the sums or sweeps.
+    let search = |s: &mut Scratch, fast: bool| -> (f64, f64) {
+        if e_zero >= 0.0 {
+            // Off all lap already keeps the charge (no demand, or regeneration only).
+            return (0.0, 0.0);
+        } else if !feasible {
+            return (mu_max, mu_max);
+        }
         let (mut lo, mut e_lo) = (0.0, e_zero);
         let (mut hi, mut e_hi) = (mu_max, e_max);
-        if e_lo >= 0.0 {
-            // Off all lap already keeps the charge (no demand, or regeneration only).
-            hi = 0.0;
-            return (lo, e_lo, hi, e_hi);
-        } else if !feasible {
-            return (hi, e_hi, hi, e_hi);
-        }
         for &mu in probes.iter().chain(&[mu1 / c * (1.0 + 1e-9)]) {
             if mu <= lo || mu >= hi {
                 continue;
@@ -351,15 +348,15 @@ pub fn hybrid_optimal(
                 side = side.min(0) - 1;
             }
         }
-        (lo, e_lo, hi, e_hi)
+        (lo, hi)
     };
-    let (mut lo, _, mut hi, _) = search(s, sorted);
+    let (mut lo, mut hi) = search(s, sorted);
     if sorted && feasible && lo < hi {
         // The sums round differently from a sweep: keep their bracket only if a sweep
         // agrees on both ends, else search again by sweeps.
         let ok = end_at(s, hi, false) >= 0.0 && (lo == 0.0 || end_at(s, lo, false) < 0.0);
         if !ok {
-            (lo, _, hi, _) = search(s, false);
+            (lo, hi) = search(s, false);
         }
     }
     let th_hi = Thresholds::at(hull, hi, c);
@@ -414,6 +411,16 @@ pub fn hybrid_optimal(
     let schedule = &s.schedule;
     let flows = hybrid_run(e_m, dt, eta_d, eta_sc, fc, |i, _| schedule[i], trace);
     (flows, report)
+}
+
+/// The end charge at thresholds `th` (J), by a sweep over the steps with demand (the idle
+/// ones, `idle_t` s of them, share one choice).
+fn sweep_end(s: &Scratch, th: &Thresholds, idle_t: f64) -> f64 {
+    let mut end = th.choose(0.0, 0.0).2 * idle_t;
+    for &[d, h_d, dt] in &s.active {
+        end += th.choose(d, h_d).2 * dt;
+    }
+    end
 }
 
 /// The end charge at thresholds `th` (J), summed from the steps sorted by demand in a few
@@ -624,10 +631,7 @@ mod tests {
         for k in 0..400 {
             let mu = 6.0 * k as f64 / 400.0;
             let th = Thresholds::at(hull, mu, c);
-            let mut sweep = th.choose(0.0, 0.0).2 * idle_t;
-            for &[d, h_d, dt] in &s.active {
-                sweep += th.choose(d, h_d).2 * dt;
-            }
+            let sweep = sweep_end(&s, &th, idle_t);
             let fast = fast_end(&s, &th, idle_t);
             assert!(
                 (fast - sweep).abs() <= 1e-9 * (1.0 + sweep.abs()),
