@@ -254,3 +254,120 @@ fn a_pass_on_cached_step_physics_matches_one_that_computes_them() {
         assert!(computed[2].lap_time_s < computed[1].lap_time_s);
     }
 }
+
+/// Runs of engaged motoring in a lap: stretches of consecutive steps with the motor
+/// engaged.
+fn engaged_runs(sim: &mut Simulator, s: &Strategy) -> usize {
+    let (_, steps) = sim.simulate_recorded(s);
+    let mut runs = 0;
+    let mut before = false;
+    for r in &steps {
+        if r.step.engaged && !before {
+            runs += 1;
+        }
+        before = r.step.engaged;
+    }
+    runs
+}
+
+/// The bound on laps that engage the motor at most twice (docs/model.md#a-bound-per-number-of-sections):
+/// at any one multiplier its value rises as the budget falls, its bound is above the
+/// unlimited one, and no lap with at most two runs — random ones of two motoring sections,
+/// the GA's best of two, and the limited DP's own strategy — uses less beyond its stated
+/// discretisation error. On Silesia, both configurations.
+#[test]
+fn no_lap_with_that_many_runs_beats_the_bound_on_runs() {
+    let t = silesia();
+    for cfg in [Configuration::FuelCellActive, Configuration::ParallelHybrid] {
+        let mut d = design();
+        d.powertrain.configuration = cfg;
+        d.event.lap_time_limit_s = 193.0;
+        let mut sim = Simulator::new(&d, &t).unwrap();
+        let coarse = BoundSettings {
+            speed_step_mps: 0.2,
+            current_step_a: 10.0,
+            ..Default::default()
+        };
+        let free = bound::solve(&mut sim, &coarse).unwrap();
+        // One multiplier: fewer runs allowed, a higher value.
+        let objective = bound::Objective::of(&sim, free.store_price.unwrap_or(0.0));
+        let value = |runs: Option<usize>| {
+            let s = BoundSettings {
+                max_runs: runs,
+                ..coarse
+            };
+            bound::solve_many(&sim, &s, &[free.lambda_j_per_s], &objective)[0].value_j
+        };
+        let values: Vec<f64> = [Some(1), Some(2), Some(4), None].map(value).to_vec();
+        assert!(
+            values.windows(2).all(|w| w[0] >= w[1]),
+            "{cfg:?}: {values:?}"
+        );
+        assert!(
+            values[0] > values[3],
+            "{cfg:?}: one run costs more than many"
+        );
+        let limited_s = BoundSettings {
+            max_runs: Some(2),
+            ..coarse
+        };
+        let b = bound::solve_with_refinement(&mut sim, &limited_s).unwrap();
+        assert!(b.exact, "{cfg:?}: {}", b.text);
+        assert!(
+            b.hydrogen_j >= free.hydrogen_j * (1.0 - 1e-3),
+            "{cfg:?}: two runs {} J, unlimited {} J",
+            b.hydrogen_j,
+            free.hydrogen_j
+        );
+        let floor = b.hydrogen_j * (1.0 - b.discretisation_error_pct / 100.0);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+        let mut checked = 0;
+        for _ in 0..80 {
+            let mut s = random_strategy(&mut rng, t.length_m);
+            // Two motoring sections and the brake.
+            let brake = s.sections.pop().unwrap();
+            s.sections.truncate(2);
+            s.sections.push(brake);
+            let lap = sim.simulate(&s, false);
+            if !lap.feasible || engaged_runs(&mut sim, &s) > 2 {
+                continue;
+            }
+            checked += 1;
+            assert!(
+                lap.energy_j.hydrogen >= floor,
+                "{cfg:?}: a lap of two runs uses {} J, under the bound {} J",
+                lap.energy_j.hydrogen,
+                b.hydrogen_j
+            );
+        }
+        let ga = GaSettings {
+            sections: 3,
+            population: 40,
+            generations: 40,
+            polish_evaluations: 300,
+            ..Default::default()
+        };
+        let mut o = Optimizer::new(&d, &t, ga).unwrap();
+        o.seed_from_bound(&free);
+        o.step(usize::MAX);
+        let best = o.best().expect("the GA finds a feasible strategy");
+        assert_eq!(engaged_runs(&mut sim, &best.strategy), 2, "{cfg:?}");
+        assert!(
+            best.result.energy_j.hydrogen >= floor,
+            "{cfg:?}: the GA's best of two runs uses {} J, under the bound {} J",
+            best.result.energy_j.hydrogen,
+            b.hydrogen_j
+        );
+        for own in [&b.coarse, &b.fine] {
+            assert!(engaged_runs(&mut sim, &own.strategy) <= 2, "{cfg:?}");
+            assert!(own.result.energy_j.hydrogen >= floor, "{cfg:?}");
+        }
+        eprintln!(
+            "{cfg:?}: unlimited {:.0} J, two runs {:.0} J (±{:.3} %), GA {:.0} J, {checked} random laps of two runs",
+            free.hydrogen_j,
+            b.hydrogen_j,
+            b.discretisation_error_pct,
+            best.result.energy_j.hydrogen
+        );
+    }
+}

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::design;
+use common::{design, silesia};
 use mileage_studio::optimize::bound::{self, BoundSettings, Control};
 use mileage_studio::optimize::{GaSettings, Optimizer};
 use mileage_studio::powertrain::Configuration;
@@ -242,8 +242,21 @@ fn default_ga_is_within_two_percent_of_the_bound_on_the_default_design() {
 /// the priced polish walked a paying move at doubling strides).
 #[test]
 fn seeded_search_with_five_sections_is_within_one_percent_of_the_bound() {
-    let d = design();
-    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    within_one_percent_with_five_sections(design(), &Track::builtin(DEFAULT_TRACK).unwrap());
+}
+
+/// The same on Silesia at 193 s, where the bound's policy pulses and glides (about forty
+/// engagements) and its projection onto five sections stopped 2.6 % short: the seed from
+/// the DP limited to four runs of motoring ends within 1 %.
+#[test]
+fn seeded_search_with_five_sections_on_silesia_is_within_one_percent_of_the_bound() {
+    let mut d = design();
+    d.event.lap_time_limit_s = 193.0;
+    within_one_percent_with_five_sections(d, &silesia());
+}
+
+fn within_one_percent_with_five_sections(d: mileage_studio::Design, t: &Track) {
+    let t = t.clone();
     let mut sim = Simulator::new(&d, &t).unwrap();
     let b = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
     assert!(!b.approximate);
@@ -572,4 +585,43 @@ fn a_converged_search_stops_early_and_says_so() {
         assert!(full.evaluations > p.evaluations);
         assert!(mileage_studio::studio::progress_text(&full).starts_with("generation 400 of 400"));
     }
+}
+
+/// Projecting the DP's policy onto more sections than it has runs splits a run where two
+/// lines fit its currents best: a current that falls steeply and then flattens (the DP's
+/// start) is split early, not at its middle, and the first line starts near its peak.
+#[test]
+fn projection_splits_a_run_where_two_lines_fit_it_best() {
+    let mut controls = Vec::new();
+    for k in 0..300 {
+        // 50 A falling to about 10 A with a 60 m scale, on the DP's 5 A grid.
+        let a = 10.0 + 40.0 * (-(k as f64) / 60.0).exp();
+        controls.push(Control::Motor((a / 5.0).round() * 5.0));
+    }
+    controls.extend(std::iter::repeat_n(Control::Coast, 200));
+    controls.extend(std::iter::repeat_n(Control::Motor(15.0), 100));
+    controls.extend(std::iter::repeat_n(Control::Coast, 100));
+    controls.push(Control::Brake);
+    let s = bound::project(&controls, 1.0, 3, true).unwrap();
+    let motors: Vec<_> = s
+        .sections
+        .iter()
+        .filter_map(|x| match *x {
+            mileage_studio::Section::Motor {
+                start_m,
+                length_m,
+                current_a,
+                ..
+            } => Some((start_m, length_m, current_a)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(motors.len(), 3, "{s:?}");
+    let (first, second, third) = (motors[0], motors[1], motors[2]);
+    assert_eq!(first.0, 0.0);
+    assert_eq!(second.0, first.0 + first.1, "the first run split in two");
+    assert!(first.1 < 120.0, "split at {} m, in the steep part", first.1);
+    assert!((first.2 - 50.0).abs() < 6.0, "starts at {} A", first.2);
+    assert_eq!((third.0, third.1), (500.0, 100.0));
+    assert!((third.2 - 15.0).abs() < 1e-9);
 }

@@ -41,6 +41,13 @@ pub struct BoundSettings {
     /// bracket is narrower than `2^-n` of its first width or 0.1 % of λ, whichever is
     /// wider.
     pub bisection_iterations: usize,
+    /// At most this many runs of engaged motoring over the lap (each run a stretch of
+    /// consecutive steps with the motor engaged, at any currents), or no limit: the bound
+    /// on laps that engage the motor at most this many times, which is what a strategy of
+    /// that many motoring sections does unless a section's current falls so low that
+    /// the freehub lets go inside it (docs/model.md#a-bound-per-number-of-sections).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_runs: Option<usize>,
 }
 
 impl Default for BoundSettings {
@@ -49,6 +56,7 @@ impl Default for BoundSettings {
             speed_step_mps: 0.1,
             current_step_a: 5.0,
             bisection_iterations: 24,
+            max_runs: None,
         }
     }
 }
@@ -216,8 +224,22 @@ fn validate(s: &BoundSettings) -> Result<(), Error> {
         }
         .into());
     }
+    if let Some(r) = s.max_runs {
+        if !(1..=MAX_RUNS).contains(&r) {
+            return Err(DesignError::OutOfRange {
+                field: "bound.max_runs".into(),
+                value: r as f64,
+                valid: format!("1..={MAX_RUNS} runs, or none for no limit"),
+            }
+            .into());
+        }
+    }
     Ok(())
 }
+
+/// The most runs of motoring a bound may be limited to (each one adds two states per grid
+/// speed).
+pub const MAX_RUNS: usize = 16;
 
 /// What the DP minimises per step besides `λ·Δt`.
 #[derive(Debug, Clone)]
@@ -344,14 +366,26 @@ pub fn solve_many_cached(
     mut cache: Option<&mut StepCache>,
 ) -> Vec<DpSolution> {
     const L: usize = LAMBDAS_PER_PASS;
+    if s.max_runs.is_some() {
+        // A limit on runs multiplies the states by 2(runs + 1): one multiplier a pass
+        // keeps the table within about what an unlimited pass of eight takes (1.5 times
+        // it at five runs).
+        return lambdas
+            .iter()
+            .map(|&l| {
+                let [sol] = solve_lanes::<1, true>(sim, s, [l], objective, cache.as_deref_mut());
+                sol
+            })
+            .collect();
+    }
     if lambdas.len() == 1 {
-        return solve_lanes::<1>(sim, s, [lambdas[0]], objective, cache).to_vec();
+        return solve_lanes::<1, false>(sim, s, [lambdas[0]], objective, cache).to_vec();
     }
     let mut out = Vec::with_capacity(lambdas.len());
     for chunk in lambdas.chunks(L) {
         // A short chunk repeats its last multiplier in the spare lanes.
         let lanes: [f64; L] = std::array::from_fn(|l| chunk[l.min(chunk.len() - 1)]);
-        let sols = solve_lanes::<L>(sim, s, lanes, objective, cache.as_deref_mut());
+        let sols = solve_lanes::<L, false>(sim, s, lanes, objective, cache.as_deref_mut());
         out.extend(sols.into_iter().take(chunk.len()));
     }
     out
@@ -397,7 +431,7 @@ impl StepCache {
 /// every lane sits in one array, so a transition is priced for all of them in one
 /// branch-free loop where the two grid speeds it falls between are reachable in every
 /// lane (everywhere but the last few metres before the stop).
-fn solve_lanes<const NL: usize>(
+fn solve_lanes<const NL: usize, const LIMITED: bool>(
     sim: &Simulator,
     s: &BoundSettings,
     lambdas: [f64; NL],
@@ -420,12 +454,43 @@ fn solve_lanes<const NL: usize>(
     let m_coast = sim.coast_mass_kg();
     let lap = track.length_m;
     const INF: f64 = f64::INFINITY;
-    // Cost-to-go at every node for every λ: row i (nv states, each with its lanes) is
-    // node i's; row n is "at rest at the lap line".
-    let mut table = vec![[INF; NL]; (n + 1) * nv];
-    table[n * nv] = [0.0; NL];
-    // Whether every state of a row is reachable in every lane (the fast path's test).
-    let mut finite_row = vec![false; n + 1];
+    // Sub-states of a grid state. Without a limit on runs, one. With one of `r_max` runs,
+    // the runs still allowed (0..=r_max) and whether the last step was engaged:
+    // sub-state `2r + on`. A coasting step leads to (r, off); a motoring one to (r, on)
+    // from on, or to (r − 1, on) from off (a new run).
+    // (`LIMITED` says at compile time whether there is a limit, so that the unlimited
+    // pass keeps its one sub-state's loops free of the limit's bookkeeping.)
+    let nr = if LIMITED {
+        s.max_runs.map_or(1, |r| r + 1)
+    } else {
+        1
+    };
+    let ns = if LIMITED { 2 * nr } else { 1 };
+    let off_sub = |r: usize| if LIMITED { 2 * r } else { 0 };
+    let on_sub = |r: usize| if LIMITED { 2 * r + 1 } else { 0 };
+    let start_sub = if LIMITED { off_sub(nr - 1) } else { 0 };
+    // The sub-state a control leads to from sub-state `sub`, if allowed.
+    let next_sub = |sub: usize, motor: bool| -> Option<usize> {
+        if !LIMITED {
+            return Some(0);
+        }
+        let (r, on) = (sub / 2, sub % 2 == 1);
+        match (motor, on) {
+            (false, _) => Some(off_sub(r)),
+            (true, true) => Some(on_sub(r)),
+            (true, false) => (r > 0).then(|| on_sub(r - 1)),
+        }
+    };
+    // Cost-to-go at every node for every λ: row i (nv states of ns sub-states, each with
+    // its lanes) is node i's; row n is "at rest at the lap line".
+    let row = nv * ns;
+    let mut table = vec![[INF; NL]; (n + 1) * row];
+    for sub in 0..ns {
+        table[n * row + sub] = [0.0; NL];
+    }
+    // Whether every state of a row's sub-state is reachable in every lane (the fast
+    // path's test).
+    let mut finite_row = vec![false; (n + 1) * ns];
     // Where speed `v` falls on the grid: (cell, weight of the next cell), or `None` past
     // the top (exactly on the last grid speed: that cell, weight 0).
     let locate = |v: f64| -> Option<(usize, f64)> {
@@ -436,13 +501,17 @@ fn solve_lanes<const NL: usize>(
         }
         Some((j, f - j as f64))
     };
-    // The interpolated cost-to-go of lane `l` in row `vals`.
-    let interp_at = |vals: &[[f64; NL]], cell: Option<(usize, f64)>, l: usize| -> f64 {
+    // The interpolated cost-to-go of lane `l`, sub-state `sub`, in row `vals`.
+    let interp_at = |vals: &[[f64; NL]], cell: Option<(usize, f64)>, sub: usize, l: usize| -> f64 {
         let Some((j, t)) = cell else {
             return INF;
         };
-        let a = vals[j][l];
-        let b = if j + 1 < nv { vals[j + 1][l] } else { a };
+        let a = vals[j * ns + sub][l];
+        let b = if j + 1 < nv {
+            vals[(j + 1) * ns + sub][l]
+        } else {
+            a
+        };
         interp_pair(a, b, t)
     };
     // Suffix maxima over the rest of the lap of the speed-independent resistance and of
@@ -519,12 +588,16 @@ fn solve_lanes<const NL: usize>(
             }
         }
     }
+    // Per target run budget, the best coasting and motoring continuations of a state.
+    // (Without a limit everything goes into `coast_into[0]`, which starts at the brake.)
+    let mut coast_into = [[INF; NL]; MAX_RUNS + 1];
+    let mut motor_into = [[INF; NL]; MAX_RUNS + 1];
     for i in (0..n).rev() {
-        let (done, rest) = table.split_at_mut((i + 1) * nv);
-        let ahead = &rest[..nv];
-        let cur = &mut done[i * nv..];
-        let fast = finite_row[i + 1];
-        for (j, slot) in cur.iter_mut().enumerate() {
+        let (done, rest) = table.split_at_mut((i + 1) * row);
+        let ahead = &rest[..row];
+        let cur = &mut done[i * row..];
+        let fast_row = &finite_row[(i + 1) * ns..(i + 2) * ns];
+        for j in 0..nv {
             let v = j as f64 * dv;
             let state = i * nv + j;
             // The state's brake time and transitions (next speed, step time, motor
@@ -533,7 +606,7 @@ fn solve_lanes<const NL: usize>(
                 Some(c) => c.brake[state] as f64,
                 None => brake_at(i, v).map_or(f64::NAN, |(t, _)| single(t)),
             };
-            let mut best = if t_brake.is_nan() {
+            let brake = if t_brake.is_nan() {
                 [INF; NL]
             } else {
                 let h = objective.step_j(0.0, t_brake);
@@ -542,11 +615,11 @@ fn solve_lanes<const NL: usize>(
             moves.clear();
             match &reading {
                 Some(c) => {
-                    for m in &c.moves[state * nk..(state + 1) * nk] {
+                    for (k, m) in c.moves[state * nk..(state + 1) * nk].iter().enumerate() {
                         if !m[0].is_nan() {
                             let dt = m[1] as f64;
                             let h = objective.cost_of_kept(m[2] as f64, dt);
-                            moves.push((m[0] as f64, dt, h));
+                            moves.push((m[0] as f64, dt, h, k > 0));
                         }
                     }
                 }
@@ -558,66 +631,102 @@ fn solve_lanes<const NL: usize>(
                         if let Some(c) = filling.as_deref_mut() {
                             c.moves[state * nk + k] = [v1 as f32, dt as f32, x as f32];
                         }
-                        moves.push((v1, dt, h));
+                        moves.push((v1, dt, h, k > 0));
                     }
                     if let Some(c) = filling.as_deref_mut() {
                         c.brake[state] = t_brake as f32;
                     }
                 }
             }
-            for &(v1, dt, h) in &moves {
+            for r in 0..nr {
+                coast_into[r] = brake;
+                motor_into[r] = [INF; NL];
+            }
+            for &(v1, dt, h, motor) in &moves {
                 // Past the grid's top the cost-to-go is infinite: never better.
                 let Some((j1, t)) = locate(v1) else {
                     continue;
                 };
-                let a = &ahead[j1];
-                let b = if j1 + 1 < nv { &ahead[j1 + 1] } else { a };
-                if fast {
-                    // Both grid values finite in every lane: plain interpolation (the
-                    // same arithmetic as `interp_pair`'s first line).
-                    for l in 0..NL {
-                        let cost = h + lambdas[l] * dt + (a[l] + t * (b[l] - a[l]));
-                        best[l] = if cost < best[l] { cost } else { best[l] };
-                    }
-                } else {
-                    for l in 0..NL {
-                        let cost = h + lambdas[l] * dt + interp_pair(a[l], b[l], t);
-                        if cost < best[l] {
-                            best[l] = cost;
+                for r in 0..nr {
+                    let sub = if motor { on_sub(r) } else { off_sub(r) };
+                    let a = &ahead[j1 * ns + sub];
+                    let b = if j1 + 1 < nv {
+                        &ahead[(j1 + 1) * ns + sub]
+                    } else {
+                        a
+                    };
+                    let best = if LIMITED && motor {
+                        &mut motor_into[r]
+                    } else {
+                        &mut coast_into[r]
+                    };
+                    if fast_row[sub] {
+                        // Both grid values finite in every lane: plain interpolation (the
+                        // same arithmetic as `interp_pair`'s first line).
+                        for l in 0..NL {
+                            let cost = h + lambdas[l] * dt + (a[l] + t * (b[l] - a[l]));
+                            best[l] = if cost < best[l] { cost } else { best[l] };
+                        }
+                    } else {
+                        for l in 0..NL {
+                            let cost = h + lambdas[l] * dt + interp_pair(a[l], b[l], t);
+                            if cost < best[l] {
+                                best[l] = cost;
+                            }
                         }
                     }
                 }
             }
-            *slot = best;
+            if !LIMITED {
+                cur[j] = coast_into[0];
+                continue;
+            }
+            for sub in 0..ns {
+                let r = sub / 2;
+                let slot = &mut cur[j * ns + sub];
+                *slot = coast_into[r];
+                if let Some(t) = next_sub(sub, true) {
+                    for l in 0..NL {
+                        slot[l] = slot[l].min(motor_into[t / 2][l]);
+                    }
+                }
+            }
         }
-        finite_row[i] = cur[..nv].iter().all(|c| c.iter().all(|x| x.is_finite()));
+        for sub in 0..ns {
+            finite_row[i * ns + sub] =
+                (0..nv).all(|j| cur[j * ns + sub].iter().all(|x| x.is_finite()));
+        }
     }
     // Forward from rest at the actual (continuous) speed: at each node take the control
     // that minimises step cost + interpolated cost-to-go of the next node.
     std::array::from_fn(|l| {
         let lambda = lambdas[l];
         let mut controls = Vec::with_capacity(n);
-        let value_j = table[0][l];
+        let value_j = table[start_sub][l];
         let (mut v, mut objective, mut time) = (0.0f64, 0.0f64, 0.0f64);
+        let mut sub = start_sub;
         let mut complete = false;
         for i in 0..n {
-            let ahead = &table[(i + 1) * nv..(i + 2) * nv];
+            let ahead = &table[(i + 1) * row..(i + 2) * row];
             let mut best = INF;
             let mut choice = None;
             if let Some((t, h)) = brake_at(i, v) {
                 best = h + lambda * t;
-                choice = Some((Control::Brake, 0.0, t, h));
+                choice = Some((Control::Brake, 0.0, t, h, sub));
             }
             transitions(i, v, false, &mut raw);
-            for &(_, ctl, v1, dt, e_m) in &raw {
+            for &(k, ctl, v1, dt, e_m) in &raw {
+                let Some(to) = next_sub(sub, k > 0) else {
+                    continue;
+                };
                 let h = step_cost(e_m, dt);
-                let cost = h + lambda * dt + interp_at(ahead, locate(v1), l);
+                let cost = h + lambda * dt + interp_at(ahead, locate(v1), to, l);
                 if cost < best {
                     best = cost;
-                    choice = Some((ctl, v1, dt, h));
+                    choice = Some((ctl, v1, dt, h, to));
                 }
             }
-            let Some((ctl, v1, dt, h)) = choice else {
+            let Some((ctl, v1, dt, h, to)) = choice else {
                 break;
             };
             objective += h;
@@ -629,6 +738,7 @@ fn solve_lanes<const NL: usize>(
             }
             controls.push(ctl);
             v = v1;
+            sub = to;
         }
         DpSolution {
             lambda_j_per_s: lambda,
@@ -739,18 +849,21 @@ pub fn project_with(
         runs[j].1 = runs[j + 1].1;
         runs.remove(j + 1);
     }
+    // The current of step `k` as the fits see it (coasting steps as 0 A or left out).
+    let current_at = |k: usize| match controls[k] {
+        Control::Motor(i) => Some(i),
+        _ => coast_as_zero.then_some(0.0),
+    };
     while runs.len() < sections {
-        // Split the longest run in two halves (if it has at least two steps).
-        let j = (0..runs.len())
-            .max_by_key(|&j| runs[j].1 - runs[j].0)
-            .expect("a run");
-        let (a, b) = runs[j];
-        if b <= a {
+        // Split a run in two where that most lowers the squared error of the fits (a
+        // line each with ramps, a level without): the DP's current falls steeply at the
+        // start and flattens, which one line does not follow.
+        let Some((j, at)) = best_split(&runs, &current_at, ramps) else {
             break;
-        }
-        let mid = a + (b - a) / 2;
-        runs[j] = (a, mid);
-        runs.insert(j + 1, (mid + 1, b));
+        };
+        let (a, b) = runs[j];
+        runs[j] = (a, at);
+        runs.insert(j + 1, (at + 1, b));
     }
     let mut out = Vec::with_capacity(runs.len() + 1);
     for &(a, b) in &runs {
@@ -789,6 +902,91 @@ pub fn project_with(
         });
     }
     Some(Strategy { sections: out })
+}
+
+/// Running sums of a least-squares fit of current against step.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sums {
+    n: f64,
+    x: f64,
+    y: f64,
+    xx: f64,
+    xy: f64,
+    yy: f64,
+}
+
+impl Sums {
+    fn add(&mut self, x: f64, y: f64) {
+        self.n += 1.0;
+        self.x += x;
+        self.y += y;
+        self.xx += x * x;
+        self.xy += x * y;
+        self.yy += y * y;
+    }
+
+    fn minus(&self, o: &Sums) -> Sums {
+        Sums {
+            n: self.n - o.n,
+            x: self.x - o.x,
+            y: self.y - o.y,
+            xx: self.xx - o.xx,
+            xy: self.xy - o.xy,
+            yy: self.yy - o.yy,
+        }
+    }
+
+    /// The squared error left by the best line (`ramps`) or level through the points.
+    fn error(&self, ramps: bool) -> f64 {
+        if self.n < 1.0 {
+            return 0.0;
+        }
+        let syy = self.yy - self.y * self.y / self.n;
+        let sxx = self.xx - self.x * self.x / self.n;
+        let sxy = self.xy - self.x * self.y / self.n;
+        let e = if ramps && sxx > 1e-12 {
+            syy - sxy * sxy / sxx
+        } else {
+            syy
+        };
+        e.max(0.0)
+    }
+}
+
+/// The run and the step after which to split it that most lowers the fits' squared error
+/// (each piece keeping at least two steps), or `None` if no run can be split.
+fn best_split(
+    runs: &[(usize, usize)],
+    current_at: &dyn Fn(usize) -> Option<f64>,
+    ramps: bool,
+) -> Option<(usize, usize)> {
+    let mut best: Option<(f64, usize, usize)> = None;
+    for (j, &(a, b)) in runs.iter().enumerate() {
+        if b < a + 3 {
+            continue;
+        }
+        // Prefix sums over the run's steps (x relative to its start, for precision).
+        let mut prefix = Vec::with_capacity(b - a + 2);
+        let mut acc = Sums::default();
+        prefix.push(acc);
+        for k in a..=b {
+            if let Some(y) = current_at(k) {
+                acc.add((k - a) as f64, y);
+            }
+            prefix.push(acc);
+        }
+        let whole = acc.error(ramps);
+        // Split after step `a + m` (pieces a..=a+m and a+m+1..=b).
+        for m in 1..(b - a - 1) {
+            let left = prefix[m + 1];
+            let right = acc.minus(&left);
+            let gain = whole - left.error(ramps) - right.error(ramps);
+            if best.is_none_or(|(g, _, _)| gain > g) {
+                best = Some((gain, j, a + m));
+            }
+        }
+    }
+    best.map(|(_, j, at)| (j, at))
 }
 
 /// Multipliers priced together in one backward pass of the λ search ([`solve_many`]).

@@ -19,6 +19,10 @@ pub struct Args {
     /// Current step, A.
     #[arg(long, default_value_t = 5.0)]
     current_step: f64,
+    /// Bound only laps that engage the motor at most this many times (a strategy of
+    /// that many motoring sections); without it, every lap.
+    #[arg(long)]
+    runs: Option<usize>,
 }
 
 /// Solve the bound on both grids and print them.
@@ -28,6 +32,7 @@ pub fn run(a: Args) -> Result<(), String> {
     let s = BoundSettings {
         speed_step_mps: a.speed_step,
         current_step_a: a.current_step,
+        max_runs: a.runs,
         ..Default::default()
     };
     let r = bound::solve_with_refinement(&mut sim, &s).map_err(|e| e.to_string())?;
