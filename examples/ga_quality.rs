@@ -2,7 +2,8 @@
 //! bound's policy: `cargo run --release --example ga_quality -- [CASES]`, where CASES
 //! picks from `london-hybrid-4`, `london-fca-5`, `silesia-hybrid-4`, … (all by default).
 //! Prints each run's gap and the median per case. Environment: SEEDED_ONLY, POLISH,
-//! GENERATIONS, STALL (generations without gain before stopping), SECTIONS.
+//! GENERATIONS, STALL (generations without gain before stopping), SECTIONS, RUNS
+//! (seed from the bound limited to as many runs of motoring as the case has sections).
 use mileage_studio::optimize::bound::{self, BoundSettings};
 use mileage_studio::optimize::{GaSettings, Optimizer};
 use mileage_studio::powertrain::Configuration;
@@ -48,6 +49,23 @@ fn main() {
             let mut sim = Simulator::new(&d, &t).expect("sim");
             let b = bound::solve(&mut sim, &BoundSettings::default()).expect("bound");
             for n in cases {
+                // RUNS=1: seed from the bound limited to the case's number of runs of
+                // motoring instead of the unlimited one (the gap stays the unlimited's).
+                let limited = std::env::var_os("RUNS").map(|_| {
+                    let s = BoundSettings {
+                        max_runs: Some(n),
+                        ..Default::default()
+                    };
+                    let lb = bound::solve(&mut sim, &s).expect("bound");
+                    println!(
+                        "{short}-{cfg_name}-{n}: bound {:.1} J, at most {n} runs {:.1} J (+{:.2} %)",
+                        b.hydrogen_j,
+                        lb.hydrogen_j,
+                        100.0 * (lb.hydrogen_j / b.hydrogen_j - 1.0)
+                    );
+                    lb
+                });
+                let seed_bound = limited.as_ref().unwrap_or(&b);
                 for seeded in [false, true] {
                     if seeded_only && !seeded {
                         continue;
@@ -76,7 +94,7 @@ fn main() {
                         };
                         let mut o = Optimizer::new(&d, &t, s).expect("optimizer");
                         if seeded {
-                            o.seed_from_bound(&b);
+                            o.seed_from_bound(seed_bound);
                         }
                         o.step(usize::MAX);
                         let best = o.best().expect("feasible").result;

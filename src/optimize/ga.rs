@@ -163,19 +163,26 @@ impl Optimizer {
     /// place of its worst individuals, before the first generation. A strategy of another
     /// shape is skipped. Returns how many were seeded. Deterministic.
     pub fn seed(&mut self, strategies: &[crate::Strategy]) -> usize {
+        let genes: Vec<Vec<f64>> = strategies
+            .iter()
+            .filter_map(|s| self.genome.encode_strategy(s))
+            .collect();
+        self.seed_genes(&genes)
+    }
+
+    /// Put strategy genes in place of the population's worst individuals (the rest of
+    /// each individual's genes kept), before the first generation.
+    fn seed_genes(&mut self, strategies: &[Vec<f64>]) -> usize {
         if self.generation > 0 {
             return 0;
         }
         let mut seeded = 0;
-        for s in strategies {
-            let Some(genes) = self.genome.encode_strategy(s) else {
-                continue;
-            };
+        for genes in strategies {
             let Some(slot) = self.pop.len().checked_sub(1 + seeded) else {
                 break;
             };
             let mut g = self.pop[slot].genes.clone();
-            g[..genes.len()].copy_from_slice(&genes);
+            g[..genes.len()].copy_from_slice(genes);
             self.pop[slot] = Individual::unevaluated(g);
             self.evaluate_at(slot);
             seeded += 1;
@@ -243,10 +250,13 @@ impl Optimizer {
         found.filter(|(_, h)| *h < than_j)
     }
 
-    /// Seed the population from the DP bound's policy on this design and track: its
-    /// controls projected onto this genome's sections — the mean current of each merged
-    /// run, the same 3 % stronger (the projection tends to run a little slow), and the
-    /// current of its pulses. Returns how many were seeded.
+    /// Seed the population from the DP bound's policy on this design and track: the
+    /// policy of one more pass of the DP at the bound's multipliers with the motor
+    /// engaged at most as many times as this genome has motoring sections
+    /// ([`BoundSettings::max_runs`](super::bound::BoundSettings::max_runs)), projected onto
+    /// them; and the bound's own policy projected — the mean current of each merged run,
+    /// the same 3 % stronger, and the current of its pulses. Each seed's currents are
+    /// scaled to put its lap on the time limit. Returns how many were seeded.
     pub fn seed_from_bound(&mut self, b: &super::bound::Bound) -> usize {
         if b.lambda_j_per_s.is_finite() && b.lambda_j_per_s > 0.0 {
             self.lambda_j_per_s = Some(b.lambda_j_per_s);
@@ -257,6 +267,20 @@ impl Optimizer {
         );
         let step_m = self.eval.simulator().track().step_m;
         let mut seeds = Vec::new();
+        if m > 0 && b.lambda_j_per_s.is_finite() {
+            let sim = self.eval.simulator();
+            let s = super::bound::BoundSettings {
+                max_runs: Some(m.min(super::bound::MAX_RUNS)),
+                ..b.settings
+            };
+            let objective = super::bound::Objective::of(sim, b.store_price.unwrap_or(0.0));
+            let sols = super::bound::solve_many(sim, &s, &[b.lambda_j_per_s], &objective);
+            for sol in sols.iter().filter(|x| x.complete) {
+                if let Some(p) = super::bound::project_with(&sol.controls, step_m, m, ramps, true) {
+                    seeds.push(p);
+                }
+            }
+        }
         if let Some(s) = super::bound::project_with(&b.controls, step_m, m, ramps, true) {
             let mut stronger = s.clone();
             for sec in &mut stronger.sections {
@@ -278,9 +302,57 @@ impl Optimizer {
         if let Some(s) = super::bound::project_with(&b.controls, step_m, m, ramps, false) {
             seeds.push(s);
         }
-        let n = self.seed(&seeds);
+        let n = self.seed_on_limit(&seeds);
         self.seeded_from_bound = n > 0;
         n
+    }
+
+    /// [`Optimizer::seed`], each strategy's currents first scaled by the factor (within
+    /// 0.8–1.25, twelve halvings) that puts its lap on the time limit: the least that
+    /// meets it, or the same strategy if none in the range does.
+    fn seed_on_limit(&mut self, strategies: &[crate::Strategy]) -> usize {
+        if self.generation > 0 {
+            return 0;
+        }
+        let layout = *self.genome.layout();
+        let mut genes = Vec::with_capacity(strategies.len());
+        for s in strategies {
+            let Some(head) = self.genome.encode_strategy(s) else {
+                continue;
+            };
+            // The genes it will have in place of the individual it replaces (that
+            // individual's own past the strategy: gear ratio, motor).
+            let Some(slot) = self.pop.len().checked_sub(1 + genes.len()) else {
+                break;
+            };
+            let mut g = self.pop[slot].genes.clone();
+            g[..head.len()].copy_from_slice(&head);
+            let scaled = |f: f64| {
+                let mut x = g.clone();
+                for j in 0..layout.motoring_sections() {
+                    x[layout.current(j)] *= f;
+                    if let Some(k) = layout.current_end(j) {
+                        x[k] *= f;
+                    }
+                }
+                x
+            };
+            let (mut lo, mut hi) = (0.8, 1.25);
+            let mut found = None;
+            for _ in 0..12 {
+                let mid = 0.5 * (lo + hi);
+                let mut x = scaled(mid);
+                self.genome.repair(&mut x);
+                if self.simulate_genes(&x, false).feasible {
+                    hi = mid;
+                    found = Some(x);
+                } else {
+                    lo = mid;
+                }
+            }
+            genes.push(found.unwrap_or(g));
+        }
+        self.seed_genes(&genes)
     }
 
     fn simulate_genes(&mut self, g: &[f64], trace: bool) -> LapResult {
