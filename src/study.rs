@@ -248,8 +248,10 @@ pub fn run_point(point: &Point, track: &Track) -> Result<PointResult, Error> {
 pub fn search_point(point: &Point, track: &Track) -> Result<(Option<Vec<f64>>, u64), Error> {
     let mut o = Optimizer::new(&point.design, track, point.ga.clone())?;
     let mut sim = crate::Simulator::new(&point.design, track)?;
-    if let Ok(b) = crate::optimize::bound::solve(&mut sim, &Default::default()) {
-        o.seed_from_bound(&b);
+    if let Ok((b, mut physics)) =
+        crate::optimize::bound::solve_keeping_physics(&mut sim, &Default::default())
+    {
+        o.seed_from_bound_with(&b, Some(&mut physics));
     }
     let p = o.step(point.ga.generations);
     Ok((o.best_genes().map(<[f64]>::to_vec), p.evaluations))

@@ -625,3 +625,41 @@ fn projection_splits_a_run_where_two_lines_fit_it_best() {
     assert_eq!((third.0, third.1), (500.0, 100.0));
     assert!((third.2 - 15.0).abs() < 1e-9);
 }
+
+/// The seed from the DP limited to the genome's sections reads the step physics the
+/// bound's passes cached, or computes them: the same seeds and the same search either way.
+#[test]
+fn seeding_on_the_bounds_cached_physics_matches_seeding_without() {
+    let mut d = design();
+    d.event.lap_time_limit_s = 193.0;
+    let t = silesia();
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    let s = BoundSettings {
+        speed_step_mps: 0.2,
+        current_step_a: 10.0,
+        ..Default::default()
+    };
+    let (b, mut physics) = bound::solve_keeping_physics(&mut sim, &s).unwrap();
+    assert!(physics.is_filled());
+    let ga = GaSettings {
+        sections: 4,
+        population: 20,
+        generations: 3,
+        polish_evaluations: 50,
+        ..Default::default()
+    };
+    let run = |physics: Option<&mut bound::StepCache>| {
+        let mut o = Optimizer::new(&d, &t, ga.clone()).unwrap();
+        let n = o.seed_from_bound_with(&b, physics);
+        o.step(usize::MAX);
+        (n, o.best_genes().unwrap().to_vec())
+    };
+    let (n_cached, cached) = run(Some(&mut physics));
+    let (n_computed, computed) = run(None);
+    assert_eq!(n_cached, n_computed);
+    assert!(n_cached >= 2, "{n_cached} seeds");
+    assert_eq!(
+        cached.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        computed.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    );
+}

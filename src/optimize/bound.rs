@@ -1138,6 +1138,18 @@ pub fn solve(sim: &mut Simulator, s: &BoundSettings) -> Result<Bound, Error> {
     solve_from(sim, s, None)
 }
 
+/// [`solve`], handing back the step physics it cached (empty if the grid was too large
+/// or the memory refused), for a later pass on the same simulator and grid — the GA's
+/// seed from the DP limited to its sections ([`crate::optimize::Optimizer::seed_from_bound_with`]).
+pub fn solve_keeping_physics(
+    sim: &mut Simulator,
+    s: &BoundSettings,
+) -> Result<(Bound, StepCache), Error> {
+    let mut cache = StepCache::new();
+    let b = solve_in(sim, s, None, &mut cache)?;
+    Ok((b, cache))
+}
+
 /// [`solve`], its searches started from another grid's bound (`warm`) of the same design
 /// and track: λ near that bound's, and for the hybrid its store price. Any start gives a
 /// valid bound; a near one saves passes.
@@ -1145,6 +1157,16 @@ pub fn solve_from(
     sim: &mut Simulator,
     s: &BoundSettings,
     warm: Option<&Bound>,
+) -> Result<Bound, Error> {
+    solve_in(sim, s, warm, &mut StepCache::new())
+}
+
+/// [`solve_from`] with its step physics kept in `cache` (filled on its first pass).
+fn solve_in(
+    sim: &mut Simulator,
+    s: &BoundSettings,
+    warm: Option<&Bound>,
+    cache: &mut StepCache,
 ) -> Result<Bound, Error> {
     validate(s)?;
     let limit = sim.lap_time_limit_s();
@@ -1181,12 +1203,11 @@ pub fn solve_from(
         ((report.price - mu).abs() > 1e-3 * mu).then_some(report.price)
     };
     let (mut best, mut dual, mut best_mu) = (None, f64::NEG_INFINITY, mu);
-    // The step physics, computed on the first pass and read by every later one.
-    let mut cache = StepCache::new();
+    // The step physics (`cache`) are computed on the first pass and read by every later one.
     // One search re-prices the store as it goes; another follows only if the price
     // still moves on its best lap (a few at most).
     for _ in 0..3 {
-        let (sol, d, sol_mu) = search_lambda(sim, s, mu, limit, around, &mut reprice, &mut cache)?;
+        let (sol, d, sol_mu) = search_lambda(sim, s, mu, limit, around, &mut reprice, cache)?;
         let next = reprice(&sol, sol_mu);
         if d > dual || best.is_none() {
             dual = dual.max(d);

@@ -258,6 +258,17 @@ impl Optimizer {
     /// the same 3 % stronger, and the current of its pulses. Each seed's currents are
     /// scaled to put its lap on the time limit. Returns how many were seeded.
     pub fn seed_from_bound(&mut self, b: &super::bound::Bound) -> usize {
+        self.seed_from_bound_with(b, None)
+    }
+
+    /// [`Optimizer::seed_from_bound`], its pass of the limited DP reading the step physics
+    /// the bound's own passes cached ([`super::bound::solve_keeping_physics`]): the same
+    /// seeds bit for bit, without computing them again.
+    pub fn seed_from_bound_with(
+        &mut self,
+        b: &super::bound::Bound,
+        physics: Option<&mut super::bound::StepCache>,
+    ) -> usize {
         if b.lambda_j_per_s.is_finite() && b.lambda_j_per_s > 0.0 {
             self.lambda_j_per_s = Some(b.lambda_j_per_s);
         }
@@ -274,7 +285,8 @@ impl Optimizer {
                 ..b.settings
             };
             let objective = super::bound::Objective::of(sim, b.store_price.unwrap_or(0.0));
-            let sols = super::bound::solve_many(sim, &s, &[b.lambda_j_per_s], &objective);
+            let sols =
+                super::bound::solve_many_cached(sim, &s, &[b.lambda_j_per_s], &objective, physics);
             for sol in sols.iter().filter(|x| x.complete) {
                 if let Some(p) = super::bound::project_with(&sol.controls, step_m, m, ramps, true) {
                     seeds.push(p);

@@ -49,8 +49,9 @@ impl OptimizerHandle {
     pub fn seed_from_bound(&mut self) -> Result<usize, JsError> {
         use crate::optimize::bound::{self, BoundSettings};
         let mut sim = crate::Simulator::new(&self.design, &self.track).map_err(err)?;
-        let b = bound::solve(&mut sim, &BoundSettings::default()).map_err(err)?;
-        let n = self.optimizer.seed_from_bound(&b);
+        let (b, mut physics) =
+            bound::solve_keeping_physics(&mut sim, &BoundSettings::default()).map_err(err)?;
+        let n = self.optimizer.seed_from_bound_with(&b, Some(&mut physics));
         self.bound = Some(b);
         Ok(n)
     }

@@ -66,8 +66,9 @@ pub fn run(a: Args) -> Result<(), String> {
         None
     } else {
         let mut sim = mileage_studio::Simulator::new(&d, &tr).map_err(|e| e.to_string())?;
-        let b = bound::solve(&mut sim, &BoundSettings::default()).map_err(|e| e.to_string())?;
-        o.seed_from_bound(&b);
+        let (b, mut physics) = bound::solve_keeping_physics(&mut sim, &BoundSettings::default())
+            .map_err(|e| e.to_string())?;
+        o.seed_from_bound_with(&b, Some(&mut physics));
         Some(b)
     };
     let stop = Arc::new(AtomicBool::new(false));
