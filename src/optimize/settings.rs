@@ -81,7 +81,7 @@ impl Default for GaSettings {
             mutation_scale_start: 0.15,
             mutation_scale_end: 0.01,
             elitism: 2,
-            stall_generations: 30,
+            stall_generations: 15,
             polish_evaluations: 2400,
             current_step_a: 0.1,
             ramps: true,
