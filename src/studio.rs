@@ -356,6 +356,7 @@ pub fn violation_at_m(v: &Violation) -> Option<f64> {
     match *v {
         Violation::SpeedLimit { from_m, .. }
         | Violation::Traction { from_m, .. }
+        | Violation::Braking { from_m, .. }
         | Violation::CurrentLimit { from_m, .. } => Some(from_m),
         Violation::Stall { at_m }
         | Violation::CannotStart { at_m }

@@ -255,13 +255,26 @@ fn seeded_search_with_five_sections_on_silesia_is_within_one_percent_of_the_boun
     within_one_percent_with_five_sections(d, &silesia());
 }
 
+/// And with four sections (three motoring) on Silesia, where the GA's brake had to start
+/// 5 m before the line (1.08 %) until braking was limited by the tyres' grip instead.
+#[test]
+fn seeded_search_with_four_sections_on_silesia_is_within_one_percent_of_the_bound() {
+    let mut d = design();
+    d.event.lap_time_limit_s = 193.0;
+    within_one_percent(d, &silesia(), 4);
+}
+
 fn within_one_percent_with_five_sections(d: mileage_studio::Design, t: &Track) {
+    within_one_percent(d, t, 5);
+}
+
+fn within_one_percent(d: mileage_studio::Design, t: &Track, sections: usize) {
     let t = t.clone();
     let mut sim = Simulator::new(&d, &t).unwrap();
     let b = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
     assert!(!b.approximate);
     let s = GaSettings {
-        sections: 5,
+        sections,
         ..Default::default()
     };
     let mut o = Optimizer::new(&d, &t, s).unwrap();

@@ -216,3 +216,64 @@ fn freehub_decouples_motor_inertia_when_coasting() {
     // Motoring, the rotor inertia through the ratio is in the effective mass.
     assert!(r.energy_j.rotor_freewheel > 0.0);
 }
+
+/// Braking grip (docs/model.md#braking-grip): every wheel brakes, so the tyres give at
+/// most `μ·W·cos θ`. Braking to the lap line from the last metre after a push on a flat
+/// kilometre asks several times that and the lap is not valid, with where and by how much;
+/// braking over 30 m asks less and is.
+#[test]
+fn braking_harder_than_the_tyres_grip_is_a_violation() {
+    use mileage_studio::sim::Violation;
+    let d = design();
+    let t = native_track(1000, |_| 0.0, |_| 0.0);
+    let lap = t.length_m;
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    // A long push, then braking to the stop from `from_end` metres before the line.
+    let strategy = |from_end: f64| Strategy {
+        sections: vec![
+            motor(0.0, lap - 60.0, 30.0),
+            Section::Brake {
+                start_m: (lap - from_end).floor(),
+            },
+        ],
+    };
+    let late = sim.simulate(&strategy(1.0), false);
+    let v = late
+        .violations
+        .iter()
+        .find_map(|v| match *v {
+            Violation::Braking {
+                from_m,
+                braking_n,
+                available_n,
+                ..
+            } => Some((from_m, braking_n, available_n)),
+            _ => None,
+        })
+        .unwrap_or_else(|| panic!("{:?}", late.violations));
+    assert!(!late.feasible);
+    assert!(v.0 >= lap - 2.0, "at {} m", v.0);
+    // μ·W for the default car: 0.8 × its weight.
+    let weight = d.vehicle.mass_kg() * 9.81;
+    assert!(
+        (v.2 - d.tyres.friction_dry * weight).abs() < 0.02 * weight,
+        "{v:?}"
+    );
+    assert!(v.1 > 2.0 * v.2, "{v:?}");
+    let text = late
+        .violations
+        .iter()
+        .map(|v| v.to_string())
+        .collect::<Vec<_>>()
+        .join("; ");
+    assert!(text.contains("the tyres can give"), "{text}");
+    let early = sim.simulate(&strategy(30.0), false);
+    assert!(
+        !early
+            .violations
+            .iter()
+            .any(|v| matches!(v, Violation::Braking { .. })),
+        "{:?}",
+        early.violations
+    );
+}

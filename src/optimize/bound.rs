@@ -527,13 +527,21 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     }
     let cmap = sim.cornering_map();
     // Braking to the stop from node `i` at `v`, if allowed: (its time, its objective).
+    // The lap's first braking step needs `M·v²/(2d)` less the resistances there from the
+    // brakes; more than the tyres give (`μ·W·cos θ`) and the lap is not valid, so the DP
+    // leaves it out (the later steps are not checked: a bound may only be optimistic).
     let brake_at = |i: usize, v: f64| -> Option<(f64, f64)> {
         if v <= 0.0 {
             return None;
         }
         let remaining = lap - i as f64 * ds;
+        let decel_force = m_coast * v * v / (2.0 * remaining);
+        let here = sim.resistances(i, v, v * v).total_n();
+        if decel_force - here > sim.braking_grip_n(i) {
+            return None;
+        }
         let worst_ahead = static_ahead[i] + sim.aero_n(v) + cmap.drag_n(v, kappa_ahead[i]);
-        (m_coast * v * v / (2.0 * remaining) - worst_ahead >= 0.0).then(|| {
+        (decel_force - worst_ahead >= 0.0).then(|| {
             // Braking draws no motor energy; the hybrid may still charge meanwhile.
             let t_brake = 2.0 * remaining / v;
             (t_brake, objective.step_j(0.0, t_brake))

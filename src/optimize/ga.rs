@@ -355,7 +355,7 @@ impl Optimizer {
                 let mid = 0.5 * (lo + hi);
                 let mut x = scaled(mid);
                 self.genome.repair(&mut x);
-                if self.simulate_genes(&x, false).feasible {
+                if self.brake_within_grip(&mut x).feasible {
                     hi = mid;
                     found = Some(x);
                 } else {
@@ -365,6 +365,34 @@ impl Optimizer {
             genes.push(found.unwrap_or(g));
         }
         self.seed_genes(&genes)
+    }
+
+    /// Simulate repaired genes `x`; while the final brake asks more of the tyres than
+    /// they give (a seed's faster lap arriving faster), start it earlier by the distance
+    /// the force ratio says (braking force ∝ v²/d), up to three times. Returns the last
+    /// lap; `x` keeps the brake it had there.
+    fn brake_within_grip(&mut self, x: &mut [f64]) -> LapResult {
+        let bs = self.genome.layout().brake_start();
+        let lap_m = self.eval.simulator().track().length_m;
+        let mut r = self.simulate_genes(x, false);
+        for _ in 0..3 {
+            let Some(ratio) = r.violations.iter().find_map(|v| match *v {
+                crate::sim::Violation::Braking {
+                    to_m,
+                    braking_n,
+                    available_n,
+                    ..
+                } if to_m >= x[bs] && available_n > 0.0 => Some(braking_n / available_n),
+                _ => None,
+            }) else {
+                break;
+            };
+            let d = (lap_m - x[bs]).max(1.0);
+            x[bs] = lap_m - (d * ratio * 1.02 + 0.5);
+            self.genome.repair(x);
+            r = self.simulate_genes(x, false);
+        }
+        r
     }
 
     fn simulate_genes(&mut self, g: &[f64], trace: bool) -> LapResult {

@@ -1,5 +1,5 @@
-//! The graded penalties: what repair cannot fix (lap time, speed, traction, current limit,
-//! stall, missed stop, fuel-cell power, supercapacitor end charge) costs joules of
+//! The graded penalties: what repair cannot fix (lap time, speed, traction, braking grip,
+//! current limit, stall, missed stop, fuel-cell power, supercapacitor end charge) costs joules of
 //! hydrogen-equivalent in proportion to how far it is from being met, so the search can
 //! walk from infeasible to feasible.
 
@@ -24,6 +24,12 @@ pub fn penalty_j(r: &LapResult) -> f64 {
                 tractive_n,
                 available_n,
             } => 2.0e3 + 50.0 * (tractive_n - available_n) * (1.0 + to_m - from_m),
+            Violation::Braking {
+                from_m,
+                to_m,
+                braking_n,
+                available_n,
+            } => 2.0e3 + 50.0 * (braking_n - available_n) * (1.0 + to_m - from_m),
             Violation::CurrentLimit {
                 from_m,
                 to_m,

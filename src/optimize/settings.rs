@@ -47,7 +47,8 @@ pub struct GaSettings {
     pub ramps: bool,
     /// Shortest motoring section, m.
     pub min_section_m: f64,
-    /// Shortest braking section, m.
+    /// Shortest braking section, m (1 m by default: how late the car can start braking
+    /// is the tyres' grip to say, which the lap checks).
     pub min_brake_m: f64,
     /// Search the overall gear ratio in `[min, max]` with this step.
     pub gear_ratio: Option<GearGene>,
@@ -86,7 +87,7 @@ impl Default for GaSettings {
             current_step_a: 0.1,
             ramps: true,
             min_section_m: 5.0,
-            min_brake_m: 5.0,
+            min_brake_m: 1.0,
             gear_ratio: None,
             motors: Vec::new(),
         }

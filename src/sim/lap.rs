@@ -242,8 +242,12 @@ impl Simulator {
             min_margin: f64::INFINITY,
             ..Default::default()
         };
-        let (mut sp_speed, mut sp_trac, mut sp_cur) =
-            (Span::default(), Span::default(), Span::default());
+        let (mut sp_speed, mut sp_trac, mut sp_cur, mut sp_brake) = (
+            Span::default(),
+            Span::default(),
+            Span::default(),
+            Span::default(),
+        );
         let mut cur_req = 0.0f64;
         // Mid-lap stops as node indices, in order; `next_stop` points at the next one.
         let stop_nodes: Vec<usize> = self
@@ -340,6 +344,20 @@ impl Simulator {
                     }
                 }
             }
+            // Braking grip: every wheel brakes, so the tyres give at most μ·W·cos θ
+            // (docs/model.md#braking-grip).
+            let braking = st.brake_n + st.regen_n;
+            let grip = c.mu_road * c.weight * cos;
+            if braking > grip {
+                sp_brake.hit(x, braking, grip);
+            } else if let Some(s) = sp_brake.close() {
+                violations.push(Violation::Braking {
+                    from_m: s.from,
+                    to_m: s.to + ds,
+                    braking_n: s.a,
+                    available_n: s.b,
+                });
+            }
             // A mandatory mid-lap stop passed without stopping.
             if next_stop < stop_nodes.len() && stop_nodes[next_stop] == i + 1 {
                 next_stop += 1;
@@ -401,6 +419,14 @@ impl Simulator {
                 from_m: s.from,
                 to_m: s.to + ds,
                 tractive_n: s.a,
+                available_n: s.b,
+            });
+        }
+        if let Some(s) = sp_brake.close() {
+            violations.push(Violation::Braking {
+                from_m: s.from,
+                to_m: s.to + ds,
+                braking_n: s.a,
                 available_n: s.b,
             });
         }

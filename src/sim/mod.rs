@@ -131,6 +131,12 @@ impl Simulator {
         self.c.fr * self.c.weight * self.cos_t[i] + self.c.weight * self.sin_t[i]
     }
 
+    /// The most braking force the tyres give at node `i`, N: every wheel brakes, so
+    /// `μ·W·cos θ` at the road's friction (docs/model.md#braking-grip).
+    pub(crate) fn braking_grip_n(&self, i: usize) -> f64 {
+        self.c.mu_road * self.c.weight * self.cos_t[i]
+    }
+
     /// Aero drag at speed `v`, N.
     pub(crate) fn aero_n(&self, v: f64) -> f64 {
         self.c.rho_cda_half * v * v

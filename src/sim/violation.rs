@@ -38,6 +38,18 @@ pub enum Violation {
         /// Traction available at that point, N.
         available_n: f64,
     },
+    /// More braking force than the tyres can give: braking to the stop from too close, at
+    /// too high a speed, for the road's friction (all wheels braked).
+    Braking {
+        /// From, m.
+        from_m: f64,
+        /// To, m.
+        to_m: f64,
+        /// Largest braking force there (mechanical and regenerative), N.
+        braking_n: f64,
+        /// What the tyres can give there, `μ·W·cos θ`, N.
+        available_n: f64,
+    },
     /// The section asks for more current than the motor's current or voltage limit allows
     /// (the controller delivers the limit instead).
     CurrentLimit {
@@ -96,6 +108,7 @@ impl fmt::Display for Violation {
             Violation::LapTime { time_s, limit_s } => write!(f, "lap time {time_s:.1} s is over the limit {limit_s:.1} s"),
             Violation::SpeedLimit { from_m, to_m, max_kmh, limit_kmh } => write!(f, "{from_m:.0}–{to_m:.0} m: {max_kmh:.1} km/h over the {limit_kmh:.1} km/h limit"),
             Violation::Traction { from_m, to_m, tractive_n, available_n } => write!(f, "{from_m:.0}–{to_m:.0} m: tractive force {tractive_n:.0} N over the {available_n:.0} N traction available"),
+            Violation::Braking { from_m, to_m, braking_n, available_n } => write!(f, "{from_m:.0}–{to_m:.0} m: braking force {braking_n:.0} N over the {available_n:.0} N the tyres can give (start braking earlier)"),
             Violation::CurrentLimit { from_m, to_m, requested_a, available_a } => write!(f, "{from_m:.0}–{to_m:.0} m: {requested_a:.1} A asked for, only {available_a:.1} A available (current/voltage limit)"),
             Violation::Stall { at_m } => write!(f, "the car stalls at {at_m:.1} m"),
             Violation::CannotStart { at_m } => write!(f, "the car is at rest at {at_m:.1} m with no motoring section to start it"),
