@@ -280,16 +280,31 @@ impl Optimizer {
         let mut seeds = Vec::new();
         if m > 0 && b.lambda_j_per_s.is_finite() {
             let sim = self.eval.simulator();
-            let s = super::bound::BoundSettings {
-                max_runs: Some(m.min(super::bound::MAX_RUNS)),
-                ..b.settings
-            };
             let objective = super::bound::Objective::of(sim, b.store_price.unwrap_or(0.0));
-            let sols =
-                super::bound::solve_many_cached(sim, &s, &[b.lambda_j_per_s], &objective, physics);
-            for sol in sols.iter().filter(|x| x.complete) {
-                if let Some(p) = super::bound::project_with(&sol.controls, step_m, m, ramps, true) {
-                    seeds.push(p);
+            let mut physics = physics;
+            // As many runs as sections, and one fewer: a policy that uses every run
+            // leaves no section to split its steep first run with.
+            for runs in [m, m - 1] {
+                if runs == 0 {
+                    continue;
+                }
+                let s = super::bound::BoundSettings {
+                    max_runs: Some(runs.min(super::bound::MAX_RUNS)),
+                    ..b.settings
+                };
+                let sols = super::bound::solve_many_cached(
+                    sim,
+                    &s,
+                    &[b.lambda_j_per_s],
+                    &objective,
+                    physics.as_deref_mut(),
+                );
+                for sol in sols.iter().filter(|x| x.complete) {
+                    if let Some(p) =
+                        super::bound::project_with(&sol.controls, step_m, m, ramps, true)
+                    {
+                        seeds.push(p);
+                    }
                 }
             }
         }
