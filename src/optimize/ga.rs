@@ -222,24 +222,38 @@ impl Optimizer {
     /// five halvings) that brings the lap back within the time limit, with its hydrogen,
     /// if that uses less than `than_j`.
     fn back_on_time(&mut self, g: &[f64], than_j: f64) -> Option<(Vec<f64>, f64)> {
+        self.least_feasible_scale(g, (1.0, 1.1), 5, false)
+            .filter(|(_, h)| *h < than_j)
+    }
+
+    /// `g` with every motoring current scaled by the least factor in `range` (found in
+    /// `halvings` halvings) whose repaired lap is feasible — its final brake started
+    /// earlier where the tyres' grip asks, with `mind_grip` — with its hydrogen.
+    fn least_feasible_scale(
+        &mut self,
+        g: &[f64],
+        range: (f64, f64),
+        halvings: usize,
+        mind_grip: bool,
+    ) -> Option<(Vec<f64>, f64)> {
         let layout = *self.genome.layout();
-        let scaled = |f: f64| {
+        let (mut lo, mut hi) = range;
+        let mut found = None;
+        for _ in 0..halvings {
+            let mid = 0.5 * (lo + hi);
             let mut x = g.to_vec();
             for j in 0..layout.motoring_sections() {
-                x[layout.current(j)] *= f;
+                x[layout.current(j)] *= mid;
                 if let Some(k) = layout.current_end(j) {
-                    x[k] *= f;
+                    x[k] *= mid;
                 }
             }
-            x
-        };
-        let (mut lo, mut hi) = (1.0, 1.1);
-        let mut found = None;
-        for _ in 0..5 {
-            let mid = 0.5 * (lo + hi);
-            let mut x = scaled(mid);
             self.genome.repair(&mut x);
-            let r = self.simulate_genes(&x, false);
+            let r = if mind_grip {
+                self.brake_within_grip(&mut x)
+            } else {
+                self.simulate_genes(&x, false)
+            };
             if r.feasible {
                 hi = mid;
                 found = Some((x, r.energy_j.hydrogen));
@@ -247,7 +261,7 @@ impl Optimizer {
                 lo = mid;
             }
         }
-        found.filter(|(_, h)| *h < than_j)
+        found
     }
 
     /// Seed the population from the DP bound's policy on this design and track: the
@@ -341,7 +355,6 @@ impl Optimizer {
         if self.generation > 0 {
             return 0;
         }
-        let layout = *self.genome.layout();
         let mut genes = Vec::with_capacity(strategies.len());
         for s in strategies {
             let Some(head) = self.genome.encode_strategy(s) else {
@@ -354,29 +367,9 @@ impl Optimizer {
             };
             let mut g = self.pop[slot].genes.clone();
             g[..head.len()].copy_from_slice(&head);
-            let scaled = |f: f64| {
-                let mut x = g.clone();
-                for j in 0..layout.motoring_sections() {
-                    x[layout.current(j)] *= f;
-                    if let Some(k) = layout.current_end(j) {
-                        x[k] *= f;
-                    }
-                }
-                x
-            };
-            let (mut lo, mut hi) = (0.8, 1.25);
-            let mut found = None;
-            for _ in 0..12 {
-                let mid = 0.5 * (lo + hi);
-                let mut x = scaled(mid);
-                self.genome.repair(&mut x);
-                if self.brake_within_grip(&mut x).feasible {
-                    hi = mid;
-                    found = Some(x);
-                } else {
-                    lo = mid;
-                }
-            }
+            let found = self
+                .least_feasible_scale(&g, (0.8, 1.25), 12, true)
+                .map(|(x, _)| x);
             genes.push(found.unwrap_or(g));
         }
         self.seed_genes(&genes)
