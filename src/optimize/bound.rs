@@ -461,7 +461,7 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     // (`LIMITED` says at compile time whether there is a limit, so that the unlimited
     // pass keeps its one sub-state's loops free of the limit's bookkeeping.)
     let nr = if LIMITED {
-        s.max_runs.map_or(1, |r| r + 1)
+        s.max_runs.map_or(1, |r| r.min(MAX_RUNS) + 1)
     } else {
         1
     };

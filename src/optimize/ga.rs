@@ -95,6 +95,10 @@ pub struct Optimizer {
 const GAIN: f64 = 1e-5;
 
 /// Whether the lap's only fault is being over the time limit.
+/// The most runs of motoring the seeds' pass of the limited DP allows
+/// ([`Optimizer::seed_from_bound`]).
+const SEED_RUNS_MAX: usize = 8;
+
 fn only_late(r: &LapResult) -> bool {
     r.completed
         && !r.violations.is_empty()
@@ -265,12 +269,13 @@ impl Optimizer {
     }
 
     /// Seed the population from the DP bound's policy on this design and track: the
-    /// policy of one more pass of the DP at the bound's multipliers with the motor
-    /// engaged at most as many times as this genome has motoring sections
-    /// ([`BoundSettings::max_runs`](super::bound::BoundSettings::max_runs)), projected onto
-    /// them; and the bound's own policy projected — the mean current of each merged run,
-    /// the same 3 % stronger, and the current of its pulses. Each seed's currents are
-    /// scaled to put its lap on the time limit. Returns how many were seeded.
+    /// policies of two more passes of the DP at the bound's multipliers with the motor
+    /// engaged at most as many times as this genome has motoring sections, and one fewer
+    /// ([`BoundSettings::max_runs`](super::bound::BoundSettings::max_runs); up to eight
+    /// runs), projected onto them; and the bound's own policy projected — the mean current
+    /// of each merged run, the same 3 % stronger, and the current of its pulses. Each
+    /// seed's currents are scaled to put its lap on the time limit (its brake started
+    /// earlier where the tyres' grip asks). Returns how many were seeded.
     pub fn seed_from_bound(&mut self, b: &super::bound::Bound) -> usize {
         self.seed_from_bound_with(b, None)
     }
@@ -299,11 +304,13 @@ impl Optimizer {
             // As many runs as sections, and one fewer: a policy that uses every run
             // leaves no section to split its steep first run with.
             for runs in [m, m - 1] {
-                if runs == 0 {
+                // Past eight runs the table would take more than about 95 MB (2(runs + 1)
+                // values per grid state), and so many runs rarely bind.
+                if runs == 0 || runs > SEED_RUNS_MAX {
                     continue;
                 }
                 let s = super::bound::BoundSettings {
-                    max_runs: Some(runs.min(super::bound::MAX_RUNS)),
+                    max_runs: Some(runs),
                     ..b.settings
                 };
                 let sols = super::bound::solve_many_cached(
