@@ -264,6 +264,31 @@ fn seeded_search_with_four_sections_on_silesia_is_within_one_percent_of_the_boun
     within_one_percent(d, &silesia(), 4);
 }
 
+/// The rest of the cases (default lap and Silesia, both configurations, four and
+/// five sections) end within 1 % too, seed 1 (`examples/ga_quality` gives the median of
+/// five seeds).
+#[test]
+fn seeded_search_is_within_one_percent_of_the_bound_in_every_case() {
+    for (silesia_lap, cfg, sections) in [
+        (false, Configuration::ParallelHybrid, 4),
+        (false, Configuration::FuelCellActive, 4),
+        (false, Configuration::FuelCellActive, 5),
+        (true, Configuration::ParallelHybrid, 5),
+        (true, Configuration::FuelCellActive, 4),
+        (true, Configuration::FuelCellActive, 5),
+    ] {
+        let mut d = design();
+        d.powertrain.configuration = cfg;
+        let t = if silesia_lap {
+            d.event.lap_time_limit_s = 193.0;
+            silesia()
+        } else {
+            Track::builtin(DEFAULT_TRACK).unwrap()
+        };
+        within_one_percent(d, &t, sections);
+    }
+}
+
 fn within_one_percent_with_five_sections(d: mileage_studio::Design, t: &Track) {
     within_one_percent(d, t, 5);
 }
@@ -283,7 +308,13 @@ fn within_one_percent(d: mileage_studio::Design, t: &Track, sections: usize) {
     let ga = o.best().unwrap().result;
     assert!(ga.feasible && ga.lap_time_s <= d.event.lap_time_limit_s);
     let g = bound::gap(ga.energy_j.hydrogen, b.hydrogen_j, b.approximate);
-    assert!(g.gap_pct < 1.0, "{}", g.text);
+    assert!(
+        g.gap_pct < 1.0,
+        "{:?}, {} m lap, {sections} sections: {}",
+        d.powertrain.configuration,
+        t.length_m.round(),
+        g.text
+    );
 }
 
 fn probe(sim: &Simulator, i: usize, v: f64, current: Option<f64>) -> Option<(f64, bool, f64)> {
