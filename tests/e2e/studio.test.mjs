@@ -147,6 +147,9 @@ test('importing the organisers file replaces the track; a bad file keeps it', as
 test('the optimiser runs in a worker while frames keep coming, cancels and applies', async () => {
   const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
+  // Unseeded, so that it runs every planned generation (about 3 s): seeded from the bound
+  // it converges in about 1.6 s, which can end it before the test gets to cancel.
+  await page.uncheck('#opt-from-bound');
   await page.click('#opt-run');
   await page.waitForFunction(() => /generation [1-9]/.test(document.getElementById('opt-progress').textContent), null, { timeout: 30000 });
   // The best strategy so far is drawn over the traces while it runs.
