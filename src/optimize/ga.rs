@@ -94,11 +94,11 @@ pub struct Optimizer {
 /// [`GaSettings::stall_generations`].
 const GAIN: f64 = 1e-5;
 
-/// Whether the lap's only fault is being over the time limit.
-/// The most runs of motoring the seeds' pass of the limited DP allows
+/// The most runs of motoring the seeds' passes of the limited DP allow
 /// ([`Optimizer::seed_from_bound`]).
 const SEED_RUNS_MAX: usize = 8;
 
+/// Whether the lap's only fault is being over the time limit.
 fn only_late(r: &LapResult) -> bool {
     r.completed
         && !r.violations.is_empty()
@@ -280,7 +280,7 @@ impl Optimizer {
         self.seed_from_bound_with(b, None)
     }
 
-    /// [`Optimizer::seed_from_bound`], its pass of the limited DP reading the step physics
+    /// [`Optimizer::seed_from_bound`], its passes of the limited DP reading the step physics
     /// the bound's own passes cached ([`super::bound::solve_keeping_physics`]): the same
     /// seeds bit for bit, without computing them again.
     pub fn seed_from_bound_with(

@@ -347,7 +347,7 @@ impl Simulator {
             // Braking grip: every wheel brakes, so the tyres give at most μ·W·cos θ
             // (docs/model.md#braking-grip).
             let braking = st.brake_n + st.regen_n;
-            let grip = c.mu_road * c.weight * cos;
+            let grip = self.braking_grip_n(i);
             if braking > grip {
                 sp_brake.hit(x, braking, grip);
             } else if let Some(s) = sp_brake.close() {
