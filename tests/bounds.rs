@@ -255,6 +255,42 @@ fn a_pass_on_cached_step_physics_matches_one_that_computes_them() {
     }
 }
 
+/// The DP limited to three runs, followed from the start with three, two and one run
+/// allowed, gives what a DP limited to each of those gives alone, bit for bit (the GA's
+/// seeds from m and m − 1 runs share one table this way).
+#[test]
+fn one_limited_table_serves_every_smaller_run_budget() {
+    for cfg in [Configuration::FuelCellActive, Configuration::ParallelHybrid] {
+        let mut d = design();
+        d.powertrain.configuration = cfg;
+        let t = flat_oval(1200, 40.0);
+        let sim = Simulator::new(&d, &t).unwrap();
+        let s = |runs| BoundSettings {
+            speed_step_mps: 0.2,
+            current_step_a: 10.0,
+            max_runs: Some(runs),
+            ..Default::default()
+        };
+        let objective = bound::Objective::of(&sim, 2.2);
+        let lambda = 150.0;
+        let shared = bound::solve_run_budgets(&sim, &s(3), lambda, &objective, None, &[3, 2, 1]);
+        assert_eq!(shared.len(), 3);
+        for (sol, runs) in shared.iter().zip([3, 2, 1]) {
+            let alone = bound::solve_priced(&sim, &s(runs), lambda, &objective);
+            assert!(alone.complete, "{cfg:?} {runs} runs");
+            assert_eq!(
+                sol.value_j.to_bits(),
+                alone.value_j.to_bits(),
+                "{cfg:?} {runs} runs"
+            );
+            assert_eq!(sol.lap_time_s.to_bits(), alone.lap_time_s.to_bits());
+            assert_eq!(sol.controls, alone.controls, "{cfg:?} {runs} runs");
+        }
+        // Fewer runs allowed never cost less.
+        assert!(shared[2].value_j > shared[0].value_j, "{cfg:?}");
+    }
+}
+
 /// Runs of engaged motoring in a lap: stretches of consecutive steps with the motor
 /// engaged.
 fn engaged_runs(sim: &mut Simulator, s: &Strategy) -> usize {

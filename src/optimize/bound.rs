@@ -38,7 +38,7 @@ pub struct BoundSettings {
     /// Motor current step, A (levels from one step up to the peak current).
     pub current_step_a: f64,
     /// Precision of the search on the time multiplier, in halvings: it stops once its
-    /// bracket is narrower than `2^-n` of its first width or 0.1 % of λ, whichever is
+    /// bracket is narrower than `2^-n` of its first width or 1 % of λ, whichever is
     /// wider.
     pub bisection_iterations: usize,
     /// At most this many runs of engaged motoring over the lap (each run a stretch of
@@ -372,23 +372,45 @@ pub fn solve_many_cached(
         // it at five runs).
         return lambdas
             .iter()
-            .map(|&l| {
-                let [sol] = solve_lanes::<1, true>(sim, s, [l], objective, cache.as_deref_mut());
-                sol
+            .flat_map(|&l| {
+                solve_lanes::<1, true>(sim, s, [l], objective, cache.as_deref_mut(), &[])
             })
             .collect();
     }
     if lambdas.len() == 1 {
-        return solve_lanes::<1, false>(sim, s, [lambdas[0]], objective, cache).to_vec();
+        return solve_lanes::<1, false>(sim, s, [lambdas[0]], objective, cache, &[]);
     }
     let mut out = Vec::with_capacity(lambdas.len());
     for chunk in lambdas.chunks(L) {
         // A short chunk repeats its last multiplier in the spare lanes.
         let lanes: [f64; L] = std::array::from_fn(|l| chunk[l.min(chunk.len() - 1)]);
-        let sols = solve_lanes::<L, false>(sim, s, lanes, objective, cache.as_deref_mut());
+        let sols = solve_lanes::<L, false>(sim, s, lanes, objective, cache.as_deref_mut(), &[]);
         out.extend(sols.into_iter().take(chunk.len()));
     }
     out
+}
+
+/// The DP limited to `s.max_runs` runs of motoring (at least one) for one multiplier λ
+/// (J/s), solved once and followed from the start with each run budget of `budgets`
+/// (each at most the limit): one solution per budget, in order, each the one
+/// [`solve_many_cached`] gives with that budget as its limit, bit for bit (a budget's
+/// optimum reads only the table's states of that many runs or fewer).
+pub fn solve_run_budgets(
+    sim: &Simulator,
+    s: &BoundSettings,
+    lambda: f64,
+    objective: &Objective,
+    cache: Option<&mut StepCache>,
+    budgets: &[usize],
+) -> Vec<DpSolution> {
+    let s = BoundSettings {
+        max_runs: Some(s.max_runs.unwrap_or(1).max(1)),
+        ..*s
+    };
+    if budgets.is_empty() {
+        return Vec::new();
+    }
+    solve_lanes::<1, true>(sim, &s, [lambda], objective, cache, budgets)
 }
 
 /// The step physics of every grid state's transitions, kept between the backward passes
@@ -431,13 +453,19 @@ impl StepCache {
 /// every lane sits in one array, so a transition is priced for all of them in one
 /// branch-free loop where the two grid speeds it falls between are reachable in every
 /// lane (everywhere but the last few metres before the stop).
+///
+/// With a limit on runs, the table's sub-states of `r` runs still allowed depend only on
+/// those of `r` or fewer, so the one table holds the optimum for every smaller budget:
+/// the forward pass is run from the start with each budget in `budgets` (clamped to the
+/// limit; none given, the limit itself), lane after lane within each budget.
 fn solve_lanes<const NL: usize, const LIMITED: bool>(
     sim: &Simulator,
     s: &BoundSettings,
     lambdas: [f64; NL],
     objective: &Objective,
     cache: Option<&mut StepCache>,
-) -> [DpSolution; NL] {
+    budgets: &[usize],
+) -> Vec<DpSolution> {
     let track = sim.track();
     let n = track.steps();
     let ds = track.step_m;
@@ -707,7 +735,13 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     }
     // Forward from rest at the actual (continuous) speed: at each node take the control
     // that minimises step cost + interpolated cost-to-go of the next node.
-    std::array::from_fn(|l| {
+    let starts: Vec<usize> = if LIMITED && !budgets.is_empty() {
+        budgets.iter().map(|&b| off_sub(b.min(nr - 1))).collect()
+    } else {
+        vec![start_sub]
+    };
+    let mut out = Vec::with_capacity(starts.len() * NL);
+    for (start_sub, l) in starts.iter().flat_map(|&st| (0..NL).map(move |l| (st, l))) {
         let lambda = lambdas[l];
         let mut controls = Vec::with_capacity(n);
         let value_j = table[start_sub][l];
@@ -748,15 +782,16 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
             v = v1;
             sub = to;
         }
-        DpSolution {
+        out.push(DpSolution {
             lambda_j_per_s: lambda,
             objective_j: objective,
             lap_time_s: if complete { time } else { INF },
             controls,
             complete,
             value_j,
-        }
-    })
+        });
+    }
+    out
 }
 
 /// The cost-to-go a fraction `t` of the way from grid value `a` to grid value `b`. Next
@@ -1002,9 +1037,13 @@ pub const LAMBDAS_PER_PASS: usize = 8;
 
 /// The λ search stops once its bracket is narrower than this fraction of λ. Between the
 /// bracket's ends the dual value `V(λ) − λ·T_limit` (concave, slope `T(λ) − T_limit`)
-/// changes by at most the width times the lap-time gap at its ends, a fraction of a
-/// second: well under a joule on a bound of tens of kilojoules.
-const LAMBDA_TOLERANCE: f64 = 1e-3;
+/// changes by at most the width times the lap-time gap at its ends (a few seconds): about
+/// 10 J on the default lap's 76 kJ, and every multiplier tried counts towards the bound.
+const LAMBDA_TOLERANCE: f64 = 1e-2;
+
+/// Another λ search follows a hybrid's first only if the optimal manager's price on its
+/// final lap moved by more than this fraction from the price that lap was solved at.
+const RESEARCH_PRICE: f64 = 1e-2;
 
 /// A warm λ search (at another store price) spreads its first pass over `λ/WARM … λ·WARM`.
 const WARM: f64 = 1.02;
@@ -1213,10 +1252,10 @@ fn solve_in(
     let (mut best, mut dual, mut best_mu) = (None, f64::NEG_INFINITY, mu);
     // The step physics (`cache`) are computed on the first pass and read by every later one.
     // One search re-prices the store as it goes; another follows only if the price
-    // still moves on its best lap (a few at most).
+    // still moves by more than `RESEARCH_PRICE` on its best lap (a few at most).
     for _ in 0..3 {
         let (sol, d, sol_mu) = search_lambda(sim, s, mu, limit, around, &mut reprice, cache)?;
-        let next = reprice(&sol, sol_mu);
+        let next = reprice(&sol, sol_mu).filter(|m| (m - sol_mu).abs() > RESEARCH_PRICE * sol_mu);
         if d > dual || best.is_none() {
             dual = dual.max(d);
             best_mu = sol_mu;

@@ -300,25 +300,26 @@ impl Optimizer {
         if m > 0 && b.lambda_j_per_s.is_finite() {
             let sim = self.eval.simulator();
             let objective = super::bound::Objective::of(sim, b.store_price.unwrap_or(0.0));
-            let mut physics = physics;
             // As many runs as sections, and one fewer: a policy that uses every run
-            // leaves no section to split its steep first run with.
-            for runs in [m, m - 1] {
-                // Past eight runs the table would take more than about 95 MB (2(runs + 1)
-                // values per grid state), and so many runs rarely bind.
-                if runs == 0 || runs > SEED_RUNS_MAX {
-                    continue;
-                }
+            // leaves no section to split its steep first run with. Past eight runs the
+            // table would take more than about 95 MB (2(runs + 1) values per grid
+            // state), and so many runs rarely bind. One table serves both budgets.
+            let budgets: Vec<usize> = [m, m - 1]
+                .into_iter()
+                .filter(|r| (1..=SEED_RUNS_MAX).contains(r))
+                .collect();
+            if let Some(&top) = budgets.first() {
                 let s = super::bound::BoundSettings {
-                    max_runs: Some(runs),
+                    max_runs: Some(top),
                     ..b.settings
                 };
-                let sols = super::bound::solve_many_cached(
+                let sols = super::bound::solve_run_budgets(
                     sim,
                     &s,
-                    &[b.lambda_j_per_s],
+                    b.lambda_j_per_s,
                     &objective,
-                    physics.as_deref_mut(),
+                    physics,
+                    &budgets,
                 );
                 for sol in sols.iter().filter(|x| x.complete) {
                     if let Some(p) =
