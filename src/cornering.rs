@@ -151,6 +151,29 @@ impl CorneringMap {
         &self.params
     }
 
+    /// The least cornering drag at curvature `kappa` over the speeds `[lo, hi]`, N
+    /// (`0 ≤ lo ≤ hi`): within the map the interpolated drag is piecewise linear in speed,
+    /// so its least is at `lo`, `hi` or a grid speed between; beyond the map, 0 (the drag
+    /// is a sum of squares, never negative).
+    pub fn least_drag_n(&self, lo: f64, hi: f64, kappa: f64) -> f64 {
+        if kappa == 0.0 {
+            return 0.0;
+        }
+        let (flo, fhi) = (lo * self.inv_dv, hi * self.inv_dv);
+        let fk = kappa * kappa * self.inv_dk;
+        if !(flo >= 0.0 && fhi < (self.nv - 1) as f64 && fk < (self.nk - 1) as f64) {
+            return 0.0;
+        }
+        let mut least = self.drag_n(lo, kappa).min(self.drag_n(hi, kappa));
+        for iv in (flo.floor() as usize + 1)..=(fhi.ceil() as usize).min(self.nv - 1) {
+            let v = iv as f64 * self.dv;
+            if v < hi {
+                least = least.min(self.drag_n(v, kappa));
+            }
+        }
+        least.max(0.0)
+    }
+
     /// Cornering drag, N, by bilinear interpolation (direct solution outside the grid).
     #[inline]
     pub fn drag_n(&self, v: f64, kappa: f64) -> f64 {

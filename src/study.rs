@@ -228,6 +228,11 @@ pub struct PointResult {
     pub best: Option<Best>,
     /// GA evaluations used.
     pub evaluations: u64,
+    /// Why no strategy can meet the lap-time limit at this point, when the fastest lap
+    /// there can be ([`crate::Simulator::fastest_lap`]) rules it out (the point was then
+    /// not searched).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub out_of_reach: Option<String>,
 }
 
 /// Optimise one point.
@@ -244,10 +249,16 @@ pub fn run_point(point: &Point, track: &Track) -> Result<PointResult, Error> {
 /// the design's own DP bound (the default grid) and stops once converged, so a point
 /// scores what optimising its design alone scores. A point whose bound cannot be solved
 /// (no lap on the bound's grid meets the limit) is searched unseeded, over every planned
-/// generation.
+/// generation. A point whose [fastest lap there can be](crate::Simulator::fastest_lap)
+/// misses the limit has no feasible strategy, and is not searched (0 laps), unless its GA
+/// searches the powertrain too.
 pub fn search_point(point: &Point, track: &Track) -> Result<(Option<Vec<f64>>, u64), Error> {
-    let mut o = Optimizer::new(&point.design, track, point.ga.clone())?;
     let mut sim = crate::Simulator::new(&point.design, track)?;
+    let fixed_powertrain = point.ga.gear_ratio.is_none() && point.ga.motors.is_empty();
+    if fixed_powertrain && sim.cannot_meet_time_limit().is_some() {
+        return Ok((None, 0));
+    }
+    let mut o = Optimizer::new(&point.design, track, point.ga.clone())?;
     if let Ok((b, mut physics)) =
         crate::optimize::bound::solve_keeping_physics(&mut sim, &Default::default())
     {
@@ -265,6 +276,13 @@ pub fn point_result(
     genes: Option<&[f64]>,
     evaluations: u64,
 ) -> Result<PointResult, Error> {
+    let out_of_reach = if genes.is_none() {
+        let sim = crate::Simulator::new(&point.design, track)?;
+        sim.cannot_meet_time_limit()
+            .map(|f| crate::optimize::bound::no_lap_meets(sim.lap_time_limit_s(), &f).to_string())
+    } else {
+        None
+    };
     let best = match genes {
         Some(g) => {
             let mut e = crate::optimize::Evaluator::for_design(&point.design, track, &point.ga)?;
@@ -285,6 +303,7 @@ pub fn point_result(
         params: point.params.clone(),
         best,
         evaluations,
+        out_of_reach,
     })
 }
 
@@ -572,6 +591,18 @@ impl Study {
         let columns: Vec<String> = columns.into_iter().map(str::to_string).collect();
         let labels: Vec<String> = results.iter().map(|r| r.label.clone()).collect();
         findings.extend(row_findings(self, &columns, &rows, &labels));
+        let out: Vec<&PointResult> = results
+            .iter()
+            .filter(|r| r.out_of_reach.is_some())
+            .collect();
+        if let Some(first) = out.first() {
+            findings.push(format!(
+                "{} of them cannot meet the lap-time limit with any strategy, and were not searched; {}: {}",
+                out.len(),
+                first.label,
+                first.out_of_reach.as_deref().unwrap_or_default()
+            ));
+        }
         Table {
             study: self.name(),
             method: self.method(),

@@ -293,6 +293,7 @@ fn a_study_point_without_a_valid_lap_says_so() {
         params: vec![("vehicle_mass_kg", 115.0)],
         best: None,
         evaluations: 0,
+        out_of_reach: None,
     };
     let v = mileage_studio::studio::trust::point_verdict(&p);
     assert!(!v.valid);
@@ -301,4 +302,18 @@ fn a_study_point_without_a_valid_lap_says_so() {
         "{}",
         v.text
     );
+    assert!(
+        v.text.contains("the optimiser found no strategy"),
+        "{}",
+        v.text
+    );
+    // A point the fastest lap there can be rules out says why instead.
+    let why = "no strategy can finish the lap: no lap can get past 769 m";
+    let p = PointResult {
+        out_of_reach: Some(why.into()),
+        ..p
+    };
+    let v = mileage_studio::studio::trust::point_verdict(&p);
+    assert!(!v.valid);
+    assert!(v.text.ends_with(why), "{}", v.text);
 }

@@ -1217,6 +1217,9 @@ fn solve_in(
 ) -> Result<Bound, Error> {
     validate(s)?;
     let limit = sim.lap_time_limit_s();
+    if let Some(f) = sim.cannot_meet_time_limit() {
+        return Err(no_lap_meets(limit, &f).into());
+    }
     let pt = sim.powertrain().clone();
     let fc_active = pt.configuration == Configuration::FuelCellActive;
     let mut mu = warm
@@ -1297,6 +1300,24 @@ fn solve_in(
         result,
         settings: *s,
     })
+}
+
+/// The error for a design whose [fastest lap there can be](Simulator::fastest_lap) is
+/// slower than the lap-time limit: no strategy meets it, and no search need look.
+pub fn no_lap_meets(limit_s: f64, f: &crate::sim::FastestLap) -> DesignError {
+    let message = match f.stalls_at_m {
+        Some(x) => format!(
+            "no strategy can finish the lap: no lap can get past {x:.0} m, even at the motor's current limit; a higher gear ratio, a stronger motor or a lighter car would make the climb"
+        ),
+        None => format!(
+            "no strategy can meet {limit_s} s: the fastest lap this design can drive takes at least {:.1} s, at the motor's current limit and the speed limit throughout; raise the limit or make the car faster (motor, gear ratio, mass, drag)",
+            f.lap_time_s
+        ),
+    };
+    DesignError::Invalid {
+        field: "event.lap_time_limit_s".into(),
+        message,
+    }
 }
 
 /// The bound on the requested grid and on one twice as fine, with the change between.

@@ -10,6 +10,7 @@
 //!
 //! The parts, one file each:
 //! - `step`: the one-step physics, shared by the lap loop and the DP bound;
+//! - `fastest`: the least lap time any valid lap can take;
 //! - `controls`: the strategy laid onto the steps;
 //! - `lap`: the lap in phases (lay out, drive the steps, powertrain, ledger, report);
 //! - `violation`: the constraints a lap can break;
@@ -17,6 +18,7 @@
 //! - `trace`: the per-node trace and its typed columns.
 
 mod controls;
+mod fastest;
 mod lap;
 mod ledger;
 mod step;
@@ -24,6 +26,7 @@ mod trace;
 mod violation;
 
 pub use controls::StepControl;
+pub use fastest::FastestLap;
 pub use lap::{LapResult, SectionReport, StepRecord, TractionReport};
 pub use ledger::EnergyLedger;
 pub use step::{Resistances, Step, StepEnd};

@@ -265,10 +265,13 @@ pub fn point_verdict(p: &crate::study::PointResult) -> LapVerdict {
         Some(b) => lap_verdict(&b.result),
         None => LapVerdict {
             valid: false,
-            text: format!(
-                "No valid lap at {}: the optimiser found no strategy that finishes within the rules",
-                p.label
-            ),
+            text: match &p.out_of_reach {
+                Some(why) => format!("No valid lap at {}: {why}", p.label),
+                None => format!(
+                    "No valid lap at {}: the optimiser found no strategy that finishes within the rules",
+                    p.label
+                ),
+            },
         },
     }
 }
