@@ -107,6 +107,19 @@ fn only_late(r: &LapResult) -> bool {
             .all(|v| matches!(v, crate::sim::Violation::LapTime { .. }))
 }
 
+/// Whether more current could cure the lap: it is late, or stops short, and breaks
+/// nothing else that more current would make worse.
+fn too_little(r: &LapResult) -> bool {
+    r.violations.iter().all(|v| {
+        matches!(
+            v,
+            crate::sim::Violation::LapTime { .. }
+                | crate::sim::Violation::Stall { .. }
+                | crate::sim::Violation::CannotStart { .. }
+        )
+    })
+}
+
 impl Optimizer {
     /// A new optimiser for a design on a track, seeded. The design's own strategy seeds
     /// one individual when it has `settings.sections` sections.
@@ -232,7 +245,9 @@ impl Optimizer {
 
     /// `g` with every motoring current scaled by the least factor in `range` (found in
     /// `halvings` halvings) whose repaired lap is feasible — its final brake started
-    /// earlier where the tyres' grip asks, with `mind_grip` — with its hydrogen.
+    /// earlier where the tyres' grip asks, with `mind_grip` — with its hydrogen. Each
+    /// halving goes up from a lap that more current could cure ([`too_little`]) and down
+    /// from one over any other limit.
     fn least_feasible_scale(
         &mut self,
         g: &[f64],
@@ -261,8 +276,11 @@ impl Optimizer {
             if r.feasible {
                 hi = mid;
                 found = Some((x, r.energy_j.hydrogen));
-            } else {
+            } else if too_little(&r) {
                 lo = mid;
+            } else {
+                // Over a limit (current, speed, traction, the fuel cell's power): less.
+                hi = mid;
             }
         }
         found
@@ -937,5 +955,43 @@ impl Optimizer {
     /// share out [`Optimizer::ask`]'s batches.
     pub fn evaluator(&self) -> &Evaluator {
         &self.eval
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::too_little;
+    use crate::{Design, Section, Simulator, Strategy, Track};
+
+    fn lap(current_a: f64) -> crate::LapResult {
+        let d = Design::default_design();
+        let t = Track::builtin(crate::track::DEFAULT_TRACK).expect("built in");
+        let mut sim = Simulator::new(&d, &t).expect("sim");
+        let l = t.length_m;
+        sim.simulate(
+            &Strategy {
+                sections: vec![
+                    Section::motor(0.0, l - 40.0, current_a),
+                    Section::Brake { start_m: l - 40.0 },
+                ],
+            },
+            false,
+        )
+    }
+
+    /// The seeds' scale search goes up for a lap that more current could cure (late, or
+    /// stopping short) and down for one over a limit (here the current the motor's
+    /// voltage allows, and the speed limit).
+    #[test]
+    fn more_current_cures_a_late_lap_not_one_over_a_limit() {
+        let slow = lap(2.0);
+        assert!(!slow.feasible);
+        assert!(too_little(&slow), "{:?}", slow.violations);
+        let fast = lap(60.0);
+        assert!(fast
+            .violations
+            .iter()
+            .any(|v| matches!(v, crate::sim::Violation::CurrentLimit { .. })));
+        assert!(!too_little(&fast), "{:?}", fast.violations);
     }
 }
