@@ -584,7 +584,15 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
             out.clear();
             let vv = v * v;
             let res = sim.resistances(i, v, vv);
+            // Currents clearly over what the motor takes at this speed would be held to
+            // it, which `evaluate` refuses: not stepped at all (the levels rise, so
+            // every one past the first such is too). The margin leaves any level at
+            // the limit itself to `evaluate`'s own test.
+            let over = sim.current_limit_at_a(v) + 1e-6;
             for k in 0..=currents.len() {
+                if k > 0 && currents[k - 1] > over {
+                    break;
+                }
                 let Some((ctl, st)) =
                     evaluate(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
                 else {

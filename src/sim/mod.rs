@@ -140,6 +140,14 @@ impl Simulator {
         self.c.mu_road * self.c.weight * self.cos_t[i]
     }
 
+    /// The most motoring current the motor takes at road speed `v` (m/s), A: its peak
+    /// current, or less where the bus voltage limits it; a step asking for more is held
+    /// to it (a current-limit violation).
+    pub(crate) fn current_limit_at_a(&self, v: f64) -> f64 {
+        self.motor
+            .current_limit_a(self.c.n_over_r * v, self.c.u_bus)
+    }
+
     /// Aero drag at speed `v`, N.
     pub(crate) fn aero_n(&self, v: f64) -> f64 {
         self.c.rho_cda_half * v * v
