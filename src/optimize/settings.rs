@@ -83,7 +83,7 @@ impl Default for GaSettings {
             mutation_scale_end: 0.01,
             elitism: 2,
             stall_generations: 15,
-            polish_evaluations: 2400,
+            polish_evaluations: 1200,
             current_step_a: 0.1,
             ramps: true,
             min_section_m: 5.0,
