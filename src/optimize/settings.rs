@@ -82,7 +82,7 @@ impl Default for GaSettings {
             mutation_scale_start: 0.15,
             mutation_scale_end: 0.01,
             elitism: 2,
-            stall_generations: 15,
+            stall_generations: 8,
             polish_evaluations: 1200,
             current_step_a: 0.1,
             ramps: true,

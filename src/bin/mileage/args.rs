@@ -34,7 +34,7 @@ pub struct GaArgs {
     #[arg(long)]
     pub constant_current: bool,
     /// Stop once the best has not improved for this many generations, then polish
-    /// (0: run every generation) [default: 15].
+    /// (0: run every generation) [default: 8].
     #[arg(long)]
     pub stall_generations: Option<usize>,
 }
