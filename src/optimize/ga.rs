@@ -287,10 +287,10 @@ impl Optimizer {
     }
 
     /// Seed the population from the DP bound's policy on this design and track: the
-    /// policies of two more passes of the DP at the bound's multipliers with the motor
-    /// engaged at most as many times as this genome has motoring sections, and one fewer
-    /// ([`BoundSettings::max_runs`](super::bound::BoundSettings::max_runs); up to eight
-    /// runs), projected onto them; and the bound's own policy projected — the mean current
+    /// policies of one more pass of the DP at the bound's multipliers, followed with the
+    /// motor engaged at most as many times as this genome has motoring sections and with
+    /// one fewer ([`BoundSettings::max_runs`](super::bound::BoundSettings::max_runs),
+    /// [`super::bound::solve_run_budgets`]; up to eight runs), projected onto them; and the bound's own policy projected — the mean current
     /// of each merged run, the same 3 % stronger, and the current of its pulses. Each
     /// seed's currents are scaled to put its lap on the time limit (its brake started
     /// earlier where the tyres' grip asks). Returns how many were seeded.
