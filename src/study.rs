@@ -253,12 +253,11 @@ pub fn run_point(point: &Point, track: &Track) -> Result<PointResult, Error> {
 /// misses the limit has no feasible strategy, and is not searched (0 laps), unless its GA
 /// searches the powertrain too.
 pub fn search_point(point: &Point, track: &Track) -> Result<(Option<Vec<f64>>, u64), Error> {
+    let mut o = Optimizer::new(&point.design, track, point.ga.clone())?;
     let mut sim = crate::Simulator::new(&point.design, track)?;
-    let fixed_powertrain = point.ga.gear_ratio.is_none() && point.ga.motors.is_empty();
-    if fixed_powertrain && sim.cannot_meet_time_limit().is_some() {
+    if fixed_powertrain(point) && sim.cannot_meet_time_limit().is_some() {
         return Ok((None, 0));
     }
-    let mut o = Optimizer::new(&point.design, track, point.ga.clone())?;
     if let Ok((b, mut physics)) =
         crate::optimize::bound::solve_keeping_physics(&mut sim, &Default::default())
     {
@@ -266,6 +265,12 @@ pub fn search_point(point: &Point, track: &Track) -> Result<(Option<Vec<f64>>, u
     }
     let p = o.step(point.ga.generations);
     Ok((o.best_genes().map(<[f64]>::to_vec), p.evaluations))
+}
+
+/// Whether a point's GA keeps its design's gear ratio and motor (the fastest lap there can
+/// be then speaks for every strategy it could find).
+fn fixed_powertrain(point: &Point) -> bool {
+    point.ga.gear_ratio.is_none() && point.ga.motors.is_empty()
 }
 
 /// A point's result from its GA's best genes ([`search_point`]): the lap re-simulated
@@ -276,7 +281,7 @@ pub fn point_result(
     genes: Option<&[f64]>,
     evaluations: u64,
 ) -> Result<PointResult, Error> {
-    let out_of_reach = if genes.is_none() {
+    let out_of_reach = if genes.is_none() && fixed_powertrain(point) {
         let sim = crate::Simulator::new(&point.design, track)?;
         sim.cannot_meet_time_limit()
             .map(|f| crate::optimize::bound::no_lap_meets(sim.lap_time_limit_s(), &f).to_string())

@@ -37,7 +37,9 @@ impl Simulator {
     /// `v_h² + 2 Δx a_max(v_l)` bounds `v²_{i+1}` from any `v` in it. With `U_0 = 0`,
     /// `U²_{i+1}` is the largest such bound over cells covering `[0, U_i]`, capped at the
     /// speed limit; by induction every such lap has `v_i ≤ U_i`, so its step takes
-    /// `2Δx/(v_i + v_{i+1}) ≥ 2Δx/(U_i + U_{i+1})`.
+    /// `2Δx/(v_i + v_{i+1}) ≥ 2Δx/(U_i + U_{i+1})`. A step into a stop (the line, a
+    /// mid-lap stop) ends at rest by the braking rule, in what may be less time: it counts
+    /// none, and the envelope restarts from rest after it.
     pub fn fastest_lap(&self) -> FastestLap {
         let c = &self.c;
         let m = &self.motor;
@@ -68,8 +70,23 @@ impl Simulator {
             ((fx - comp - res) * c.inv_m_drive).max(coast)
         };
         let vmax2 = c.v_max * c.v_max;
+        // A step into a stop (the lap line, a mid-lap stop) ends at rest by the braking
+        // rule whatever the physics, and may take less than 2Δx/v (the resistances alone
+        // can stop the car sooner): it counts no time and cannot stall the envelope.
+        let stops: Vec<usize> = self
+            .stops_m
+            .iter()
+            .skip(1)
+            .map(|s| self.track.node_at(*s))
+            .chain(std::iter::once(n))
+            .collect();
         let (mut u, mut time) = (0.0f64, 0.0f64);
         for i in 0..n {
+            if stops.contains(&(i + 1)) {
+                // Still at most the envelope's speed (rest, here), for what follows.
+                u = 0.0;
+                continue;
+            }
             // The bound over the whole of [0, U]: no cell below can beat it once its own
             // top speed's square plus it falls under the best found.
             let whole = 2.0 * ds * a_max(i, 0.0, u);
