@@ -73,13 +73,8 @@ impl Simulator {
         // A step into a stop (the lap line, a mid-lap stop) ends at rest by the braking
         // rule whatever the physics, and may take less than 2Δx/v (the resistances alone
         // can stop the car sooner): it counts no time and cannot stall the envelope.
-        let stops: Vec<usize> = self
-            .stops_m
-            .iter()
-            .skip(1)
-            .map(|s| self.track.node_at(*s))
-            .chain(std::iter::once(n))
-            .collect();
+        let mut stops = self.mid_lap_stop_nodes();
+        stops.push(n);
         let (mut u, mut time) = (0.0f64, 0.0f64);
         for i in 0..n {
             if stops.contains(&(i + 1)) {

@@ -250,12 +250,7 @@ impl Simulator {
         );
         let mut cur_req = 0.0f64;
         // Mid-lap stops as node indices, in order; `next_stop` points at the next one.
-        let stop_nodes: Vec<usize> = self
-            .stops_m
-            .iter()
-            .skip(1)
-            .map(|s| self.track.node_at(*s))
-            .collect();
+        let stop_nodes = self.mid_lap_stop_nodes();
         let mut next_stop = 0usize;
         // Slices of exactly `n` let the compiler drop the bounds checks in the loop.
         let (sin_t, cos_t) = (&self.sin_t[..n], &self.cos_t[..n]);

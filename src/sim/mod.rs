@@ -305,6 +305,15 @@ impl Simulator {
         &self.stops_m
     }
 
+    /// The mid-lap stops (all but the lap line) as node indices, in order.
+    pub(crate) fn mid_lap_stop_nodes(&self) -> Vec<usize> {
+        self.stops_m
+            .iter()
+            .skip(1)
+            .map(|s| self.track.node_at(*s))
+            .collect()
+    }
+
     /// Check a strategy's shape against this track (values, order, overlap).
     pub fn check_strategy(&self, s: &Strategy) -> Result<(), StrategyError> {
         s.validate(self.track.length_m, &self.stops_m, self.motor.i_peak)
