@@ -3,11 +3,15 @@
 // coordinating worker (worker.js), which puts the answers together in order.
 import init, { EvaluatorHandle, StudyHandle } from './pkg/mileage_studio.js';
 
-const ready = init();
+// The coordinating worker sends the compiled module first; this worker instantiates it
+// (no compiling of its own) before it answers anything.
+let loaded;
+const ready = new Promise((resolve) => { loaded = resolve; });
 let evaluator = null, study = null;
 
 onmessage = async (e) => {
   const m = e.data;
+  if (m.type === 'module') { loaded(init({ module_or_path: m.module })); return; }
   await ready;
   try {
     if (m.type === 'ga') {

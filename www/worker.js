@@ -6,7 +6,14 @@
 import init, { OptimizerHandle, StudyHandle } from './pkg/mileage_studio.js';
 import * as msg from './protocol.js';
 
-const ready = init();
+// The module is compiled once, here, and handed to every pool worker, which then only
+// instantiates it: no worker compiles a copy of its own, and all share the engine's
+// optimised code.
+const wasmUrl = new URL('./pkg/mileage_studio_bg.wasm', import.meta.url);
+const compiled = WebAssembly.compileStreaming(fetch(wasmUrl))
+  // A server that does not say application/wasm: compile from the bytes instead.
+  .catch(() => fetch(wasmUrl).then((r) => r.arrayBuffer()).then((b) => WebAssembly.compile(b)));
+const ready = compiled.then((module) => init({ module_or_path: module }));
 let wasm = null;
 ready.then((w) => { wasm = w; });
 let cancel = false;
@@ -33,6 +40,7 @@ function poolOf(n) {
       pending.set(id, { resolve, reject });
       worker.postMessage({ ...m, id }, transfer);
     });
+    compiled.then((module) => worker.postMessage({ type: 'module', module }));
     pool.push({ worker, post, call, pending });
   }
   return pool;
