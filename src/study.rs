@@ -233,17 +233,43 @@ pub struct PointResult {
     /// not searched).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub out_of_reach: Option<String>,
+    /// The point's DP bound as a score, km/m³ (no strategy scores above it), when its
+    /// search solved it and it holds as a true bound (not with regeneration or mid-lap
+    /// stops).
+    pub bound_km_per_m3: Option<f64>,
+    /// How much more hydrogen the best strategy found uses than that bound, %: how far
+    /// the search ended from the least any strategy could use.
+    pub gap_to_bound_pct: Option<f64>,
 }
+
+/// What one point's search hands back (a pool worker sends these to the handle that
+/// collects the study): its GA's best feasible genes (None if it found none), the laps
+/// it took, and the DP bound it started from.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PointSearch {
+    /// The best feasible genes, if any.
+    pub genes: Option<Vec<f64>>,
+    /// GA laps.
+    pub evaluations: u64,
+    /// The point's DP bound on hydrogen per lap, J, when it was solved and is a true
+    /// bound (none with regeneration or mid-lap stops, which its controls leave out).
+    pub bound_hydrogen_j: Option<f64>,
+}
+
+/// A point whose best strategy uses more than this much more hydrogen than its bound
+/// (%) is named in the study's findings: there the search, not the design, sets its
+/// figure. Every case of the default design and both built-in tracks ends within 1 %.
+pub const SEARCH_SHORT_PCT: f64 = 2.0;
 
 /// Optimise one point.
 pub fn run_point(point: &Point, track: &Track) -> Result<PointResult, Error> {
-    let (genes, evaluations) = search_point(point, track)?;
-    point_result(point, track, genes.as_deref(), evaluations)
+    point_result(point, track, &search_point(point, track)?)
 }
 
-/// The GA of one point: its best feasible genes (None if none was found) and the laps it
-/// took. A worker sends these two back; [`point_result`] turns them into the point's
-/// result wherever it runs, so a study is the same whichever worker ran which point.
+/// The GA of one point: its best feasible genes (None if none was found), the laps it
+/// took and the bound it started from. A worker sends these back; [`point_result`] turns
+/// them into the point's result wherever it runs, so a study is the same whichever worker
+/// ran which point.
 ///
 /// The search is the one `mileage optimize` runs on the point's design: it starts from
 /// the design's own DP bound (the default grid) and stops once converged, so a point
@@ -252,19 +278,27 @@ pub fn run_point(point: &Point, track: &Track) -> Result<PointResult, Error> {
 /// generation. A point whose [fastest lap there can be](crate::Simulator::fastest_lap)
 /// misses the limit has no feasible strategy, and is not searched (0 laps), unless its GA
 /// searches the powertrain too.
-pub fn search_point(point: &Point, track: &Track) -> Result<(Option<Vec<f64>>, u64), Error> {
+pub fn search_point(point: &Point, track: &Track) -> Result<PointSearch, Error> {
     let mut o = Optimizer::new(&point.design, track, point.ga.clone())?;
     let mut sim = crate::Simulator::new(&point.design, track)?;
     if fixed_powertrain(point) && sim.cannot_meet_time_limit().is_some() {
-        return Ok((None, 0));
+        return Ok(PointSearch::default());
     }
+    let mut bound_hydrogen_j = None;
     if let Ok((b, mut physics)) =
         crate::optimize::bound::solve_keeping_physics(&mut sim, &Default::default())
     {
         o.seed_from_bound_with(&b, Some(&mut physics));
+        // A bound of a GA that also searches the powertrain is the design's own
+        // powertrain's, not one for every strategy the GA could find.
+        bound_hydrogen_j = (b.exact && fixed_powertrain(point)).then_some(b.hydrogen_j);
     }
     let p = o.step(point.ga.generations);
-    Ok((o.best_genes().map(<[f64]>::to_vec), p.evaluations))
+    Ok(PointSearch {
+        genes: o.best_genes().map(<[f64]>::to_vec),
+        evaluations: p.evaluations,
+        bound_hydrogen_j,
+    })
 }
 
 /// Whether a point's GA keeps its design's gear ratio and motor (the fastest lap there can
@@ -273,14 +307,14 @@ fn fixed_powertrain(point: &Point) -> bool {
     point.ga.gear_ratio.is_none() && point.ga.motors.is_empty()
 }
 
-/// A point's result from its GA's best genes ([`search_point`]): the lap re-simulated
-/// with the trace on a new evaluator of the point's design.
+/// A point's result from its search ([`search_point`]): the best genes' lap re-simulated
+/// with the trace on a new evaluator of the point's design, and its gap to the bound.
 pub fn point_result(
     point: &Point,
     track: &Track,
-    genes: Option<&[f64]>,
-    evaluations: u64,
+    search: &PointSearch,
 ) -> Result<PointResult, Error> {
+    let (genes, evaluations) = (search.genes.as_deref(), search.evaluations);
     let out_of_reach = if genes.is_none() && fixed_powertrain(point) {
         let sim = crate::Simulator::new(&point.design, track)?;
         sim.cannot_meet_time_limit()
@@ -303,12 +337,27 @@ pub fn point_result(
         }
         None => None,
     };
+    let bound = search
+        .bound_hydrogen_j
+        .filter(|h| h.is_finite() && *h > 0.0);
+    let gap_to_bound_pct = bound
+        .zip(best.as_ref())
+        .map(|(h, b)| crate::optimize::bound::gap(b.result.energy_j.hydrogen, h, false).gap_pct);
     Ok(PointResult {
         label: point.label.clone(),
         params: point.params.clone(),
         best,
         evaluations,
         out_of_reach,
+        bound_km_per_m3: bound.map(|h| {
+            point
+                .design
+                .environment
+                .hydrogen
+                .scores(track.length_m, h)
+                .km_per_m3
+        }),
+        gap_to_bound_pct,
     })
 }
 
@@ -593,9 +642,19 @@ impl Study {
                     .collect(),
             ),
         };
-        let columns: Vec<String> = columns.into_iter().map(str::to_string).collect();
+        let mut columns: Vec<String> = columns.into_iter().map(str::to_string).collect();
+        let mut rows = rows;
         let labels: Vec<String> = results.iter().map(|r| r.label.clone()).collect();
         findings.extend(row_findings(self, &columns, &rows, &labels));
+        // Each point's bound and how far its search ended from it, after the study's own
+        // columns (one row per point in every study that reaches here).
+        if rows.len() == results.len() {
+            columns.extend(["bound_km_per_m3".into(), "gap_to_bound_pct".into()]);
+            for (row, r) in rows.iter_mut().zip(results) {
+                row.extend([r.bound_km_per_m3, r.gap_to_bound_pct]);
+            }
+            findings.extend(search_short(results));
+        }
         let out: Vec<&PointResult> = results
             .iter()
             .filter(|r| r.out_of_reach.is_some())
@@ -617,6 +676,43 @@ impl Study {
             findings,
         }
     }
+}
+
+/// The findings on points where the search, not the design, sets the figure: those whose
+/// best ended more than [`SEARCH_SHORT_PCT`] above their bound (how many, and the
+/// farthest), and those with a bound but no feasible strategy found.
+fn search_short(results: &[PointResult]) -> Vec<String> {
+    let mut out = Vec::new();
+    let short: Vec<(&PointResult, f64)> = results
+        .iter()
+        .filter_map(|r| r.gap_to_bound_pct.map(|g| (r, g)))
+        .filter(|(_, g)| *g > SEARCH_SHORT_PCT)
+        .collect();
+    if let Some((worst, gap)) = short.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
+        out.push(format!(
+            "at {} of them the best strategy found uses more than {SEARCH_SHORT_PCT} % more hydrogen than the least any strategy could (the most: {}, {gap:.1} % over a bound of {} km/m³): there the search with these sections, not the design, sets the figure, so compare those points with care",
+            short.len(),
+            worst.label,
+            worst.bound_km_per_m3.map_or("–".into(), |k| format!("{k:.1}")),
+        ));
+    }
+    let unsolved: Vec<&PointResult> = results
+        .iter()
+        .filter(|r| r.best.is_none() && r.bound_km_per_m3.is_some())
+        .collect();
+    if let Some(top) = unsolved
+        .iter()
+        .filter_map(|r| r.bound_km_per_m3)
+        .max_by(f64::total_cmp)
+    {
+        let names: Vec<&str> = unsolved.iter().map(|r| r.label.as_str()).collect();
+        out.push(format!(
+            "at {} of them ({}) the bound finds laps within the rules (up to {top:.1} km/m³) but the search with these sections found none: the design is not ruled out there",
+            unsolved.len(),
+            names.join(", ")
+        ));
+    }
+    out
 }
 
 /// A configuration as people say it (`fuel cell active`, `parallel hybrid`).

@@ -153,7 +153,7 @@ fn a_design_that_cannot_meet_the_limit_is_refused_and_not_searched() {
     };
     assert_eq!(
         mileage_studio::study::search_point(&point, &t).unwrap(),
-        (None, 0)
+        mileage_studio::study::PointSearch::default()
     );
     // Just over it: not ruled out (whether a strategy makes it is the search's to say).
     d.event.lap_time_limit_s = (fastest * 1.01).ceil();
@@ -182,7 +182,7 @@ fn a_climb_no_current_can_make_stalls_the_envelope() {
 
 #[test]
 fn a_gear_study_point_no_strategy_can_drive_says_why_and_is_not_searched() {
-    use mileage_studio::study::{point_result, search_point, Point, Study};
+    use mileage_studio::study::{point_result, search_point, Point, PointSearch, Study};
     let t = Track::builtin(mileage_studio::track::DEFAULT_TRACK).unwrap();
     let mut d = design();
     // The 90 W maxon cannot take the default car over the bridge at any ratio.
@@ -193,9 +193,8 @@ fn a_gear_study_point_no_strategy_can_drive_says_why_and_is_not_searched() {
         ga: GaSettings::default(),
         params: vec![("gear_ratio", 3.0), ("hybrid", 1.0)],
     };
-    let (genes, laps) = search_point(&point, &t).unwrap();
-    assert_eq!((genes.as_deref(), laps), (None, 0));
-    let r = point_result(&point, &t, None, 0).unwrap();
+    assert_eq!(search_point(&point, &t).unwrap(), PointSearch::default());
+    let r = point_result(&point, &t, &PointSearch::default()).unwrap();
     let why = r.out_of_reach.clone().expect("ruled out");
     assert!(why.contains("no lap can get past"), "{why}");
     let table = Study::Gear.table(&[r]);
@@ -214,7 +213,7 @@ fn a_gear_study_point_no_strategy_can_drive_says_why_and_is_not_searched() {
         ga: GaSettings::default(),
         params: vec![("gear_ratio", 7.5), ("hybrid", 1.0)],
     };
-    assert!(point_result(&ok, &t, None, 0)
+    assert!(point_result(&ok, &t, &PointSearch::default())
         .unwrap()
         .out_of_reach
         .is_none());

@@ -57,7 +57,99 @@ fn a_subset_of_points_runs_and_tabulates_with_units() {
     let csv = table.to_csv();
     assert!(csv.starts_with("label,parameter_code,parameter_value,hydrogen_g"));
     assert_eq!(csv.lines().count(), 4);
+    // Every point carries the bound it was searched from, and how far its best ended
+    // from it: never below it beyond the bound's discretisation (0.07 % on this lap).
+    let n = table.columns.len();
+    assert_eq!(
+        &table.columns[n - 2..],
+        ["bound_km_per_m3", "gap_to_bound_pct"]
+    );
+    assert!(csv
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",bound_km_per_m3,gap_to_bound_pct"));
+    for (row, r) in table.rows.iter().zip(&res) {
+        let (bound, gap) = (row[n - 2].expect("a bound"), row[n - 1].expect("a gap"));
+        let km = r.best.as_ref().expect("a best").result.km_per_m3;
+        assert!(
+            gap > -0.1 && bound > km * (1.0 - 0.001),
+            "{}: {km} km/m³, bound {bound}, gap {gap} %",
+            r.label
+        );
+        assert!(
+            (100.0 * (bound / km - 1.0) - gap).abs() < 0.05 * gap.abs().max(0.1),
+            "{}",
+            r.label
+        );
+    }
     assert!(run_points(&pts, &[99], &t).is_err());
+}
+
+/// A point whose search ended far above its bound is named, with how far; points within
+/// `SEARCH_SHORT_PCT` of theirs are not.
+#[test]
+fn a_point_whose_search_ended_far_from_its_bound_is_named() {
+    use mileage_studio::study::{PointResult, SEARCH_SHORT_PCT};
+    let point = |label: &str, gap: f64| PointResult {
+        label: label.into(),
+        params: vec![("gear_ratio", 12.0), ("hybrid", 1.0)],
+        best: None,
+        evaluations: 1,
+        out_of_reach: None,
+        bound_km_per_m3: Some(317.1),
+        gap_to_bound_pct: Some(gap),
+    };
+    let short = |rs: &[PointResult]| -> Vec<String> {
+        Study::Gear
+            .table(rs)
+            .findings
+            .into_iter()
+            .filter(|f| f.contains("than the least any strategy could"))
+            .collect()
+    };
+    let within = [
+        point("a 12:1", 0.6),
+        point("a 11:1", SEARCH_SHORT_PCT - 0.1),
+    ];
+    assert!(short(&within).is_empty());
+    let far = [
+        point("a 12:1", 0.6),
+        point("a 13:1", 7.5),
+        point("a 14:1", 3.0),
+    ];
+    let f = short(&far);
+    assert_eq!(f.len(), 1, "{f:?}");
+    // A point with a bound whose search found nothing is not taken for a design that
+    // cannot finish.
+    let unsolved = PointResult {
+        gap_to_bound_pct: None,
+        bound_km_per_m3: Some(315.26),
+        ..point("a 16:1", 0.0)
+    };
+    let g: Vec<String> = Study::Gear
+        .table(&[
+            PointResult {
+                bound_km_per_m3: None,
+                gap_to_bound_pct: None,
+                ..point("a 3:1", 0.0)
+            },
+            unsolved,
+        ])
+        .findings
+        .into_iter()
+        .filter(|f| f.contains("the bound finds laps"))
+        .collect();
+    assert_eq!(
+        g,
+        ["at 1 of them (a 16:1) the bound finds laps within the rules (up to 315.3 km/m³) but the search with these sections found none: the design is not ruled out there"]
+    );
+    assert!(
+        f[0].starts_with("at 2 of them the best strategy found uses more than 2 % more hydrogen")
+            && f[0].contains("the most: a 13:1, 7.5 % over a bound of 317.1 km/m³"),
+        "{}",
+        f[0]
+    );
 }
 
 #[test]
@@ -67,8 +159,14 @@ fn breakdown_traction_and_regen_findings() {
     for s in [Study::Breakdown, Study::Traction, Study::Regen] {
         let pts = s.points(&d, &quick());
         let idx: Vec<usize> = (0..pts.len()).collect();
-        let table = s.table(&run_points(&pts, &idx, &t).unwrap());
+        let mut table = s.table(&run_points(&pts, &idx, &t).unwrap());
         assert!(!table.findings.is_empty(), "{}", s.name());
+        if s == Study::Regen {
+            // The DP leaves regeneration out, so the regenerating point has no bound to
+            // be measured against (the cells are empty, not a made-up gap).
+            let bound = table.rows[1].split_off(table.columns.len() - 2);
+            assert_eq!(bound, [None, None]);
+        }
         assert!(
             table.rows.iter().flatten().all(|x| x.is_some()),
             "{}: {:?}",
@@ -86,13 +184,17 @@ fn a_point_searched_elsewhere_gives_the_same_result_and_bad_genes_are_refused() 
     let p = &points[1];
     let here = mileage_studio::study::run_point(p, &t).unwrap();
     // A pool worker searches and sends back the genes; the collector re-simulates them.
-    let (genes, evaluations) = mileage_studio::study::search_point(p, &t).unwrap();
-    let genes = genes.expect("a feasible best");
-    let there = mileage_studio::study::point_result(p, &t, Some(&genes), evaluations).unwrap();
+    let found = mileage_studio::study::search_point(p, &t).unwrap();
+    let genes = found.genes.clone().expect("a feasible best");
+    let there = mileage_studio::study::point_result(p, &t, &found).unwrap();
     assert_eq!(here.best, there.best);
     assert_eq!(here.evaluations, there.evaluations);
-    let short = &genes[..genes.len() - 1];
-    let e = mileage_studio::study::point_result(p, &t, Some(short), evaluations).unwrap_err();
+    assert_eq!(here.gap_to_bound_pct, there.gap_to_bound_pct);
+    let short = mileage_studio::study::PointSearch {
+        genes: Some(genes[..genes.len() - 1].to_vec()),
+        ..found
+    };
+    let e = mileage_studio::study::point_result(p, &t, &short).unwrap_err();
     assert!(e.to_string().contains("genes"), "{e}");
 }
 
@@ -304,10 +406,13 @@ fn a_point_scores_what_optimising_its_design_alone_scores() {
     };
     let points = Study::Sections.points(&d, &ga);
     let p = &points[2];
-    let (genes, evaluations) = mileage_studio::study::search_point(p, &t).unwrap();
+    let found = mileage_studio::study::search_point(p, &t).unwrap();
+    let (genes, evaluations) = (found.genes, found.evaluations);
     let mut o = Optimizer::new(&p.design, &t, p.ga.clone()).unwrap();
     let mut sim = mileage_studio::Simulator::new(&p.design, &t).unwrap();
     let b = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
+    // The bound the point reports is its design's own.
+    assert_eq!(found.bound_hydrogen_j, Some(b.hydrogen_j));
     assert!(o.seed_from_bound(&b) > 0);
     let progress = o.step(usize::MAX);
     assert!(progress.converged_at.is_some(), "{progress:?}");

@@ -294,6 +294,8 @@ fn a_study_point_without_a_valid_lap_says_so() {
         best: None,
         evaluations: 0,
         out_of_reach: None,
+        bound_km_per_m3: None,
+        gap_to_bound_pct: None,
     };
     let v = mileage_studio::studio::trust::point_verdict(&p);
     assert!(!v.valid);

@@ -25,7 +25,7 @@ onmessage = async (e) => {
       study = new StudyHandle(m.name, m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
     } else if (m.type === 'point') {
       const r = study.searchPoint(m.index);
-      postMessage({ id: m.id, genes: r.genes, evaluations: r.evaluations });
+      postMessage({ id: m.id, genes: r.genes, evaluations: r.evaluations, bound: r.bound });
     }
   } catch (err) {
     postMessage({ id: m.id, error: String(err?.message ?? err) });

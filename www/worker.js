@@ -70,7 +70,7 @@ async function runStudy(m) {
         running.add(i); busy.add(w); report();
         const r = await w.call({ type: 'point', index: i });
         busy.delete(w);
-        st.addPoint(i, r.genes ?? undefined, r.evaluations);
+        st.addPoint(i, r.genes ?? undefined, r.evaluations, r.bound ?? undefined);
         running.delete(i); report();
       }
     }));

@@ -109,36 +109,47 @@ impl StudyHandle {
             .map_or(String::new(), |p| p.label.clone())
     }
 
-    /// Run point `i`'s GA here (a pool worker): `{genes, evaluations}`, `genes` being its
-    /// best feasible genes (a Float64Array) or null, for another handle's `addPoint`.
+    /// Run point `i`'s GA here (a pool worker): `{genes, evaluations, bound}`, `genes`
+    /// being its best feasible genes (a Float64Array) or null and `bound` its DP bound on
+    /// hydrogen per lap in J (null when none holds), for another handle's `addPoint`.
     #[wasm_bindgen(js_name = searchPoint)]
     pub fn search_point(&self, i: usize) -> Result<JsValue, JsError> {
         let p = self.point(i)?;
-        let (genes, evaluations) = crate::study::search_point(p, &self.track).map_err(err)?;
+        let found = crate::study::search_point(p, &self.track).map_err(err)?;
         let o = js_sys::Object::new();
-        let g = match genes {
+        let g = match found.genes {
             Some(g) => JsValue::from(js_sys::Float64Array::from(g.as_slice())),
             None => JsValue::NULL,
         };
-        js_sys::Reflect::set(&o, &"genes".into(), &g).map_err(|_| JsError::new("genes"))?;
-        js_sys::Reflect::set(&o, &"evaluations".into(), &(evaluations as f64).into())
-            .map_err(|_| JsError::new("evaluations"))?;
+        let bound = found.bound_hydrogen_j.map_or(JsValue::NULL, JsValue::from);
+        for (key, value) in [
+            ("genes", g),
+            ("evaluations", (found.evaluations as f64).into()),
+            ("bound", bound),
+        ] {
+            js_sys::Reflect::set(&o, &key.into(), &value).map_err(|_| JsError::new(key))?;
+        }
         Ok(o.into())
     }
 
     /// Take point `i`'s result from a worker's `searchPoint` (its genes, or none if it
-    /// found no feasible strategy): the lap is re-simulated here, so the table is the same
-    /// whichever worker ran the point. Returns how many are done.
+    /// found no feasible strategy; its bound, J, if any): the lap is re-simulated here, so
+    /// the table is the same whichever worker ran the point. Returns how many are done.
     #[wasm_bindgen(js_name = addPoint)]
     pub fn add_point(
         &mut self,
         i: usize,
         genes: Option<Vec<f64>>,
         evaluations: f64,
+        bound: Option<f64>,
     ) -> Result<usize, JsError> {
         let p = self.point(i)?;
-        let r = crate::study::point_result(p, &self.track, genes.as_deref(), evaluations as u64)
-            .map_err(err)?;
+        let search = crate::study::PointSearch {
+            genes,
+            evaluations: evaluations as u64,
+            bound_hydrogen_j: bound,
+        };
+        let r = crate::study::point_result(p, &self.track, &search).map_err(err)?;
         self.results[i] = Some(r);
         Ok(self.done())
     }

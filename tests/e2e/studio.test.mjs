@@ -2,7 +2,7 @@
 // by playwright-core. Run by scripts/check after scripts/build-web (every *.test.mjs here).
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, mkdirSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { setup, open, score, at, strategy, drag, root, tracks } from './harness.mjs';
@@ -212,6 +212,16 @@ test('a study runs in the worker from the page and its table can be saved', asyn
   await page.locator('#study-plot').screenshot({ path: join(root, 'target', 'e2e', 'study.png') });
   const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#study-csv')]);
   assert.equal(dl.suggestedFilename(), 'time-limit.csv');
+  // Each point's bound came back from the pool worker that searched it, with the gap of
+  // its best to it: never below the bound beyond its discretisation.
+  const [head, ...lines] = readFileSync(await dl.path(), 'utf8').trim().split('\n');
+  assert.ok(head.endsWith(',bound_km_per_m3,gap_to_bound_pct'), head);
+  assert.equal(lines.length, 6);
+  for (const line of lines) {
+    const cells = line.split(',');
+    const [km, bound, gap] = [cells[3], cells.at(-2), cells.at(-1)].map(Number);
+    assert.ok(bound > 0 && gap > -0.1 && Math.abs(100 * (bound / km - 1) - gap) < 0.05 * Math.max(Math.abs(gap), 0.1), line);
+  }
   // The bound and the gap are reported after an optimisation.
   await page.click('#opt-run');
   await page.waitForFunction(() => /No strategy on this track can use less than \d+\.\d+ g of hydrogen per lap.*\d+\.\d+ % (more|less) hydrogen than the/.test(document.getElementById('opt-progress').textContent), null, { timeout: 120000 });
