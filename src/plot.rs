@@ -194,16 +194,23 @@ struct Whole {
 /// Lines with markers, one per named series; points with no feasible strategy drawn as
 /// red crosses along the bottom at their x (`infeasible_x`), with a legend strip of its
 /// own under the chart when there is more than one series or any infeasible point.
+#[allow(clippy::too_many_arguments)]
 fn lines<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     x_desc: &str,
     y_desc: &str,
     series: &[(String, Vec<(f64, f64)>)],
+    bounds: &[Vec<(f64, f64)>],
     infeasible_x: &[f64],
     whole_axes: Whole,
 ) -> PlotResult {
-    let all = || series.iter().flat_map(|(_, p)| p.iter());
+    let all = || {
+        series
+            .iter()
+            .flat_map(|(_, p)| p.iter())
+            .chain(bounds.iter().flatten())
+    };
     if all().next().is_none() && infeasible_x.is_empty() {
         return message(root, &format!("{title}: no points"));
     }
@@ -212,6 +219,13 @@ fn lines<DB: DrawingBackend>(
         for (k, (name, _)) in series.iter().enumerate() {
             entries.push((name.clone(), PALETTE[k % PALETTE.len()], false));
         }
+    }
+    if bounds.iter().any(|b| !b.is_empty()) {
+        entries.push((
+            "dashed: the bound (no strategy scores above it)".into(),
+            RGBColor(120, 120, 120),
+            false,
+        ));
     }
     if !infeasible_x.is_empty() {
         entries.push(("no feasible strategy".into(), INFEASIBLE, true));
@@ -299,6 +313,13 @@ fn lines<DB: DrawingBackend>(
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
             .map_err(e)?;
+        // The series' bound, dashed in its colour: how far above the search a strategy
+        // could still score.
+        if let Some(b) = bounds.get(k).filter(|b| !b.is_empty()) {
+            chart
+                .draw_series(DashedLineSeries::new(b.clone(), 5, 4, c.stroke_width(1)))
+                .map_err(e)?;
+        }
     }
     let y_cross = y0 + 0.05 * (y1 - y0);
     chart
@@ -440,17 +461,24 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                     None => groups.push((key, vec![r])),
                 }
             }
-            let series: Vec<(String, Vec<(f64, f64)>)> = groups
+            // Each curve's bounds (a table without the column draws none).
+            let bound = col("bound_km_per_m3").ok();
+            type Curve = Vec<(f64, f64)>;
+            let (series, bounds): (Vec<(String, Curve)>, Vec<Curve>) = groups
                 .into_iter()
-                .map(|(k, rows)| (k, t.xy(x, y, &rows)))
-                .filter(|(_, p)| !p.is_empty())
-                .collect();
+                .map(|(k, rows)| {
+                    let b = bound.map_or_else(Vec::new, |c| t.xy(x, c, &rows));
+                    ((k, t.xy(x, y, &rows)), b)
+                })
+                .filter(|((_, p), _)| !p.is_empty())
+                .unzip();
             lines(
                 root,
                 "Score against overall gear ratio (each point re-optimised)",
                 "gear ratio (motor turns per wheel turn)",
                 "score, km/m³",
                 &series,
+                &bounds,
                 &infeasible(x, y, &all),
                 Whole { x: true, y: false },
             )
@@ -465,6 +493,7 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                 "",
                 "hydrogen, g/lap",
                 &[("hydrogen".into(), t.xy(x, h2, &all))],
+                &[],
                 &infeasible(x, h2, &all),
                 Whole { x: true, y: false },
             )?;
@@ -474,6 +503,7 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                 "active sections (including the braking one)",
                 "fuel-cell power cycles",
                 &[("power cycles".into(), t.xy(x, cycles, &all))],
+                &[],
                 &infeasible(x, cycles, &all),
                 Whole { x: true, y: true },
             )
@@ -502,6 +532,7 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                 "lap-time limit, s",
                 "hydrogen, g/lap",
                 &[("hydrogen".into(), t.xy(x, y, &all))],
+                &[],
                 &infeasible(x, y, &all),
                 Whole::default(),
             )

@@ -164,6 +164,31 @@ fn a_gear_table_draws_one_curve_per_motor_and_skips_infeasible_points() {
     // Two curves, four markers (the infeasible point is left out), plus the legend line.
     assert_eq!(count(&svg, "circle"), 4);
     assert!(count(&svg, "polyline") >= 2);
+    assert!(!svg.contains("dashed: the bound"));
+    // With each point's bound: a dashed curve over each motor's (many short segments), named
+    // in the legend, and the axis reaches up to the highest bound, here at the 10:1 point
+    // that found no strategy.
+    let mut with = t.clone();
+    with.columns.push("bound_km_per_m3".into());
+    for (row, b) in with
+        .rows
+        .iter_mut()
+        .zip([235.0, 250.0, 262.0, 215.0, 224.0])
+    {
+        row.push(Some(b));
+    }
+    let svg_b = plot::study_svg(&with, 520, 300).unwrap();
+    save("gear_bound.svg", &svg_b);
+    assert!(svg_b.contains("dashed: the bound (no strategy scores above it)"));
+    assert!(
+        count(&svg_b, "polyline") + count(&svg_b, "<line")
+            > count(&svg, "polyline") + count(&svg, "<line") + 4,
+        "dashes drawn"
+    );
+    assert!(
+        svg_b.contains("\n260\n") && !svg.contains("\n260\n"),
+        "the axis reaches the bound"
+    );
     // A table without the columns its chart needs is an error, not a panic.
     let bad = TableView {
         columns: vec!["x".into()],
