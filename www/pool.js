@@ -3,15 +3,11 @@
 // coordinating worker (worker.js), which puts the answers together in order.
 import init, { EvaluatorHandle, StudyHandle } from './pkg/mileage_studio.js';
 
-// The coordinating worker sends the compiled module first; this worker instantiates it
-// (no compiling of its own) before it answers anything.
-let loaded;
-const ready = new Promise((resolve) => { loaded = resolve; });
+const ready = init();
 let evaluator = null, study = null;
 
 onmessage = async (e) => {
   const m = e.data;
-  if (m.type === 'module') { loaded(init({ module_or_path: m.module })); return; }
   await ready;
   try {
     if (m.type === 'ga') {

@@ -6,14 +6,7 @@
 import init, { OptimizerHandle, StudyHandle } from './pkg/mileage_studio.js';
 import * as msg from './protocol.js';
 
-// The module is compiled once, here, and handed to every pool worker, which then only
-// instantiates it: no worker compiles a copy of its own, and all share the engine's
-// optimised code.
-const wasmUrl = new URL('./pkg/mileage_studio_bg.wasm', import.meta.url);
-const compiled = WebAssembly.compileStreaming(fetch(wasmUrl))
-  // A server that does not say application/wasm: compile from the bytes instead.
-  .catch(() => fetch(wasmUrl).then((r) => r.arrayBuffer()).then((b) => WebAssembly.compile(b)));
-const ready = compiled.then((module) => init({ module_or_path: module }));
+const ready = init();
 let wasm = null;
 ready.then((w) => { wasm = w; });
 let cancel = false;
@@ -40,7 +33,6 @@ function poolOf(n) {
       pending.set(id, { resolve, reject });
       worker.postMessage({ ...m, id }, transfer);
     });
-    compiled.then((module) => worker.postMessage({ type: 'module', module }));
     pool.push({ worker, post, call, pending });
   }
   return pool;
