@@ -707,7 +707,7 @@ fn search_short(results: &[PointResult]) -> Vec<String> {
     {
         let names: Vec<&str> = unsolved.iter().map(|r| r.label.as_str()).collect();
         out.push(format!(
-            "at {} of them ({}) the bound finds laps within the rules (up to {top:.1} km/m³) but the search with these sections found none: the design is not ruled out there",
+            "at {} of them ({}) the bound still allows up to {top:.1} km/m³ (its DP finds a lap within the time limit) but the search with these sections found no valid strategy: the design is not ruled out there",
             unsolved.len(),
             names.join(", ")
         ));

@@ -138,11 +138,11 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
         ])
         .findings
         .into_iter()
-        .filter(|f| f.contains("the bound finds laps"))
+        .filter(|f| f.contains("the bound still allows"))
         .collect();
     assert_eq!(
         g,
-        ["at 1 of them (a 16:1) the bound finds laps within the rules (up to 315.3 km/m³) but the search with these sections found none: the design is not ruled out there"]
+        ["at 1 of them (a 16:1) the bound still allows up to 315.3 km/m³ (its DP finds a lap within the time limit) but the search with these sections found no valid strategy: the design is not ruled out there"]
     );
     assert!(
         f[0].starts_with("at 2 of them the best strategy found uses more than 2 % more hydrogen")
