@@ -521,6 +521,9 @@ impl Study {
             }
             Study::Sensitivity => {
                 let base = results.first().and_then(h2);
+                // The same change in the bounds: the least hydrogen any strategy could
+                // use, so free of the search's spread (hydrogen goes as 1 / score).
+                let base_bound = results.first().and_then(|r| r.bound_km_per_m3);
                 let rows: Vec<Vec<Option<f64>>> = results
                     .iter()
                     .map(|r| {
@@ -532,7 +535,17 @@ impl Study {
                             (Some(x), Some(b)) => Some(100.0 * (x - b) / b),
                             _ => None,
                         };
-                        vec![Some(name_code), Some(value), h2(r), km(r), change]
+                        let bound_change = base_bound
+                            .zip(r.bound_km_per_m3)
+                            .map(|(b0, b)| 100.0 * (b0 / b - 1.0));
+                        vec![
+                            Some(name_code),
+                            Some(value),
+                            h2(r),
+                            km(r),
+                            change,
+                            bound_change,
+                        ]
                     })
                     .collect();
                 (
@@ -542,6 +555,7 @@ impl Study {
                         "hydrogen_g",
                         "km_per_m3",
                         "hydrogen_change_pct",
+                        "bound_change_pct",
                     ],
                     rows.into_iter()
                         .map(|r| r.into_iter().map(|x| x.filter(|v| v.is_finite())).collect())

@@ -54,6 +54,22 @@ fn a_subset_of_points_runs_and_tabulates_with_units() {
     assert_eq!(change(0), 0.0);
     assert!(change(1) < 0.0, "70 kg uses less hydrogen: {}", change(1));
     assert!(change(2) > 0.0, "135 kg uses more: {}", change(2));
+    // The same change in the bounds (no search in it) agrees in sign, and with the
+    // searched change to within the searches' gaps to their bounds.
+    assert_eq!(table.columns[5], "bound_change_pct");
+    let bound_change = |r: usize| table.rows[r][5].unwrap();
+    assert_eq!(bound_change(0), 0.0);
+    assert!(bound_change(1) < 0.0 && bound_change(2) > 0.0);
+    for r in 1..3 {
+        let gaps = res[0].gap_to_bound_pct.unwrap() + res[r].gap_to_bound_pct.unwrap();
+        assert!(
+            (change(r) - bound_change(r)).abs() < gaps.abs() + 0.1,
+            "{}: searched {} %, bounds {} %",
+            res[r].label,
+            change(r),
+            bound_change(r)
+        );
+    }
     let csv = table.to_csv();
     assert!(csv.starts_with("label,parameter_code,parameter_value,hydrogen_g"));
     assert_eq!(csv.lines().count(), 4);
