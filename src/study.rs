@@ -667,7 +667,12 @@ impl Study {
             for (row, r) in rows.iter_mut().zip(results) {
                 row.extend([r.bound_km_per_m3, r.gap_to_bound_pct]);
             }
-            findings.extend(search_short(results));
+            // In the sections study the points differ in the strategy's own form, which the
+            // one bound of the design does not: a point far above it is the section count's
+            // answer, not a search that fell short.
+            if self != Study::Sections {
+                findings.extend(search_short(results));
+            }
         }
         let out: Vec<&PointResult> = results
             .iter()

@@ -136,6 +136,14 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
     ];
     let f = short(&far);
     assert_eq!(f.len(), 1, "{f:?}");
+    // Not in the sections study: there a point far above the design's one bound is what
+    // that many sections can do, and its gap stays in the table only.
+    let sections = Study::Sections.table(&far);
+    assert!(!sections
+        .findings
+        .iter()
+        .any(|f| f.contains("than the least any strategy could")));
+    assert_eq!(sections.rows[1].last(), Some(&Some(7.5)));
     // A point with a bound whose search found nothing is not taken for a design that
     // cannot finish.
     let unsolved = PointResult {
