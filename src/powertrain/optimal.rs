@@ -221,26 +221,34 @@ pub fn hybrid_optimal(
     let (p_min, p_max) = (hull.power_w[0], fc.rated_power_w());
     let c = eta_sc * eta_d * eta_d;
     let s = scratch;
-    s.d.clear();
-    s.h_d.clear();
-    s.active.clear();
+    // Sized once and written by index: the loop then keeps no vector's length in memory.
+    s.d.resize(n, 0.0);
+    s.h_d.resize(n, 0.0);
+    s.active.resize(n, [0.0; 3]);
     let mut idle_t = 0.0; // total time of the steps with no demand
-    for i in 0..n {
-        let d = if dt[i] > 0.0 {
-            e_m[i] / (eta_d * dt[i])
-        } else {
-            0.0
-        };
-        s.d.push(d);
-        let inside = d > p_min && d < p_max;
-        let h_d = if inside { fc.hydrogen_power_w(d) } else { 0.0 };
-        s.h_d.push(h_d);
-        if d == 0.0 {
-            idle_t += dt[i];
-        } else {
-            s.active.push([d, h_d, dt[i]]);
+    let mut m = 0; // steps with demand so far
+    {
+        let (d_out, h_out, act) = (&mut s.d[..n], &mut s.h_d[..n], &mut s.active[..n]);
+        let (e_m, dt) = (&e_m[..n], &dt[..n]);
+        for i in 0..n {
+            let d = if dt[i] > 0.0 {
+                e_m[i] / (eta_d * dt[i])
+            } else {
+                0.0
+            };
+            d_out[i] = d;
+            let inside = d > p_min && d < p_max;
+            let h_d = if inside { fc.hydrogen_power_w(d) } else { 0.0 };
+            h_out[i] = h_d;
+            if d == 0.0 {
+                idle_t += dt[i];
+            } else {
+                act[m] = [d, h_d, dt[i]];
+                m += 1;
+            }
         }
     }
+    s.active.truncate(m);
     let start_cost = start_cost_j.max(0.0);
     // With no start cost the end charge at a price can be summed from the steps sorted by
     // demand (`fast_end`); the bracket it finds is checked by two sweeps, and searched
