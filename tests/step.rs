@@ -112,3 +112,53 @@ fn a_current_over_the_motors_limit_is_limited_in_the_lap_and_refused_by_the_dp()
     let res = sim.resistances(10, v, v * v);
     assert!(bound::evaluate(&sim, 10, v, v * v, &res, Some(i_peak * 2.0)).is_none());
 }
+
+/// The DP steps every current level of a state at once (`Simulator::motor_steps`): it
+/// must give what the one-step function gives for each, bit for bit, and refuse what the
+/// DP's `evaluate` refuses — at rest, uphill and down, under and over the motor's limits
+/// (the voltage limit binds at the top speeds of a high gear ratio), with one and with
+/// two driven wheels.
+#[test]
+fn motor_steps_together_equal_the_one_step_function() {
+    let track = Track::builtin(&design().track).unwrap();
+    let mut checked = (0, 0);
+    for (wheels, ratio) in [(2, None), (1, None), (2, Some(16.0))] {
+        let mut d = design();
+        d.vehicle.driven_wheels = wheels;
+        let mut sim = Simulator::new(&d, &track).unwrap();
+        if let Some(r) = ratio {
+            sim.set_powertrain(None, Some(r)).unwrap();
+        }
+        let i_peak = sim.motor().i_peak;
+        let mut out = mileage_studio::sim::MotorSteps::default();
+        for node in (0..track.steps()).step_by(37) {
+            for j in 0..=160 {
+                let v = j as f64 * 0.1;
+                let vv = v * v;
+                let res = sim.resistances(node, v, vv);
+                let lim = sim.current_limit_at_a(v);
+                let mut currents: Vec<f64> = (1..=20).map(|k| i_peak * k as f64 / 18.0).collect();
+                currents.extend([lim, lim + 5e-10, lim + 2e-9, 0.01, 1e-12]);
+                sim.motor_steps(v, vv, &res, &currents, &mut out);
+                for (k, &a) in currents.iter().enumerate() {
+                    let one = bound::evaluate(&sim, node, v, vv, &res, Some(a));
+                    assert_eq!(
+                        one.is_some(),
+                        out.ok[k],
+                        "node {node}, {v} m/s, {a} A: refused by one and not the other"
+                    );
+                    if let Some((_, st)) = one {
+                        assert_eq!(st.v_next_mps.to_bits(), out.v_next_mps[k].to_bits());
+                        assert_eq!(st.dt_s.to_bits(), out.dt_s[k].to_bits());
+                        assert_eq!(st.motor_energy_j.to_bits(), out.motor_energy_j[k].to_bits());
+                        checked.0 += 1;
+                    } else {
+                        checked.1 += 1;
+                    }
+                }
+            }
+        }
+    }
+    // Both kinds seen in numbers.
+    assert!(checked.0 > 50_000 && checked.1 > 10_000, "{checked:?}");
+}

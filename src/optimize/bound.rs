@@ -25,7 +25,7 @@
 use crate::error::{DesignError, Error};
 use crate::powertrain::optimal::StorePrice;
 use crate::powertrain::Configuration;
-use crate::sim::{LapResult, Resistances, Simulator, Step, StepControl, StepEnd};
+use crate::sim::{LapResult, MotorSteps, Resistances, Simulator, Step, StepControl, StepEnd};
 use crate::strategy::{Section, Strategy};
 use serde::{Deserialize, Serialize};
 
@@ -579,37 +579,45 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     // control, next speed, step time, motor energy), rounded to single precision as the
     // backward pass keeps them when `round`.
     let single = |x: f64| x as f32 as f64;
-    let transitions =
-        |i: usize, v: f64, round: bool, out: &mut Vec<(usize, Control, f64, f64, f64)>| {
-            out.clear();
-            let vv = v * v;
-            let res = sim.resistances(i, v, vv);
-            // Currents clearly over what the motor takes at this speed would be held to
-            // it, which `evaluate` refuses: not stepped at all (the levels rise, so
-            // every one past the first such is too). The margin leaves any level at
-            // the limit itself to `evaluate`'s own test.
-            let over = sim.current_limit_at_a(v) + 1e-6;
-            for k in 0..=currents.len() {
-                if k > 0 && currents[k - 1] > over {
-                    break;
-                }
-                let Some((ctl, st)) =
-                    evaluate(sim, i, v, vv, &res, (k > 0).then(|| currents[k - 1]))
-                else {
-                    continue;
-                };
-                let (mut v1, mut dt, mut e_m) = (st.v_next_mps, st.dt_s, st.motor_energy_j);
-                if round {
-                    (v1, dt, e_m) = (single(v1), single(dt), single(e_m));
-                }
-                if v1 > v_max {
-                    continue;
-                }
+    let transitions = |i: usize,
+                       v: f64,
+                       round: bool,
+                       batch: &mut MotorSteps,
+                       out: &mut Vec<(usize, Control, f64, f64, f64)>| {
+        out.clear();
+        let vv = v * v;
+        let res = sim.resistances(i, v, vv);
+        let mut keep = |k: usize, ctl: Control, v1: f64, dt: f64, e_m: f64| {
+            let (v1, dt, e_m) = if round {
+                (single(v1), single(dt), single(e_m))
+            } else {
+                (v1, dt, e_m)
+            };
+            if v1 <= v_max {
                 out.push((k, ctl, v1, dt, e_m));
             }
         };
+        if let Some((ctl, st)) = evaluate(sim, i, v, vv, &res, None) {
+            keep(0, ctl, st.v_next_mps, st.dt_s, st.motor_energy_j);
+        }
+        // Currents clearly over what the motor takes at this speed would be held to
+        // it, which `evaluate` refuses: not stepped at all (the levels rise, so
+        // every one past the first such is too). The margin leaves any level at
+        // the limit itself to the step's own test. The rest are stepped together
+        // ([`Simulator::motor_steps`], `evaluate`'s physics bit for bit).
+        let over = sim.current_limit_at_a(v) + 1e-6;
+        let levels = &currents[..currents.partition_point(|&c| c <= over)];
+        sim.motor_steps(v, vv, &res, levels, batch);
+        for (k, &a) in levels.iter().enumerate() {
+            if batch.ok[k] {
+                let (v1, dt, e_m) = (batch.v_next_mps[k], batch.dt_s[k], batch.motor_energy_j[k]);
+                keep(k + 1, Control::Motor(a), v1, dt, e_m);
+            }
+        }
+    };
     let step_cost = |e_m: f64, dt: f64| objective.step_j(e_m, dt);
     let mut raw = Vec::with_capacity(currents.len() + 1);
+    let mut batch = MotorSteps::default();
     let mut moves = Vec::with_capacity(currents.len() + 1);
     let nk = currents.len() + 1;
     let shape = (n, nv, nk);
@@ -668,7 +676,7 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
                     }
                 }
                 None => {
-                    transitions(i, v, true, &mut raw);
+                    transitions(i, v, true, &mut batch, &mut raw);
                     for &(k, _, v1, dt, e_m) in &raw {
                         let x = objective.kept(e_m, dt);
                         let h = objective.cost_of_kept(x, dt);
@@ -764,7 +772,7 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
                 best = h + lambda * t;
                 choice = Some((Control::Brake, 0.0, t, h, sub));
             }
-            transitions(i, v, false, &mut raw);
+            transitions(i, v, false, &mut batch, &mut raw);
             for &(k, ctl, v1, dt, e_m) in &raw {
                 let Some(to) = next_sub(sub, k > 0) else {
                     continue;

@@ -29,7 +29,7 @@ pub use controls::StepControl;
 pub use fastest::FastestLap;
 pub use lap::{LapResult, SectionReport, StepRecord, TractionReport};
 pub use ledger::EnergyLedger;
-pub use step::{Resistances, Step, StepEnd};
+pub use step::{MotorSteps, Resistances, Step, StepEnd};
 pub use trace::{Trace, TraceColumn, TRACE_COLUMNS};
 pub use violation::Violation;
 
@@ -143,7 +143,7 @@ impl Simulator {
     /// The most motoring current the motor takes at road speed `v` (m/s), A: its peak
     /// current, or less where the bus voltage limits it; a step asking for more is held
     /// to it (a current-limit violation).
-    pub(crate) fn current_limit_at_a(&self, v: f64) -> f64 {
+    pub fn current_limit_at_a(&self, v: f64) -> f64 {
         self.motor
             .current_limit_a(self.c.n_over_r * v, self.c.u_bus)
     }

@@ -90,6 +90,22 @@ pub struct Step {
     pub motor_energy_j: f64,
 }
 
+/// Motoring steps from one state for many current commands at once
+/// ([`Simulator::motor_steps`]), one entry per command.
+#[derive(Debug, Clone, Default)]
+pub struct MotorSteps {
+    /// Speed at node `i + 1`, m/s.
+    pub v_next_mps: Vec<f64>,
+    /// Duration of the step, s.
+    pub dt_s: Vec<f64>,
+    /// Motor electrical energy over the step, J.
+    pub motor_energy_j: Vec<f64>,
+    /// Whether the motor delivers the command as asked (within its current and voltage
+    /// limits, with positive torque) and the car reaches the next node; the other
+    /// fields mean nothing where it does not.
+    pub ok: Vec<bool>,
+}
+
 impl Simulator {
     /// The resistances at node `i` at speed `v` (with `vv` = v², carried as state).
     #[inline]
@@ -249,5 +265,68 @@ impl Simulator {
             s.motor_energy_j = 0.5 * (p0 + p1) * dt;
         }
         s
+    }
+
+    /// [`Self::step_with`] under `StepControl::Motor(i)` for every command `i` of
+    /// `currents` at once, from speed `v` (`vv` = v²) with the resistances `r`, into
+    /// `out`: the same arithmetic in the same order, so the same numbers bit for bit
+    /// where a step is `ok` (a test holds them to it). Written without branches that
+    /// differ between commands, so the loop runs several commands per instruction; the
+    /// DP bound steps every current level of its grid at every state with it.
+    // The negated comparisons are `step_with`'s branches as masks: a NaN goes the same way.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn motor_steps(
+        &self,
+        v: f64,
+        vv: f64,
+        r: &Resistances,
+        currents: &[f64],
+        out: &mut MotorSteps,
+    ) {
+        let c = &self.c;
+        let m = &self.motor;
+        let ds = self.track.step_m;
+        let res = r.total_n();
+        let w0 = c.n_over_r * v;
+        let lim = m.current_limit_a(w0, c.u_bus);
+        let n = currents.len();
+        out.v_next_mps.resize(n, 0.0);
+        out.dt_s.resize(n, 0.0);
+        out.motor_energy_j.resize(n, 0.0);
+        out.ok.resize(n, false);
+        let (v_out, dt_out) = (&mut out.v_next_mps[..n], &mut out.dt_s[..n]);
+        let (e_out, ok_out) = (&mut out.motor_energy_j[..n], &mut out.ok[..n]);
+        let cannot_start_below = v <= 0.0;
+        for k in 0..n {
+            let i = currents[k];
+            let u0 = m.voltage_v(w0, i);
+            // Held to the limit (refused here) only when out of reach by more than the
+            // lap's tolerance.
+            let within = i <= m.i_peak && u0 <= c.u_bus;
+            let delivered = within || !(i > lim + 1e-9);
+            let tq = m.torque_nm(w0, i);
+            let fx = tq * c.n_t * c.eta_t / c.r_w;
+            let comp = if c.one_wheel {
+                c.comp_per_fx2 * fx * fx
+            } else {
+                0.0
+            };
+            let a = (fx - res - comp) * c.inv_m_drive;
+            let v2 = vv + 2.0 * a * ds;
+            let v1 = v2.sqrt();
+            let dt = if a.abs() < 1e-9 {
+                ds / v.max(1e-9)
+            } else {
+                (v1 - v) / a
+            };
+            let w1 = c.n_over_r * v1;
+            let p0 = u0 * i;
+            let p1 = m.voltage_v(w1, i) * i;
+            v_out[k] = v1;
+            dt_out[k] = dt;
+            e_out[k] = 0.5 * (p0 + p1) * dt;
+            ok_out[k] =
+                delivered & (tq > 0.0) & !(cannot_start_below & (a <= 1e-12)) & !(v2 <= 0.0);
+        }
     }
 }
