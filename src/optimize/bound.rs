@@ -644,11 +644,25 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     // (Without a limit everything goes into `coast_into[0]`, which starts at the brake.)
     let mut coast_into = [[INF; NL]; MAX_RUNS + 1];
     let mut motor_into = [[INF; NL]; MAX_RUNS + 1];
+    // The next row's differences between neighbouring grid speeds, per sub-state whose
+    // row is finite: what the interpolation adds a fraction of (zero at the top speed,
+    // where it reads one cell), taken once a row instead of once a transition.
+    let mut step_up = vec![[0.0; NL]; row];
     for i in (0..n).rev() {
         let (done, rest) = table.split_at_mut((i + 1) * row);
         let ahead = &rest[..row];
         let cur = &mut done[i * row..];
         let fast_row = &finite_row[(i + 1) * ns..(i + 2) * ns];
+        for sub in (0..ns).filter(|&sub| fast_row[sub]) {
+            for j in 0..nv {
+                let a = &ahead[j * ns + sub];
+                let b = if j + 1 < nv { &ahead[(j + 1) * ns + sub] } else { a };
+                let d = &mut step_up[j * ns + sub];
+                for l in 0..NL {
+                    d[l] = b[l] - a[l];
+                }
+            }
+        }
         for j in 0..nv {
             let v = j as f64 * dv;
             let state = i * nv + j;
@@ -715,8 +729,9 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
                     if fast_row[sub] {
                         // Both grid values finite in every lane: plain interpolation (the
                         // same arithmetic as `interp_pair`'s first line).
+                        let d = &step_up[j1 * ns + sub];
                         for l in 0..NL {
-                            let cost = h + lambdas[l] * dt + (a[l] + t * (b[l] - a[l]));
+                            let cost = h + lambdas[l] * dt + (a[l] + t * d[l]);
                             best[l] = if cost < best[l] { cost } else { best[l] };
                         }
                     } else {
