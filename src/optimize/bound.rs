@@ -521,8 +521,9 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     let mut finite_row = vec![false; (n + 1) * ns];
     // Where speed `v` falls on the grid: (cell, weight of the next cell), or `None` past
     // the top (exactly on the last grid speed: that cell, weight 0).
+    let per_dv = 1.0 / dv;
     let locate = |v: f64| -> Option<(usize, f64)> {
-        let f = v / dv;
+        let f = v * per_dv;
         let j = f as usize;
         if j + 1 >= nv {
             return (j < nv && (f - j as f64) < 1e-9).then_some((j, 0.0));
