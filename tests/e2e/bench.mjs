@@ -36,7 +36,8 @@ async function optimise(workers) {
   await page.dispatchEvent('#workers', 'change');
   const t0 = Date.now();
   await page.click('#opt-run');
-  await page.waitForFunction(() => /finished|cancelled/.test(document.getElementById('opt-progress').textContent), null, { timeout: 900000 });
+  // Polled every 5 ms (the default polls once a frame, which rounds the time to 17 ms).
+  await page.waitForFunction(() => /finished|cancelled/.test(document.getElementById('opt-progress').textContent), null, { timeout: 900000, polling: 5 });
   const s = (Date.now() - t0) / 1000;
   const text = await page.textContent('#opt-progress');
   return { seconds: s, km_per_m3: Number(text.match(/best (\d+\.\d) km/)?.[1]) };
@@ -59,7 +60,7 @@ const study = async (name) => {
   await page.selectOption('#study-name', name);
   const t0 = Date.now();
   await page.click('#study-run');
-  await page.waitForFunction((n) => new RegExp(`^${n}: \\d+ points`).test(document.getElementById('study-progress').textContent), name, { timeout: 1800000 });
+  await page.waitForFunction((n) => new RegExp(`^${n}: \\d+ points`).test(document.getElementById('study-progress').textContent), name, { timeout: 1800000, polling: 5 });
   return (Date.now() - t0) / 1000;
 };
 const studyFigures = studies ? { gear_study_s: await study('gear'), sensitivity_study_s: await study('sensitivity') } : {};
