@@ -657,7 +657,11 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
         for sub in (0..ns).filter(|&sub| fast_row[sub]) {
             for j in 0..nv {
                 let a = &ahead[j * ns + sub];
-                let b = if j + 1 < nv { &ahead[(j + 1) * ns + sub] } else { a };
+                let b = if j + 1 < nv {
+                    &ahead[(j + 1) * ns + sub]
+                } else {
+                    a
+                };
                 let d = &mut step_up[j * ns + sub];
                 for l in 0..NL {
                     d[l] = b[l] - a[l];
