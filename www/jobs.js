@@ -22,7 +22,7 @@ export function setWorkers(n) {
 }
 
 /** Send a message built by protocol.js (runs and studies get the pool size). */
-export const send = (m) => worker.postMessage(m.type === MSG.RUN || m.type === MSG.STUDY ? { ...m, workers: workers() } : m);
+export const send = (m) => worker.postMessage([MSG.RUN, MSG.STUDY, MSG.WARM].includes(m.type) ? { ...m, workers: workers() } : m);
 /** Handle replies of a type (one of `MSG`). */
 export function on(type, f) {
   if (!Object.values(MSG).includes(type)) throw new Error(`not a protocol message: ${type}`);

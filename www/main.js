@@ -18,6 +18,8 @@ import { showHistory } from './history.js';
 import './offline.js';
 import { showTrackNotes, showBaseline } from './trust.js';
 import './glossary.js';
+import { send, on } from './jobs.js';
+import { MSG, warm } from './protocol.js';
 
 // A resize or a new devicePixelRatio (zoom, another screen): the core sizes every canvas
 // again on the next draw.
@@ -64,3 +66,8 @@ showHistory();
 showTrackNotes();
 showBaseline();
 window.studioReady = true;
+// Once the page has drawn, start the workers and run their warm-up (a browser compiles
+// WebAssembly for speed only after it has run a while): the first optimisation then runs
+// at full speed. `studioWarm` tells the tests and the benchmark it is done.
+on(MSG.WARMED, () => { window.studioWarm = true; });
+(window.requestIdleCallback ?? ((f) => setTimeout(f, 200)))(() => send(warm()), { timeout: 2000 });

@@ -1,16 +1,21 @@
 // A pool worker: its own wasm instance simulates a share of a GA generation's laps
 // (EvaluatorHandle) or searches whole study points (StudyHandle.searchPoint) for the
 // coordinating worker (worker.js), which puts the answers together in order.
-import init, { EvaluatorHandle, StudyHandle } from './pkg/mileage_studio.js';
+import init, { EvaluatorHandle, StudyHandle, warmUp } from './pkg/mileage_studio.js';
 
 const ready = init();
-let evaluator = null, study = null;
+let evaluator = null, study = null, warm = null;
 
 onmessage = async (e) => {
   const m = e.data;
   await ready;
   try {
-    if (m.type === 'ga') {
+    if (m.type === 'warm') {
+      // A small optimisation, once, so that the first real one runs on code compiled
+      // for speed (worker.js asks for it when the page has drawn).
+      warm ??= warmUp();
+      postMessage({ id: m.id });
+    } else if (m.type === 'ga') {
       evaluator?.free();
       evaluator = new EvaluatorHandle(m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
     } else if (m.type === 'eval') {

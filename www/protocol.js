@@ -7,6 +7,7 @@ export const MSG = Object.freeze({
   RUN: 'run', // run the optimiser
   CANCEL: 'cancel', // stop the optimiser between generations (the best so far is kept) or the study (the points done are kept)
   STUDY: 'study', // run a study
+  WARM: 'warm', // start the pool and run every worker's warm-up (after the page's first draw)
   // worker → page
   PROGRESS: 'progress', // one generation done
   BEST_TRACES: 'best-traces', // the best strategy improved: its live traces
@@ -16,17 +17,22 @@ export const MSG = Object.freeze({
   STUDY_PROGRESS: 'study-progress', // one study point done
   STUDY_DONE: 'study-done', // the study finished
   STUDY_ERROR: 'study-error', // the study failed
+  WARMED: 'warmed', // every worker has run its warm-up
 });
 
 // A track is passed as the core's track source: { name, text } (text empty: built-in).
 
 /** Page → worker: optimise `design` (JSON) on `track` with GA `settings` (an object), the laps shared over `workers` pool workers. */
 export const run = (design, track, settings = {}, workers = 1) => ({ type: MSG.RUN, design, track, settings, workers });
+/** Page → worker: start `workers` pool workers and warm them and the coordinator up. */
+export const warm = (workers = 1) => ({ type: MSG.WARM, workers });
 /** Page → worker: cancel the optimiser or the study. */
 export const cancel = () => ({ type: MSG.CANCEL });
 /** Page → worker: run study `name` for `design` on `track` with GA `settings`, its points shared over `workers` pool workers. */
 export const study = (name, design, track, settings = {}, workers = 1) => ({ type: MSG.STUDY, name, design, track, settings, workers });
 
+/** Worker → page: every worker has run its warm-up. */
+export const warmed = () => ({ type: MSG.WARMED });
 /** Worker → page: `progress` (the core's, with its `text`), the worker's wasm memory and the pool's size. */
 export const progress = (p, memoryBytes, workers = 1) => ({ type: MSG.PROGRESS, progress: p, memory_bytes: memoryBytes, workers });
 /** Worker → page: the best strategy's live traces (`OptimizerHandle.bestTraces()`). */

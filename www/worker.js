@@ -3,7 +3,7 @@
 // batch in contiguous pieces, a study's points one at a time to whichever worker is free.
 // Answers are put together in order, so the result is the same for any number of workers.
 // The messages with the page are those of protocol.js.
-import init, { OptimizerHandle, StudyHandle } from './pkg/mileage_studio.js';
+import init, { OptimizerHandle, StudyHandle, warmUp } from './pkg/mileage_studio.js';
 import * as msg from './protocol.js';
 
 const ready = init();
@@ -121,10 +121,23 @@ async function runOptimiser(m) {
   }
 }
 
+// The warm-up (once): the pool started and every worker's code run through a small
+// optimisation, so that the user's first run finds it compiled for speed.
+let warmed = null;
+function warmAll(n) {
+  warmed ??= (async () => {
+    const calls = poolOf(n).map((w) => w.call({ type: 'warm' }).catch(() => null));
+    try { warmUp(); } catch { /* a warm-up that fails changes nothing the user sees */ }
+    await Promise.all(calls);
+  })();
+  return warmed;
+}
+
 onmessage = async (e) => {
   const m = e.data;
   if (m.type === msg.MSG.CANCEL) { cancel = true; stopStudy?.(); return; }
   await ready;
   if (m.type === msg.MSG.STUDY) await runStudy(m);
   else if (m.type === msg.MSG.RUN) await runOptimiser(m);
+  else if (m.type === msg.MSG.WARM) { await warmAll(m.workers); postMessage(msg.warmed()); }
 };

@@ -65,3 +65,32 @@ pub use genome::{Genome, Layout};
 pub use penalty::penalty_j;
 pub use result::{Best, Progress};
 pub use settings::{GaSettings, GearGene};
+
+/// A small run of everything a default optimisation runs — a DP bound on a coarse grid
+/// (its passes unlimited and limited to the sections), the GA seeded from it for two
+/// generations of a small population, its polish — on the default design and track. It
+/// answers nothing: a browser first compiles WebAssembly for a quick start and compiles a
+/// function again for speed only once it has run a while, and a call already under way
+/// keeps the code it began with (a DP pass is one long call). The page's workers run this
+/// when they start, so the user's first optimisation or study runs at full speed. Returns
+/// the laps it ran.
+pub fn warm_up() -> Result<u64, crate::Error> {
+    let track = crate::track::Track::builtin(crate::track::DEFAULT_TRACK)?;
+    let design = crate::Design::default_design();
+    let coarse = bound::BoundSettings {
+        speed_step_mps: 1.0,
+        current_step_a: 15.0,
+        ..Default::default()
+    };
+    let settings = GaSettings {
+        population: 12,
+        generations: 2,
+        polish_evaluations: 40,
+        ..GaSettings::default()
+    };
+    let mut sim = crate::Simulator::new(&design, &track)?;
+    let mut o = Optimizer::new(&design, &track, settings)?;
+    let (b, mut physics) = bound::solve_keeping_physics(&mut sim, &coarse)?;
+    o.seed_from_bound_with(&b, Some(&mut physics));
+    Ok(o.step(2).evaluations)
+}

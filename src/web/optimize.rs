@@ -222,3 +222,12 @@ pub fn solve_bound(
     let t = track_from(track_name, track_text)?;
     to_js(&studio::bound_report(&d, &t, None, ga_hydrogen_j).map_err(err)?)
 }
+
+/// Exported to JavaScript: [`crate::optimize::warm_up`], run by each worker as it starts
+/// so that the first optimisation or study runs on fully compiled code; the laps it ran.
+#[wasm_bindgen(js_name = warmUp)]
+pub fn warm_up() -> Result<f64, JsError> {
+    crate::optimize::warm_up()
+        .map(|laps| laps as f64)
+        .map_err(err)
+}

@@ -1,8 +1,8 @@
 // Browser benchmark (not a test): the release wasm build in headless Chromium, beside
 // the native figures of the same build. Reports, in one run: one lap (in wasm, and with
 // the JS result), edit → lap → every chart redrawn, the whole default optimisation (DP
-// bound first, then the GA) on 1 worker and on the page's default pool (and without the
-// bound first), the DP bound
+// bound first, then the GA) as the first run after the page's warm-up, on 1 worker and
+// on the page's default pool (and without the bound first), the DP bound
 // alone, and the largest study (motors × gear ratios) and the sensitivity study at full
 // quality on the default pool. Usage: scripts/build-web && cargo build --release &&
 // node tests/e2e/bench.mjs [--no-studies]
@@ -42,6 +42,10 @@ async function optimise(workers) {
   const text = await page.textContent('#opt-progress');
   return { seconds: s, km_per_m3: Number(text.match(/best (\d+\.\d) km/)?.[1]) };
 }
+// The user's first run: after the page's workers have warmed up (within a second or two
+// of the first draw), as a first click would find them.
+await page.waitForFunction(() => window.studioWarm === true, null, { timeout: 60000 });
+const optFirst = await optimise(defaultWorkers);
 const opt1 = await optimise(1);
 const optN = await optimise(defaultWorkers);
 // Without the bound first (as --no-bound): timed to "finished", before the bound after it.
@@ -66,7 +70,7 @@ const study = async (name) => {
 const studyFigures = studies ? { gear_study_s: await study('gear'), sensitivity_study_s: await study('sensitivity') } : {};
 await browser.close();
 server.kill();
-const fig = { ...laps, workers_default: defaultWorkers, optimisation_1_worker: opt1, optimisation_default_workers: optN, optimisation_default_workers_without_bound: optNoBound, bound_s, ...studyFigures };
+const fig = { ...laps, workers_default: defaultWorkers, optimisation_first_run_default_workers: optFirst, optimisation_1_worker: opt1, optimisation_default_workers: optN, optimisation_default_workers_without_bound: optNoBound, bound_s, ...studyFigures };
 console.log(JSON.stringify(fig, null, 1));
 // Native, same machine and build: the optimisation (bound first) on 1 thread and on all.
 const native = (threads) => JSON.parse(execFileSync(join(root, 'target', 'release', 'mileage'), ['optimize', '--json', '--threads', String(threads)], { encoding: 'utf8' }));
