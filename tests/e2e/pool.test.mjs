@@ -89,3 +89,26 @@ test('without the bound the search starts at once (as --no-bound), and the choic
   assert.deepEqual(errors, []);
   await ctx.close();
 });
+
+test('once the page has drawn, its workers warm up; a run asked for at once (before or during the warm-up) gives the best one after it gives', async () => {
+  // A run asked for as soon as the page is ready: the warm-up may not have started yet.
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  await page.click('#opt-run');
+  await page.waitForFunction(() => /finished/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
+  await page.waitForFunction(() => window.studioWarm === true, null, { timeout: 60000 });
+  await page.click('#opt-apply');
+  const early = { strategy: await strategy(page), score: await score(page) };
+  assert.deepEqual(errors, []);
+  await ctx.close();
+  // The same run after the warm-up is over.
+  const ctx2 = await browserOf().newContext();
+  const second = await open(ctx2);
+  await second.page.waitForFunction(() => window.studioWarm === true, null, { timeout: 60000 });
+  await second.page.click('#opt-run');
+  await second.page.waitForFunction(() => /finished/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
+  await second.page.click('#opt-apply');
+  assert.deepEqual({ strategy: await strategy(second.page), score: await score(second.page) }, early);
+  assert.deepEqual(second.errors, []);
+  await ctx2.close();
+});
