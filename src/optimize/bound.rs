@@ -494,15 +494,17 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
         1
     };
     let ns = if LIMITED { 2 * nr } else { 1 };
-    let off_sub = |r: usize| if LIMITED { 2 * r } else { 0 };
-    let on_sub = |r: usize| if LIMITED { 2 * r + 1 } else { 0 };
+    // Laid out off states first, then on states, each by runs allowed: a transition
+    // reaches the same `nr` sub-states side by side, for every budget at once.
+    let off_sub = |r: usize| if LIMITED { r } else { 0 };
+    let on_sub = |r: usize| if LIMITED { nr + r } else { 0 };
     let start_sub = if LIMITED { off_sub(nr - 1) } else { 0 };
     // The sub-state a control leads to from sub-state `sub`, if allowed.
     let next_sub = |sub: usize, motor: bool| -> Option<usize> {
         if !LIMITED {
             return Some(0);
         }
-        let (r, on) = (sub / 2, sub % 2 == 1);
+        let (r, on) = (sub % nr, sub >= nr);
         match (motor, on) {
             (false, _) => Some(off_sub(r)),
             (true, true) => Some(on_sub(r)),
@@ -654,6 +656,11 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
         let ahead = &rest[..row];
         let cur = &mut done[i * row..];
         let fast_row = &finite_row[(i + 1) * ns..(i + 2) * ns];
+        // Whether every budget's off (then on) sub-state of the next row is finite.
+        let fast_runs = [
+            (0..nr).all(|r| fast_row[off_sub(r)]),
+            (0..nr).all(|r| fast_row[on_sub(r)]),
+        ];
         for sub in (0..ns).filter(|&sub| fast_row[sub]) {
             for j in 0..nv {
                 let a = &ahead[j * ns + sub];
@@ -718,8 +725,26 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
                 let Some((j1, t)) = locate(v1) else {
                     continue;
                 };
+                let base = if motor { on_sub(0) } else { off_sub(0) };
+                if LIMITED && NL == 1 && fast_runs[usize::from(motor)] {
+                    // One multiplier, every budget's grid values finite: the budgets side
+                    // by side, in one loop (the arithmetic of the loop below, lane 0).
+                    let at = j1 * ns + base;
+                    let (a, d) = (&ahead[at..at + nr], &step_up[at..at + nr]);
+                    let best = if motor {
+                        &mut motor_into[..nr]
+                    } else {
+                        &mut coast_into[..nr]
+                    };
+                    let base_cost = h + lambdas[0] * dt;
+                    for r in 0..nr {
+                        let cost = base_cost + (a[r][0] + t * d[r][0]);
+                        best[r][0] = if cost < best[r][0] { cost } else { best[r][0] };
+                    }
+                    continue;
+                }
                 for r in 0..nr {
-                    let sub = if motor { on_sub(r) } else { off_sub(r) };
+                    let sub = base + r;
                     let a = &ahead[j1 * ns + sub];
                     let b = if j1 + 1 < nv {
                         &ahead[(j1 + 1) * ns + sub]
@@ -754,12 +779,12 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
                 continue;
             }
             for sub in 0..ns {
-                let r = sub / 2;
+                let r = sub % nr;
                 let slot = &mut cur[j * ns + sub];
                 *slot = coast_into[r];
                 if let Some(t) = next_sub(sub, true) {
                     for l in 0..NL {
-                        slot[l] = slot[l].min(motor_into[t / 2][l]);
+                        slot[l] = slot[l].min(motor_into[t % nr][l]);
                     }
                 }
             }
