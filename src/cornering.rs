@@ -28,6 +28,8 @@ pub struct BicycleParams {
     pub cg_to_rear_m: f64,
     /// Cornering stiffness of one tyre, N/rad.
     pub cornering_stiffness_n_per_rad: f64,
+    /// Tyres on the rear axle, 1 or 2 (the front axle has two).
+    pub rear_tyres: u32,
 }
 
 /// Axle lateral forces (front, rear), N, for a lateral acceleration `a_y` (m/s²).
@@ -51,7 +53,12 @@ pub fn cornering_drag_direct(p: &BicycleParams, v: f64, kappa: f64) -> f64 {
     let (fyf, fyr) = axle_forces(p, a_y);
     let c_axle = 2.0 * p.cornering_stiffness_n_per_rad;
     // Drag = F_yf α_f + F_yr α_r with α = F_y / C_axle.
-    (fyf * fyf + fyr * fyr) / c_axle
+    if p.rear_tyres == 2 {
+        (fyf * fyf + fyr * fyr) / c_axle
+    } else {
+        // One rear tyre (a three-wheeler): the rear axle's stiffness is one tyre's.
+        fyf * fyf / c_axle + fyr * fyr / (p.rear_tyres.max(1) as f64 * p.cornering_stiffness_n_per_rad)
+    }
 }
 
 /// Lateral force on each front tyre that balances the yaw moment of one off-centre

@@ -1,4 +1,4 @@
-//! The design file: one versioned JSON document (`"schema": 2`) holding the vehicle,
+//! The design file: one versioned JSON document (`"schema": 3`) holding the vehicle,
 //! tyres, motor (catalogue reference or inline), transmission, powertrain, fuel cell,
 //! environment, event rules, a track reference, a strategy and where each value comes
 //! from. Loading rejects unknown fields and out-of-range values with a message naming the
@@ -10,6 +10,12 @@
 //! - **2**: motoring sections may ramp (`current_end_a`), and the design records each
 //!   value's provenance (`provenance`: field path → source). A schema-1 build refuses a
 //!   schema-2 file (unknown fields), hence the new number.
+//! - **3**: battery-electric cars (`powertrain.configuration: "battery_electric"`, the
+//!   `battery` block, `powertrain.controller_efficiency`; the fuel cell may then be left
+//!   out), flying laps and the whole attempt in the event rules (`flying_laps`,
+//!   `attempt_time_limit_s`) and the battery class limits (`battery_max_voltage_v`,
+//!   `battery_max_energy_wh`). Every new field has a default that keeps a schema-2 design
+//!   as it was.
 //!
 //! [`migrate`] brings an older file up to [`SCHEMA`] step by step, saying what it did; a
 //! file from a newer build is refused with the reason, since its fields may mean what
@@ -19,14 +25,15 @@ use crate::error::{DesignError, Error};
 use crate::fuel_cell::{self, FuelCellSpec};
 use crate::hydrogen::HydrogenSettings;
 use crate::motor::{self, MotorSpec};
-use crate::powertrain::{EnergyManager, PowertrainSpec};
+use crate::powertrain::battery::BatterySpec;
+use crate::powertrain::{Configuration, EnergyManager, PowertrainSpec};
 use crate::strategy::Strategy;
 use crate::transmission::TransmissionSpec;
 use crate::vehicle::{TyreSpec, VehicleSpec};
 use serde::{Deserialize, Serialize};
 
 /// The schema version this build writes (it reads this one and every older one).
-pub const SCHEMA: u64 = 2;
+pub const SCHEMA: u64 = 3;
 
 /// Oldest schema this build can migrate.
 pub const OLDEST_SCHEMA: u64 = 1;
@@ -99,6 +106,16 @@ pub fn migrate(v: &mut serde_json::Value) -> Result<Option<Migration>, DesignErr
                     "schema 1 → 2: sections kept at their constant currents; no field provenance was recorded in schema 1".into(),
                 );
             }
+            2 => {
+                // 2 → 3: every new field defaults to what schema 2 meant (a hydrogen car,
+                // every lap from rest, no battery rules).
+                if let Some(obj) = v.as_object_mut() {
+                    obj.insert("schema".into(), 3.into());
+                }
+                notes.push(
+                    "schema 2 → 3: nothing to change (laps from rest as before; the battery and attempt fields are new and unused here)".into(),
+                );
+            }
             _ => unreachable!("every schema below SCHEMA has a step"),
         }
         at += 1;
@@ -165,10 +182,35 @@ pub struct EventRules {
     pub speed_limit_kmh: f64,
     /// Laps in a run (for hydrogen per run).
     pub laps: u32,
-    /// Mandatory stops, m from the lap line (the lap line, 0, is always a stop: the lap
-    /// starts and ends at rest there).
+    /// Mandatory stops, m from the lap line (the lap line, 0, is a stop unless the laps are
+    /// flying: every lap then starts and ends at rest there).
     #[serde(default = "default_stops")]
     pub stops_m: Vec<f64>,
+    /// Flying laps (Prototype class): the lap line is not a stop; only the attempt's first
+    /// lap starts from rest on the grid, and each lap after it starts at the speed the one
+    /// before ended with (docs/model.md#flying-laps).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub flying_laps: bool,
+    /// The whole attempt's time limit, s (e.g. 11 laps in 35 min: 2100 s); none: `laps`
+    /// times the lap-time limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attempt_time_limit_s: Option<f64>,
+    /// The class's largest battery voltage, V (the full pack's open circuit is checked on
+    /// it); none: not checked. To be set for the event from its rules.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub battery_max_voltage_v: Option<f64>,
+    /// The class's largest battery energy, Wh (the pack's energy from full to empty);
+    /// none: not checked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub battery_max_energy_wh: Option<f64>,
+}
+
+impl EventRules {
+    /// The attempt's time limit, s: the rules' own, else the laps times the lap-time limit.
+    pub fn attempt_limit_s(&self) -> f64 {
+        self.attempt_time_limit_s
+            .unwrap_or(self.lap_time_limit_s * self.laps as f64)
+    }
 }
 
 fn default_stops() -> Vec<f64> {
@@ -196,8 +238,12 @@ pub struct Design {
     pub transmission: TransmissionSpec,
     /// Powertrain configuration and converters.
     pub powertrain: PowertrainSpec,
-    /// Fuel cell.
+    /// Fuel cell (a battery-electric design may leave it out; it is then unused).
+    #[serde(default = "default_fuel_cell")]
     pub fuel_cell: Component<FuelCellSpec>,
+    /// The battery pack: required for a battery-electric design, unused otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub battery: Option<BatterySpec>,
     /// Environment.
     #[serde(default)]
     pub environment: Environment,
@@ -212,6 +258,15 @@ pub struct Design {
     /// as `edited`.
     #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub provenance: std::collections::BTreeMap<String, String>,
+}
+
+fn default_fuel_cell() -> Component<FuelCellSpec> {
+    Component::Catalogue(
+        crate::fuel_cell::catalogue()
+            .first()
+            .map(|f| f.id.clone())
+            .unwrap_or_default(),
+    )
 }
 
 /// The seed's car on the default track (`assets/designs/seed_urban_concept.json`).
@@ -330,6 +385,20 @@ impl Design {
         r("vehicle.drag_coefficient", v.drag_coefficient).within(0.0, 2.0, true, "")?;
         r("vehicle.frontal_area_m2", v.frontal_area_m2).within(0.0, 10.0, true, "m²")?;
         r("vehicle.wheel_inertia_kgm2", v.wheel_inertia_kgm2).within(0.0, 50.0, false, "kg·m²")?;
+        if !(v.rear_wheels == 1 || v.rear_wheels == 2) {
+            return Err(DesignError::OutOfRange {
+                field: "vehicle.rear_wheels".into(),
+                value: v.rear_wheels as f64,
+                valid: "1 (a three-wheeler's centred rear wheel) or 2".into(),
+            });
+        }
+        if v.driven_wheels > v.rear_wheels {
+            return Err(DesignError::OutOfRange {
+                field: "vehicle.driven_wheels".into(),
+                value: v.driven_wheels as f64,
+                valid: format!("at most the {} rear wheel(s)", v.rear_wheels),
+            });
+        }
         if !(v.driven_wheels == 1 || v.driven_wheels == 2) {
             return Err(DesignError::OutOfRange {
                 field: "vehicle.driven_wheels".into(),
@@ -364,6 +433,17 @@ impl Design {
         )
         .within(0.0, 1.0, true, "")?;
         r("powertrain.bus_voltage_v", p.bus_voltage_v).within(0.0, 1000.0, true, "V")?;
+        r("powertrain.controller_efficiency", p.controller_efficiency).within(0.0, 1.0, true, "")?;
+        match (&self.battery, p.configuration) {
+            (Some(b), _) => b.validate()?,
+            (None, Configuration::BatteryElectric) => {
+                return Err(DesignError::Invalid {
+                    field: "battery".into(),
+                    message: "a battery-electric design needs its battery: cells in series and in parallel, the cell (capacity, internal resistance, open-circuit voltage against state of charge, current and voltage limits) and the starting state of charge".into(),
+                })
+            }
+            (None, _) => {}
+        }
         if let EnergyManager::Optimal { start_cost_j } = p.energy_manager {
             r("powertrain.energy_manager.start_cost_j", start_cost_j)
                 .within(0.0, 1.0e6, false, "J")?;
@@ -404,6 +484,15 @@ impl Design {
         r("event.laps", ev.laps as f64).within(1.0, 1000.0, false, "")?;
         for (i, s) in ev.stops_m.iter().enumerate() {
             r(&format!("event.stops_m[{i}]"), *s).within(0.0, 1.0e6, false, "m")?;
+        }
+        if let Some(t) = ev.attempt_time_limit_s {
+            r("event.attempt_time_limit_s", t).within(0.0, 1.0e6, true, "s")?;
+        }
+        if let Some(u) = ev.battery_max_voltage_v {
+            r("event.battery_max_voltage_v", u).within(0.0, 1000.0, true, "V")?;
+        }
+        if let Some(e) = ev.battery_max_energy_wh {
+            r("event.battery_max_energy_wh", e).within(0.0, 1.0e6, true, "Wh")?;
         }
         if self.track.trim().is_empty() {
             return Err(DesignError::Invalid {

@@ -27,7 +27,7 @@
 //! - [`strategy`]: the Adaptive Sections driving strategy.
 //! - [`study`]: the design studies (sections, gear, regen, sensitivity, breakdown,
 //!   supercap, traction, time-limit), each point re-optimised.
-//! - [`design`]: the versioned design file (JSON, `"schema": 2`, older schemas migrated) and its validation.
+//! - [`design`]: the versioned design file (JSON, `"schema": 3`, older schemas migrated) and its validation.
 //! - [`plot`]: the charts (studies, Sankey diagram, efficiency map), drawn with plotters.
 //! - [`fields`]: the editor's view of a design: grouped fields in user units with provenance.
 //! - [`glossary`]: the page's short glossary (km/m³, feasible, DP bound, …), tied to `docs/model.md`.

@@ -74,6 +74,10 @@ pub struct MotorSpec {
     pub rated_speed_rpm: f64,
     /// Peak (controller) current, A.
     pub peak_current_a: f64,
+    /// An in-wheel (hub) motor: it drives its wheel directly, so a design study does not
+    /// sweep a gear ratio for it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub in_wheel: bool,
     /// Provenance of each numeric field, by field name.
     #[serde(default)]
     pub field_sources: std::collections::BTreeMap<String, Source>,

@@ -23,3 +23,18 @@ pub fn rear_axle_load_n(
 pub fn available_traction_n(friction: f64, rear_axle_load_n: f64, driven_wheels: u32) -> f64 {
     friction * rear_axle_load_n.max(0.0) * driven_wheels as f64 / 2.0
 }
+
+/// [`available_traction_n`] for a rear axle of `rear_wheels` wheels sharing its load, of
+/// which `driven_wheels` are driven (a three-wheeler's one rear wheel carries it all), N.
+pub fn traction_limit_n(
+    friction: f64,
+    rear_axle_load_n: f64,
+    driven_wheels: u32,
+    rear_wheels: u32,
+) -> f64 {
+    if rear_wheels == 2 {
+        available_traction_n(friction, rear_axle_load_n, driven_wheels)
+    } else {
+        friction * rear_axle_load_n.max(0.0) * driven_wheels as f64 / rear_wheels.max(1) as f64
+    }
+}

@@ -30,6 +30,20 @@ pub struct VehicleSpec {
     pub wheel_inertia_kgm2: f64,
     /// Number of driven rear wheels N_w, 1 or 2 (seed: 1).
     pub driven_wheels: u32,
+    /// Number of rear wheels, 1 or 2 (the seed's Urban Concept: 2; a three-wheeled
+    /// Prototype with two front wheels: 1, on the centreline). The rear axle's cornering
+    /// stiffness, the traction of its driven wheels and the one-driven-wheel compensation
+    /// drag follow it.
+    #[serde(default = "two", skip_serializing_if = "is_two")]
+    pub rear_wheels: u32,
+}
+
+fn two() -> u32 {
+    2
+}
+
+fn is_two(n: &u32) -> bool {
+    *n == 2
 }
 
 impl VehicleSpec {

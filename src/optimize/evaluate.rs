@@ -28,8 +28,8 @@ impl Outcome {
     /// The outcome of a simulated lap.
     pub fn of(r: &LapResult) -> Outcome {
         Outcome {
-            hydrogen_j: r.energy_j.hydrogen,
-            fitness_j: r.energy_j.hydrogen + penalty_j(r),
+            hydrogen_j: r.scored_energy_j,
+            fitness_j: r.scored_energy_j + penalty_j(r),
             feasible: r.feasible,
         }
     }
@@ -87,7 +87,10 @@ impl Evaluator {
             .iter()
             .map(|s| s.peak_current_a)
             .fold(sim.motor().i_peak, f64::max);
-        let genome = Genome::new(settings, sim.track().length_m, i_max);
+        let mut genome = Genome::new(settings, sim.track().length_m, i_max);
+        if sim.flying_laps() {
+            genome = genome.for_flying_laps();
+        }
         let base_ratio = sim.gear_ratio();
         let base_motor = sim.motor().spec.id.clone();
         Ok(Evaluator {

@@ -209,9 +209,27 @@ pub struct Genome {
     stop_m: f64,
     min_section_m: f64,
     min_brake_m: f64,
+    /// Flying laps: no braking section (the lap line is not a stop); the brake gene is held
+    /// at the end of the lap and left out of the strategy.
+    flying: bool,
 }
 
 impl Genome {
+    /// The same genome for flying laps (docs/model.md#flying-laps): the lap line is not a
+    /// stop, so the strategy has no braking section and the motoring sections may run to
+    /// the end of the lap.
+    pub fn for_flying_laps(mut self) -> Genome {
+        let k = self.layout.brake_start();
+        self.bounds[k] = GeneBounds {
+            lo: self.lap_m,
+            hi: self.lap_m,
+            step: 1.0,
+        };
+        self.min_brake_m = 0.0;
+        self.flying = true;
+        self
+    }
+
     /// The genome for `settings` on a lap of `lap_m` metres, with currents up to
     /// `max_current_a` (the highest peak current among the candidate motors).
     pub fn new(settings: &GaSettings, lap_m: f64, max_current_a: f64) -> Genome {
@@ -275,6 +293,7 @@ impl Genome {
             stop_m: lap_m,
             min_section_m: settings.min_section_m,
             min_brake_m: settings.min_brake_m,
+            flying: false,
         }
     }
 
@@ -357,10 +376,14 @@ impl Genome {
                 Section::Brake { .. } => None,
             })
             .collect();
-        let brake = s.sections.iter().find_map(|x| match *x {
+        let brake = match s.sections.iter().find_map(|x| match *x {
             Section::Brake { start_m } => Some(start_m),
             Section::Motor { .. } => None,
-        })?;
+        }) {
+            Some(b) => b,
+            None if self.flying => self.lap_m,
+            None => return None,
+        };
         if motors.len() != l.motoring_sections() {
             return None;
         }
@@ -443,9 +466,11 @@ impl Genome {
                 current_end_a,
             });
         }
-        sections.push(Section::Brake {
-            start_m: g[l.brake_start()],
-        });
+        if !self.flying {
+            sections.push(Section::Brake {
+                start_m: g[l.brake_start()],
+            });
+        }
         Decoded {
             strategy: Strategy { sections },
             gear_ratio: l.gear_ratio().map(|k| g[k]),

@@ -46,6 +46,21 @@ pub fn penalty_j(r: &LapResult) -> f64 {
                 rated_w,
             } => 2.0e3 + 50.0 * (required_w - rated_w),
             Violation::SupercapEndCharge { end_j } => 2.0e3 - 10.0 * end_j,
+            Violation::BatteryCurrent {
+                from_m,
+                to_m,
+                cell_current_a,
+                max_a,
+            } => 2.0e3 + 200.0 * (cell_current_a - max_a) * (1.0 + (to_m - from_m) / 10.0),
+            Violation::BatteryVoltage {
+                from_m,
+                to_m,
+                cell_voltage_v,
+                min_v,
+            } => 2.0e3 + 2.0e3 * (min_v - cell_voltage_v) * (1.0 + (to_m - from_m) / 10.0),
+            // The pack's own size: no strategy changes it, so a fixed price keeps the search
+            // on what it can change.
+            Violation::BatteryMaxVoltage { .. } | Violation::BatteryEnergy { .. } => 1.0e4,
         };
     }
     p

@@ -22,8 +22,12 @@ pub struct Progress {
     pub best_fitness_j: f64,
     /// Hydrogen of the best feasible individual, J (None if none yet).
     pub best_feasible_hydrogen_j: Option<f64>,
-    /// Score of the best feasible individual, km/m³.
+    /// Score of the best feasible individual, km/m³ (a hydrogen car; none for a battery car).
     pub best_km_per_m3: Option<f64>,
+    /// Score of the best feasible individual in this car's unit ([`Progress::score_unit`]).
+    pub best_score: Option<f64>,
+    /// The score's unit: km/m³ or km/kWh.
+    pub score_unit: &'static str,
     /// Mean fitness of the population, J.
     pub mean_fitness_j: f64,
     /// Share of the population that is feasible, 0–1.

@@ -12,6 +12,7 @@
 use crate::fuel_cell::FuelCell;
 use serde::{Deserialize, Serialize};
 
+pub mod battery;
 pub mod optimal;
 pub mod reference;
 
@@ -25,6 +26,9 @@ pub enum Configuration {
     FuelCellActive,
     /// Fuel cell and supercapacitor, each through a DC-DC, in parallel on the bus.
     ParallelHybrid,
+    /// A battery pack (the design's `battery`) through the motor controller, scored at the
+    /// joulemeter (docs/model.md#battery-electric-powertrain).
+    BatteryElectric,
 }
 
 /// How the hybrid's fuel cell is run.
@@ -71,6 +75,15 @@ pub struct PowertrainSpec {
     pub bus_voltage_v: f64,
     /// Regenerative braking in the braking section (the seed: none).
     pub regeneration: bool,
+    /// Efficiency of the motor controller between the energy source and the motor, (0, 1]
+    /// (1: the motor model's DC side is the source's; a battery car's controller loses a
+    /// few percent).
+    #[serde(default = "one")]
+    pub controller_efficiency: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// Energy flows of one lap between hydrogen and the motor.
@@ -104,6 +117,14 @@ pub struct Flows {
     pub power_cycles: u32,
     /// The constant fuel-cell power (constant-power manager), W.
     pub fuel_cell_power_w: f64,
+    /// A battery design's energy through the joulemeter (what is scored), J.
+    pub joulemeter_j: f64,
+    /// The battery pack's own I²R loss (before the joulemeter: not scored), J.
+    pub battery_loss_j: f64,
+    /// The motor controller's (and a battery DC-DC's) loss, J.
+    pub controller_loss_j: f64,
+    /// Whether these are a battery design's flows (the ledger then starts at the joulemeter).
+    pub battery: bool,
 }
 
 /// Optional per-step outputs for the trace.

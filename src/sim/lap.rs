@@ -8,9 +8,10 @@ use super::step::{Step, StepEnd};
 use super::trace::{Trace, TraceColumn};
 use super::violation::{Span, Violation};
 use super::{EnergyLedger, Simulator};
+use crate::powertrain::battery::PackState;
 use crate::powertrain::{self, Configuration, EnergyManager, FlowTrace, Flows, SupercapSizing};
 use crate::strategy::{Section, Strategy};
-use crate::traction::available_traction_n;
+use crate::traction::traction_limit_n;
 use crate::units::{mps_to_kmh, rad_s_to_rpm};
 use serde::{Deserialize, Serialize};
 
@@ -52,11 +53,54 @@ pub struct SectionReport {
     pub time_start_s: Option<f64>,
 }
 
+/// Where a lap starts: its speed at the lap line and a battery design's pack.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LapStart {
+    /// Speed at the lap line, m/s (0: from rest).
+    pub speed_mps: f64,
+    /// A battery design's pack at the start (none: the design's starting charge).
+    pub pack: Option<PackState>,
+}
+
+/// A battery design's pack over a lap.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BatteryReport {
+    /// State of charge at the start, 0–1.
+    pub soc_start: f64,
+    /// State of charge at the end, 0–1.
+    pub soc_end: f64,
+    /// The lowest voltage of one cell under load, V.
+    pub lowest_cell_voltage_v: f64,
+    /// The largest current of one cell, A.
+    pub peak_cell_current_a: f64,
+    /// The pack at the end of the lap (where the next lap of an attempt starts).
+    #[serde(skip)]
+    pub pack_end: PackState,
+}
+
+/// Most laps [`Simulator::flying_start`] runs to find a flying lap's start speed.
+pub const FLYING_ITERATIONS: usize = 12;
+
 /// The result of one lap.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LapResult {
     /// Lap length, m.
     pub lap_length_m: f64,
+    /// Speed at the lap line at the start, km/h (0 from rest; a flying lap's start).
+    pub lap_start_kmh: f64,
+    /// Speed at the lap line at the end, km/h.
+    pub lap_end_kmh: f64,
+    /// What the score counts: `hydrogen` (km/m³) or a battery car's `joulemeter` (km/kWh).
+    pub scored_by: &'static str,
+    /// The energy the score counts, J: the hydrogen's (LHV) or the joulemeter's.
+    pub scored_energy_j: f64,
+    /// The score in this car's competition unit ([`LapResult::score_unit`]).
+    pub score: f64,
+    /// The score's unit: `km/m³` or `km/kWh`.
+    pub score_unit: &'static str,
+    /// A battery design's pack over the lap.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub battery: Option<BatteryReport>,
     /// Distance covered (less than the lap if the car stalled), m.
     pub distance_m: f64,
     /// Whether the car reached the end of the lap.
@@ -160,20 +204,97 @@ struct Driven {
     /// The wheel-side part of the ledger.
     led: EnergyLedger,
     traction: TractionReport,
+    /// Speed at the start, m/s.
+    v_start: f64,
+    /// A battery design's flows and pack.
+    battery: Option<(Flows, BatteryReport)>,
 }
 
 impl Simulator {
     /// Simulate one lap. Never panics and never returns NaN: a stall or a start that
     /// cannot be made ends the lap with a violation.
+    ///
+    /// With flying laps (`event.flying_laps`) this is the repeated flying lap: it starts at
+    /// the speed it ends with ([`Simulator::flying_start`]), from the design's starting
+    /// charge.
     pub fn simulate(&mut self, strategy: &Strategy, want_trace: bool) -> LapResult {
-        self.run(strategy, want_trace, &mut NoSink)
+        let start = if self.c.flying {
+            LapStart {
+                speed_mps: self.flying_start(strategy),
+                pack: None,
+            }
+        } else {
+            LapStart::default()
+        };
+        self.run(strategy, want_trace, &mut NoSink, start)
+    }
+
+    /// The speed at the lap line at which a flying lap of `strategy` ends as fast as it
+    /// started, m/s (docs/model.md#flying-laps): the fixed point of start speed → end
+    /// speed, found by the secant method on `v_end(v₀) − v₀` from a lap from rest (at most
+    /// [`FLYING_ITERATIONS`] laps, stopping within 10⁻⁶ m/s). A strategy that cannot keep
+    /// the car going gives the last start tried.
+    pub fn flying_start(&mut self, strategy: &Strategy) -> f64 {
+        let end_of = |sim: &mut Simulator, v0: f64| -> Option<f64> {
+            let r = sim.run(
+                strategy,
+                false,
+                &mut NoSink,
+                LapStart {
+                    speed_mps: v0,
+                    pack: None,
+                },
+            );
+            r.completed.then(|| r.lap_end_kmh / 3.6)
+        };
+        // First guesses: the attempt's mean speed (a flying lap need not motor at the line,
+        // so a lap from rest may not start at all), then from rest.
+        let mean = (self.track.length_m / self.c.t_max.max(1e-9)).min(self.c.v_max);
+        let (mut a, mut ha, mut b) = match end_of(self, mean) {
+            Some(e) => (mean, e - mean, e),
+            None => match end_of(self, 0.0) {
+                Some(e0) => (0.0, e0, e0),
+                None => return mean,
+            },
+        };
+        for _ in 0..FLYING_ITERATIONS {
+            let Some(eb) = end_of(self, b) else {
+                return b;
+            };
+            let hb = eb - b;
+            if hb.abs() < 1e-6 {
+                return b;
+            }
+            // Secant on h(v) = v_end(v) − v; a step that would go below rest or not move
+            // falls back to plain iteration (v ← v_end).
+            let next = if (hb - ha).abs() > 1e-12 {
+                b - hb * (b - a) / (hb - ha)
+            } else {
+                eb
+            };
+            let next = if next.is_finite() && next >= 0.0 { next } else { eb };
+            (a, ha) = (b, hb);
+            b = next;
+        }
+        b
+    }
+
+    /// Simulate one lap from a given start (a flying lap's speed at the lap line, the
+    /// pack an attempt's earlier laps left).
+    pub fn simulate_from(
+        &mut self,
+        strategy: &Strategy,
+        want_trace: bool,
+        start: LapStart,
+    ) -> LapResult {
+        self.run(strategy, want_trace, &mut NoSink, start)
     }
 
     /// Simulate one lap (with its trace) and record every step it took, for checks of
     /// the step function's other users against the lap.
     pub fn simulate_recorded(&mut self, strategy: &Strategy) -> (LapResult, Vec<StepRecord>) {
         let mut steps = Vec::with_capacity(self.track.steps());
-        let lap = self.run(strategy, true, &mut steps);
+        let lap = self.run(strategy, true, &mut steps, LapStart::default());
         (lap, steps)
     }
 
@@ -182,6 +303,7 @@ impl Simulator {
         strategy: &Strategy,
         want_trace: bool,
         sink: &mut S,
+        start: LapStart,
     ) -> LapResult {
         let mut violations = Vec::new();
         // The per-step scratch arrays, taken for the lap and put back after.
@@ -198,15 +320,22 @@ impl Simulator {
             trace.as_mut(),
             &mut violations,
             sink,
+            start,
         );
-        let mut scratch = std::mem::take(&mut self.manager_scratch);
-        let flows = self.flows(
-            &e_m[..driven.steps],
-            &dt[..driven.steps],
-            &mut scratch,
-            trace.as_mut(),
-        );
-        self.manager_scratch = scratch;
+        let flows = match &driven.battery {
+            Some((f, _)) => *f,
+            None => {
+                let mut scratch = std::mem::take(&mut self.manager_scratch);
+                let f = self.flows(
+                    &e_m[..driven.steps],
+                    &dt[..driven.steps],
+                    &mut scratch,
+                    trace.as_mut(),
+                );
+                self.manager_scratch = scratch;
+                f
+            }
+        };
         self.ctl = ctl;
         self.e_m = e_m;
         self.dt = dt;
@@ -224,6 +353,7 @@ impl Simulator {
         mut trace: Option<&mut Trace>,
         violations: &mut Vec<Violation>,
         sink: &mut S,
+        start: LapStart,
     ) -> Driven {
         let n = self.track.steps();
         let ds = self.track.step_m;
@@ -231,10 +361,21 @@ impl Simulator {
         let m = &self.motor;
         let want_trace = trace.is_some();
         let mut led = EnergyLedger::default();
-        let (mut v, mut t) = (0.0f64, 0.0f64);
+        let (mut v, mut t) = (start.speed_mps.max(0.0), 0.0f64);
         // v², carried as state beside v: a coasting step on a straight then needs no square
         // root on the step-to-step dependency chain (the root is still taken, off it).
-        let mut vv = 0.0f64;
+        let mut vv = v * v;
+        let v_start = v;
+        // A battery design's pack: its state, what went through it, and its limits' spans.
+        let bat = self.battery.as_ref();
+        let mut pack = bat.map(|b| start.pack.unwrap_or_else(|| PackState::start(b)));
+        let soc_start = pack.map_or(0.0, |p| p.soc);
+        let mut bflows = Flows {
+            battery: true,
+            ..Flows::default()
+        };
+        let (mut lowest_cell_v, mut peak_cell_a) = (f64::INFINITY, 0.0f64);
+        let (mut sp_bcur, mut sp_bvolt) = (Span::default(), Span::default());
         let mut completed = true;
         let mut steps_done = n;
         let mut vmax = 0.0f64;
@@ -259,7 +400,15 @@ impl Simulator {
         for i in 0..n {
             let x = i as f64 * ds;
             let control = ctl[i];
-            let st = self.step(i, v, vv, control);
+            // Without a DC-DC a battery car's bus is its pack's terminal, sagging with the
+            // current of the step before.
+            let st = match (bat, pack.as_ref()) {
+                (Some(b), Some(ps)) if b.dcdc.is_none() => {
+                    let r = self.resistances(i, v, vv);
+                    self.step_on_bus(i, v, vv, &r, control, b.bus_voltage_v(ps))
+                }
+                _ => self.step(i, v, vv, control),
+            };
             sink.record(i, v, vv, control, &st);
             if let StepControl::Motor(i_cmd) = control {
                 if let Some(lim) = st.limited_to_a {
@@ -295,6 +444,42 @@ impl Simulator {
             e_m_out[i] = st.motor_energy_j;
             dt_out[i] = dt;
             account(&mut led, &st, vv, m, c, ds);
+            if let (Some(b), Some(ps)) = (bat, pack.as_mut()) {
+                let soc_here = ps.soc;
+                let k = b.step(ps, st.motor_energy_j, dt, self.pt.controller_efficiency);
+                bflows.joulemeter_j += k.joulemeter_j;
+                bflows.battery_loss_j += k.loss_j;
+                bflows.controller_loss_j += k.converter_loss_j;
+                let cell_a = k.current_a / b.cells_parallel as f64;
+                let cell_v = k.terminal_v / b.cells_series as f64;
+                peak_cell_a = peak_cell_a.max(cell_a);
+                lowest_cell_v = lowest_cell_v.min(cell_v);
+                if cell_a > b.cell.max_current_a {
+                    sp_bcur.hit(x, cell_a, b.cell.max_current_a);
+                } else if let Some(s) = sp_bcur.close() {
+                    violations.push(Violation::BatteryCurrent {
+                        from_m: s.from,
+                        to_m: s.to + ds,
+                        cell_current_a: s.a,
+                        max_a: b.cell.max_current_a,
+                    });
+                }
+                if !k.delivered || cell_v < b.cell.min_voltage_v {
+                    sp_bvolt.hit(x, b.cell.min_voltage_v, cell_v);
+                } else if let Some(s) = sp_bvolt.close() {
+                    violations.push(Violation::BatteryVoltage {
+                        from_m: s.from,
+                        to_m: s.to + ds,
+                        cell_voltage_v: s.b,
+                        min_v: b.cell.min_voltage_v,
+                    });
+                }
+                if let Some(tc) = trace.as_deref_mut() {
+                    tc.set(TraceColumn::BatteryCurrentA, i, k.current_a);
+                    tc.set(TraceColumn::TerminalVoltageV, i, k.terminal_v);
+                    tc.set(TraceColumn::Soc, i, soc_here);
+                }
+            }
 
             // Constraints.
             if v_next > c.v_max {
@@ -313,9 +498,9 @@ impl Simulator {
             if driving || want_trace {
                 let w_r = c.weight * cos * c.b_over_l
                     + (r.aero_n + c.weight * sin + c.mass * a) * c.h_over_l;
-                avail_dry = available_traction_n(c.mu_dry, w_r, c.nw);
-                avail_wet = available_traction_n(c.mu_wet, w_r, c.nw);
-                let avail = available_traction_n(c.mu_road, w_r, c.nw);
+                avail_dry = traction_limit_n(c.mu_dry, w_r, c.nw, c.rear_wheels);
+                avail_wet = traction_limit_n(c.mu_wet, w_r, c.nw, c.rear_wheels);
+                let avail = traction_limit_n(c.mu_road, w_r, c.nw, c.rear_wheels);
                 let f_drive = st.tractive_n.max(st.regen_n);
                 if driving {
                     if f_drive > tr.peak_tractive_n {
@@ -433,13 +618,30 @@ impl Simulator {
                 available_a: s.b,
             });
         }
-        if completed && v > 1e-6 {
+        if let Some(s) = sp_bcur.close() {
+            violations.push(Violation::BatteryCurrent {
+                from_m: s.from,
+                to_m: s.to + ds,
+                cell_current_a: s.a,
+                max_a: bat.map_or(0.0, |b| b.cell.max_current_a),
+            });
+        }
+        if let Some(s) = sp_bvolt.close() {
+            violations.push(Violation::BatteryVoltage {
+                from_m: s.from,
+                to_m: s.to + ds,
+                cell_voltage_v: s.b,
+                min_v: bat.map_or(0.0, |b| b.cell.min_voltage_v),
+            });
+        }
+        // The lap line is a stop unless the laps are flying.
+        if completed && v > 1e-6 && !c.flying {
             violations.push(Violation::MissedStop {
                 at_m: self.track.length_m,
                 speed_kmh: mps_to_kmh(v),
             });
         }
-        led.kinetic_change = 0.5 * c.m_coast * v * v;
+        led.kinetic_change = 0.5 * c.m_coast * (v * v - v_start * v_start);
         if completed && t > c.t_max {
             violations.push(Violation::LapTime {
                 time_s: t,
@@ -449,6 +651,30 @@ impl Simulator {
         if !tr.min_margin.is_finite() {
             tr.min_margin = 0.0;
         }
+        let battery = pack.map(|p| {
+            if let Some(tc) = trace.as_deref_mut() {
+                tc.set(TraceColumn::Soc, steps_done, p.soc);
+                tc.set(
+                    TraceColumn::TerminalVoltageV,
+                    steps_done,
+                    bat.map_or(0.0, |b| b.bus_voltage_v(&p)),
+                );
+            }
+            (
+                bflows,
+                BatteryReport {
+                    soc_start,
+                    soc_end: p.soc,
+                    lowest_cell_voltage_v: if lowest_cell_v.is_finite() {
+                        lowest_cell_v
+                    } else {
+                        bat.map_or(0.0, |b| b.cell_ocv_v(p.soc))
+                    },
+                    peak_cell_current_a: peak_cell_a,
+                    pack_end: p,
+                },
+            )
+        });
         Driven {
             steps: steps_done,
             completed,
@@ -457,6 +683,8 @@ impl Simulator {
             vmax,
             led,
             traction: tr,
+            v_start,
+            battery,
         }
     }
 
@@ -511,6 +739,11 @@ impl Simulator {
             (Configuration::ParallelHybrid, EnergyManager::OnOff { band_j }) => {
                 powertrain::hybrid_on_off(e_m, dt, eta_d, eta_sc, &self.fc, band_j, ft)
             }
+            // A battery design's flows are the pack's, taken step by step in the drive.
+            (Configuration::BatteryElectric, _) => Flows {
+                battery: true,
+                ..Flows::default()
+            },
         }
     }
 
@@ -534,8 +767,29 @@ impl Simulator {
             vmax,
             mut led,
             traction,
+            v_start,
+            battery,
         } = driven;
-        if flows.fuel_cell_peak_w > self.fc.rated_power_w() * (1.0 + 1e-9) {
+        if let Some(b) = self.battery.as_ref() {
+            let ev = &self.event_limits;
+            if let Some(limit_v) = ev.0 {
+                if b.max_voltage_v() > limit_v {
+                    violations.push(Violation::BatteryMaxVoltage {
+                        pack_v: b.max_voltage_v(),
+                        limit_v,
+                    });
+                }
+            }
+            if let Some(limit_wh) = ev.1 {
+                if b.energy_wh() > limit_wh {
+                    violations.push(Violation::BatteryEnergy {
+                        pack_wh: b.energy_wh(),
+                        limit_wh,
+                    });
+                }
+            }
+        }
+        if !flows.battery && flows.fuel_cell_peak_w > self.fc.rated_power_w() * (1.0 + 1e-9) {
             violations.push(Violation::FuelCellPower {
                 required_w: flows.fuel_cell_peak_w,
                 rated_w: self.fc.rated_power_w(),
@@ -563,6 +817,9 @@ impl Simulator {
             for val in tc.get_mut(TraceColumn::HydrogenCumulativeG).iter_mut() {
                 *val = self.h2.mass_kg(*val) * 1000.0;
             }
+            if battery.is_none() {
+                tc.drop_battery_columns();
+            }
             if !completed {
                 tc.columns.iter_mut().for_each(|c| c.truncate(steps + 1));
             }
@@ -570,6 +827,17 @@ impl Simulator {
 
         let distance_m = steps as f64 * ds;
         let scores = self.h2.scores(distance_m, flows.hydrogen_j);
+        let (scored_by, scored_energy_j, score, score_unit) = if flows.battery {
+            let e = flows.joulemeter_j;
+            let km_per_kwh = if e > 0.0 {
+                distance_m / 1000.0 / (e / 3.6e6)
+            } else {
+                0.0
+            };
+            ("joulemeter", e, km_per_kwh, "km/kWh")
+        } else {
+            ("hydrogen", flows.hydrogen_j, scores.km_per_m3, "km/m³")
+        };
         let sizing = powertrain::size_supercap(
             flows.supercap_max_j,
             flows.supercap_min_j,
@@ -579,6 +847,13 @@ impl Simulator {
         let sections = self.section_reports(strategy, trace.as_ref());
         LapResult {
             lap_length_m: self.track.length_m,
+            lap_start_kmh: mps_to_kmh(v_start),
+            lap_end_kmh: mps_to_kmh(v),
+            scored_by,
+            scored_energy_j,
+            score,
+            score_unit,
+            battery: battery.map(|(_, r)| r),
             distance_m,
             completed,
             lap_time_s: t,
@@ -589,7 +864,11 @@ impl Simulator {
             hydrogen_m3: scores.hydrogen_m3,
             hydrogen_per_run_kg: scores.hydrogen_kg * c.laps as f64,
             km_per_m3: scores.km_per_m3,
-            km_per_kwh: scores.km_per_kwh,
+            km_per_kwh: if flows.battery {
+                score
+            } else {
+                scores.km_per_kwh
+            },
             gasoline_km_per_l: scores.gasoline_km_per_l,
             power_cycles: flows.power_cycles,
             energy_manager: (self.pt.configuration == Configuration::ParallelHybrid)

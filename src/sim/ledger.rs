@@ -9,8 +9,16 @@ use serde::{Deserialize, Serialize};
 /// own physics; `residual` is what the items leave unexplained (discretisation).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct EnergyLedger {
-    /// Hydrogen chemical energy (LHV).
+    /// Hydrogen chemical energy (LHV); 0 for a battery design.
     pub hydrogen: f64,
+    /// A battery design's energy through the joulemeter between the pack and the rest of
+    /// the car, `∫ U·I dt`: what the competition scores.
+    pub joulemeter: f64,
+    /// The battery pack's own I²R loss: inside the pack, before the joulemeter, so not
+    /// scored (for information).
+    pub battery_loss: f64,
+    /// The motor controller's (and a battery DC-DC's) loss.
+    pub controller_loss: f64,
     /// Fuel-cell loss.
     pub fuel_cell_loss: f64,
     /// DC-DC converter losses.
@@ -54,7 +62,7 @@ pub struct EnergyLedger {
     pub rotor_freewheel: f64,
     /// Change of the car's kinetic energy (translation + wheels), end − start.
     pub kinetic_change: f64,
-    /// Hydrogen minus the sum of all items.
+    /// The scored energy (hydrogen, or the joulemeter's) minus the sum of all items.
     pub residual: f64,
     /// |residual| as a percentage of motor input.
     pub residual_pct_of_motor_input: f64,
@@ -66,6 +74,9 @@ impl EnergyLedger {
     /// compute the residual (hydrogen minus every item).
     pub(super) fn close(&mut self, flows: &Flows) {
         self.hydrogen = flows.hydrogen_j;
+        self.joulemeter = flows.joulemeter_j;
+        self.battery_loss = flows.battery_loss_j;
+        self.controller_loss = flows.controller_loss_j;
         self.fuel_cell_loss = flows.fuel_cell_loss_j;
         self.dcdc_loss = flows.dcdc_loss_j;
         self.supercap_loss = flows.supercap_loss_j;
@@ -75,7 +86,8 @@ impl EnergyLedger {
             self.motor_copper_loss + self.motor_damping_loss + self.motor_commutation_loss;
         // Regenerated wheel energy is taken from the car's motion and handed to the motor,
         // so it cancels out of the sum (it is reported for information).
-        let explained = self.fuel_cell_loss
+        let explained = self.controller_loss
+            + self.fuel_cell_loss
             + self.dcdc_loss
             + self.supercap_loss
             + self.supercap_stored
@@ -90,7 +102,14 @@ impl EnergyLedger {
             + self.mechanical_braking
             + self.rotor_freewheel
             + self.kinetic_change;
-        self.residual = self.hydrogen - explained;
+        // The ledger starts where the energy is scored: the hydrogen, or a battery car's
+        // joulemeter (its pack's own loss is before it).
+        let source = if flows.battery {
+            self.joulemeter
+        } else {
+            self.hydrogen
+        };
+        self.residual = source - explained;
         self.residual_pct_of_motor_input = if self.motor_input.abs() > 0.0 {
             100.0 * self.residual.abs() / self.motor_input.abs()
         } else {

@@ -27,7 +27,7 @@ mod violation;
 
 pub use controls::StepControl;
 pub use fastest::FastestLap;
-pub use lap::{LapResult, SectionReport, StepRecord, TractionReport};
+pub use lap::{BatteryReport, LapResult, LapStart, SectionReport, StepRecord, TractionReport};
 pub use ledger::EnergyLedger;
 pub use step::{MotorSteps, Resistances, Step, StepEnd};
 pub use trace::{Trace, TraceColumn, TRACE_COLUMNS};
@@ -66,6 +66,8 @@ pub(crate) struct Consts {
     r_w: f64,
     u_bus: f64,
     nw: u32,
+    /// Rear wheels (1: a three-wheeler's centred rear wheel).
+    rear_wheels: u32,
     mu_dry: f64,
     mu_wet: f64,
     mu_road: f64,
@@ -74,6 +76,8 @@ pub(crate) struct Consts {
     t_max: f64,
     laps: u32,
     regen: bool,
+    /// Flying laps: the lap line is not a stop.
+    flying: bool,
 }
 
 /// A simulator for one design on one track.
@@ -96,6 +100,10 @@ pub struct Simulator {
     manager_scratch: crate::powertrain::optimal::Scratch,
     /// Transmission inertia seen from the motor, kg·m² (kept for [`Simulator::set_powertrain`]).
     j_transmission: f64,
+    /// The battery pack of a battery-electric design.
+    battery: Option<crate::powertrain::battery::BatterySpec>,
+    /// The class's battery limits: largest pack voltage (V) and energy (Wh), if set.
+    event_limits: (Option<f64>, Option<f64>),
 }
 
 impl Simulator {
@@ -173,6 +181,11 @@ impl Simulator {
         &self.h2
     }
 
+    /// The transmission's efficiency.
+    pub fn transmission_efficiency(&self) -> f64 {
+        self.c.eta_t
+    }
+
     /// The overall gear ratio in use.
     pub fn gear_ratio(&self) -> f64 {
         self.c.n_t
@@ -208,6 +221,7 @@ impl Simulator {
             cg_to_front_m: b_front,
             cg_to_rear_m: v.cg_to_rear_axle_m,
             cornering_stiffness_n_per_rad: t.cornering_stiffness_n_per_rad,
+            rear_tyres: v.rear_wheels,
         };
         let mut stops_m: Vec<f64> = design
             .event
@@ -227,7 +241,10 @@ impl Simulator {
             inv_m_coast: 1.0 / m_coast,
             inv_m_drive: 1.0 / m_drive,
             n_over_r: n_t / r_w,
-            comp_per_fx2: {
+            // One rear wheel sits on the centreline: its drive has no yaw moment to balance.
+            comp_per_fx2: if v.rear_wheels == 1 {
+                0.0
+            } else {
                 let k = v.rear_track_m / (4.0 * b_front);
                 2.0 * k * k / t.cornering_stiffness_n_per_rad
             },
@@ -238,7 +255,15 @@ impl Simulator {
             n_t,
             eta_t,
             r_w,
-            u_bus: design.powertrain.bus_voltage_v,
+            // A battery car's bus is its pack's terminal (or its DC-DC's output): the highest
+            // it can be is what the motor's limits are set against before a lap, and what
+            // the DP bound takes (the lap follows the terminal's sag step by step).
+            u_bus: match (&design.battery, design.powertrain.configuration) {
+                (Some(b), crate::powertrain::Configuration::BatteryElectric) => {
+                    b.bus_voltage_ceiling_v()
+                }
+                _ => design.powertrain.bus_voltage_v,
+            },
             nw: v.driven_wheels,
             mu_dry: t.friction_dry,
             mu_wet: t.friction_wet,
@@ -246,11 +271,13 @@ impl Simulator {
                 Road::Dry => t.friction_dry,
                 Road::Wet => t.friction_wet,
             },
-            one_wheel: v.driven_wheels == 1,
+            one_wheel: v.driven_wheels == 1 && v.rear_wheels == 2,
+            rear_wheels: v.rear_wheels,
             v_max: design.event.speed_limit_kmh / 3.6,
             t_max: design.event.lap_time_limit_s,
             laps: design.event.laps,
             regen: design.powertrain.regeneration,
+            flying: design.event.flying_laps,
         };
         let n = track.steps();
         Ok(Simulator {
@@ -277,6 +304,14 @@ impl Simulator {
             dt: vec![0.0; n],
             manager_scratch: Default::default(),
             j_transmission: design.transmission.inertia_kgm2,
+            battery: (design.powertrain.configuration
+                == crate::powertrain::Configuration::BatteryElectric)
+                .then(|| design.battery.clone())
+                .flatten(),
+            event_limits: (
+                design.event.battery_max_voltage_v,
+                design.event.battery_max_energy_wh,
+            ),
         })
     }
 
@@ -293,6 +328,43 @@ impl Simulator {
     /// The fuel cell model.
     pub fn fuel_cell(&self) -> &FuelCell {
         &self.fc
+    }
+
+    /// The score of `energy_j` of scored energy over `distance_m` in this car's unit:
+    /// km/m³ of hydrogen, or km/kWh at a battery car's joulemeter; and the unit.
+    pub fn score(&self, distance_m: f64, energy_j: f64) -> (f64, &'static str) {
+        if self.battery.is_some() {
+            let km_per_kwh = if energy_j > 0.0 {
+                distance_m / 1000.0 / (energy_j / 3.6e6)
+            } else {
+                0.0
+            };
+            (km_per_kwh, "km/kWh")
+        } else {
+            (self.h2.scores(distance_m, energy_j).km_per_m3, "km/m³")
+        }
+    }
+
+    /// Whether the laps are flying (the lap line is not a stop).
+    pub fn flying_laps(&self) -> bool {
+        self.c.flying
+    }
+
+    /// Whether the car is scored at a battery's joulemeter (km/kWh) rather than on its
+    /// hydrogen (km/m³).
+    pub fn scored_at_joulemeter(&self) -> bool {
+        self.battery.is_some()
+    }
+
+    /// The battery pack, for a battery-electric design.
+    pub fn battery(&self) -> Option<&crate::powertrain::battery::BatterySpec> {
+        self.battery.as_ref()
+    }
+
+    /// The bus voltage the motor's limits are set against before a lap, V (a battery
+    /// car's highest: its DC-DC's output or its pack's open circuit at its starting charge).
+    pub fn bus_voltage_v(&self) -> f64 {
+        self.c.u_bus
     }
 
     /// The cornering map.

@@ -137,6 +137,21 @@ impl Simulator {
         r: &Resistances,
         control: StepControl,
     ) -> Step {
+        self.step_on_bus(i, v, vv, r, control, self.c.u_bus)
+    }
+
+    /// [`Self::step_with`] on a bus of `u_bus` volts instead of the design's (a battery
+    /// car's bus follows its pack's terminal voltage from step to step).
+    #[inline]
+    pub fn step_on_bus(
+        &self,
+        i: usize,
+        v: f64,
+        vv: f64,
+        r: &Resistances,
+        control: StepControl,
+        u_bus: f64,
+    ) -> Step {
         let c = &self.c;
         let m = &self.motor;
         let ds = self.track.step_m;
@@ -166,11 +181,11 @@ impl Simulator {
             StepControl::Motor(i_cmd) => {
                 // The limit needs a division; only compute it when the command is out of
                 // reach (over peak current or over the bus voltage).
-                let within = i_cmd <= m.i_peak && m.voltage_v(w0, i_cmd) <= c.u_bus;
+                let within = i_cmd <= m.i_peak && m.voltage_v(w0, i_cmd) <= u_bus;
                 let lim = if within {
                     i_cmd
                 } else {
-                    m.current_limit_a(w0, c.u_bus)
+                    m.current_limit_a(w0, u_bus)
                 };
                 let i_act = if i_cmd > lim + 1e-9 {
                     s.limited_to_a = Some(lim);

@@ -55,11 +55,17 @@ pub enum TraceColumn {
     SupercapEnergyJ,
     /// Hydrogen used since the start, g.
     HydrogenCumulativeG,
+    /// Battery pack current, A (positive discharging); battery designs only.
+    BatteryCurrentA,
+    /// Battery terminal voltage, V; battery designs only.
+    TerminalVoltageV,
+    /// Battery state of charge, 0–1; battery designs only.
+    Soc,
 }
 
 impl TraceColumn {
     /// Number of columns.
-    pub const COUNT: usize = 25;
+    pub const COUNT: usize = 28;
 
     /// Every column, in order.
     pub const ALL: [TraceColumn; TraceColumn::COUNT] = [
@@ -88,6 +94,9 @@ impl TraceColumn {
         TraceColumn::FuelCellPowerW,
         TraceColumn::SupercapEnergyJ,
         TraceColumn::HydrogenCumulativeG,
+        TraceColumn::BatteryCurrentA,
+        TraceColumn::TerminalVoltageV,
+        TraceColumn::Soc,
     ];
 
     /// The column's name, with its unit, as files and the page see it.
@@ -118,6 +127,9 @@ impl TraceColumn {
             TraceColumn::FuelCellPowerW => "fuel_cell_power_w",
             TraceColumn::SupercapEnergyJ => "supercap_energy_j",
             TraceColumn::HydrogenCumulativeG => "hydrogen_cumulative_g",
+            TraceColumn::BatteryCurrentA => "battery_current_a",
+            TraceColumn::TerminalVoltageV => "terminal_voltage_v",
+            TraceColumn::Soc => "soc",
         }
     }
 
@@ -158,12 +170,25 @@ impl Trace {
 
     /// A column by name.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
-        TraceColumn::from_name(name).map(|c| self.get(c))
+        TraceColumn::from_name(name)
+            .filter(|c| (*c as usize) < self.columns.len())
+            .map(|c| self.get(c))
     }
 
     /// A column.
     pub fn get(&self, column: TraceColumn) -> &[f64] {
-        &self.columns[column as usize]
+        self.columns.get(column as usize).map_or(&[], Vec::as_slice)
+    }
+
+    /// The columns of a battery design (the pack's current, terminal voltage and state of
+    /// charge), the last three: a trace of another design leaves them out.
+    pub(super) const BATTERY_COLUMNS: usize = 3;
+
+    /// Leave out the battery columns (a design without a battery).
+    pub(super) fn drop_battery_columns(&mut self) {
+        let keep = TraceColumn::COUNT - Self::BATTERY_COLUMNS;
+        self.names.truncate(keep);
+        self.columns.truncate(keep);
     }
 
     /// A column, to write.

@@ -100,6 +100,43 @@ pub enum Violation {
         /// End charge relative to the start, J.
         end_j: f64,
     },
+    /// A battery cell carries more current than its rating.
+    BatteryCurrent {
+        /// From, m.
+        from_m: f64,
+        /// To, m.
+        to_m: f64,
+        /// Largest current of one cell there, A.
+        cell_current_a: f64,
+        /// The cell's rating, A.
+        max_a: f64,
+    },
+    /// A battery cell is loaded below its cut-off voltage (or the pack cannot give the
+    /// power asked for at all).
+    BatteryVoltage {
+        /// From, m.
+        from_m: f64,
+        /// To, m.
+        to_m: f64,
+        /// Lowest voltage of one cell there, V.
+        cell_voltage_v: f64,
+        /// The cell's cut-off, V.
+        min_v: f64,
+    },
+    /// The full pack's voltage is over the class's limit.
+    BatteryMaxVoltage {
+        /// The full pack's open-circuit voltage, V.
+        pack_v: f64,
+        /// The limit, V.
+        limit_v: f64,
+    },
+    /// The pack's energy is over the class's limit.
+    BatteryEnergy {
+        /// The pack's energy from full to empty, Wh.
+        pack_wh: f64,
+        /// The limit, Wh.
+        limit_wh: f64,
+    },
 }
 
 impl fmt::Display for Violation {
@@ -116,6 +153,10 @@ impl fmt::Display for Violation {
             Violation::Overlap { first, second, at_m } => write!(f, "sections {first} and {second} overlap at {at_m:.1} m"),
             Violation::FuelCellPower { required_w, rated_w } => write!(f, "the fuel cell must deliver {required_w:.0} W, over its rated {rated_w:.0} W"),
             Violation::SupercapEndCharge { end_j } => write!(f, "the supercapacitor ends the lap {:.1} J below its starting charge", -end_j),
+            Violation::BatteryCurrent { from_m, to_m, cell_current_a, max_a } => write!(f, "{from_m:.0}–{to_m:.0} m: each battery cell carries up to {cell_current_a:.1} A, over its {max_a:.1} A rating (less current, or more cells in parallel)"),
+            Violation::BatteryVoltage { from_m, to_m, cell_voltage_v, min_v } => write!(f, "{from_m:.0}–{to_m:.0} m: the battery's cells sag to {cell_voltage_v:.2} V under load, below their {min_v:.2} V cut-off (less current, a fuller pack, or cells with less resistance)"),
+            Violation::BatteryMaxVoltage { pack_v, limit_v } => write!(f, "the full battery pack is {pack_v:.1} V, over the class's {limit_v:.1} V limit (fewer cells in series)"),
+            Violation::BatteryEnergy { pack_wh, limit_wh } => write!(f, "the battery pack holds {pack_wh:.0} Wh, over the class's {limit_wh:.0} Wh limit (fewer cells)"),
         }
     }
 }

@@ -57,14 +57,18 @@ pub fn violation_at_m(v: &Violation) -> Option<f64> {
         Violation::SpeedLimit { from_m, .. }
         | Violation::Traction { from_m, .. }
         | Violation::Braking { from_m, .. }
-        | Violation::CurrentLimit { from_m, .. } => Some(from_m),
+        | Violation::CurrentLimit { from_m, .. }
+        | Violation::BatteryCurrent { from_m, .. }
+        | Violation::BatteryVoltage { from_m, .. } => Some(from_m),
         Violation::Stall { at_m }
         | Violation::CannotStart { at_m }
         | Violation::MissedStop { at_m, .. }
         | Violation::Overlap { at_m, .. } => Some(at_m),
         Violation::LapTime { .. }
         | Violation::FuelCellPower { .. }
-        | Violation::SupercapEndCharge { .. } => None,
+        | Violation::SupercapEndCharge { .. }
+        | Violation::BatteryMaxVoltage { .. }
+        | Violation::BatteryEnergy { .. } => None,
     }
 }
 

@@ -32,7 +32,8 @@ pub(super) const STUDY: StudyDef = StudyDef {
 
 fn points(base: &Design, ga: &GaSettings) -> Vec<super::Point> {
     let mut v = Vec::new();
-    for m in crate::motor::catalogue() {
+    // Every catalogue motor a gear ratio means something for (an in-wheel motor has none).
+    for m in crate::motor::catalogue().into_iter().filter(|m| !m.in_wheel) {
         for cfg in [Configuration::FuelCellActive, Configuration::ParallelHybrid] {
             for ratio in 3..=16 {
                 let mut d = base.clone();

@@ -326,6 +326,7 @@ pub fn configuration_name(c: Configuration) -> &'static str {
     match c {
         Configuration::FuelCellActive => "fuel cell active",
         Configuration::ParallelHybrid => "parallel hybrid",
+        Configuration::BatteryElectric => "battery electric",
     }
 }
 

@@ -146,7 +146,7 @@ pub fn point_result(
         .filter(|h| h.is_finite() && *h > 0.0);
     let gap_to_bound_pct = bound
         .zip(best.as_ref())
-        .map(|(h, b)| crate::optimize::bound::gap(b.result.energy_j.hydrogen, h, false).gap_pct);
+        .map(|(h, b)| crate::optimize::bound::gap(b.result.scored_energy_j, h, false).gap_pct);
     Ok(PointResult {
         label: point.label.clone(),
         params: point.params.clone(),

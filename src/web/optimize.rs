@@ -128,7 +128,7 @@ impl OptimizerHandle {
         // gear ratio was searched too (then the best's powertrain gets its own).
         if let (Some(b), Some(best)) = (&self.bound, &best) {
             if !best.searched_gear_ratio && !best.searched_motor {
-                let h = best.result.energy_j.hydrogen;
+                let h = best.result.scored_energy_j;
                 return to_js(&studio::bound_report_of(&self.design, b, Some(h)));
             }
         }
@@ -136,7 +136,7 @@ impl OptimizerHandle {
             &self.design,
             &self.track,
             best.as_ref().map(OptimiserResult::from).as_ref(),
-            best.as_ref().map(|b| b.result.energy_j.hydrogen),
+            best.as_ref().map(|b| b.result.scored_energy_j),
         )
         .map_err(err)?;
         to_js(&r)

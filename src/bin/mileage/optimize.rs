@@ -118,7 +118,7 @@ pub fn run(a: Args) -> Result<(), String> {
     };
     let gap = bound
         .as_ref()
-        .map(|b| bound::gap(best.result.energy_j.hydrogen, b.hydrogen_j, b.approximate));
+        .map(|b| bound::gap(best.result.scored_energy_j, b.hydrogen_j, b.approximate));
     best.apply_to(&mut d);
     if let Some(p) = &a.out {
         write(p, &d.to_json())?;

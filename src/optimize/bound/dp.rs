@@ -35,8 +35,13 @@ pub(crate) struct DpSolution {
     /// Whether the forward pass reached the stop at the end of the lap.
     pub complete: bool,
     /// The DP's cost-to-go from the standing start, H + λT, J (infinite if no policy
-    /// on the grid reaches the stop).
+    /// on the grid reaches the stop); for flying laps with the start's and the end's
+    /// kinetic energy charged and credited.
     pub value_j: f64,
+    /// Speed at the lap line at the start, m/s (0 from rest).
+    pub start_mps: f64,
+    /// Speed at the lap line at the end, m/s.
+    pub end_mps: f64,
 }
 
 /// Solve the DP for one multiplier λ (J/s), the hybrid's steps priced at the price where
@@ -155,10 +160,11 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     let nv = (v_max / dv).floor() as usize + 1;
     let i_peak = sim.motor().i_peak;
     let mut currents = Vec::new();
-    let mut c = s.current_step_a;
+    let step = current_step_for(s.current_step_a, i_peak);
+    let mut c = step;
     while c <= i_peak + 1e-9 {
         currents.push(c);
-        c += s.current_step_a;
+        c += step;
     }
     let m_coast = sim.coast_mass_kg();
     let lap = track.length_m;
@@ -196,8 +202,26 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     // its lanes) is node i's; row n is "at rest at the lap line".
     let row = nv * ns;
     let mut table = vec![[INF; NL]; (n + 1) * row];
+    // The end of the lap: at rest at the lap line (cost 0), or for flying laps at any
+    // speed, credited its kinetic energy at `credit` J per J
+    // (docs/model.md#a-bound-for-flying-laps): with the start charged the same, a lap that
+    // ends as fast as it started pays nothing for it, so the DP relaxes "ends as it started".
+    let flying = sim.flying_laps();
+    let credit = if flying {
+        s.kinetic_credit_j_per_j
+            .unwrap_or_else(|| objective.per_wheel_joule(sim))
+    } else {
+        0.0
+    };
+    let kinetic = |j: usize| 0.5 * m_coast * (j as f64 * dv) * (j as f64 * dv);
     for sub in 0..ns {
-        table[n * row + sub] = [0.0; NL];
+        if flying {
+            for j in 0..nv {
+                table[n * row + j * ns + sub] = [-credit * kinetic(j); NL];
+            }
+        } else {
+            table[n * row + sub] = [0.0; NL];
+        }
     }
     // Whether every state of a row's sub-state is reachable in every lane (the fast
     // path's test).
@@ -243,7 +267,8 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     // brakes; more than the tyres give (`μ·W·cos θ`) and the lap is not valid, so the DP
     // leaves it out (the later steps are not checked: a bound may only be optimistic).
     let brake_at = |i: usize, v: f64| -> Option<(f64, f64)> {
-        if v <= 0.0 {
+        // Flying laps do not stop at the lap line.
+        if v <= 0.0 || flying {
             return None;
         }
         let remaining = lap - i as f64 * ds;
@@ -486,8 +511,16 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     for (start_sub, l) in starts.iter().flat_map(|&st| (0..NL).map(move |l| (st, l))) {
         let lambda = lambdas[l];
         let mut controls = Vec::with_capacity(n);
-        let value_j = table[start_sub][l];
-        let (mut v, mut objective, mut time) = (0.0f64, 0.0f64, 0.0f64);
+        // From rest; a flying lap from the start speed where the table, with the start's
+        // kinetic energy charged at the same credit, is least.
+        let (value_j, v0) = if flying {
+            (0..nv)
+                .map(|j| (table[j * ns + start_sub][l] + credit * kinetic(j), j as f64 * dv))
+                .fold((INF, 0.0), |a, b| if b.0 < a.0 { b } else { a })
+        } else {
+            (table[start_sub][l], 0.0)
+        };
+        let (mut v, mut objective, mut time) = (v0, 0.0f64, 0.0f64);
         let mut sub = start_sub;
         let mut complete = false;
         for i in 0..n {
@@ -523,6 +556,10 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
             controls.push(ctl);
             v = v1;
             sub = to;
+            // A flying lap is complete at the lap line, at whatever speed.
+            if flying && i + 1 == n {
+                complete = true;
+            }
         }
         out.push(DpSolution {
             lambda_j_per_s: lambda,
@@ -531,9 +568,22 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
             controls,
             complete,
             value_j,
+            start_mps: v0,
+            end_mps: if complete { v } else { 0.0 },
         });
     }
     out
+}
+
+/// The DP's current step for a motor of peak current `i_peak` (A): the settings' step, or
+/// a tenth of the peak current where the settings' would give the motor fewer than ten
+/// levels (a small motor's currents are a few amperes: 5 A steps would leave it none).
+pub(crate) fn current_step_for(step_a: f64, i_peak: f64) -> f64 {
+    if i_peak < 10.0 * step_a {
+        i_peak / 10.0
+    } else {
+        step_a
+    }
 }
 
 /// The cost-to-go a fraction `t` of the way from grid value `a` to grid value `b`. Next

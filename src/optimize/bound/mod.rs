@@ -69,7 +69,8 @@ use serde::{Deserialize, Serialize};
 pub struct BoundSettings {
     /// Speed grid step, m/s.
     pub speed_step_mps: f64,
-    /// Motor current step, A (levels from one step up to the peak current).
+    /// Motor current step, A (levels from one step up to the peak current; a motor whose
+    /// peak current is under ten steps gets ten levels instead).
     pub current_step_a: f64,
     /// Precision of the search on the time multiplier, in halvings: it stops once its
     /// bracket is narrower than `2^-n` of its first width or 1 % of λ, whichever is
@@ -82,6 +83,12 @@ pub struct BoundSettings {
     /// the freehub lets go inside it (docs/model.md#a-bound-per-number-of-sections).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_runs: Option<usize>,
+    /// Flying laps: the credit on a joule of kinetic energy at the lap line, J of the
+    /// objective per J, that relaxes "the lap ends as fast as it starts"; none: the bound
+    /// searches for the one that gives the largest value
+    /// (docs/model.md#a-bound-for-flying-laps). Unused for laps from rest.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kinetic_credit_j_per_j: Option<f64>,
 }
 
 impl Default for BoundSettings {
@@ -91,6 +98,7 @@ impl Default for BoundSettings {
             current_step_a: 5.0,
             bisection_iterations: 24,
             max_runs: None,
+            kinetic_credit_j_per_j: None,
         }
     }
 }
@@ -122,10 +130,18 @@ pub struct Bound {
     pub(crate) controls: Vec<Control>,
     /// That strategy re-simulated by the simulator (continuous speed).
     pub result: LapResult,
-    /// The bound on hydrogen per lap, J: the largest dual value found, `V(λ, μ) − λ·T_limit`.
+    /// The bound on the scored energy per lap, J: the largest dual value found,
+    /// `V(λ, μ) − λ·T_limit` — hydrogen (LHV) for a hydrogen car, the joulemeter's energy
+    /// for a battery car.
     pub hydrogen_j: f64,
-    /// The bound as a score: no strategy scores above it, km/m³.
+    /// The same, J, under the name every powertrain reads (`bound --json`: `energy_j`).
+    pub energy_j: f64,
+    /// The bound as a hydrogen car's score, km/m³ (0 for a battery car).
     pub km_per_m3: f64,
+    /// The bound as this car's score ([`Bound::score_unit`]).
+    pub score: f64,
+    /// The score's unit: km/m³ or km/kWh.
+    pub score_unit: &'static str,
     /// The grid used.
     pub settings: BoundSettings,
 }
@@ -242,6 +258,9 @@ fn validate(s: &BoundSettings) -> Result<(), Error> {
     Ok(())
 }
 
+/// Most credits a flying-lap bound tries (docs/model.md#a-bound-for-flying-laps).
+const CREDIT_SEARCH: usize = 8;
+
 /// The most runs of motoring a bound may be limited to (each one adds two states per grid
 /// speed).
 pub const MAX_RUNS: usize = 16;
@@ -296,7 +315,8 @@ fn solve_in(
         return Err(no_lap_meets(limit, &f).into());
     }
     let pt = sim.powertrain().clone();
-    let fc_active = pt.configuration == Configuration::FuelCellActive;
+    // No store to price: fuel cell active, and a battery car (its pack gives what is asked).
+    let fc_active = pt.configuration != Configuration::ParallelHybrid;
     let mut mu = warm
         .and_then(|b| b.store_price)
         .unwrap_or_else(|| initial_price(sim));
@@ -328,21 +348,63 @@ fn solve_in(
         ((report.price - mu).abs() > 1e-3 * mu).then_some(report.price)
     };
     let (mut best, mut dual, mut best_mu) = (None, f64::NEG_INFINITY, mu);
-    // The step physics (`cache`) are computed on the first pass and read by every later one.
-    // One search re-prices the store as it goes; another follows only if the price
-    // still moves by more than `RESEARCH_PRICE` on its best lap (a few at most).
-    for _ in 0..3 {
-        let (sol, d, sol_mu) = search_lambda(sim, s, mu, limit, around, &mut reprice, cache)?;
-        let next = reprice(&sol, sol_mu).filter(|m| (m - sol_mu).abs() > RESEARCH_PRICE * sol_mu);
-        if d > dual || best.is_none() {
-            dual = dual.max(d);
-            best_mu = sol_mu;
-            around = Some(sol.lambda_j_per_s).filter(|l| *l > 0.0);
-            best = Some(sol);
+    // Flying laps: the credit on the kinetic energy at the lap line that relaxes "the lap
+    // ends as fast as it starts" (docs/model.md#a-bound-for-flying-laps). Every credit
+    // gives a valid bound; the largest is where the DP's own lap ends as fast as it
+    // starts, so the credit is bisected on that (a lap that ends slower than it starts
+    // had kinetic energy too cheap). One credit, the settings', without flying laps.
+    let flying = sim.flying_laps();
+    let mut credit = s
+        .kinetic_credit_j_per_j
+        .unwrap_or_else(|| Objective::of(sim, mu).per_wheel_joule(sim));
+    let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+    let mut best_credit = credit;
+    let credits = if flying && s.kinetic_credit_j_per_j.is_none() {
+        CREDIT_SEARCH
+    } else {
+        1
+    };
+    for _ in 0..credits {
+        let sc = BoundSettings {
+            kinetic_credit_j_per_j: flying.then_some(credit),
+            ..*s
+        };
+        let mut at_credit: Option<(DpSolution, f64)> = None;
+        // The step physics (`cache`) are computed on the first pass and read by every later
+        // one. One search re-prices the store as it goes; another follows only if the price
+        // still moves by more than `RESEARCH_PRICE` on its best lap (a few at most).
+        for _ in 0..3 {
+            let (sol, d, sol_mu) =
+                search_lambda(sim, &sc, mu, limit, around, &mut reprice, cache)?;
+            let next =
+                reprice(&sol, sol_mu).filter(|m| (m - sol_mu).abs() > RESEARCH_PRICE * sol_mu);
+            if at_credit.as_ref().is_none_or(|(_, best_d)| d > *best_d) {
+                at_credit = Some((sol.clone(), d));
+            }
+            if d > dual || best.is_none() {
+                dual = dual.max(d);
+                best_mu = sol_mu;
+                best_credit = credit;
+                around = Some(sol.lambda_j_per_s).filter(|l| *l > 0.0);
+                best = Some(sol);
+            }
+            match next {
+                Some(m) => mu = m,
+                None => break,
+            }
         }
-        match next {
-            Some(m) => mu = m,
-            None => break,
+        let Some((sol, _)) = at_credit else { break };
+        // Ends slower than it starts: kinetic energy was too cheap; faster: too dear.
+        let (v0, v1) = (sol.start_mps, sol.end_mps);
+        if (v0 - v1).abs() < 0.05 || hi / lo.max(1e-12) < 1.01 {
+            break;
+        }
+        if v1 < v0 {
+            lo = credit;
+            credit = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * credit };
+        } else {
+            hi = credit;
+            credit = 0.5 * (lo + hi);
         }
     }
     let best = best.expect("the search ran");
@@ -352,15 +414,13 @@ fn solve_in(
     // controls: regeneration and mid-lap stops are not (yet) among them.
     let exact = !pt.regeneration && sim.stops_m().len() <= 1;
     let hydrogen_j = dual.max(0.0);
-    let km_per_m3 = sim
-        .hydrogen_settings()
-        .scores(sim.track().length_m, hydrogen_j)
-        .km_per_m3;
+    let (score, score_unit) = sim.score(sim.track().length_m, hydrogen_j);
+    let km_per_m3 = if sim.scored_at_joulemeter() { 0.0 } else { score };
     Ok(Bound {
-        objective: if fc_active {
-            "hydrogen"
-        } else {
-            "hydrogen_with_priced_store"
+        objective: match pt.configuration {
+            Configuration::FuelCellActive => "hydrogen",
+            Configuration::ParallelHybrid => "hydrogen_with_priced_store",
+            Configuration::BatteryElectric => "joulemeter",
         },
         exact,
         approximate: !exact,
@@ -369,11 +429,17 @@ fn solve_in(
         lambda_j_per_s: best.lambda_j_per_s,
         store_price: (!fc_active).then_some(best_mu),
         hydrogen_j,
+        energy_j: hydrogen_j,
         km_per_m3,
+        score,
+        score_unit,
         strategy,
         controls: best.controls,
         result,
-        settings: *s,
+        settings: BoundSettings {
+            kinetic_credit_j_per_j: flying.then_some(best_credit),
+            ..*s
+        },
     })
 }
 

@@ -21,6 +21,13 @@ pub(crate) enum Objective {
     /// price ≥ 0 the lap's sum is a lower bound on the hydrogen of any schedule that
     /// ends at or above the starting charge.
     Priced(StorePrice),
+    /// Battery electric: the step's energy through the joulemeter, `E_M / η` with `η` the
+    /// controller's efficiency (and a battery DC-DC's), exact — the pack gives what the
+    /// controller asks for; its own loss is not scored.
+    Joulemeter {
+        /// The efficiency from the joulemeter to the motor.
+        eta: f64,
+    },
 }
 
 impl Objective {
@@ -38,6 +45,13 @@ impl Objective {
                 pt.supercap_efficiency,
                 mu,
             )),
+            Configuration::BatteryElectric => Objective::Joulemeter {
+                eta: pt.controller_efficiency
+                    * sim
+                        .battery()
+                        .and_then(|b| b.dcdc)
+                        .map_or(1.0, |d| d.efficiency),
+            },
         }
     }
 
@@ -53,6 +67,13 @@ impl Objective {
                 e_fc / fc.efficiency(e_fc / dt)
             }
             Objective::Priced(p) => p.step_cost_j(e_m, dt),
+            Objective::Joulemeter { eta } => {
+                if e_m <= 0.0 {
+                    0.0
+                } else {
+                    e_m / eta
+                }
+            }
         }
     }
 
@@ -62,7 +83,7 @@ impl Objective {
     #[inline(always)]
     pub(super) fn kept(&self, e_m: f64, dt: f64) -> f64 {
         let x = match self {
-            Objective::Hydrogen { .. } => self.step_j(e_m, dt),
+            Objective::Hydrogen { .. } | Objective::Joulemeter { .. } => self.step_j(e_m, dt),
             Objective::Priced(p) if dt > 0.0 => p.demand_w(e_m, dt),
             Objective::Priced(_) => 0.0,
         };
@@ -73,10 +94,28 @@ impl Objective {
     #[inline(always)]
     pub(super) fn cost_of_kept(&self, x: f64, dt: f64) -> f64 {
         match self {
-            Objective::Hydrogen { .. } => x,
+            Objective::Hydrogen { .. } | Objective::Joulemeter { .. } => x,
             Objective::Priced(p) if dt > 0.0 => p.cost_at_demand_j(x, dt),
             Objective::Priced(_) => 0.0,
         }
+    }
+}
+
+impl Objective {
+    /// What a joule of the car's kinetic energy costs at least, J of the objective per J:
+    /// the objective's cost of a joule of motor energy at its most efficient (the fuel
+    /// cell's best efficiency, the controller's), through a motor of at most 90 % and the
+    /// transmission. Any credit gives a valid bound for flying laps; this one makes it
+    /// near tight (docs/model.md#a-bound-for-flying-laps).
+    pub(super) fn per_wheel_joule(&self, sim: &Simulator) -> f64 {
+        let per_motor_j = match self {
+            Objective::Hydrogen { eta_d, fc } => fc.hydrogen_hull().min_ratio() / eta_d,
+            Objective::Priced(_) => {
+                sim.fuel_cell().hydrogen_hull().min_ratio() / sim.powertrain().dcdc_efficiency
+            }
+            Objective::Joulemeter { eta } => 1.0 / eta,
+        };
+        per_motor_j / (0.9 * sim.transmission_efficiency())
     }
 }
 

@@ -90,7 +90,6 @@ pub struct Optimizer {
     /// The DP bound's price of time (J of hydrogen per s), once seeded from it: the polish
     /// then first descends hydrogen + λ · lap time, which has no boundary to stall on.
     lambda_j_per_s: Option<f64>,
-    h2: crate::hydrogen::HydrogenSettings,
     /// The best feasible hydrogen at its last real gain, J, and that generation.
     gain: (f64, usize),
     /// The generation at which the search converged, if it stopped early.
@@ -128,7 +127,6 @@ impl Optimizer {
             seed_strategy: design.strategy.clone(),
             pending: None,
             lambda_j_per_s: None,
-            h2: design.environment.hydrogen,
             gain: (f64::INFINITY, 0),
             converged_at: None,
             seeded_from_bound: false,
@@ -417,9 +415,11 @@ impl Optimizer {
             }
             None => (None, None, None),
         };
-        let km_per_m3 = best
+        let scored = best
             .as_ref()
-            .map(|b| self.h2.scores(self.lap_m, b.hydrogen_j).km_per_m3);
+            .map(|b| self.eval.simulator().score(self.lap_m, b.hydrogen_j));
+        let score_unit = self.eval.simulator().score(self.lap_m, 1.0).1;
+        let km_per_m3 = scored.filter(|(_, u)| *u == "km/m³").map(|(s, _)| s);
         Progress {
             generation: self.generation,
             generations_planned: self.settings.generations,
@@ -427,6 +427,8 @@ impl Optimizer {
             best_fitness_j: self.pop[0].fitness,
             best_feasible_hydrogen_j: best.as_ref().map(|b| b.hydrogen_j),
             best_km_per_m3: km_per_m3,
+            best_score: scored.map(|(s, _)| s),
+            score_unit,
             mean_fitness_j: mean,
             feasible_share: feasible,
             best_strategy: strategy,

@@ -22,7 +22,7 @@ impl Optimizer {
     fn try_move(&mut self, g: Vec<f64>, best: &mut Individual) -> bool {
         let r = self.simulate_genes(&g, false);
         let candidate = if r.feasible {
-            Some((g, r.energy_j.hydrogen))
+            Some((g, r.scored_energy_j))
         } else if only_late(&r) {
             self.back_on_time(&g, best.hydrogen_j)
         } else {
@@ -196,7 +196,7 @@ impl Optimizer {
             return;
         };
         let start = self.evaluations;
-        let priced = |r: &LapResult| r.energy_j.hydrogen + lambda * r.lap_time_s;
+        let priced = |r: &LapResult| r.scored_energy_j + lambda * r.lap_time_s;
         let mut cur = best.genes.clone();
         let mut cur_l = {
             let r = self.simulate_genes(&cur, false);
@@ -227,7 +227,7 @@ impl Optimizer {
                         if !(r.feasible || only_late(&r)) {
                             break;
                         }
-                        let h = r.energy_j.hydrogen;
+                        let h = r.scored_energy_j;
                         if r.feasible && h < best.hydrogen_j {
                             best = Individual {
                                 genes: g.clone(),

@@ -89,7 +89,7 @@ impl Optimizer {
             };
             if r.feasible {
                 hi = mid;
-                found = Some((x, r.energy_j.hydrogen));
+                found = Some((x, r.scored_energy_j));
             } else if too_little(&r) {
                 lo = mid;
             } else {
