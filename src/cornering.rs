@@ -57,7 +57,8 @@ pub fn cornering_drag_direct(p: &BicycleParams, v: f64, kappa: f64) -> f64 {
         (fyf * fyf + fyr * fyr) / c_axle
     } else {
         // One rear tyre (a three-wheeler): the rear axle's stiffness is one tyre's.
-        fyf * fyf / c_axle + fyr * fyr / (p.rear_tyres.max(1) as f64 * p.cornering_stiffness_n_per_rad)
+        fyf * fyf / c_axle
+            + fyr * fyr / (p.rear_tyres.max(1) as f64 * p.cornering_stiffness_n_per_rad)
     }
 }
 

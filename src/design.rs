@@ -251,8 +251,13 @@ pub struct Design {
     pub event: EventRules,
     /// Track: a built-in track name or a path (relative to the design file).
     pub track: String,
-    /// The driving strategy.
+    /// The driving strategy (every lap's, or the repeated laps' of an attempt with its
+    /// own first lap).
     pub strategy: Strategy,
+    /// An attempt's first lap, from rest on the grid, when it is driven differently from
+    /// the laps after it (none: every lap drives `strategy`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_lap_strategy: Option<Strategy>,
     /// Where values come from, by field path (`vehicle.vehicle_mass_kg` → `seed Table
     /// 4.1`); fields not listed have no recorded source. The page marks a field it edits
     /// as `edited`.
@@ -433,7 +438,8 @@ impl Design {
         )
         .within(0.0, 1.0, true, "")?;
         r("powertrain.bus_voltage_v", p.bus_voltage_v).within(0.0, 1000.0, true, "V")?;
-        r("powertrain.controller_efficiency", p.controller_efficiency).within(0.0, 1.0, true, "")?;
+        r("powertrain.controller_efficiency", p.controller_efficiency)
+            .within(0.0, 1.0, true, "")?;
         match (&self.battery, p.configuration) {
             (Some(b), _) => b.validate()?,
             (None, Configuration::BatteryElectric) => {

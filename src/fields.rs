@@ -52,6 +52,7 @@ const UNITS: &[(&str, &str, &str, f64)] = &[
         60.0 / (2.0 * std::f64::consts::PI),
     ),
     ("_kgm2", "kg·m²", "kg·m²", 1.0),
+    ("_ah", "A·h", "A·h", 1.0),
     ("_kmh", "km/h", "km/h", 1.0),
     ("_mps", "m/s", "km/h", 3.6),
     ("_rpm", "rpm", "rpm", 1.0),
@@ -81,6 +82,14 @@ const LABELS: &[(&str, &str)] = &[
     ("lap_time_limit_s", "lap-time limit"),
     ("friction_dry", "tyre friction, dry"),
     ("friction_wet", "tyre friction, wet"),
+    ("cells_series", "cells in series"),
+    ("cells_parallel", "cells in parallel"),
+    ("soc_start", "starting state of charge (0 to 1)"),
+    ("capacity_ah", "cell capacity"),
+    ("internal_resistance_ohm", "cell internal resistance"),
+    ("max_current_a", "cell current limit"),
+    ("min_voltage_v", "cell cut-off voltage"),
+    ("controller_efficiency", "motor controller efficiency"),
 ];
 
 /// (label, file unit, user unit, factor) for a field name.
@@ -137,6 +146,22 @@ const GROUPS: &[(&str, &str, &[&str])] = &[
     ("Motor", "motor.custom", &[]),
     ("Fuel cell", "fuel_cell.custom", &[]),
     ("Supercapacitor and converters", "powertrain", &[]),
+    (
+        "Battery pack",
+        "battery",
+        &["cells_series", "cells_parallel", "soc_start"],
+    ),
+    (
+        "Battery cell",
+        "battery.cell",
+        &[
+            "capacity_ah",
+            "internal_resistance_ohm",
+            "max_current_a",
+            "min_voltage_v",
+        ],
+    ),
+    ("Motor controller", "powertrain", &["controller_efficiency"]),
     ("Environment", "environment", &[]),
     ("Event rules", "event", &[]),
 ];
@@ -193,8 +218,17 @@ pub fn field_views(design: &Design) -> Vec<FieldView> {
         Component::Custom(m) => Some(&m.field_sources),
         Component::Catalogue(_) => None,
     };
+    let battery =
+        design.powertrain.configuration == crate::powertrain::Configuration::BatteryElectric;
     let mut out = Vec::new();
     for &(group, prefix, keys) in GROUPS {
+        // A battery car shows its pack and controller, a hydrogen car its fuel cell and
+        // supercapacitor; the other's fields stay in the file, unused.
+        let hydrogen_only = matches!(group, "Fuel cell" | "Supercapacitor and converters");
+        let battery_only = matches!(group, "Battery pack" | "Battery cell" | "Motor controller");
+        if (battery && hydrogen_only) || (!battery && battery_only) {
+            continue;
+        }
         let Some(root) = get(&v, prefix) else {
             continue;
         };
@@ -209,6 +243,9 @@ pub fn field_views(design: &Design) -> Vec<FieldView> {
             }
         }
         for (key, si, integer) in found {
+            if !battery && key == "powertrain.controller_efficiency" {
+                continue;
+            }
             let parts: Vec<&str> = key.split('.').collect();
             let row = |i: &str| i.parse::<usize>().map(|n| n + 1).ok();
             let (label, file_unit, unit, factor) = match parts.as_slice() {

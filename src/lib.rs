@@ -28,6 +28,7 @@
 //! - [`study`]: the design studies (sections, gear, regen, sensitivity, breakdown,
 //!   supercap, traction, time-limit), each point re-optimised.
 //! - [`design`]: the versioned design file (JSON, `"schema": 3`, older schemas migrated) and its validation.
+//! - [`designs`]: the shipped designs (the seed's car, battery-electric Urban Concept and Prototype, hydrogen Prototype) and switching a design's powertrain.
 //! - [`plot`]: the charts (studies, Sankey diagram, efficiency map), drawn with plotters.
 //! - [`fields`]: the editor's view of a design: grouped fields in user units with provenance.
 //! - [`glossary`]: the page's short glossary (km/m³, feasible, DP bound, …), tied to `docs/model.md`.
@@ -74,6 +75,7 @@ pub mod calibrate;
 pub mod catalogue;
 pub mod cornering;
 pub mod design;
+pub mod designs;
 pub mod error;
 pub mod fields;
 pub mod fuel_cell;

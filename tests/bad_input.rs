@@ -232,7 +232,7 @@ fn unknown_field_and_wrong_schema() {
     assert!(e.to_string().contains("unknown field `colour`"), "{e}");
     // A newer schema is refused with the reason; one no build wrote, too.
     for (n, why) in [
-        (3u64, "newer Mileage Studio"),
+        (4u64, "newer Mileage Studio"),
         (0, "no Mileage Studio wrote"),
     ] {
         let e = design_with(|v| v["schema"] = n.into()).unwrap_err();
@@ -256,9 +256,9 @@ fn a_schema_1_file_migrates_and_says_so() {
     v.as_object_mut().unwrap().remove("provenance");
     let (d, m) = Design::from_json_migrating(&v.to_string()).unwrap();
     let m = m.expect("migrated");
-    assert_eq!((m.from, m.to), (1, 2));
+    assert_eq!((m.from, m.to), (1, 3));
     assert!(m.notes[0].contains("schema 1 → 2"), "{:?}", m.notes);
-    assert_eq!(d.schema, 2);
+    assert_eq!(d.schema, 3);
     assert!(d.provenance.is_empty());
     // Everything else reads as before: the same lap.
     let base = Design::default_design();

@@ -20,6 +20,7 @@ fn bicycle() -> BicycleParams {
         cg_to_front_m: d.vehicle.cg_to_front_axle_m(),
         cg_to_rear_m: d.vehicle.cg_to_rear_axle_m,
         cornering_stiffness_n_per_rad: d.tyres.cornering_stiffness_n_per_rad,
+        rear_tyres: 2,
     }
 }
 

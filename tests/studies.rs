@@ -30,7 +30,13 @@ fn every_study_has_points_and_a_name() {
         .unwrap_err()
         .to_string()
         .contains("sections, gear"));
-    // The seed's sweeps: 3..8 sections; 3 motors × 2 configurations × ratios 3..16.
+    // The seed's sweeps: 3..8 sections; every catalogue motor with a transmission (not the
+    // in-wheel ones) × 2 configurations × ratios 3..16.
+    let geared = mileage_studio::motor::catalogue()
+        .iter()
+        .filter(|m| !m.in_wheel)
+        .count();
+    assert_eq!(geared, 5);
     assert_eq!(
         Study::from_name("sections")
             .unwrap()
@@ -40,7 +46,7 @@ fn every_study_has_points_and_a_name() {
     );
     assert_eq!(
         Study::from_name("gear").unwrap().points(&d, &quick()).len(),
-        3 * 2 * 14
+        geared * 2 * 14
     );
 }
 

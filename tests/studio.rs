@@ -253,7 +253,7 @@ fn the_bound_report_words_the_gap() {
     assert!(r.gap.is_none());
     assert!(
         r.text
-            .starts_with("No strategy on this track can use less than ")
+            .starts_with("The DP estimates the least any strategy on this track can use at about ")
             && r.text.contains(" g of hydrogen per lap (")
             && r.text.contains("km/m³"),
         "{}",

@@ -1,6 +1,7 @@
 // The design editor: the core's field groups (in its order, user units, provenance), the
 // motor and fuel-cell pickers, and the design file (export, import, share link).
 import { $, studio, drafts, saveDrafts, changed, onChange, messageOf, download } from './state.js';
+import { designList, configurationList } from './pkg/mileage_studio.js';
 
 export function buildFields() {
   const root = $('fields');
@@ -175,4 +176,27 @@ if (note) {
   $('link-note').hidden = false;
 }
 
-onChange((what) => { if (what.design) buildFields(); });
+onChange((what) => { if (what.design) buildFields(); $('configuration').value = studio.configuration(); });
+
+// Start from a shipped design (its car, track, rules and strategy: one edit to undo), and
+// switch the powertrain keeping the rest of the car; the core says what is wrong.
+for (const [id, name] of designList()) $('design-builtin').append(new Option(name, id));
+for (const [name, words] of configurationList()) $('configuration').append(new Option(words, name));
+$('configuration').value = studio.configuration();
+$('design-builtin').addEventListener('change', (e) => {
+  const id = e.target.value;
+  if (!id) return;
+  try {
+    studio.loadBuiltinDesign(id);
+    $('design-builtin-note').textContent = `Started from “${e.target.selectedOptions[0].text}” on its own track (Undo brings your design back).`;
+  } catch (err) { $('design-builtin-note').textContent = messageOf(err); }
+  e.target.value = '';
+  changed({ design: true, track: true });
+});
+$('configuration').addEventListener('change', (e) => {
+  try {
+    studio.setConfiguration(e.target.value);
+    $('design-builtin-note').textContent = '';
+  } catch (err) { $('design-builtin-note').textContent = messageOf(err); }
+  changed({ design: true });
+});

@@ -438,9 +438,16 @@ impl Genome {
         }
         brake = brake.max(end).min(brake_latest);
         for (j, s) in secs.iter().enumerate() {
+            // Whole metres for the driver, never past the room the section was fitted
+            // into (rounding 459.6 m up would run a flying lap's last section off the lap).
+            let start_m = s.start_m.round();
+            let mut length_m = s.length_m.round().max(1.0);
+            if start_m + length_m > room.max(s.start_m + s.length_m) + 1e-9 {
+                length_m = (s.start_m + s.length_m - start_m).floor().max(1.0);
+            }
             let repaired = SectionGenes {
-                start_m: s.start_m.round(),
-                length_m: s.length_m.round().max(1.0),
+                start_m,
+                length_m,
                 ..*s
             };
             l.set_section(g, j, &repaired);

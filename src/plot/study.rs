@@ -53,7 +53,7 @@ fn lines<DB: DrawingBackend>(
     }
     if bounds.iter().any(|b| !b.is_empty()) {
         entries.push((
-            "dashed: the bound (no strategy scores above it)".into(),
+            "dashed: the DP's estimate of the best any strategy can score".into(),
             RGBColor(120, 120, 120),
             false,
         ));

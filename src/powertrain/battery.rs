@@ -106,7 +106,8 @@ impl BatterySpec {
             1000.0,
             "more than 0 and at most 1000 A·h",
         )?;
-        if !(c.internal_resistance_ohm.is_finite() && (0.0..=1.0).contains(&c.internal_resistance_ohm))
+        if !(c.internal_resistance_ohm.is_finite()
+            && (0.0..=1.0).contains(&c.internal_resistance_ohm))
         {
             return Err(out_of_range(
                 "battery.cell.internal_resistance_ohm",

@@ -4,151 +4,16 @@
 //! manager), close the ledger, and report (scores, sizing, traction, sections, trace).
 
 use super::controls::StepControl;
+use super::result::{BatteryReport, LapResult, LapStart, SectionReport, TractionReport};
 use super::step::{Step, StepEnd};
 use super::trace::{Trace, TraceColumn};
 use super::violation::{Span, Violation};
 use super::{EnergyLedger, Simulator};
 use crate::powertrain::battery::PackState;
-use crate::powertrain::{self, Configuration, EnergyManager, FlowTrace, Flows, SupercapSizing};
+use crate::powertrain::{self, Configuration, EnergyManager, FlowTrace, Flows};
 use crate::strategy::{Section, Strategy};
 use crate::traction::traction_limit_n;
 use crate::units::{mps_to_kmh, rad_s_to_rpm};
-use serde::{Deserialize, Serialize};
-
-/// The traction check (docs/model.md#traction).
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct TractionReport {
-    /// Largest tractive force in the lap, N.
-    pub peak_tractive_n: f64,
-    /// Where, m.
-    pub peak_at_m: f64,
-    /// Traction available there, dry, N.
-    pub available_dry_n: f64,
-    /// Traction available there, wet, N.
-    pub available_wet_n: f64,
-    /// Smallest ratio available (on the design's road) / tractive force while motoring.
-    pub min_margin: f64,
-}
-
-/// What a driver needs to execute a section.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SectionReport {
-    /// 1-based section number.
-    pub index: usize,
-    /// `motor` or `brake`.
-    pub kind: &'static str,
-    /// Start, m.
-    pub start_m: f64,
-    /// End, m.
-    pub end_m: f64,
-    /// Current asked for at the start, A (0 for braking).
-    pub current_a: f64,
-    /// Current asked for at the end, A (equal to `current_a` unless the section ramps).
-    pub current_end_a: f64,
-    /// Speed at the start, km/h (when simulated with a trace).
-    pub speed_start_kmh: Option<f64>,
-    /// Speed at the end, km/h (when simulated with a trace).
-    pub speed_end_kmh: Option<f64>,
-    /// Time at the start, s (when simulated with a trace).
-    pub time_start_s: Option<f64>,
-}
-
-/// Where a lap starts: its speed at the lap line and a battery design's pack.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct LapStart {
-    /// Speed at the lap line, m/s (0: from rest).
-    pub speed_mps: f64,
-    /// A battery design's pack at the start (none: the design's starting charge).
-    pub pack: Option<PackState>,
-}
-
-/// A battery design's pack over a lap.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct BatteryReport {
-    /// State of charge at the start, 0–1.
-    pub soc_start: f64,
-    /// State of charge at the end, 0–1.
-    pub soc_end: f64,
-    /// The lowest voltage of one cell under load, V.
-    pub lowest_cell_voltage_v: f64,
-    /// The largest current of one cell, A.
-    pub peak_cell_current_a: f64,
-    /// The pack at the end of the lap (where the next lap of an attempt starts).
-    #[serde(skip)]
-    pub pack_end: PackState,
-}
-
-/// Most laps [`Simulator::flying_start`] runs to find a flying lap's start speed.
-pub const FLYING_ITERATIONS: usize = 12;
-
-/// The result of one lap.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LapResult {
-    /// Lap length, m.
-    pub lap_length_m: f64,
-    /// Speed at the lap line at the start, km/h (0 from rest; a flying lap's start).
-    pub lap_start_kmh: f64,
-    /// Speed at the lap line at the end, km/h.
-    pub lap_end_kmh: f64,
-    /// What the score counts: `hydrogen` (km/m³) or a battery car's `joulemeter` (km/kWh).
-    pub scored_by: &'static str,
-    /// The energy the score counts, J: the hydrogen's (LHV) or the joulemeter's.
-    pub scored_energy_j: f64,
-    /// The score in this car's competition unit ([`LapResult::score_unit`]).
-    pub score: f64,
-    /// The score's unit: `km/m³` or `km/kWh`.
-    pub score_unit: &'static str,
-    /// A battery design's pack over the lap.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub battery: Option<BatteryReport>,
-    /// Distance covered (less than the lap if the car stalled), m.
-    pub distance_m: f64,
-    /// Whether the car reached the end of the lap.
-    pub completed: bool,
-    /// Lap time, s.
-    pub lap_time_s: f64,
-    /// The lap-time limit, s.
-    pub lap_time_limit_s: f64,
-    /// No violations.
-    pub feasible: bool,
-    /// Every constraint broken, with where.
-    pub violations: Vec<Violation>,
-    /// Hydrogen per lap, kg.
-    pub hydrogen_kg: f64,
-    /// Hydrogen per lap at the reference state, m³.
-    pub hydrogen_m3: f64,
-    /// Hydrogen per run (laps × per lap), kg.
-    pub hydrogen_per_run_kg: f64,
-    /// The score, km/m³.
-    pub km_per_m3: f64,
-    /// km per kWh of hydrogen.
-    pub km_per_kwh: f64,
-    /// Gasoline-equivalent km/L.
-    pub gasoline_km_per_l: f64,
-    /// Fuel-cell power cycles per lap.
-    pub power_cycles: u32,
-    /// The hybrid's energy manager, as the page shows it (`None`: fuel cell active).
-    pub energy_manager: Option<&'static str>,
-    /// Constant fuel-cell power (hybrid, constant-power manager), W.
-    pub fuel_cell_power_w: f64,
-    /// Highest fuel-cell power, W.
-    pub fuel_cell_peak_w: f64,
-    /// Highest speed, km/h.
-    pub max_speed_kmh: f64,
-    /// Mean speed, km/h.
-    pub mean_speed_kmh: f64,
-    /// Energy ledger, J.
-    pub energy_j: EnergyLedger,
-    /// Supercapacitor extremes and sizing.
-    pub supercap: SupercapSizing,
-    /// Traction check.
-    pub traction: TractionReport,
-    /// Per-section speeds and times, for the driver.
-    pub sections: Vec<SectionReport>,
-    /// Per-node trace, when asked for.
-    #[serde(skip)]
-    pub trace: Option<Trace>,
-}
 
 /// One step of a lap as the lap loop took it: the state and control it started from, and
 /// what [`Simulator::step`] gave. Recorded by [`Simulator::simulate_recorded`], so other
@@ -227,56 +92,6 @@ impl Simulator {
             LapStart::default()
         };
         self.run(strategy, want_trace, &mut NoSink, start)
-    }
-
-    /// The speed at the lap line at which a flying lap of `strategy` ends as fast as it
-    /// started, m/s (docs/model.md#flying-laps): the fixed point of start speed → end
-    /// speed, found by the secant method on `v_end(v₀) − v₀` from a lap from rest (at most
-    /// [`FLYING_ITERATIONS`] laps, stopping within 10⁻⁶ m/s). A strategy that cannot keep
-    /// the car going gives the last start tried.
-    pub fn flying_start(&mut self, strategy: &Strategy) -> f64 {
-        let end_of = |sim: &mut Simulator, v0: f64| -> Option<f64> {
-            let r = sim.run(
-                strategy,
-                false,
-                &mut NoSink,
-                LapStart {
-                    speed_mps: v0,
-                    pack: None,
-                },
-            );
-            r.completed.then(|| r.lap_end_kmh / 3.6)
-        };
-        // First guesses: the attempt's mean speed (a flying lap need not motor at the line,
-        // so a lap from rest may not start at all), then from rest.
-        let mean = (self.track.length_m / self.c.t_max.max(1e-9)).min(self.c.v_max);
-        let (mut a, mut ha, mut b) = match end_of(self, mean) {
-            Some(e) => (mean, e - mean, e),
-            None => match end_of(self, 0.0) {
-                Some(e0) => (0.0, e0, e0),
-                None => return mean,
-            },
-        };
-        for _ in 0..FLYING_ITERATIONS {
-            let Some(eb) = end_of(self, b) else {
-                return b;
-            };
-            let hb = eb - b;
-            if hb.abs() < 1e-6 {
-                return b;
-            }
-            // Secant on h(v) = v_end(v) − v; a step that would go below rest or not move
-            // falls back to plain iteration (v ← v_end).
-            let next = if (hb - ha).abs() > 1e-12 {
-                b - hb * (b - a) / (hb - ha)
-            } else {
-                eb
-            };
-            let next = if next.is_finite() && next >= 0.0 { next } else { eb };
-            (a, ha) = (b, hb);
-            b = next;
-        }
-        b
     }
 
     /// Simulate one lap from a given start (a flying lap's speed at the lap line, the

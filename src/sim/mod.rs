@@ -17,18 +17,24 @@
 //! - `ledger`: the energy ledger and its residual;
 //! - `trace`: the per-node trace and its typed columns.
 
+mod attempt;
 mod controls;
 mod fastest;
+mod flying;
 mod lap;
 mod ledger;
+mod result;
 mod step;
 mod trace;
 mod violation;
 
+pub use attempt::{AttemptLap, AttemptResult};
 pub use controls::StepControl;
 pub use fastest::FastestLap;
-pub use lap::{BatteryReport, LapResult, LapStart, SectionReport, StepRecord, TractionReport};
+pub use flying::FLYING_ITERATIONS;
+pub use lap::StepRecord;
 pub use ledger::EnergyLedger;
+pub use result::{BatteryReport, LapResult, LapStart, SectionReport, TractionReport};
 pub use step::{MotorSteps, Resistances, Step, StepEnd};
 pub use trace::{Trace, TraceColumn, TRACE_COLUMNS};
 pub use violation::Violation;
@@ -75,6 +81,8 @@ pub(crate) struct Consts {
     v_max: f64,
     t_max: f64,
     laps: u32,
+    /// The attempt's time limit, s.
+    t_attempt: f64,
     regen: bool,
     /// Flying laps: the lap line is not a stop.
     flying: bool,
@@ -276,6 +284,7 @@ impl Simulator {
             v_max: design.event.speed_limit_kmh / 3.6,
             t_max: design.event.lap_time_limit_s,
             laps: design.event.laps,
+            t_attempt: design.event.attempt_limit_s(),
             regen: design.powertrain.regeneration,
             flying: design.event.flying_laps,
         };

@@ -5,6 +5,7 @@ use super::Studio;
 use crate::design::{Component, Design, Migration};
 use crate::error::{DesignError, Error};
 use crate::fields::{self, FieldView};
+use crate::powertrain::Configuration;
 use serde::Serialize;
 
 /// A group of editor fields, in the order an engineer thinks of the car.
@@ -61,6 +62,44 @@ impl Studio {
         self.session.migration = m;
         self.record(before, "design file");
         Ok(self.session.migration.as_ref())
+    }
+
+    /// Start from a shipped design (`crate::designs::BUILTIN_DESIGNS`) on its own built-in
+    /// track, with its own strategy and rules; undo takes it back.
+    pub fn load_builtin_design(&mut self, id: &str) -> Result<(), Error> {
+        let before = self.snapshot();
+        let d = crate::designs::builtin_design(id)?;
+        let name = d.name.clone();
+        let source = crate::track::source::TrackSource {
+            name: d.track.clone(),
+            text: String::new(),
+        };
+        let t = source.load()?;
+        self.rebuild(d, t, source)?;
+        self.session.migration = None;
+        self.record(before, format!("design {name}"));
+        Ok(())
+    }
+
+    /// Switch the powertrain (`fuel_cell_active`, `parallel_hybrid`, `battery_electric`),
+    /// keeping the rest of the car (see [`crate::designs::with_configuration`]); undo takes
+    /// it back.
+    pub fn set_configuration(&mut self, name: &str) -> Result<(), Error> {
+        let before = self.snapshot();
+        let c = crate::designs::configuration_named(name)?;
+        let d = crate::designs::with_configuration(&self.doc.design, c)?;
+        self.set_design(d)?;
+        self.record(before, format!("powertrain {}", configuration_words(c)));
+        Ok(())
+    }
+
+    /// The design's powertrain as the name a file uses.
+    pub fn configuration(&self) -> &'static str {
+        match self.doc.design.powertrain.configuration {
+            Configuration::FuelCellActive => "fuel_cell_active",
+            Configuration::ParallelHybrid => "parallel_hybrid",
+            Configuration::BatteryElectric => "battery_electric",
+        }
     }
 
     /// Set one field (by key) from a value in the unit shown (see [`fields::set_field`]).
@@ -226,5 +265,14 @@ impl Studio {
         self.set_design(d)?;
         self.record(before, format!("customise {}", key.replace('_', " ")));
         Ok(())
+    }
+}
+
+/// A powertrain in words.
+pub fn configuration_words(c: Configuration) -> &'static str {
+    match c {
+        Configuration::FuelCellActive => "fuel cell active",
+        Configuration::ParallelHybrid => "fuel cell with supercapacitor (hybrid)",
+        Configuration::BatteryElectric => "battery electric",
     }
 }

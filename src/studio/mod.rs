@@ -340,7 +340,7 @@ impl Studio {
 
     /// Rebuild for a design and track; a strategy that does not fit the track is replaced
     /// by a starter ([`trust::finishing_starter`]). On error nothing changes.
-    fn rebuild(
+    pub(super) fn rebuild(
         &mut self,
         mut design: Design,
         track: Track,

@@ -109,10 +109,14 @@ pub fn bound_report_of(
     best_hydrogen_j: Option<f64>,
 ) -> BoundReport {
     let d = design;
-    let gap = best_hydrogen_j.map(|h| bound::gap(h, b.hydrogen_j, b.approximate));
-    // "No strategy on this track can use less than X g per lap; this one uses Y % more."
-    let grams = d.environment.hydrogen.mass_kg(b.hydrogen_j) * 1e3;
-    let mut text = bound::bound_text(grams, b.km_per_m3, b.exact, None);
+    let gap = best_hydrogen_j.map(|h| bound::gap(h, b.energy_j, b.approximate));
+    // "The DP estimates the least … at about X per lap; this one uses Y % more."
+    let amount = bound::energy_words(
+        b.energy_j,
+        b.score_unit == "km/kWh",
+        &d.environment.hydrogen,
+    );
+    let mut text = bound::bound_text(&amount, b.score, b.score_unit, b.exact, None);
     if let Some(g) = &gap {
         text.push_str(&format!(" The optimiser's best uses {}.", g.text));
     }

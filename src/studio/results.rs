@@ -228,7 +228,9 @@ impl Studio {
         let verdict = lap_verdict(r);
         // An invalid lap has no score: what is wrong takes its place, and the figures
         // derived from the score are not shown.
-        let equivalents = if verdict.valid {
+        let equivalents = if verdict.valid && r.battery.is_some() {
+            "energy counted at the joulemeter, between the pack and the car".to_string()
+        } else if verdict.valid {
             format!(
                 "{:.1} km/kWh · {:.0} km/L gasoline eq.",
                 r.km_per_kwh, r.gasoline_km_per_l
@@ -244,7 +246,7 @@ impl Studio {
                 r.distance_m, r.lap_length_m, r.lap_time_s, r.lap_time_limit_s
             )
         };
-        Ok(vec![
+        let rows = vec![
             ResultRow {
                 key: "score",
                 text: verdict.text,
@@ -253,21 +255,7 @@ impl Studio {
             },
             row("", equivalents),
             row("lap time", lap_time),
-            row(
-                "hydrogen",
-                format!(
-                    "{:.3} g/lap · {:.2} g/run",
-                    r.hydrogen_kg * 1e3,
-                    r.hydrogen_per_run_kg * 1e3
-                ),
-            ),
-            row(
-                "supercapacitor",
-                format!(
-                    "{:.0} J, {:.1} F",
-                    r.supercap.required_capacity_j, r.supercap.required_capacitance_f
-                ),
-            ),
+            row("feasible", if r.feasible { "yes" } else { "no" }.into()),
             row(
                 "traction",
                 format!(
@@ -277,9 +265,60 @@ impl Studio {
                     r.traction.available_wet_n
                 ),
             ),
-            row("fuel-cell cycles", r.power_cycles.to_string()),
-            row("feasible", if r.feasible { "yes" } else { "no" }.into()),
-        ])
+        ];
+        let mut rows = rows;
+        let at = rows.len() - 1;
+        let source: Vec<ResultRow> = match &r.battery {
+            Some(b) => vec![
+                row(
+                    "battery",
+                    format!(
+                        "{:.2} Wh/lap at the joulemeter · pack loss {:.2} Wh (not scored)",
+                        r.scored_energy_j / 3600.0,
+                        r.energy_j.battery_loss / 3600.0
+                    ),
+                ),
+                row(
+                    "pack",
+                    format!(
+                        "charge {:.1} % → {:.1} % · lowest cell {:.2} V · largest cell current {:.1} A",
+                        b.soc_start * 100.0,
+                        b.soc_end * 100.0,
+                        b.lowest_cell_voltage_v,
+                        b.peak_cell_current_a
+                    ),
+                ),
+            ],
+            None => vec![
+                row(
+                    "hydrogen",
+                    format!(
+                        "{:.3} g/lap · {:.2} g/run",
+                        r.hydrogen_kg * 1e3,
+                        r.hydrogen_per_run_kg * 1e3
+                    ),
+                ),
+                row(
+                    "supercapacitor",
+                    format!(
+                        "{:.0} J, {:.1} F",
+                        r.supercap.required_capacity_j, r.supercap.required_capacitance_f
+                    ),
+                ),
+                row("fuel-cell cycles", r.power_cycles.to_string()),
+            ],
+        };
+        rows.splice(at..at, source);
+        if r.lap_start_kmh > 0.0 {
+            rows.push(row(
+                "flying lap",
+                format!(
+                    "crosses the line at {:.1} km/h and ends at {:.1} km/h",
+                    r.lap_start_kmh, r.lap_end_kmh
+                ),
+            ));
+        }
+        Ok(rows)
     }
 
     /// The verdict on the last lap: its score, or what is wrong in words.

@@ -30,7 +30,7 @@ pub fn lap_verdict(r: &LapResult) -> LapVerdict {
     if r.feasible && r.completed {
         return LapVerdict {
             valid: true,
-            text: format!("{:.1} km/m³", r.km_per_m3),
+            text: format!("{:.1} {}", r.score, r.score_unit),
         };
     }
     LapVerdict {

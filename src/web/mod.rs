@@ -53,6 +53,27 @@ pub fn default_design_json() -> String {
     crate::design::DEFAULT_DESIGN_JSON.to_string()
 }
 
+/// Exported to JavaScript: the shipped designs as `[id, name]`, the default first.
+#[wasm_bindgen(js_name = designList)]
+pub fn design_list() -> Result<JsValue, JsError> {
+    to_js(&crate::designs::builtin_list())
+}
+
+/// Exported to JavaScript: the powertrains as `[name, words]`.
+#[wasm_bindgen(js_name = configurationList)]
+pub fn configuration_list() -> Result<JsValue, JsError> {
+    use crate::powertrain::Configuration as C;
+    let list: Vec<(&str, &str)> = [
+        ("fuel_cell_active", C::FuelCellActive),
+        ("parallel_hybrid", C::ParallelHybrid),
+        ("battery_electric", C::BatteryElectric),
+    ]
+    .into_iter()
+    .map(|(n, c)| (n, crate::studio::editor::configuration_words(c)))
+    .collect();
+    to_js(&list)
+}
+
 /// Exported to JavaScript: every study as `[name, title]`, in the order the page offers
 /// them (`["gear", "motors × gear ratios"]`).
 #[wasm_bindgen(js_name = studyList)]

@@ -82,6 +82,24 @@ impl Studio {
         to_js(&self.0.set_design_json(design_json).map_err(err)?)
     }
 
+    /// Start from a shipped design (by its id in `designList()`); on error the design stays.
+    #[wasm_bindgen(js_name = loadBuiltinDesign)]
+    pub fn load_builtin_design(&mut self, id: &str) -> Result<(), JsError> {
+        self.0.load_builtin_design(id).map_err(err)
+    }
+
+    /// Switch the powertrain (`fuel_cell_active`, `parallel_hybrid`, `battery_electric`),
+    /// keeping the rest of the car; on error the design stays.
+    #[wasm_bindgen(js_name = setConfiguration)]
+    pub fn set_configuration(&mut self, name: &str) -> Result<(), JsError> {
+        self.0.set_configuration(name).map_err(err)
+    }
+
+    /// The design's powertrain (`fuel_cell_active`, `parallel_hybrid`, `battery_electric`).
+    pub fn configuration(&self) -> String {
+        self.0.configuration().to_string()
+    }
+
     /// What migrating the last loaded design did (`{from, to, notes}`), or null.
     pub fn migration(&self) -> Result<JsValue, JsError> {
         to_js(&self.0.migration())

@@ -41,12 +41,14 @@ pub fn run(a: Args) -> Result<(), String> {
     }
     for (name, b) in [("grid", &r.coarse), ("grid ÷ 2", &r.fine)] {
         println!(
-            "{name:<9} dv {:.3} m/s, dI {:.2} A: {:.0} J hydrogen{} → {:.1} km/m³, lap {:.1} s, λ {:.1} J/s, {} sections",
+            "{name:<9} dv {:.3} m/s, dI {:.2} A: {:.0} J {}{} → {:.1} {}, lap {:.1} s, λ {:.1} J/s, {} sections",
             b.settings.speed_step_mps,
             b.settings.current_step_a,
-            b.hydrogen_j,
+            b.energy_j,
+            if sim.scored_at_joulemeter() { "at the joulemeter" } else { "hydrogen" },
             if b.exact { "" } else { " (not exact: regeneration or mid-lap stops)" },
-            b.km_per_m3,
+            b.score,
+            b.score_unit,
             b.result.lap_time_s,
             b.lambda_j_per_s,
             b.strategy.sections.len()

@@ -92,9 +92,10 @@ pub fn run(a: Args) -> Result<(), String> {
     while !last.finished && !stop.load(Ordering::SeqCst) {
         last = o.step_with(1, &mut pool);
         bar.set_position(last.generation as u64);
-        bar.set_message(match last.best_km_per_m3 {
+        bar.set_message(match last.best_score {
             Some(k) => format!(
-                "best {k:.1} km/m³, {:.0} % feasible",
+                "best {k:.1} {}, {:.0} % of this generation's laps valid",
+                last.score_unit,
                 last.feasible_share * 100.0
             ),
             None => "no feasible strategy yet".into(),
@@ -118,7 +119,7 @@ pub fn run(a: Args) -> Result<(), String> {
     };
     let gap = bound
         .as_ref()
-        .map(|b| bound::gap(best.result.scored_energy_j, b.hydrogen_j, b.approximate));
+        .map(|b| bound::gap(best.result.scored_energy_j, b.energy_j, b.approximate));
     best.apply_to(&mut d);
     if let Some(p) = &a.out {
         write(p, &d.to_json())?;
@@ -136,6 +137,10 @@ pub fn run(a: Args) -> Result<(), String> {
             "motor": best.motor,
             "result": best.result,
             "bound": bound.as_ref().map(|b| serde_json::json!({
+                "energy_j": b.energy_j,
+                "score": b.score,
+                "score_unit": b.score_unit,
+                "estimate": true,
                 "hydrogen_j": b.hydrogen_j,
                 "km_per_m3": b.km_per_m3,
                 "exact": b.exact,
@@ -166,10 +171,14 @@ pub fn run(a: Args) -> Result<(), String> {
     );
     println!("best: gear {:.2}:1, motor {}", best.gear_ratio, best.motor);
     if let (Some(b), Some(g)) = (&bound, &gap) {
-        let grams = d.environment.hydrogen.mass_kg(b.hydrogen_j) * 1e3;
+        let amount = bound::energy_words(
+            b.energy_j,
+            b.score_unit == "km/kWh",
+            &d.environment.hydrogen,
+        );
         println!(
             "bound: {} The GA's best uses {}.",
-            bound::bound_text(grams, b.km_per_m3, b.exact, None),
+            bound::bound_text(&amount, b.score, b.score_unit, b.exact, None),
             g.text
         );
     }

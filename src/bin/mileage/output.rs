@@ -2,7 +2,7 @@
 //! `LapResult` as text, every figure as the core computed it.
 
 use mileage_studio::design::Design;
-use mileage_studio::sim::LapResult;
+use mileage_studio::sim::{AttemptResult, LapResult};
 use mileage_studio::track::Track;
 
 /// The readable lap summary `simulate` and `optimize` print: lap, feasibility and each
@@ -19,25 +19,50 @@ pub fn print_summary(d: &Design, track: &Track, r: &LapResult) {
     for v in &r.violations {
         println!("  ✗ {v}");
     }
-    println!(
-        "hydrogen {:.3} g/lap = {:.5} m³ → {:.1} km/m³ ({:.1} km/kWh, {:.0} km/L gasoline eq.)",
-        r.hydrogen_kg * 1e3,
-        r.hydrogen_m3,
-        r.km_per_m3,
-        r.km_per_kwh,
-        r.gasoline_km_per_l
-    );
-    println!(
-        "fuel cell {} power cycle(s), {:.1} W constant / {:.1} W peak",
-        r.power_cycles, r.fuel_cell_power_w, r.fuel_cell_peak_w
-    );
-    println!(
-        "supercap  {:+.1} J … {:+.1} J → capacity {:.0} J, {:.2} F",
-        r.supercap.min_j,
-        r.supercap.max_j,
-        r.supercap.required_capacity_j,
-        r.supercap.required_capacitance_f
-    );
+    if r.lap_start_kmh > 0.0 || r.lap_end_kmh > 0.0 {
+        println!(
+            "line     crossed at {:.1} km/h, left at {:.1} km/h (flying lap)",
+            r.lap_start_kmh, r.lap_end_kmh
+        );
+    }
+    match &r.battery {
+        Some(b) => {
+            println!(
+                "battery  {:.2} Wh at the joulemeter → {:.1} km/kWh; pack loss {:.2} Wh",
+                r.scored_energy_j / 3600.0,
+                r.score,
+                r.energy_j.battery_loss / 3600.0
+            );
+            println!(
+                "pack     charge {:.1} % → {:.1} %, lowest cell {:.3} V, largest cell current {:.2} A",
+                b.soc_start * 100.0,
+                b.soc_end * 100.0,
+                b.lowest_cell_voltage_v,
+                b.peak_cell_current_a
+            );
+        }
+        None => {
+            println!(
+                "hydrogen {:.3} g/lap = {:.5} m³ → {:.1} km/m³ ({:.1} km/kWh, {:.0} km/L gasoline eq.)",
+                r.hydrogen_kg * 1e3,
+                r.hydrogen_m3,
+                r.km_per_m3,
+                r.km_per_kwh,
+                r.gasoline_km_per_l
+            );
+            println!(
+                "fuel cell {} power cycle(s), {:.1} W constant / {:.1} W peak",
+                r.power_cycles, r.fuel_cell_power_w, r.fuel_cell_peak_w
+            );
+            println!(
+                "supercap  {:+.1} J … {:+.1} J → capacity {:.0} J, {:.2} F",
+                r.supercap.min_j,
+                r.supercap.max_j,
+                r.supercap.required_capacity_j,
+                r.supercap.required_capacitance_f
+            );
+        }
+    }
     println!(
         "traction  peak {:.1} N at {:.0} m; available there {:.0} N dry / {:.0} N wet",
         r.traction.peak_tractive_n,
@@ -47,12 +72,23 @@ pub fn print_summary(d: &Design, track: &Track, r: &LapResult) {
     );
     let e = &r.energy_j;
     println!("energy ledger (J per lap)");
+    let source: Vec<(&str, f64)> = if r.battery.is_some() {
+        vec![
+            ("joulemeter", e.joulemeter),
+            ("pack loss (not scored)", e.battery_loss),
+            ("DC-DC loss", e.dcdc_loss),
+            ("controller loss", e.controller_loss),
+        ]
+    } else {
+        vec![
+            ("hydrogen", e.hydrogen),
+            ("fuel-cell loss", e.fuel_cell_loss),
+            ("DC-DC loss", e.dcdc_loss),
+            ("supercap loss", e.supercap_loss),
+            ("supercap stored", e.supercap_stored),
+        ]
+    };
     let items = [
-        ("hydrogen", e.hydrogen),
-        ("fuel-cell loss", e.fuel_cell_loss),
-        ("DC-DC loss", e.dcdc_loss),
-        ("supercap loss", e.supercap_loss),
-        ("supercap stored", e.supercap_stored),
         ("motor input", e.motor_input),
         ("motor loss", e.motor_loss),
         ("transmission loss", e.transmission_loss),
@@ -66,7 +102,7 @@ pub fn print_summary(d: &Design, track: &Track, r: &LapResult) {
         ("kinetic change", e.kinetic_change),
         ("residual", e.residual),
     ];
-    for (k, v) in items {
+    for (k, v) in source.into_iter().chain(items) {
         println!("  {k:<22}{v:>11.1}");
     }
     println!(
@@ -90,5 +126,35 @@ pub fn print_summary(d: &Design, track: &Track, r: &LapResult) {
             s.speed_end_kmh.unwrap_or(f64::NAN),
             s.time_start_s.unwrap_or(f64::NAN)
         );
+    }
+}
+
+/// The readable attempt `simulate --attempt` prints: a line per lap and the totals.
+pub fn print_attempt(a: &AttemptResult) {
+    println!("attempt  {} laps", a.laps.len());
+    for l in &a.laps {
+        let soc = l
+            .soc_end
+            .map(|s| format!(", charge {:.1} %", s * 100.0))
+            .unwrap_or_default();
+        println!(
+            "  lap {:>2}  {:>6.1} s  {:>8.1} J  {:>5.1} → {:>5.1} km/h{soc}",
+            l.lap, l.time_s, l.energy_j, l.start_kmh, l.end_kmh
+        );
+        for v in &l.violations {
+            println!("           ✗ {v}");
+        }
+    }
+    println!(
+        "  total {:.1} s of {:.1} s, {:.0} J → {:.1} {}; valid {}",
+        a.total_time_s,
+        a.time_limit_s,
+        a.energy_j,
+        a.score,
+        a.score_unit,
+        if a.feasible { "yes" } else { "NO" }
+    );
+    for r in &a.reasons {
+        println!("  ✗ {r}");
     }
 }

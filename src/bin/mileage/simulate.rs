@@ -5,7 +5,7 @@
 
 use crate::args::Common;
 use crate::io::{load_design_source, load_log, print_json, read, write};
-use crate::output::print_summary;
+use crate::output::{print_attempt, print_summary};
 use mileage_studio::log::{speed_difference, SpeedDifference};
 use mileage_studio::log::{Log, MatchedLog, Overlay, OverlayOptions};
 use mileage_studio::sim::Simulator;
@@ -33,6 +33,15 @@ pub struct Args {
     /// is left empty.
     #[arg(long)]
     log: Option<PathBuf>,
+    /// Run the whole attempt as the rules run it: lap 1 from rest on the grid, then the
+    /// event's other laps (flying, or from a stop at the line), each from where the one
+    /// before ended, under the attempt's time limit (JSON key `attempt`).
+    #[arg(long)]
+    attempt: bool,
+    /// With `--attempt`: the first lap's own strategy file (else the design's first-lap
+    /// strategy, else the same strategy as the other laps).
+    #[arg(long, requires = "attempt")]
+    first_lap: Option<PathBuf>,
 }
 
 /// Simulate the lap and print it.
@@ -52,6 +61,21 @@ pub fn run(a: Args) -> Result<(), String> {
     sim.check_strategy(&strat)
         .map_err(|e| format!("strategy: {e}"))?;
     let r = sim.simulate(&strat, true);
+    let attempt = if a.attempt {
+        let first = match &a.first_lap {
+            Some(p) => Strategy::from_json(&read(p)?)
+                .map_err(|e| format!("{}: first-lap strategy: {e}", p.display()))?,
+            None => d
+                .first_lap_strategy
+                .clone()
+                .unwrap_or_else(|| strat.clone()),
+        };
+        sim.check_strategy(&first)
+            .map_err(|e| format!("first-lap strategy: {e}"))?;
+        Some(sim.attempt(&first, &strat))
+    } else {
+        None
+    };
     let overlay = match (&logged, &r.trace) {
         (Some((log, m)), Some(t)) => overlay_of(log, m, t)?,
         _ => None,
@@ -73,6 +97,12 @@ pub fn run(a: Args) -> Result<(), String> {
     }
     if a.json {
         let mut v = serde_json::to_value(&r).map_err(|e| e.to_string())?;
+        if let (Some(at), Some(o)) = (&attempt, v.as_object_mut()) {
+            o.insert(
+                "attempt".into(),
+                serde_json::to_value(at).map_err(|e| e.to_string())?,
+            );
+        }
         if a.log.is_some() {
             if let Some(o) = v.as_object_mut() {
                 o.insert(
@@ -84,6 +114,9 @@ pub fn run(a: Args) -> Result<(), String> {
         print_json(&v)
     } else {
         print_summary(&d, &tr, &r);
+        if let Some(at) = &attempt {
+            print_attempt(at);
+        }
         if let Some((log, _)) = &logged {
             match &comparison {
                 Some(c) => println!(

@@ -160,7 +160,11 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     let nv = (v_max / dv).floor() as usize + 1;
     let i_peak = sim.motor().i_peak;
     let mut currents = Vec::new();
-    let step = current_step_for(s.current_step_a, i_peak);
+    let step = if s.fixed_current_step {
+        s.current_step_a
+    } else {
+        current_step_for(s.current_step_a, i_peak)
+    };
     let mut c = step;
     while c <= i_peak + 1e-9 {
         currents.push(c);
@@ -515,7 +519,12 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
         // kinetic energy charged at the same credit, is least.
         let (value_j, v0) = if flying {
             (0..nv)
-                .map(|j| (table[j * ns + start_sub][l] + credit * kinetic(j), j as f64 * dv))
+                .map(|j| {
+                    (
+                        table[j * ns + start_sub][l] + credit * kinetic(j),
+                        j as f64 * dv,
+                    )
+                })
                 .fold((INF, 0.0), |a, b| if b.0 < a.0 { b } else { a })
         } else {
             (table[start_sub][l], 0.0)

@@ -89,6 +89,10 @@ pub struct BoundSettings {
     /// (docs/model.md#a-bound-for-flying-laps). Unused for laps from rest.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kinetic_credit_j_per_j: Option<f64>,
+    /// Use `current_step_a` as given even where it leaves the motor fewer than ten levels
+    /// (a check against a brute force on the same levels does).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub fixed_current_step: bool,
 }
 
 impl Default for BoundSettings {
@@ -99,6 +103,7 @@ impl Default for BoundSettings {
             bisection_iterations: 24,
             max_runs: None,
             kinetic_credit_j_per_j: None,
+            fixed_current_step: false,
         }
     }
 }
@@ -157,21 +162,25 @@ pub struct Gap {
     pub text: String,
 }
 
-/// The gap of a strategy's hydrogen (J) to a bound, in words a student can act on.
-/// Below an exact bound only the discretisation can put a strategy; a bound that is not
-/// exact (regeneration or mid-lap stops, which the DP's controls leave out) says so.
-pub fn gap(hydrogen_j: f64, bound_hydrogen_j: f64, approximate: bool) -> Gap {
-    let gap_pct = 100.0 * (hydrogen_j - bound_hydrogen_j) / bound_hydrogen_j;
+/// The gap of a strategy's scored energy (J) to the DP's estimate, in words a student can
+/// act on. The DP's value is the optimum of the lap on its grid: an estimate of the least
+/// any strategy can use, not a proven bound (docs/model.md#the-dp-bound-is-an-estimate), so
+/// a strategy between its grid points can come out below it; a bound that leaves out
+/// regeneration or mid-lap stops says so too.
+pub fn gap(energy_j: f64, bound_energy_j: f64, approximate: bool) -> Gap {
+    let gap_pct = 100.0 * (energy_j - bound_energy_j) / bound_energy_j;
     let text = if gap_pct >= 0.0 {
-        format!("{gap_pct:.2} % more hydrogen than the least any strategy could use")
+        format!(
+            "{gap_pct:.2} % more energy than the DP's estimate of the least any strategy could use"
+        )
     } else if approximate {
         format!(
-            "{:.2} % less hydrogen than the bound, which leaves out regeneration or mid-lap stops on this design and so is not a true bound here",
+            "{:.2} % less energy than the DP's estimate, which leaves out regeneration or mid-lap stops on this design",
             -gap_pct
         )
     } else {
         format!(
-            "{:.2} % less hydrogen than the bound, within its discretisation",
+            "{:.2} % less energy than the DP's estimate: the estimate is the optimum on its grid, not a proven bound, and a strategy between its grid points can do this well",
             -gap_pct
         )
     };
@@ -182,19 +191,41 @@ pub fn gap(hydrogen_j: f64, bound_hydrogen_j: f64, approximate: bool) -> Gap {
     }
 }
 
-/// The bound in words for a student: "No strategy on this track can use less than X g
-/// of hydrogen per lap (Y km/m³)".
-pub fn bound_text(hydrogen_g: f64, km_per_m3: f64, exact: bool, error_pct: Option<f64>) -> String {
+/// A lap's scored energy in a student's units: "0.629 g of hydrogen" for a hydrogen car,
+/// "2.24 Wh at the joulemeter" for a battery car.
+pub fn energy_words(
+    energy_j: f64,
+    battery: bool,
+    h2: &crate::hydrogen::HydrogenSettings,
+) -> String {
+    if battery {
+        format!("{:.2} Wh at the joulemeter", energy_j / 3600.0)
+    } else {
+        format!("{:.3} g of hydrogen", h2.mass_kg(energy_j) * 1e3)
+    }
+}
+
+/// The DP's estimate in words for a student: "The DP estimates the least … at about X per
+/// lap (Y at best)", said to be an estimate (the optimum on its grid), with the change on
+/// a finer grid when known.
+pub fn bound_text(
+    amount: &str,
+    score: f64,
+    unit: &str,
+    exact: bool,
+    error_pct: Option<f64>,
+) -> String {
     let within = error_pct
-        .map(|e| format!(", within {e:.2} % (the DP's grid)"))
+        .map(|e| format!(" It changes by {e:.2} % on a grid twice as fine."))
         .unwrap_or_default();
+    let caveat = "This is the optimum of the lap on the DP's grid, an estimate rather than a proven bound: a strategy between its grid points can score slightly above it.";
     if exact {
         format!(
-            "No strategy on this track can use less than {hydrogen_g:.3} g of hydrogen per lap ({km_per_m3:.1} km/m³ at best){within}."
+            "The DP estimates the least any strategy on this track can use at about {amount} per lap ({score:.1} {unit} at best). {caveat}{within}"
         )
     } else {
         format!(
-            "No strategy within the DP's controls can use less than {hydrogen_g:.3} g of hydrogen per lap ({km_per_m3:.1} km/m³); regeneration and mid-lap stops are outside them, so this is not a true bound for this design{within}."
+            "The DP estimates the least a strategy within its controls can use at about {amount} per lap ({score:.1} {unit}); regeneration and mid-lap stops are outside them, so this design can do better still. {caveat}{within}"
         )
     }
 }
@@ -374,8 +405,7 @@ fn solve_in(
         // one. One search re-prices the store as it goes; another follows only if the price
         // still moves by more than `RESEARCH_PRICE` on its best lap (a few at most).
         for _ in 0..3 {
-            let (sol, d, sol_mu) =
-                search_lambda(sim, &sc, mu, limit, around, &mut reprice, cache)?;
+            let (sol, d, sol_mu) = search_lambda(sim, &sc, mu, limit, around, &mut reprice, cache)?;
             let next =
                 reprice(&sol, sol_mu).filter(|m| (m - sol_mu).abs() > RESEARCH_PRICE * sol_mu);
             if at_credit.as_ref().is_none_or(|(_, best_d)| d > *best_d) {
@@ -401,7 +431,11 @@ fn solve_in(
         }
         if v1 < v0 {
             lo = credit;
-            credit = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * credit };
+            credit = if hi.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                2.0 * credit
+            };
         } else {
             hi = credit;
             credit = 0.5 * (lo + hi);
@@ -415,7 +449,11 @@ fn solve_in(
     let exact = !pt.regeneration && sim.stops_m().len() <= 1;
     let hydrogen_j = dual.max(0.0);
     let (score, score_unit) = sim.score(sim.track().length_m, hydrogen_j);
-    let km_per_m3 = if sim.scored_at_joulemeter() { 0.0 } else { score };
+    let km_per_m3 = if sim.scored_at_joulemeter() {
+        0.0
+    } else {
+        score
+    };
     Ok(Bound {
         objective: match pt.configuration {
             Configuration::FuelCellActive => "hydrogen",
@@ -480,13 +518,17 @@ pub fn solve_with_refinement(
         &fine
     };
     let (hydrogen_j, km_per_m3, exact) = (lower.hydrogen_j, lower.km_per_m3, coarse.exact);
-    let grams = sim.hydrogen_settings().mass_kg(hydrogen_j) * 1e3;
+    let amount = energy_words(
+        lower.energy_j,
+        sim.scored_at_joulemeter(),
+        sim.hydrogen_settings(),
+    );
     Ok(RefinedBound {
         exact,
         hydrogen_j,
         km_per_m3,
         discretisation_error_pct: err,
-        text: bound_text(grams, km_per_m3, exact, Some(err)),
+        text: bound_text(&amount, lower.score, lower.score_unit, exact, Some(err)),
         coarse,
         fine,
     })

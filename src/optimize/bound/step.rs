@@ -253,6 +253,7 @@ mod tests {
         let s = BoundSettings {
             speed_step_mps: 0.002,
             current_step_a: 20.0,
+            fixed_current_step: true,
             ..Default::default()
         };
         let dp = solve_fixed(&sim, &s, lambda);

@@ -1,0 +1,127 @@
+//! The whole attempt (docs/model.md#the-whole-attempt): lap 1 from rest on the grid, then the
+//! repeated laps (flying, or from a stop at the line), each starting where the one before
+//! ended (its speed and a battery's charge), under the attempt's total time limit.
+
+use super::result::LapStart;
+use super::{LapResult, Simulator};
+use crate::strategy::Strategy;
+use serde::Serialize;
+
+/// One lap of an attempt.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AttemptLap {
+    /// 1-based lap number.
+    pub lap: u32,
+    /// Lap time, s.
+    pub time_s: f64,
+    /// Energy scored over the lap, J (hydrogen's lower heating value, or the joulemeter).
+    pub energy_j: f64,
+    /// Speed at the lap line at the start, km/h.
+    pub start_kmh: f64,
+    /// Speed at the lap line at the end, km/h.
+    pub end_kmh: f64,
+    /// A battery design's state of charge at the end of the lap, 0–1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub soc_end: Option<f64>,
+    /// The lap's own rule breaches, in words (the per-lap time limit left out: the attempt's
+    /// total limit is the one that counts).
+    pub violations: Vec<String>,
+}
+
+/// An attempt: its laps, its totals and its score.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AttemptResult {
+    /// The laps in order.
+    pub laps: Vec<AttemptLap>,
+    /// Sum of the lap times, s.
+    pub total_time_s: f64,
+    /// The attempt's time limit, s.
+    pub time_limit_s: f64,
+    /// Distance driven, m.
+    pub distance_m: f64,
+    /// Energy scored over the attempt, J.
+    pub energy_j: f64,
+    /// The score over the attempt (km/kWh at the joulemeter, km/m³ of hydrogen).
+    pub score: f64,
+    /// Its unit.
+    pub score_unit: &'static str,
+    /// Every lap completed without a breach, and the total within the limit.
+    pub feasible: bool,
+    /// Why the attempt is not valid, in words (empty when it is).
+    pub reasons: Vec<String>,
+}
+
+impl Simulator {
+    /// Run the attempt: lap 1 with `first` from rest, laps 2 to the event's count with
+    /// `repeated`, each from the speed (flying laps) and the pack the lap before left.
+    /// A hybrid's supercapacitor is balanced within each lap (each lap ends at least as
+    /// charged as it started), which is stricter than balancing it over the attempt.
+    pub fn attempt(&mut self, first: &Strategy, repeated: &Strategy) -> AttemptResult {
+        let laps = self.c.laps.max(1);
+        let mut out = Vec::with_capacity(laps as usize);
+        let mut start = LapStart::default();
+        let (mut time, mut energy, mut distance) = (0.0, 0.0, 0.0);
+        let mut reasons = Vec::new();
+        for k in 1..=laps {
+            let strategy = if k == 1 { first } else { repeated };
+            let r = self.simulate_from(strategy, false, start);
+            let violations: Vec<String> = r
+                .violations
+                .iter()
+                .filter(|v| !matches!(v, super::Violation::LapTime { .. }))
+                .map(|v| v.to_string())
+                .collect();
+            if !r.completed {
+                reasons.push(format!("lap {k} does not finish"));
+            } else if !violations.is_empty() {
+                reasons.push(format!("lap {k}: {}", violations.join("; ")));
+            }
+            time += r.lap_time_s;
+            energy += r.scored_energy_j;
+            distance += r.distance_m;
+            out.push(lap_of(k, &r, violations));
+            start = LapStart {
+                speed_mps: if self.c.flying {
+                    r.lap_end_kmh / 3.6
+                } else {
+                    0.0
+                },
+                pack: r.battery.map(|b| b.pack_end),
+            };
+            if !r.completed {
+                break;
+            }
+        }
+        let limit = self.c.t_attempt;
+        if time > limit + 1e-9 {
+            reasons.push(format!(
+                "the attempt takes {time:.1} s, {:.1} s over its limit of {limit:.1} s",
+                time - limit
+            ));
+        }
+        let (score, score_unit) = self.score(distance, energy);
+        AttemptResult {
+            laps: out,
+            total_time_s: time,
+            time_limit_s: limit,
+            distance_m: distance,
+            energy_j: energy,
+            score,
+            score_unit,
+            feasible: reasons.is_empty(),
+            reasons,
+        }
+    }
+}
+
+fn lap_of(k: u32, r: &LapResult, violations: Vec<String>) -> AttemptLap {
+    AttemptLap {
+        lap: k,
+        time_s: r.lap_time_s,
+        energy_j: r.scored_energy_j,
+        start_kmh: r.lap_start_kmh,
+        end_kmh: r.lap_end_kmh,
+        soc_end: r.battery.map(|b| b.soc_end),
+        violations,
+    }
+}
