@@ -62,7 +62,7 @@ mod rng;
 mod settings;
 
 pub use evaluate::{Evaluate, Evaluator, Outcome};
-pub use ga::Optimizer;
+pub use ga::{BoundSeeds, Optimizer};
 pub use genome::{Genome, Layout};
 pub use penalty::penalty_j;
 pub use result::{Best, Progress};

@@ -13,6 +13,8 @@
 mod polish;
 mod seed;
 
+pub use seed::BoundSeeds;
+
 use super::evaluate::{Evaluate, Evaluator, Outcome};
 use super::genome::Genome;
 use super::result::{Best, Progress};

@@ -1,10 +1,13 @@
 //! Seeding the first population: strategies given ([`Optimizer::seed`]) and the DP
-//! bound's policies projected onto the genome's sections ([`Optimizer::seed_from_bound`]),
-//! each scaled onto the lap-time limit.
+//! bound's policies projected onto the genome's sections ([`Optimizer::seed_from_bound`];
+//! [`BoundSeeds`] when one bound seeds several searches), each scaled onto the lap-time
+//! limit.
 
 use super::{Individual, Optimizer};
 use crate::optimize::bound;
+use crate::optimize::Evaluator;
 use crate::sim::LapResult;
+use serde::{Deserialize, Serialize};
 
 /// The most runs of motoring the seeds' passes of the limited DP allow
 /// ([`Optimizer::seed_from_bound`]).
@@ -21,6 +24,95 @@ fn too_little(r: &LapResult) -> bool {
                 | crate::sim::Violation::CannotStart { .. }
         )
     })
+}
+
+/// What the DP bound gives a search to start from, before the seeds are put on the
+/// lap-time limit: the bound's price of time and its policies projected onto the genome's
+/// sections ([`Optimizer::seed_from_bound`] says which). It depends on the design, the
+/// track and the genome's shape only, not on the random seed, so a study computes it
+/// once per point and every search of that point starts from it; it crosses to a pool
+/// worker as JSON, exactly (`serde_json` reads floats back bit for bit).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BoundSeeds {
+    /// The bound's price of time, J of hydrogen per s (None unless finite and positive):
+    /// the polish first descends hydrogen + this × lap time.
+    pub lambda_j_per_s: Option<f64>,
+    /// The strategies to seed, in order (each with the genome's number of sections).
+    pub strategies: Vec<crate::Strategy>,
+}
+
+impl BoundSeeds {
+    /// The seeds of the bound `b` for the genome of `eval` (`ramps`: whether its sections
+    /// ramp their current), the limited DP's passes reading the step physics the bound
+    /// cached when given ([`bound::solve_keeping_physics`]).
+    pub fn of(
+        eval: &Evaluator,
+        ramps: bool,
+        b: &bound::Bound,
+        physics: Option<&mut bound::StepCache>,
+    ) -> BoundSeeds {
+        let lambda_j_per_s =
+            (b.lambda_j_per_s.is_finite() && b.lambda_j_per_s > 0.0).then_some(b.lambda_j_per_s);
+        let m = eval.genome().layout().motoring_sections();
+        let sim = eval.simulator();
+        let step_m = sim.track().step_m;
+        let mut seeds = Vec::new();
+        if m > 0 && b.lambda_j_per_s.is_finite() {
+            let objective = bound::Objective::of(sim, b.store_price.unwrap_or(0.0));
+            // As many runs as sections, and one fewer: a policy that uses every run
+            // leaves no section to split its steep first run with. Past eight runs the
+            // table would take more than about 95 MB (2(runs + 1) values per grid
+            // state), and so many runs rarely bind. One table serves both budgets.
+            let budgets: Vec<usize> = [m, m - 1]
+                .into_iter()
+                .filter(|r| (1..=SEED_RUNS_MAX).contains(r))
+                .collect();
+            if let Some(&top) = budgets.first() {
+                let s = bound::BoundSettings {
+                    max_runs: Some(top),
+                    ..b.settings
+                };
+                let sols = bound::solve_run_budgets(
+                    sim,
+                    &s,
+                    b.lambda_j_per_s,
+                    &objective,
+                    physics,
+                    &budgets,
+                );
+                for sol in sols.iter().filter(|x| x.complete) {
+                    if let Some(p) = bound::project(&sol.controls, step_m, m, ramps) {
+                        seeds.push(p);
+                    }
+                }
+            }
+        }
+        if let Some(s) = bound::project(&b.controls, step_m, m, ramps) {
+            let mut stronger = s.clone();
+            for sec in &mut stronger.sections {
+                if let crate::Section::Motor {
+                    current_a,
+                    current_end_a,
+                    ..
+                } = sec
+                {
+                    *current_a *= 1.03;
+                    if let Some(e) = current_end_a {
+                        *e *= 1.03;
+                    }
+                }
+            }
+            seeds.push(s);
+            seeds.push(stronger);
+        }
+        if let Some(s) = bound::project_with(&b.controls, step_m, m, ramps, false) {
+            seeds.push(s);
+        }
+        BoundSeeds {
+            lambda_j_per_s,
+            strategies: seeds,
+        }
+    }
 }
 
 impl Optimizer {
@@ -120,68 +212,19 @@ impl Optimizer {
         b: &bound::Bound,
         physics: Option<&mut bound::StepCache>,
     ) -> usize {
-        if b.lambda_j_per_s.is_finite() && b.lambda_j_per_s > 0.0 {
-            self.lambda_j_per_s = Some(b.lambda_j_per_s);
+        let seeds = BoundSeeds::of(&self.eval, self.settings.ramps, b, physics);
+        self.seed_from_bound_seeds(&seeds)
+    }
+
+    /// Seed the population from what [`BoundSeeds::of`] made of the DP bound (computed
+    /// once for a design, and shared by searches from several random seeds): the same
+    /// population, bit for bit, as [`Optimizer::seed_from_bound_with`] with that bound.
+    /// Returns how many were seeded.
+    pub fn seed_from_bound_seeds(&mut self, seeds: &BoundSeeds) -> usize {
+        if let Some(l) = seeds.lambda_j_per_s {
+            self.lambda_j_per_s = Some(l);
         }
-        let (m, ramps) = (
-            self.genome.layout().motoring_sections(),
-            self.settings.ramps,
-        );
-        let step_m = self.eval.simulator().track().step_m;
-        let mut seeds = Vec::new();
-        if m > 0 && b.lambda_j_per_s.is_finite() {
-            let sim = self.eval.simulator();
-            let objective = bound::Objective::of(sim, b.store_price.unwrap_or(0.0));
-            // As many runs as sections, and one fewer: a policy that uses every run
-            // leaves no section to split its steep first run with. Past eight runs the
-            // table would take more than about 95 MB (2(runs + 1) values per grid
-            // state), and so many runs rarely bind. One table serves both budgets.
-            let budgets: Vec<usize> = [m, m - 1]
-                .into_iter()
-                .filter(|r| (1..=SEED_RUNS_MAX).contains(r))
-                .collect();
-            if let Some(&top) = budgets.first() {
-                let s = bound::BoundSettings {
-                    max_runs: Some(top),
-                    ..b.settings
-                };
-                let sols = bound::solve_run_budgets(
-                    sim,
-                    &s,
-                    b.lambda_j_per_s,
-                    &objective,
-                    physics,
-                    &budgets,
-                );
-                for sol in sols.iter().filter(|x| x.complete) {
-                    if let Some(p) = bound::project(&sol.controls, step_m, m, ramps) {
-                        seeds.push(p);
-                    }
-                }
-            }
-        }
-        if let Some(s) = bound::project(&b.controls, step_m, m, ramps) {
-            let mut stronger = s.clone();
-            for sec in &mut stronger.sections {
-                if let crate::Section::Motor {
-                    current_a,
-                    current_end_a,
-                    ..
-                } = sec
-                {
-                    *current_a *= 1.03;
-                    if let Some(e) = current_end_a {
-                        *e *= 1.03;
-                    }
-                }
-            }
-            seeds.push(s);
-            seeds.push(stronger);
-        }
-        if let Some(s) = bound::project_with(&b.controls, step_m, m, ramps, false) {
-            seeds.push(s);
-        }
-        let n = self.seed_on_limit(&seeds);
+        let n = self.seed_on_limit(&seeds.strategies);
         self.seeded_from_bound = n > 0;
         n
     }
