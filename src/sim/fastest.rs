@@ -18,6 +18,23 @@ pub struct FastestLap {
     /// Where the envelope first falls to rest if no lap can finish (a climb no current
     /// can make), m.
     pub stalls_at_m: Option<f64>,
+    /// Why it falls to rest there, if it does: the road's grade and the forces at rest.
+    pub stall: Option<Stall>,
+}
+
+/// What stops every lap where the [fastest lap there can be](Simulator::fastest_lap)
+/// falls to rest: from rest, the most force the motor can put on the road there is no more
+/// than what holds the car back.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stall {
+    /// The road's grade there, % (positive uphill).
+    pub grade_pct: f64,
+    /// The most tractive force at the wheel from rest, N: the motor at its current limit
+    /// through the transmission (0 if it gives none).
+    pub drive_n: f64,
+    /// The force holding the car back there at walking pace and below, N: rolling
+    /// resistance, the grade's pull and the least cornering drag.
+    pub resistance_n: f64,
 }
 
 impl Simulator {
@@ -100,6 +117,7 @@ impl Simulator {
                 return FastestLap {
                     lap_time_s: f64::INFINITY,
                     stalls_at_m: Some(i as f64 * ds),
+                    stall: Some(self.stall_at(i)),
                 };
             }
             let next = uu.sqrt();
@@ -109,6 +127,22 @@ impl Simulator {
         FastestLap {
             lap_time_s: time,
             stalls_at_m: None,
+            stall: None,
+        }
+    }
+
+    /// What holds the car at rest at node `i`: the grade there, and from rest the most
+    /// tractive force against the resistances at walking pace and below.
+    fn stall_at(&self, i: usize) -> Stall {
+        let (c, m) = (&self.c, &self.motor);
+        let tq = m.k * m.current_limit_a(0.0, c.u_bus);
+        Stall {
+            grade_pct: 100.0 * crate::math::tan(self.track.grade_rad[i]),
+            drive_n: (tq * c.n_t * c.eta_t / c.r_w).max(0.0),
+            resistance_n: self.static_resistance_n(i)
+                + self
+                    .cmap
+                    .least_drag_n(0.0, FIRST_CELL_MPS, self.track.curvature_per_m[i]),
         }
     }
 

@@ -26,7 +26,7 @@ mod trace;
 mod violation;
 
 pub use controls::StepControl;
-pub use fastest::FastestLap;
+pub use fastest::{FastestLap, Stall};
 pub use lap::{LapResult, SectionReport, StepRecord, TractionReport};
 pub use ledger::EnergyLedger;
 pub use step::{MotorSteps, Resistances, Step, StepEnd};

@@ -381,9 +381,22 @@ fn solve_in(
 /// slower than the lap-time limit: no strategy meets it, and no search need look.
 pub fn no_lap_meets(limit_s: f64, f: &crate::sim::FastestLap) -> DesignError {
     let message = match f.stalls_at_m {
-        Some(x) => format!(
-            "no strategy can finish the lap: no lap can get past {x:.0} m, even at the motor's current limit; a higher gear ratio, a stronger motor or a lighter car would make the climb"
-        ),
+        Some(x) => {
+            // What holds the car there, from the track's own grade: a climb only where
+            // the road rises by more than a trace.
+            let why = match f.stall {
+                Some(s) if s.grade_pct >= 0.5 => format!(
+                    ", where the road climbs {:.1} %: from rest the motor at its current limit gives {:.1} N at the wheel against {:.1} N holding the car back there; it needs more force at the wheel (a higher gear ratio, a stronger motor) or less holding it back (a lighter car)",
+                    s.grade_pct, s.drive_n, s.resistance_n
+                ),
+                Some(s) => format!(
+                    ", where the road is nearly level ({:+.1} %): from rest the motor at its current limit gives {:.1} N at the wheel against {:.1} N of rolling resistance, grade and cornering there; it needs more force at the wheel (a higher gear ratio, a stronger motor)",
+                    s.grade_pct, s.drive_n, s.resistance_n
+                ),
+                None => ", even at the motor's current limit".to_string(),
+            };
+            format!("no strategy can finish the lap: no lap can get past {x:.0} m{why}")
+        }
         None => format!(
             "no strategy can meet {limit_s} s: the fastest lap this design can drive takes at least {:.1} s, at the motor's current limit and the speed limit throughout; raise the limit or make the car faster (motor, gear ratio, mass, drag)",
             f.lap_time_s
