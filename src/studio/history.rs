@@ -12,12 +12,13 @@ pub const HISTORY_LIMIT: usize = 200;
 
 /// What an edit can change, as the studio restores it exactly: the design (its strategy
 /// included), where the track came from (the track is read again from it, which gives
-/// the same track) and what migrating the last design file did.
+/// the same track), what migrating the last design file did and the optimiser's settings.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Snapshot {
     pub(super) design: Design,
     pub(super) source: TrackSource,
     pub(super) migration: Option<Migration>,
+    pub(super) optimiser: super::OptimiserSetup,
 }
 
 /// A state to go back (or forward) to and what the edit between did, in words.
@@ -56,6 +57,7 @@ impl Studio {
             design: self.doc.design.clone(),
             source: self.doc.source.clone(),
             migration: self.session.migration.clone(),
+            optimiser: self.doc.optimiser,
         }
     }
 
@@ -100,6 +102,7 @@ impl Studio {
             self.doc.per_track.insert(k, m);
         }
         self.session.migration = s.migration;
+        self.doc.optimiser = s.optimiser;
         Ok(())
     }
 

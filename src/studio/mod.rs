@@ -10,11 +10,13 @@
 //! [`track`] (track loading, rules, strategy notes), [`map`] (projection, guides, bands),
 //! [`sections`] (drags and section edits), [`results`] (rows, violations, traces,
 //! read-out, efficiency map), [`trust`] (verdicts, baseline, stale results),
-//! [`optimiser`] (results, bound report, progress, apply), [`logs`] (logged laps and
+//! [`optimiser`] (results, bound report, progress, apply), [`choice`] (a study's point
+//! used in the design, the optimiser's sections), [`logs`] (logged laps and
 //! calibration) and [`link`] (what a share link did).
 //!
 //! Every edit either succeeds or returns the core's error and leaves the studio as it was.
 
+pub mod choice;
 pub mod editor;
 pub mod history;
 pub mod link;
@@ -28,6 +30,7 @@ pub mod trust;
 
 pub use crate::track::rules::TrackRules;
 pub use crate::track::TrackSource;
+pub use choice::{OptimiserSetup, StudyRunInfo};
 pub use editor::{ComponentView, FieldGroup};
 pub use history::HISTORY_LIMIT;
 pub use link::LinkNote;
@@ -80,6 +83,8 @@ struct Document {
     source: TrackSource,
     /// Each track's own strategy and rules, by [`crate::track::rules::track_key`].
     per_track: BTreeMap<String, TrackMemory>,
+    /// The optimiser's own settings (its number of sections).
+    optimiser: OptimiserSetup,
 }
 
 /// What follows from the document: the track read from its source, the simulator, the
@@ -173,6 +178,9 @@ pub struct SavedState {
     /// Each track's own strategy and rules (see [`TrackMemory`]), by track key.
     #[serde(default)]
     pub per_track: BTreeMap<String, TrackMemory>,
+    /// The optimiser's own settings (see [`OptimiserSetup`]).
+    #[serde(default)]
+    pub optimiser: OptimiserSetup,
 }
 
 /// The error of an operation that needs a lap before one was simulated.
@@ -193,6 +201,7 @@ impl Default for Studio {
             design,
             source: TrackSource::default_track(),
             per_track: BTreeMap::new(),
+            optimiser: OptimiserSetup::default(),
         };
         Studio::assemble(doc, track, sim)
     }
@@ -217,6 +226,7 @@ impl Studio {
             design,
             source,
             per_track: BTreeMap::new(),
+            optimiser: OptimiserSetup::default(),
         };
         let mut s = Studio::assemble(doc, track, sim);
         s.session.migration = migration;
@@ -308,6 +318,7 @@ impl Studio {
             Some(saved) => {
                 let (mut s, more) = Studio::restore(&saved.design, &saved.track);
                 s.doc.per_track = saved.per_track;
+                s.doc.optimiser = saved.optimiser;
                 (s, more)
             }
             None => (Studio::default(), Vec::new()),
@@ -334,6 +345,7 @@ impl Studio {
             "design": self.design_json(),
             "track": self.doc.source,
             "per_track": self.doc.per_track,
+            "optimiser": self.doc.optimiser,
         })
         .to_string()
     }

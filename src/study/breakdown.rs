@@ -18,11 +18,19 @@ pub(super) const STUDY: StudyDef = StudyDef {
         title: "Energy breakdown of the optimum, J per lap",
         column: "energy_j",
     },
+    current: |_, _| None,
+    sweep: None,
+    choice: false,
+    usable: false,
 };
 
 /// The one point of the studies of the optimum itself (breakdown, supercapacitor,
 /// traction): the design as it is.
-pub(super) fn optimum(base: &Design, ga: &GaSettings) -> Vec<super::Point> {
+pub(super) fn optimum(
+    base: &Design,
+    ga: &GaSettings,
+    _: Option<[f64; 2]>,
+) -> Vec<super::Point> {
     vec![point("optimum".into(), base.clone(), ga.clone(), vec![])]
 }
 

@@ -2,30 +2,43 @@
 //! Every point re-optimises the strategy with the GA (the seed's method); a study that
 //! re-simulates a fixed strategy says so in its `method`.
 //!
-//! A study is a list of [`Point`]s (a modified design and GA settings); [`run_point`]
-//! optimises one, and [`Study::table`] assembles rows into a [`Table`]. Points are
-//! independent, so the command line runs them in parallel and the page's worker spreads
-//! them over its pool; a subset can be run by index.
+//! A study is a list of [`Point`]s (a modified design and GA settings); each is searched
+//! from several random seeds ([`StudyOptions::seeds`]): [`prepare_point`] solves its DP
+//! bound once, [`search_seed`] runs one seed's GA from it, and [`point_results`] keeps the
+//! best with every seed's figures. [`StudyRun`] schedules those jobs (the command line
+//! runs them on its threads, the page's worker on its pool of workers) and makes the
+//! [`Table`]: the best, the seeds' range and the findings that respect it
+//! ([`spread`](self)), the design's own value, the edge of the swept range, the three best
+//! points for the robustness check ([`robust`](self)) and what "Use this point" writes
+//! ([`choose_point`]). A subset of points can be run by index.
 //!
 //! Each study is one file here holding its [`StudyDef`]: its points, its table, its
 //! findings and its chart. **A new study is one new file and one line in the list of
 //! `studies!` below.**
 
+mod choice;
 mod point;
+mod robust;
+mod run;
+mod spread;
 mod table;
 
+pub use choice::{choose_point, Chosen};
 pub use point::{
-    point_result, run_point, run_points, search_point, Point, PointResult, PointSearch,
-    SEARCH_SHORT_PCT,
+    point_result, point_results, prepare_point, run_point, run_points, search_point, search_seed,
+    Point, PointResult, PointSearch, PointStart, SeedResult, SEARCH_SHORT_PCT,
 };
-pub use table::{row_findings, Table};
+pub use robust::{Robustness, VARIATIONS};
+pub use run::{run_job, Answer, Job, StudyRun};
+pub use spread::{coincide, coincide_words, Versus, COINCIDE_PCT, WITHIN_SPREAD};
+pub use table::{row_findings, PointSeeds, SeedValue, Table};
 
 use crate::design::Design;
 use crate::error::DesignError;
 use crate::optimize::GaSettings;
 use crate::powertrain::Configuration;
 use crate::sim::LapResult;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Declares the study files and the list of studies, in the order the page and the
 /// command line offer them: one line per study (its file, a module whose `STUDY` is its
@@ -72,8 +85,9 @@ pub struct StudyDef {
     pub name: &'static str,
     /// What it sweeps, in words, for the page's picker (`motors × gear ratios`).
     pub title: &'static str,
-    /// The points for a base design and GA settings.
-    pub points: fn(&Design, &GaSettings) -> Vec<Point>,
+    /// The points for a base design and GA settings, over the swept range asked for
+    /// (None: the study's own, [`Sweep::default`]; only studies with a [`Sweep`] read it).
+    pub points: fn(&Design, &GaSettings, Option<[f64; 2]>) -> Vec<Point>,
     /// The study's own columns and rows from the points' results, in point order (the
     /// bound and gap columns and the common findings are added by [`Study::table`]).
     pub table: fn(&[PointResult]) -> Body,
@@ -85,6 +99,143 @@ pub struct StudyDef {
     pub search_short: bool,
     /// How the table is charted.
     pub plot: PlotSpec,
+    /// The design's own value in the study's swept column (the chart marks it), with
+    /// words for the mark: its gear ratio, the optimiser's sections, its lap-time limit,
+    /// its braking; None where the design has no value of it (the sensitivity study's
+    /// baseline is its first row, the optimum's studies are the design itself).
+    pub current: fn(&Design, &GaSettings) -> Option<(f64, String)>,
+    /// The range the points sweep, when they lie along one number that can be extended
+    /// (gear ratios, section counts).
+    pub sweep: Option<Sweep>,
+    /// Whether the best point is a choice for the design (a gear ratio and motor, a
+    /// number of sections, regeneration): a best at the edge of the sweep is warned of,
+    /// and the three best can be checked for robustness.
+    pub choice: bool,
+    /// Whether a point can be written into the design ("Use this point"): not where the
+    /// points change the event's rules (the lap-time limit) or nothing (the optimum).
+    pub usable: bool,
+}
+
+/// The range a study's points sweep along one number: its column, its words, the
+/// study's own range, the step and the widest range that may be asked for.
+#[derive(Debug, Clone, Copy)]
+pub struct Sweep {
+    /// The table's column of the swept number (`gear_ratio`, `sections`).
+    pub column: &'static str,
+    /// What it is, in words (`gear ratio`).
+    pub what: &'static str,
+    /// Its plural, in words (`gear ratios`).
+    pub plural: &'static str,
+    /// A value in words, from the value (`12:1`, `5 sections`).
+    pub words: fn(f64) -> String,
+    /// The study's own range, [from, to].
+    pub default: [f64; 2],
+    /// The step between points.
+    pub step: f64,
+    /// The widest range that may be asked for, [from, to].
+    pub limits: [f64; 2],
+    /// How far an extension of the range reaches past its edge.
+    pub extend_by: f64,
+}
+
+impl Sweep {
+    /// A range asked for, checked: both ends on the step from the limits' start, within
+    /// the limits, from ≤ to; None gives the study's own. The error says what is valid.
+    pub fn check(&self, range: Option<[f64; 2]>) -> Result<[f64; 2], DesignError> {
+        let Some([a, b]) = range else {
+            return Ok(self.default);
+        };
+        let on_step = |v: f64| {
+            let k = (v - self.limits[0]) / self.step;
+            v.is_finite() && (k - k.round()).abs() < 1e-9
+        };
+        let [lo, hi] = self.limits;
+        if !(on_step(a) && on_step(b) && lo <= a && a <= b && b <= hi) {
+            return Err(DesignError::Field {
+                field: "study range".into(),
+                message: format!(
+                    "The {} from {} to {} are not a range this study can sweep: both ends between {} and {}, the first no higher than the second, in steps of {}",
+                    self.plural,
+                    (self.words)(a),
+                    (self.words)(b),
+                    (self.words)(lo),
+                    (self.words)(hi),
+                    self.step
+                ),
+            });
+        }
+        Ok([a, b])
+    }
+
+    /// The values from `range[0]` to `range[1]` in steps.
+    pub fn values(&self, range: [f64; 2]) -> Vec<f64> {
+        let n = ((range[1] - range[0]) / self.step).round().max(0.0) as usize;
+        (0..=n).map(|k| range[0] + k as f64 * self.step).collect()
+    }
+}
+
+/// How a study is run: how many random seeds search each point, the swept range, and
+/// whether it is the robustness check of some of its points.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StudyOptions {
+    /// Searches per point, each from its own random seed (the GA's seed, then the next
+    /// ones): the table gives the best, and the range over them is the search's spread.
+    /// 1 to [`MAX_SEEDS`]; [`DEFAULT_SEEDS`] by default.
+    pub seeds: usize,
+    /// The swept range [from, to] of a study with a [`Sweep`] (gear ratios, sections);
+    /// None: the study's own.
+    pub range: Option<[f64; 2]>,
+    /// The robustness check instead of the study: these points (indices, as the study's
+    /// table names its three best) each with mass, rolling resistance and drag area
+    /// ±20 % ([`VARIATIONS`]), every one re-optimised.
+    pub robust: Vec<usize>,
+}
+
+/// Seeds per point by default, in the page and on the command line.
+pub const DEFAULT_SEEDS: usize = 3;
+/// The most seeds per point.
+pub const MAX_SEEDS: usize = 10;
+
+impl Default for StudyOptions {
+    fn default() -> Self {
+        StudyOptions {
+            seeds: DEFAULT_SEEDS,
+            range: None,
+            robust: Vec::new(),
+        }
+    }
+}
+
+impl StudyOptions {
+    /// One seed per point, the study's own range (what a study was before seeds).
+    pub fn one_seed() -> StudyOptions {
+        StudyOptions {
+            seeds: 1,
+            ..StudyOptions::default()
+        }
+    }
+}
+
+/// The design's own value as a study's chart marks it: its x (or the row it is), in
+/// words.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CurrentMark {
+    /// Its value in the swept column (the chart's x).
+    pub x: f64,
+    /// In words (`this design: 7.5:1`).
+    pub text: String,
+    /// The row whose point is the design's own value, if one is.
+    pub row: Option<usize>,
+}
+
+/// An offer to sweep further, when a best point lies on the edge of the swept range.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Extension {
+    /// The range to sweep instead, [from, to].
+    pub range: [f64; 2],
+    /// In words, for a button (`extend the gear ratios to 3:1 … 20:1 and run again`).
+    pub text: String,
 }
 
 /// A study's own part of its table: columns (names with units) and rows, any findings
@@ -111,6 +262,9 @@ pub struct Rows<'a> {
     pub rows: &'a [Vec<Option<f64>>],
     /// Row labels.
     pub labels: &'a [String],
+    /// Seeds each point was searched from (0 when not known: the seeds' ranges, if the
+    /// columns hold them, are then taken as measured).
+    pub seeds: usize,
 }
 
 impl Rows<'_> {
@@ -232,7 +386,7 @@ impl Study {
             .iter()
             .find(|d| d.name == name)
             .map(|d| Study(d))
-            .ok_or_else(|| DesignError::Invalid {
+            .ok_or_else(|| DesignError::Field {
                 field: "study".into(),
                 message: format!("`{name}`: the studies are {}", STUDY_NAMES.join(", ")),
             })
@@ -258,9 +412,38 @@ impl Study {
         self.0.title
     }
 
-    /// The points of this study for a base design.
+    /// The points of this study for a base design, over its own range.
     pub fn points(self, base: &Design, ga: &GaSettings) -> Vec<Point> {
-        (self.0.points)(base, ga)
+        (self.0.points)(base, ga, None)
+    }
+
+    /// The points of this study for a base design over a swept range (checked against
+    /// its [`Sweep`]; a study without one has only its own points and refuses a range).
+    pub fn points_in(
+        self,
+        base: &Design,
+        ga: &GaSettings,
+        range: Option<[f64; 2]>,
+    ) -> Result<Vec<Point>, DesignError> {
+        let range = match (self.0.sweep, range) {
+            (_, None) => None,
+            (Some(s), r) => Some(s.check(r)?),
+            (None, Some(_)) => {
+                return Err(DesignError::Field {
+                    field: "study range".into(),
+                    message: format!(
+                        "The {} study sweeps no range that can be changed",
+                        self.0.name
+                    ),
+                })
+            }
+        };
+        Ok((self.0.points)(base, ga, range))
+    }
+
+    /// The design's own value as the chart marks it (None where the study has none).
+    pub fn current(self, base: &Design, ga: &GaSettings) -> Option<(f64, String)> {
+        (self.0.current)(base, ga)
     }
 
     /// How the points were computed.

@@ -1,12 +1,13 @@
-//! One study point: its design and GA settings, its search (the point's own DP bound,
-//! then the seeded GA, as `mileage optimize` runs it) and its result with the gap to
-//! that bound.
+//! One study point: its design and GA settings, its searches — the point's own DP bound
+//! solved once ([`prepare_point`]), then one seeded GA per random seed from it
+//! ([`search_seed`]), as `mileage optimize` runs it — and its result: the best of its
+//! seeds, every seed's figures, and the gap to that bound ([`point_results`]).
 
 use crate::design::Design;
 use crate::error::{DesignError, Error};
-use crate::optimize::{Best, GaSettings, Optimizer};
+use crate::optimize::{Best, BoundSeeds, Evaluator, GaSettings, Optimizer};
 use crate::track::Track;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One point of a study.
 #[derive(Debug, Clone)]
@@ -15,22 +16,40 @@ pub struct Point {
     pub label: String,
     /// The design at this point.
     pub design: Design,
-    /// GA settings.
+    /// GA settings (its `seed` is the first seed's; seed `k` searches with `seed + k`).
     pub ga: GaSettings,
     /// The swept parameters and their values.
     pub params: Vec<(&'static str, f64)>,
 }
 
-/// The outcome of one point.
+/// One seed's search of a point: its GA seed, the laps it took and its best.
 #[derive(Debug, Clone, Serialize)]
+pub struct SeedResult {
+    /// The GA's random seed.
+    pub seed: u64,
+    /// GA laps this search took.
+    pub evaluations: u64,
+    /// Its best strategy and lap (without the trace), or None if it found no feasible
+    /// strategy.
+    #[serde(skip)]
+    pub best: Option<Best>,
+    /// Its best's hydrogen per lap, g.
+    pub hydrogen_g: Option<f64>,
+    /// Its best's score, km/m³.
+    pub km_per_m3: Option<f64>,
+}
+
+/// The outcome of one point.
+#[derive(Debug, Clone, Serialize, Default)]
 pub struct PointResult {
     /// The point's label.
     pub label: String,
     /// Swept parameters.
     pub params: Vec<(&'static str, f64)>,
-    /// The optimum, or None if the GA found no feasible strategy.
+    /// The optimum: the best of its seeds' (least hydrogen), with its trace; None if no
+    /// seed's GA found a feasible strategy.
     pub best: Option<Best>,
-    /// GA evaluations used.
+    /// GA evaluations used, over every seed.
     pub evaluations: u64,
     /// Why no strategy can meet the lap-time limit at this point, when the fastest lap
     /// there can be ([`crate::Simulator::fastest_lap`]) rules it out (the point was then
@@ -44,9 +63,28 @@ pub struct PointResult {
     /// How much more hydrogen the best strategy found uses than that bound, %: how far
     /// the search ended from the least any strategy could use.
     pub gap_to_bound_pct: Option<f64>,
+    /// Each seed's search, in seed order (empty for a result made by hand).
+    pub seeds: Vec<SeedResult>,
 }
 
-/// What one point's search hands back (a pool worker sends these to the handle that
+/// What every search of a point starts from, worked out once per point (the bound does
+/// not depend on the random seed): whether the point is out of reach, its DP bound and
+/// the seeds the bound gives the GA. A pool worker sends it back as JSON and the
+/// searches of the point's seeds, on any worker, take it.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointStart {
+    /// The fastest lap there can be misses the lap-time limit: no search is run.
+    pub out_of_reach: bool,
+    /// The point's DP bound on hydrogen per lap, J, when it was solved and is a true
+    /// bound (none with regeneration or mid-lap stops, which its controls leave out).
+    pub bound_hydrogen_j: Option<f64>,
+    /// The bound's seeds for the GA (None: no bound could be solved, and the GA searches
+    /// unseeded over every planned generation).
+    pub seeds: Option<BoundSeeds>,
+}
+
+/// What one search of a point hands back (a pool worker sends these to the handle that
 /// collects the study): its GA's best feasible genes (None if it found none), the laps
 /// it took, and the DP bound it started from.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -65,15 +103,15 @@ pub struct PointSearch {
 /// figure. Every case of the default design and both built-in tracks ends within 1 %.
 pub const SEARCH_SHORT_PCT: f64 = 2.0;
 
-/// Optimise one point.
+/// Optimise one point from one seed (its GA settings' own).
 pub fn run_point(point: &Point, track: &Track) -> Result<PointResult, Error> {
     point_result(point, track, &search_point(point, track)?)
 }
 
-/// The GA of one point: its best feasible genes (None if none was found), the laps it
-/// took and the bound it started from. A worker sends these back; [`point_result`] turns
-/// them into the point's result wherever it runs, so a study is the same whichever worker
-/// ran which point.
+/// The search of one point from its GA settings' own seed: [`prepare_point`], then
+/// [`search_seed`] 0. A worker sends its answer back; [`point_result`] turns it into the
+/// point's result wherever it runs, so a study is the same whichever worker ran which
+/// point.
 ///
 /// The search is the one `mileage optimize` runs on the point's design: it starts from
 /// the design's own DP bound (the default grid) and stops once converged, so a point
@@ -83,25 +121,66 @@ pub fn run_point(point: &Point, track: &Track) -> Result<PointResult, Error> {
 /// misses the limit has no feasible strategy, and is not searched (0 laps), unless its GA
 /// searches the powertrain too.
 pub fn search_point(point: &Point, track: &Track) -> Result<PointSearch, Error> {
-    let mut o = Optimizer::new(&point.design, track, point.ga.clone())?;
+    search_seed(point, track, &prepare_point(point, track)?, 0)
+}
+
+/// What every search of a point starts from: whether the fastest lap there can be rules
+/// it out, and else its DP bound (the default grid) and the seeds it gives the GA
+/// ([`BoundSeeds`]), solved once for all its seeds.
+pub fn prepare_point(point: &Point, track: &Track) -> Result<PointStart, Error> {
+    // The evaluator the searches will have (its settings checked here first).
+    let eval = Evaluator::for_design(&point.design, track, &point.ga)?;
     let mut sim = crate::Simulator::new(&point.design, track)?;
     if fixed_powertrain(point) && sim.cannot_meet_time_limit().is_some() {
-        return Ok(PointSearch::default());
+        return Ok(PointStart {
+            out_of_reach: true,
+            ..PointStart::default()
+        });
     }
-    let mut bound_hydrogen_j = None;
-    if let Ok((b, mut physics)) =
+    let Ok((b, mut physics)) =
         crate::optimize::bound::solve_keeping_physics(&mut sim, &Default::default())
-    {
-        o.seed_from_bound_with(&b, Some(&mut physics));
+    else {
+        return Ok(PointStart::default());
+    };
+    let seeds = BoundSeeds::of(&eval, point.ga.ramps, &b, Some(&mut physics));
+    Ok(PointStart {
+        out_of_reach: false,
         // A bound of a GA that also searches the powertrain is the design's own
         // powertrain's, not one for every strategy the GA could find.
-        bound_hydrogen_j = (b.exact && fixed_powertrain(point)).then_some(b.hydrogen_j);
+        bound_hydrogen_j: (b.exact && fixed_powertrain(point)).then_some(b.hydrogen_j),
+        seeds: Some(seeds),
+    })
+}
+
+/// The GA settings of seed `k` of a point: its own, with the random seed `seed + k`.
+pub(crate) fn seed_settings(ga: &GaSettings, k: usize) -> GaSettings {
+    GaSettings {
+        seed: ga.seed.wrapping_add(k as u64),
+        ..ga.clone()
+    }
+}
+
+/// Seed `k`'s search of a point from what [`prepare_point`] found: the GA with the random
+/// seed `seed + k`, seeded from the bound, stopped once converged, then polished. A point
+/// out of reach is not searched (0 laps).
+pub fn search_seed(
+    point: &Point,
+    track: &Track,
+    start: &PointStart,
+    k: usize,
+) -> Result<PointSearch, Error> {
+    if start.out_of_reach {
+        return Ok(PointSearch::default());
+    }
+    let mut o = Optimizer::new(&point.design, track, seed_settings(&point.ga, k))?;
+    if let Some(s) = &start.seeds {
+        o.seed_from_bound_seeds(s);
     }
     let p = o.step(point.ga.generations);
     Ok(PointSearch {
         genes: o.best_genes().map(<[f64]>::to_vec),
         evaluations: p.evaluations,
-        bound_hydrogen_j,
+        bound_hydrogen_j: start.bound_hydrogen_j,
     })
 }
 
@@ -111,38 +190,79 @@ fn fixed_powertrain(point: &Point) -> bool {
     point.ga.gear_ratio.is_none() && point.ga.motors.is_empty()
 }
 
-/// A point's result from its search ([`search_point`]): the best genes' lap re-simulated
-/// with the trace on a new evaluator of the point's design, and its gap to the bound.
+/// A point's result from one search ([`search_point`]): [`point_results`] of it alone.
 pub fn point_result(
     point: &Point,
     track: &Track,
     search: &PointSearch,
 ) -> Result<PointResult, Error> {
-    let (genes, evaluations) = (search.genes.as_deref(), search.evaluations);
-    let out_of_reach = if genes.is_none() && fixed_powertrain(point) {
+    point_results(point, track, std::slice::from_ref(search))
+}
+
+/// A point's result from its seeds' searches, in seed order (seed `k` the `k`-th): each
+/// seed's best genes re-simulated on a new evaluator of the point's design, the best of
+/// them (least hydrogen; the first of equals) kept with its trace as the point's optimum,
+/// its gap to the bound, and every seed's figures.
+pub fn point_results(
+    point: &Point,
+    track: &Track,
+    searches: &[PointSearch],
+) -> Result<PointResult, Error> {
+    let found = searches.iter().any(|s| s.genes.is_some());
+    let out_of_reach = if !found && fixed_powertrain(point) {
         let sim = crate::Simulator::new(&point.design, track)?;
-        sim.cannot_meet_time_limit()
-            .map(|f| crate::optimize::bound::no_lap_meets(sim.lap_time_limit_s(), &f).to_string())
+        sim.cannot_meet_time_limit().map(|f| {
+            match crate::optimize::bound::no_lap_meets(sim.lap_time_limit_s(), &f) {
+                DesignError::Invalid { message, .. } => message,
+                other => other.to_string(),
+            }
+        })
     } else {
         None
     };
-    let best = match genes {
-        Some(g) => {
-            let mut e = crate::optimize::Evaluator::for_design(&point.design, track, &point.ga)?;
-            if g.len() != e.genome().len() {
-                return Err(DesignError::OutOfRange {
-                    field: format!("study point {:?}: genes", point.label),
-                    value: g.len() as f64,
-                    valid: format!("exactly {} genes", e.genome().len()),
+    let mut e = crate::optimize::Evaluator::for_design(&point.design, track, &point.ga)?;
+    let mut seeds = Vec::with_capacity(searches.len());
+    let mut best: Option<(usize, Best)> = None;
+    for (k, s) in searches.iter().enumerate() {
+        let b = match s.genes.as_deref() {
+            Some(g) => {
+                if g.len() != e.genome().len() {
+                    return Err(DesignError::OutOfRange {
+                        field: format!("study point {:?}: genes", point.label),
+                        value: g.len() as f64,
+                        valid: format!("exactly {} genes", e.genome().len()),
+                    }
+                    .into());
                 }
-                .into());
+                Some(e.best(g))
             }
-            Some(e.best(g))
+            None => None,
+        };
+        let h = b.as_ref().map(|b| b.result.energy_j.hydrogen);
+        if let (Some(h), Some(b)) = (h, &b) {
+            if best
+                .as_ref()
+                .is_none_or(|(_, x)| h < x.result.energy_j.hydrogen)
+            {
+                best = Some((k, b.clone()));
+            }
         }
-        None => None,
-    };
-    let bound = search
-        .bound_hydrogen_j
+        let light = b.map(|mut b| {
+            b.result.trace = None;
+            b
+        });
+        seeds.push(SeedResult {
+            seed: seed_settings(&point.ga, k).seed,
+            evaluations: s.evaluations,
+            hydrogen_g: light.as_ref().map(|b| b.result.hydrogen_kg * 1e3),
+            km_per_m3: light.as_ref().map(|b| b.result.km_per_m3),
+            best: light,
+        });
+    }
+    let best = best.map(|(_, b)| b);
+    let bound = searches
+        .iter()
+        .find_map(|s| s.bound_hydrogen_j)
         .filter(|h| h.is_finite() && *h > 0.0);
     let gap_to_bound_pct = bound
         .zip(best.as_ref())
@@ -151,7 +271,7 @@ pub fn point_result(
         label: point.label.clone(),
         params: point.params.clone(),
         best,
-        evaluations,
+        evaluations: searches.iter().map(|s| s.evaluations).sum(),
         out_of_reach,
         bound_km_per_m3: bound.map(|h| {
             point
@@ -162,11 +282,12 @@ pub fn point_result(
                 .km_per_m3
         }),
         gap_to_bound_pct,
+        seeds,
     })
 }
 
-/// Run points by index on this thread (the command line splits the indices across
-/// threads; the page's worker calls this one point at a time).
+/// Run points by index on this thread, each from one seed (the command line and the
+/// page run studies through [`super::StudyRun`], which spreads seeds and points).
 pub fn run_points(
     points: &[Point],
     indices: &[usize],

@@ -21,9 +21,22 @@ pub(super) const STUDY: StudyDef = StudyDef {
             skip: None,
         },
     },
+    current: |d, _| {
+        let on = d.powertrain.regeneration;
+        Some((
+            if on { 1.0 } else { 0.0 },
+            format!(
+                "this design: {} braking",
+                if on { "regenerative" } else { "mechanical" }
+            ),
+        ))
+    },
+    sweep: None,
+    choice: true,
+    usable: true,
 };
 
-fn points(base: &Design, ga: &GaSettings) -> Vec<super::Point> {
+fn points(base: &Design, ga: &GaSettings, _: Option<[f64; 2]>) -> Vec<super::Point> {
     let mut d = base.clone();
     d.powertrain.regeneration = true;
     vec![
@@ -63,15 +76,6 @@ fn table(results: &[PointResult]) -> Body {
         })
         .collect();
     let mut findings = Vec::new();
-    if let (Some(a), Some(b)) = (
-        rows.first().and_then(|r| r[1]),
-        rows.get(1).and_then(|r| r[1]),
-    ) {
-        findings.push(format!(
-            "regenerative braking changes hydrogen by {:+.2} % (re-optimised)",
-            100.0 * (b - a) / a
-        ));
-    }
     if let Some(s) = rows.first().and_then(|r| r[4]) {
         findings.push(format!("an ideal regenerative brake would return at most {s:.2} % of the motor's input energy (the seed: under 3 %)"));
     }
@@ -92,11 +96,25 @@ fn table(results: &[PointResult]) -> Body {
 
 fn findings(t: &Rows) -> Vec<String> {
     let mut out = Vec::new();
-    if let Some((i, g)) = t.least(t.col("hydrogen_g")) {
+    let h2 = t.col("hydrogen_g");
+    if let Some((i, g)) = t.least(h2) {
+        let other = 1 - i.min(1);
         out.push(format!(
-            "least hydrogen with {}: {} g per lap",
+            "least hydrogen with {}: {} g per lap{}",
             t.label(i),
-            num(g)
+            num(g),
+            if t.rows.len() > 1 {
+                t.spread_clause(i, other, "hydrogen_g")
+            } else {
+                String::new()
+            }
+        ));
+    }
+    if let (Some(a), Some(b)) = (t.at(0, h2), t.at(1, h2)) {
+        out.push(format!(
+            "regenerative braking changes hydrogen by {:+.2} % (re-optimised){}",
+            100.0 * (b - a) / a,
+            t.spread_clause(0, 1, "hydrogen_g")
         ));
     }
     out

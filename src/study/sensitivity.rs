@@ -6,6 +6,7 @@
 //! supercapacitor efficiency, 5 drag coefficient; `parameter_value` is in that
 //! parameter's unit (the row label names it).
 
+use super::spread::Versus;
 use super::{h2, km, num, point, BarItems, Body, PlotSpec, PointResult, Rows, StudyDef};
 use crate::design::Design;
 use crate::optimize::GaSettings;
@@ -26,9 +27,14 @@ pub(super) const STUDY: StudyDef = StudyDef {
             skip: Some("baseline"),
         },
     },
+    // The baseline is the design itself (the chart's zero).
+    current: |_, _| None,
+    sweep: None,
+    choice: false,
+    usable: true,
 };
 
-fn points(base: &Design, ga: &GaSettings) -> Vec<super::Point> {
+fn points(base: &Design, ga: &GaSettings, _: Option<[f64; 2]>) -> Vec<super::Point> {
     let mut v = vec![point("baseline".into(), base.clone(), ga.clone(), vec![])];
     let mut add = |name: &'static str, values: &[f64], set: &dyn Fn(&mut Design, f64)| {
         for &x in values {
@@ -136,12 +142,29 @@ fn findings(t: &Rows) -> Vec<String> {
         .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
     if let Some((i, v)) = biggest {
         out.push(format!(
-            "largest effect: {} changes hydrogen by {v:+.1} % from the baseline",
-            t.label(i)
+            "largest effect: {} changes hydrogen by {v:+.1} % from the baseline{}",
+            t.label(i),
+            t.spread_clause(i, 0, "hydrogen_g")
         ));
     }
     if let Some(b) = t.at(0, t.col("hydrogen_g")) {
-        out.push(format!("baseline: {} g of hydrogen per lap", num(b)));
+        out.push(format!(
+            "baseline: {} g of hydrogen per lap{}",
+            num(b),
+            t.seeds_note(0, "hydrogen_g")
+        ));
+    }
+    // The changes the search cannot tell from the baseline.
+    let within: Vec<&str> = (1..t.rows.len())
+        .filter(|&i| matches!(t.versus(i, 0, "hydrogen_g"), Versus::Within(_)))
+        .map(|i| t.label(i))
+        .collect();
+    if !within.is_empty() {
+        out.push(format!(
+            "{} of the baseline (the change is no larger than the seeds' range): {}",
+            super::WITHIN_SPREAD,
+            within.join(", ")
+        ));
     }
     out
 }

@@ -23,6 +23,10 @@ pub(super) const STUDY: StudyDef = StudyDef {
             ("usable capacity needed", "required_capacity_j"),
         ]),
     },
+    current: |_, _| None,
+    sweep: None,
+    choice: false,
+    usable: false,
 };
 
 fn table(results: &[PointResult]) -> Body {

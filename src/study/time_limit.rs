@@ -24,11 +24,19 @@ pub(super) const STUDY: StudyDef = StudyDef {
         bound: None,
         whole: (false, false),
     }),
+    current: |d, _| {
+        let t = d.event.lap_time_limit_s;
+        Some((t, format!("this design's limit: {t} s")))
+    },
+    sweep: None,
+    choice: false,
+    // The limit is the event's rule, not the design's choice.
+    usable: false,
 };
 
 // The design's limit scaled: 0.9 to 1.09 (the seed's 310 s against 322.5 s is the 0.96
 // point).
-fn points(base: &Design, ga: &GaSettings) -> Vec<super::Point> {
+fn points(base: &Design, ga: &GaSettings, _: Option<[f64; 2]>) -> Vec<super::Point> {
     [0.90, 0.93, 0.96, 1.0, 1.04, 1.09]
         .iter()
         .map(|&f| (f * base.event.lap_time_limit_s * 10.0).round() / 10.0)
@@ -59,18 +67,19 @@ fn table(results: &[PointResult]) -> Body {
 fn findings(t: &Rows) -> Vec<String> {
     let mut out = Vec::new();
     let (limit, h2) = (t.col("lap_time_limit_s"), t.col("hydrogen_g"));
-    let feasible: Vec<(f64, f64)> = (0..t.rows.len())
-        .filter_map(|i| Some((t.at(i, limit)?, t.at(i, h2)?)))
+    let feasible: Vec<(usize, f64, f64)> = (0..t.rows.len())
+        .filter_map(|i| Some((i, t.at(i, limit)?, t.at(i, h2)?)))
         .collect();
     if let (Some(a), Some(b)) = (feasible.first(), feasible.last()) {
         if feasible.len() > 1 {
             out.push(format!(
-                "from a {} s to a {} s limit, hydrogen goes from {} g to {} g per lap ({:+.1} %)",
-                num(a.0),
-                num(b.0),
+                "from a {} s to a {} s limit, hydrogen goes from {} g to {} g per lap ({:+.1} %){}",
                 num(a.1),
                 num(b.1),
-                100.0 * (b.1 - a.1) / a.1
+                num(a.2),
+                num(b.2),
+                100.0 * (b.2 - a.2) / a.2,
+                t.spread_clause(a.0, b.0, "hydrogen_g")
             ));
         }
     }

@@ -21,6 +21,10 @@ pub(super) const STUDY: StudyDef = StudyDef {
             ("grip available, wet road", "available_wet_n"),
         ]),
     },
+    current: |_, _| None,
+    sweep: None,
+    choice: false,
+    usable: false,
 };
 
 fn table(results: &[PointResult]) -> Body {

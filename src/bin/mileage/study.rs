@@ -1,13 +1,14 @@
-//! `mileage study NAME`: a design study, every point re-optimised by the core
-//! (`study::run_point`), the points spread over `--threads` (the core spawns no threads),
-//! and the core's table printed as CSV or JSON with its findings.
+//! `mileage study NAME`: a design study, every point re-optimised by the core from
+//! `--seeds` random seeds (`study::StudyRun`: a point's bound, then each seed's search,
+//! as jobs), the jobs spread over `--threads` (the core spawns no threads), and the
+//! core's table printed as CSV or JSON with its findings; `--robust` then checks its three
+//! best points with mass, rolling resistance and drag area ±20 %.
 
 use crate::args::{Common, GaArgs};
 use crate::io::{load_design, print_json, write};
-use mileage_studio::study::{self, Study};
+use mileage_studio::study::{self, Study, StudyOptions, StudyRun};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{Condvar, Mutex};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -18,81 +19,163 @@ pub struct Args {
     common: Common,
     #[command(flatten)]
     ga: GaArgs,
-    /// Threads (default: all cores).
+    /// Threads (default: all cores); the table is the same for any count.
     #[arg(long)]
     threads: Option<usize>,
+    /// Searches per point, each from its own random seed (--seed, then the next ones):
+    /// the table gives the best, and the least and most over the seeds.
+    #[arg(long, default_value_t = study::DEFAULT_SEEDS)]
+    seeds: usize,
+    /// The swept range FROM,TO of the gear study (ratios, e.g. 3,20) or the sections
+    /// study (section counts, e.g. 3,12).
+    #[arg(long, value_delimiter = ',', num_args = 2)]
+    range: Option<Vec<f64>>,
     /// Only these points (0-based indices, comma-separated).
     #[arg(long, value_delimiter = ',')]
     points: Option<Vec<usize>>,
+    /// Then check the three best points: each re-run with mass, rolling resistance and
+    /// drag area each 20 % lower and higher, and say whether the best one moves.
+    #[arg(long)]
+    robust: bool,
     /// Write the table as CSV.
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// Print the table as JSON.
+    /// Print the table as JSON (with `--robust`: `{table, robustness}`).
     #[arg(long)]
     json: bool,
 }
 
-/// Run the study's points on `--threads` threads, then print its table.
-pub fn run(a: Args) -> Result<(), String> {
-    let kind = Study::from_name(&a.name).map_err(|e| e.to_string())?;
-    let (d, tr) = load_design(&a.common)?;
-    let all = kind.points(&d, &a.ga.settings());
-    let indices: Vec<usize> = a.points.unwrap_or_else(|| (0..all.len()).collect());
-    if let Some(bad) = indices.iter().find(|&&i| i >= all.len()) {
-        return Err(format!(
-            "--points: {bad} is out of range; this study has points 0..{}",
-            all.len()
-        ));
-    }
-    let k = crate::pool::thread_count(a.threads);
-    let bar = indicatif::ProgressBar::new(indices.len() as u64);
+/// Run every job of `run` on `threads` threads, a progress bar counting its points.
+fn run_on_threads(run: &mut StudyRun, threads: usize) -> Result<(), String> {
+    let bar = indicatif::ProgressBar::new(run.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points  {elapsed}")
             .map_err(|e| e.to_string())?,
     );
-    let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<study::PointResult, String>>>> =
-        Mutex::new(vec![None; indices.len()]);
-    let started = std::time::Instant::now();
+    let points = run.points().to_vec();
+    let track = run.track().clone();
+    let state = Mutex::new((run, None::<String>));
+    let changed = Condvar::new();
     std::thread::scope(|scope| {
-        for _ in 0..k {
+        for _ in 0..threads {
             scope.spawn(|| loop {
-                let slot = next.fetch_add(1, Ordering::SeqCst);
-                let Some(&i) = indices.get(slot) else { break };
-                let r = study::run_point(&all[i], &tr).map_err(|e| e.to_string());
-                if let Ok(mut v) = results.lock() {
-                    v[slot] = Some(r);
+                // The next job, once one is ready (a search waits for its point's bound).
+                let (job, start) = {
+                    let Ok(mut g) = state.lock() else { return };
+                    loop {
+                        if g.1.is_some() {
+                            return;
+                        }
+                        if let Some(j) = g.0.next_job() {
+                            break (j, g.0.start(j.point()).cloned());
+                        }
+                        if g.0.finished() || g.0.running().is_empty() {
+                            return;
+                        }
+                        let Ok(next) = changed.wait(g) else { return };
+                        g = next;
+                    }
+                };
+                let answer = study::run_job(job, &points[job.point()], start.as_ref(), &track);
+                let Ok(mut g) = state.lock() else { return };
+                match answer.and_then(|a| g.0.answer(job, a)) {
+                    Ok(()) => bar.set_position(g.0.done() as u64),
+                    Err(e) => g.1 = Some(e.to_string()),
                 }
-                bar.inc(1);
+                changed.notify_all();
             });
         }
     });
     bar.finish_and_clear();
-    let elapsed = started.elapsed().as_secs_f64();
-    let results = results
+    let (run, error) = state
         .into_inner()
         .map_err(|_| "a study thread panicked".to_string())?;
-    let mut done = Vec::with_capacity(results.len());
-    for r in results {
-        done.push(r.ok_or("a study point did not run")??);
+    if let Some(e) = error {
+        return Err(e);
     }
-    let table = kind.table(&done);
+    if !run.finished() {
+        return Err("a study point did not run".into());
+    }
+    Ok(())
+}
+
+/// Run the study's jobs on `--threads` threads, then print its table (and the
+/// robustness check).
+pub fn run(a: Args) -> Result<(), String> {
+    let kind = Study::from_name(&a.name).map_err(|e| e.to_string())?;
+    let (d, tr) = load_design(&a.common)?;
+    let ga = a.ga.settings();
+    let options = StudyOptions {
+        seeds: a.seeds,
+        range: a.range.as_deref().map(|r| [r[0], r[1]]),
+        robust: Vec::new(),
+    };
+    let mut run =
+        StudyRun::new(kind, &d, &tr, &ga, options.clone()).map_err(|e| e.user_message())?;
+    if let Some(p) = &a.points {
+        if let Some(bad) = p.iter().find(|&&i| i >= run.points().len()) {
+            return Err(format!(
+                "--points: {bad} is out of range; this study has points 0..{}",
+                run.points().len()
+            ));
+        }
+        run.only(p).map_err(|e| e.to_string())?;
+    }
+    let k = crate::pool::thread_count(a.threads);
+    let started = std::time::Instant::now();
+    run_on_threads(&mut run, k)?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let table = run.table();
     if let Some(p) = &a.csv {
         write(p, &table.to_csv())?;
     }
+    let robustness = if a.robust {
+        if table.best_points.is_empty() {
+            return Err(format!(
+                "--robust: the {} study picks no best point to check (it is for the gear, sections and regen studies), or none found a feasible strategy",
+                kind.name()
+            ));
+        }
+        let mut check = StudyRun::new(
+            kind,
+            &d,
+            &tr,
+            &ga,
+            StudyOptions {
+                robust: table.best_points.clone(),
+                ..options
+            },
+        )
+        .map_err(|e| e.to_string())?;
+        run_on_threads(&mut check, k)?;
+        check.robustness()
+    } else {
+        None
+    };
     if a.json {
-        return print_json(&table);
+        return match robustness {
+            Some(r) => print_json(&serde_json::json!({ "table": table, "robustness": r })),
+            None => print_json(&table),
+        };
     }
-    let evals: u64 = done.iter().map(|r| r.evaluations).sum();
+    let evals: u64 = run.results().iter().map(|r| r.evaluations).sum();
     println!(
-        "study {} ({}): {} points, {evals} laps, {elapsed:.1} s on {k} threads",
+        "study {} ({}): {} points × {} seeds, {evals} laps, {elapsed:.1} s on {k} threads",
         table.study,
         table.method,
-        done.len()
+        run.len(),
+        a.seeds
     );
     print!("{}", table.to_csv());
     for f in &table.findings {
         println!("• {f}");
+    }
+    if let Some(r) = robustness {
+        println!("\nIs the choice robust? (each point re-optimised)");
+        print!("{}", r.to_csv());
+        for f in &r.findings {
+            println!("• {f}");
+        }
     }
     Ok(())
 }
