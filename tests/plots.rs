@@ -157,12 +157,15 @@ fn a_gear_table_draws_one_curve_per_motor_and_skips_infeasible_points() {
             "b parallel hybrid 6:1".into(),
             "b parallel hybrid 8:1".into(),
         ],
+        ..Default::default()
     };
     let svg = plot::study_svg(&t, 520, 300).unwrap();
     save("gear.svg", &svg);
     assert!(svg.contains("a parallel hybrid") && svg.contains("b parallel hybrid"));
-    // Two curves, four markers (the infeasible point is left out), plus the legend line.
-    assert_eq!(count(&svg, "circle"), 4);
+    // Two curves, each with its own marker (circles, then triangles), two points each
+    // (the infeasible point is left out), plus its legend entry.
+    assert_eq!(count(&svg, "circle"), 3);
+    assert_eq!(count(&svg, "polygon"), 3);
     assert!(count(&svg, "polyline") >= 2);
     assert!(!svg.contains("dashed: the bound"));
     // With each point's bound: a dashed curve over each motor's (many short segments), named
@@ -211,6 +214,7 @@ fn sensitivity_and_other_studies_draw_bars() {
             vec![Some(135.0), Some(14.0)],
         ],
         labels: vec!["baseline".into(), "mass = 70".into(), "mass = 135".into()],
+        ..Default::default()
     };
     let svg = plot::study_svg(&t, 520, 300).unwrap();
     save("sensitivity.svg", &svg);
@@ -221,6 +225,7 @@ fn sensitivity_and_other_studies_draw_bars() {
         columns: vec!["required_capacity_j".into()],
         rows: vec![vec![Some(21100.0)]],
         labels: vec!["optimum".into()],
+        ..Default::default()
     };
     let s = TableView {
         columns: vec![
@@ -274,6 +279,7 @@ fn whole_number_axes_get_whole_number_ticks_and_infeasible_points_show() {
             })
             .collect(),
         labels: (3..=8).map(|n| format!("{n} sections")).collect(),
+        ..Default::default()
     };
     let svg = plot::study_svg(&t, 640, 360).unwrap();
     save("sections.svg", &svg);
@@ -469,4 +475,122 @@ fn trace_legends_wrap_inside_a_phone_wide_panel() {
     // Wide enough, the legend stays on the title's line.
     let wide = plot::trace_legend_layout("power, W", &["motor input", "fuel-cell output"], 1200.0);
     assert!(wide.iter().all(|&(_, y)| y == 6.0));
+}
+
+/// The same table without the design's own value marked.
+fn plain_unmarked(t: &TableView) -> String {
+    let mut t = t.clone();
+    t.current = None;
+    plot::study_svg(&t, 640, 360).unwrap()
+}
+
+/// A gear table with each point's range over three seeds, the design's own ratio, a curve
+/// on top of another and a motor that found nothing: error bars at every point, the
+/// ratio marked, every curve in the legend (the one with no feasible point with its cross,
+/// in its colour), and the coinciding curves named.
+#[test]
+fn a_study_chart_draws_the_seeds_range_marks_the_design_and_names_every_curve() {
+    let row =
+        |x: f64, k: Option<f64>, spread: f64| vec![Some(x), Some(1.0), k, k.map(|k| k - spread), k];
+    let t = TableView {
+        study: "gear".into(),
+        columns: [
+            "gear_ratio",
+            "hybrid",
+            "km_per_m3",
+            "km_per_m3_min",
+            "km_per_m3_max",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows: vec![
+            row(6.0, Some(230.0), 2.0),
+            row(8.0, Some(245.0), 1.5),
+            row(6.0, Some(230.1), 0.5),
+            row(8.0, Some(245.1), 0.5),
+            row(6.0, None, 0.0),
+            row(8.0, None, 0.0),
+        ],
+        labels: [
+            "a parallel hybrid 6:1",
+            "a parallel hybrid 8:1",
+            "b parallel hybrid 6:1",
+            "b parallel hybrid 8:1",
+            "maxon parallel hybrid 6:1",
+            "maxon parallel hybrid 8:1",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        seeds: 3,
+        current: Some(mileage_studio::study::CurrentMark {
+            x: 7.5,
+            text: "this design: 7.5:1 (a, parallel hybrid)".into(),
+            row: None,
+        }),
+    };
+    let svg = plot::study_svg(&t, 640, 360).unwrap();
+    save("gear_seeds.svg", &svg);
+    for want in [
+        "maxon parallel hybrid: no feasible strategy",
+        "b parallel hybrid (identical within 0.1 % to a parallel hybrid)",
+        "bars: the range over 3 seeds",
+        "this design: 7.5:1 (a, parallel hybrid)",
+    ] {
+        assert!(svg.contains(want), "{want}");
+    }
+    // The maxon's crosses in its own colour (the third of the palette), not red.
+    assert!(
+        svg.contains("stroke=\"#2E7D32\" stroke-width=\"2\" x1"),
+        "crosses in the maxon's colour"
+    );
+    // Each of the four points' range is a bar and two caps.
+    let mut plain = t.clone();
+    plain.columns.truncate(3);
+    for r in &mut plain.rows {
+        r.truncate(3);
+    }
+    plain.seeds = 0;
+    let without = plot::study_svg(&plain, 640, 360).unwrap();
+    assert!(!without.contains("bars: the range"));
+    assert!(
+        count(&svg, "polyline") >= count(&without, "polyline") + 4 * 3,
+        "{} against {}",
+        count(&svg, "polyline"),
+        count(&without, "polyline")
+    );
+    // The design's own ratio: a dashed vertical line at 7.5 (many short segments).
+    assert!(count(&without, "polyline") > count(&plain_unmarked(&plain), "polyline") + 4);
+
+    // Bars: each value's range as a whisker, and the zero of a sensitivity chart said.
+    let bars = TableView {
+        study: "sensitivity".into(),
+        columns: [
+            "hydrogen_change_pct",
+            "hydrogen_change_pct_min",
+            "hydrogen_change_pct_max",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows: vec![
+            vec![Some(0.0), Some(-0.1), Some(0.2)],
+            vec![Some(-11.2), Some(-11.4), Some(-11.0)],
+            vec![Some(14.0), Some(13.8), Some(14.3)],
+        ],
+        labels: vec!["baseline".into(), "mass 70 kg".into(), "mass 135 kg".into()],
+        seeds: 3,
+        current: None,
+    };
+    let svg = plot::study_svg(&bars, 520, 300).unwrap();
+    save("sensitivity_seeds.svg", &svg);
+    assert!(svg.contains("0: the baseline, this design"));
+    let mut no_range = bars.clone();
+    for r in &mut no_range.rows {
+        r.truncate(1);
+    }
+    no_range.columns.truncate(1);
+    let flat = plot::study_svg(&no_range, 520, 300).unwrap();
+    assert_eq!(count(&svg, "polyline"), count(&flat, "polyline") + 2 * 3);
 }

@@ -45,7 +45,7 @@ use serde::{Deserialize, Serialize};
 
 /// A study table as the charts read it (the [`crate::study::Table`] a study returns, or
 /// the same sent back from the page).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct TableView {
     /// Study name (`gear`, `sections`, …).
     pub study: String,
@@ -55,6 +55,13 @@ pub struct TableView {
     pub rows: Vec<Vec<Option<f64>>>,
     /// Row labels.
     pub labels: Vec<String>,
+    /// Seeds each point was searched from (the `…_min` and `…_max` columns are the range
+    /// over them; 0 when not known).
+    #[serde(default)]
+    pub seeds: usize,
+    /// The design's own value, which the chart marks.
+    #[serde(default)]
+    pub current: Option<crate::study::CurrentMark>,
 }
 
 impl From<&crate::study::Table> for TableView {
@@ -64,6 +71,8 @@ impl From<&crate::study::Table> for TableView {
             columns: t.columns.clone(),
             rows: t.rows.clone(),
             labels: t.labels.clone(),
+            seeds: t.seeds,
+            current: t.current.clone(),
         }
     }
 }
@@ -120,8 +129,23 @@ fn range(v: impl Iterator<Item = f64>, include_zero: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// A legend entry: its text, its colour and whether it is the infeasible cross.
-type LegendEntry = (String, RGBColor, bool);
+/// What a legend entry shows before its text.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Swatch {
+    /// A line of a dash pattern (0 solid, see [`dash`]) with a marker (see [`marker`]).
+    Line(usize, usize),
+    /// A thin dashed line (a bound).
+    Dashed,
+    /// The cross of a point with no feasible strategy.
+    Cross,
+    /// A vertical bar with caps (the range over the seeds).
+    Bar,
+    /// A vertical dashed line (the design's own value).
+    Mark,
+}
+
+/// A legend entry: its text, its colour and what is drawn before it.
+type LegendEntry = (String, RGBColor, Swatch);
 
 /// Rough width of `text` at 11 px (for laying out a legend strip; ~6 px a character).
 fn text_w(text: &str) -> f64 {
@@ -133,7 +157,7 @@ fn legend_rows(entries: &[LegendEntry], width_px: f64) -> Vec<Vec<(usize, f64)>>
     let mut rows: Vec<Vec<(usize, f64)>> = vec![Vec::new()];
     let mut x = 8.0;
     for (i, (name, _, _)) in entries.iter().enumerate() {
-        let w = 24.0 + text_w(name) + 14.0;
+        let w = 30.0 + text_w(name) + 14.0;
         if x + w > width_px && rows.last().is_some_and(|r| !r.is_empty()) {
             rows.push(Vec::new());
             x = 8.0;
@@ -146,6 +170,32 @@ fn legend_rows(entries: &[LegendEntry], width_px: f64) -> Vec<Vec<(usize, f64)>>
     rows
 }
 
+/// The dash pattern of series `k` as (dash, gap) in pixels; (0, 0) is a solid line.
+fn dash(k: usize) -> (u32, u32) {
+    [(0, 0), (7, 4), (2, 3), (12, 3)][k % 4]
+}
+
+/// Draw marker `k` (filled circle, triangle, square, then the same hollow) at pixel
+/// `(x, y)` of `area`.
+fn marker<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    k: usize,
+    (x, y): (i32, i32),
+    c: RGBColor,
+) -> PlotResult {
+    let style = if (k / 3) % 2 == 0 {
+        c.filled()
+    } else {
+        c.stroke_width(1)
+    };
+    match k % 3 {
+        0 => area.draw(&Circle::new((x, y), 3, style))?,
+        1 => area.draw(&TriangleMarker::new((x, y), 4, style))?,
+        _ => area.draw(&Rectangle::new([(x - 3, y - 3), (x + 3, y + 3)], style))?,
+    }
+    Ok(())
+}
+
 /// A legend strip: its own area under the chart, so it never covers data.
 fn legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -155,19 +205,59 @@ fn legend<DB: DrawingBackend>(
     for (row, items) in legend_rows(entries, w as f64).iter().enumerate() {
         let y = 9 + 16 * row as i32;
         for &(i, x) in items {
-            let (name, c, cross) = &entries[i];
+            let (name, c, swatch) = &entries[i];
             let x = x as i32;
-            if *cross {
-                area.draw(&Cross::new((x + 8, y), 4, c.stroke_width(2)))?;
-            } else {
-                area.draw(&PathElement::new(
-                    vec![(x, y), (x + 16, y)],
-                    c.stroke_width(2),
-                ))?;
+            match *swatch {
+                Swatch::Cross => area.draw(&Cross::new((x + 11, y), 4, c.stroke_width(2)))?,
+                Swatch::Line(d, m) => {
+                    let (on, off) = dash(d);
+                    if on == 0 {
+                        area.draw(&PathElement::new(
+                            vec![(x, y), (x + 22, y)],
+                            c.stroke_width(2),
+                        ))?;
+                    } else {
+                        let mut a = x;
+                        while a < x + 22 {
+                            let b = (a + on as i32).min(x + 22);
+                            area.draw(&PathElement::new(vec![(a, y), (b, y)], c.stroke_width(2)))?;
+                            a = b + off as i32;
+                        }
+                    }
+                    marker(area, m, (x + 11, y), *c)?;
+                }
+                Swatch::Dashed => {
+                    for a in [x, x + 8, x + 16] {
+                        area.draw(&PathElement::new(
+                            vec![(a, y), (a + 5, y)],
+                            c.stroke_width(1),
+                        ))?;
+                    }
+                }
+                Swatch::Bar => {
+                    area.draw(&PathElement::new(
+                        vec![(x + 11, y - 6), (x + 11, y + 6)],
+                        c.stroke_width(1),
+                    ))?;
+                    for yy in [y - 6, y + 6] {
+                        area.draw(&PathElement::new(
+                            vec![(x + 8, yy), (x + 14, yy)],
+                            c.stroke_width(1),
+                        ))?;
+                    }
+                }
+                Swatch::Mark => {
+                    for a in [y - 6, y - 1, y + 4] {
+                        area.draw(&PathElement::new(
+                            vec![(x + 11, a), (x + 11, a + 2)],
+                            c.stroke_width(2),
+                        ))?;
+                    }
+                }
             }
             area.draw(&Text::new(
                 name.clone(),
-                (x + 22, y - 6),
+                (x + 28, y - 6),
                 (FONT, 11).into_font(),
             ))?;
         }

@@ -1,11 +1,13 @@
 //! The study charts: one per study table (lines with markers for the gear, sections and
 //! time-limit studies, horizontal bars for the others, the breakdown as a Sankey
-//! diagram), and the lines and bars they are drawn with.
+//! diagram), and the lines and bars they are drawn with: each point's range over its
+//! seeds as an error bar (a whisker on a bar), the design's own value marked, every
+//! series in the legend with its own colour, marker and dash pattern.
 
 use super::sankey::sankey;
 use super::{
-    legend, legend_rows, message, plain, range, short, svg, whole, LegendEntry, PlotError,
-    PlotResult, TableView, FONT, PALETTE,
+    dash, legend, legend_rows, message, plain, range, short, svg, whole, LegendEntry, PlotError,
+    PlotResult, Swatch, TableView, FONT, PALETTE,
 };
 use crate::study::{BarItems, LinesSpec, PlotSpec, Study};
 use plotters::coord::Shift;
@@ -22,44 +24,130 @@ struct Whole {
     y: bool,
 }
 
-/// Lines with markers, one per named series; points with no feasible strategy drawn as
-/// red crosses along the bottom at their x (`infeasible_x`), with a legend strip of its
-/// own under the chart when there is more than one series or any infeasible point.
+/// One line of a chart: its name, its points, each point's range over the seeds, its
+/// bound, and the x of its points with no feasible strategy.
+#[derive(Debug, Clone, Default)]
+struct Series {
+    name: String,
+    points: Vec<(f64, f64)>,
+    ranges: Vec<Option<(f64, f64)>>,
+    bound: Vec<(f64, f64)>,
+    infeasible_x: Vec<f64>,
+}
+
+/// What a chart marks besides its series: the design's own x, and whether its bars are
+/// ranges over seeds (how many).
+#[derive(Debug, Clone, Default)]
+struct Marks {
+    current: Option<(f64, String)>,
+    seeds: usize,
+    /// Whether the chart has its legend strip.
+    legend: bool,
+}
+
+/// Lines with markers, one per series, each with its own colour, marker and dash
+/// pattern; each point's range over the seeds as a vertical bar; each series' bound
+/// dashed thin in its colour; its points with no feasible strategy as crosses along the
+/// bottom at their x (red for a lone line, else in its colour); the design's own x as a
+/// dashed vertical line. A legend strip of its own under the chart names every series
+/// (one with no feasible point too, with its cross), the bars, the bound and the mark,
+/// and says which series coincide.
 #[allow(clippy::too_many_arguments)]
 fn lines<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     x_desc: &str,
     y_desc: &str,
-    series: &[(String, Vec<(f64, f64)>)],
-    bounds: &[Vec<(f64, f64)>],
-    infeasible_x: &[f64],
+    series: &[Series],
+    marks: &Marks,
     whole_axes: Whole,
 ) -> PlotResult {
     let all = || {
-        series
-            .iter()
-            .flat_map(|(_, p)| p.iter())
-            .chain(bounds.iter().flatten())
+        series.iter().flat_map(|s| {
+            s.points
+                .iter()
+                .copied()
+                .chain(s.bound.iter().copied())
+                .chain(s.ranges.iter().zip(&s.points).flat_map(|(r, p)| {
+                    r.map(|(lo, hi)| [(p.0, lo), (p.0, hi)])
+                        .into_iter()
+                        .flatten()
+                }))
+        })
     };
-    if all().next().is_none() && infeasible_x.is_empty() {
+    let infeasible = || series.iter().flat_map(|s| s.infeasible_x.iter().copied());
+    if all().next().is_none() && infeasible().next().is_none() {
         return message(root, &format!("{title}: no points"));
     }
+    let lone = series.len() == 1;
+    let colour = |k: usize| PALETTE[k % PALETTE.len()];
     let mut entries: Vec<LegendEntry> = Vec::new();
-    if series.len() > 1 {
-        for (k, (name, _)) in series.iter().enumerate() {
-            entries.push((name.clone(), PALETTE[k % PALETTE.len()], false));
+    if !lone {
+        for (k, s) in series.iter().enumerate() {
+            // A curve lying on an earlier one says so: the chart cannot show it apart.
+            let same = series[..k]
+                .iter()
+                .find_map(|o| {
+                    let (close, shared) = crate::study::coincide(&o.points, &s.points)?;
+                    Some(format!(
+                        " ({})",
+                        crate::study::coincide_words(close, shared, &o.name)
+                    ))
+                })
+                .unwrap_or_default();
+            if s.points.is_empty() {
+                entries.push((
+                    format!("{}: no feasible strategy", s.name),
+                    colour(k),
+                    Swatch::Cross,
+                ));
+            } else {
+                entries.push((format!("{}{same}", s.name), colour(k), Swatch::Line(k, k)));
+            }
         }
     }
-    if bounds.iter().any(|b| !b.is_empty()) {
+    let ranged = series
+        .iter()
+        .flat_map(|s| s.ranges.iter().flatten())
+        .any(|(lo, hi)| hi > lo);
+    if marks.seeds > 1 {
+        entries.push((
+            format!(
+                "bars: the range over {} seeds{}",
+                marks.seeds,
+                if ranged { "" } else { " (they agree)" }
+            ),
+            RGBColor(60, 60, 60),
+            Swatch::Bar,
+        ));
+    }
+    if series.iter().any(|s| !s.bound.is_empty()) {
         entries.push((
             "dashed: the bound (no strategy scores above it)".into(),
             RGBColor(120, 120, 120),
-            false,
+            Swatch::Dashed,
         ));
     }
-    if !infeasible_x.is_empty() {
-        entries.push(("no feasible strategy".into(), INFEASIBLE, true));
+    if infeasible().next().is_some() && (lone || series.iter().any(|s| !s.points.is_empty())) {
+        entries.push((
+            if lone {
+                "no feasible strategy".to_string()
+            } else {
+                "×: no feasible strategy (in its line's colour)".to_string()
+            },
+            if lone {
+                INFEASIBLE
+            } else {
+                RGBColor(60, 60, 60)
+            },
+            Swatch::Cross,
+        ));
+    }
+    if let Some((_, text)) = &marks.current {
+        entries.push((text.clone(), BLACK, Swatch::Mark));
+    }
+    if !marks.legend {
+        entries.clear();
     }
     let (w, h) = root.dim_in_pixel();
     let strip = if entries.is_empty() {
@@ -68,19 +156,16 @@ fn lines<DB: DrawingBackend>(
         4 + 16 * legend_rows(&entries, w as f64).len() as u32
     };
     let (plot, strip_area) = root.split_vertically(h.saturating_sub(strip));
-    let xs = all().map(|p| p.0).chain(infeasible_x.iter().copied());
-    let (mut x0, mut x1) = range(xs, false);
+    let current_x = marks
+        .current
+        .as_ref()
+        .map(|c| c.0)
+        .filter(|x| x.is_finite());
+    let xs = || all().map(|p| p.0).chain(infeasible()).chain(current_x);
+    let (mut x0, mut x1) = range(xs(), false);
     if whole_axes.x {
-        let (lo, hi) = (
-            all()
-                .map(|p| p.0)
-                .chain(infeasible_x.iter().copied())
-                .fold(f64::INFINITY, f64::min),
-            all()
-                .map(|p| p.0)
-                .chain(infeasible_x.iter().copied())
-                .fold(f64::NEG_INFINITY, f64::max),
-        );
+        let lo = xs().fold(f64::INFINITY, f64::min);
+        let hi = xs().fold(f64::NEG_INFINITY, f64::max);
         if lo.is_finite() && hi.is_finite() {
             (x0, x1) = (lo.floor() - 0.5, hi.ceil() + 0.5);
         }
@@ -118,15 +203,31 @@ fn lines<DB: DrawingBackend>(
         .label_style((FONT, 11))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    for (k, (_, pts)) in series.iter().enumerate() {
-        let c = PALETTE[k % PALETTE.len()];
+    // The design's own value, under the data.
+    if let Some(x) = current_x {
+        chart.draw_series(DashedLineSeries::new(
+            [(x, y0), (x, y1)],
+            5,
+            4,
+            BLACK.mix(0.7).stroke_width(1),
+        ))?;
+    }
+    // Each series' crosses a little above the last one's, so that two series with no
+    // strategy at the same x both show.
+    let mut crossed = 0;
+    for (k, s) in series.iter().enumerate() {
+        let y_cross = y0 + (0.04 + 0.035 * crossed as f64) * (y1 - y0);
+        if !s.infeasible_x.is_empty() {
+            crossed += 1;
+        }
+        let c = colour(k);
         // The line breaks where a point between two others found no feasible strategy.
         let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
-        for (i, &p) in pts.iter().enumerate() {
+        for (i, &p) in s.points.iter().enumerate() {
             let gap = i > 0
-                && infeasible_x
+                && s.infeasible_x
                     .iter()
-                    .any(|&x| (x - pts[i - 1].0) * (x - p.0) < 0.0);
+                    .any(|&x| (x - s.points[i - 1].0) * (x - p.0) < 0.0);
             if gap {
                 runs.push(Vec::new());
             }
@@ -134,45 +235,100 @@ fn lines<DB: DrawingBackend>(
                 r.push(p);
             }
         }
+        let (on, off) = dash(k);
         for run in runs {
-            chart.draw_series(LineSeries::new(run, c.stroke_width(2)))?;
+            if on == 0 || lone {
+                chart.draw_series(LineSeries::new(run, c.stroke_width(2)))?;
+            } else {
+                chart.draw_series(DashedLineSeries::new(run, on, off, c.stroke_width(2)))?;
+            }
         }
-        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))?;
+        // Each point's range over the seeds: a bar with caps.
+        for (p, r) in s.points.iter().zip(&s.ranges) {
+            if let Some((lo, hi)) = *r {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(p.0, lo), (p.0, hi)],
+                    c.stroke_width(1),
+                )))?;
+                for y in [lo, hi] {
+                    chart.draw_series(std::iter::once(
+                        EmptyElement::at((p.0, y))
+                            + PathElement::new(vec![(-3, 0), (3, 0)], c.stroke_width(1)),
+                    ))?;
+                }
+            }
+        }
+        let m = if lone { 0 } else { k };
+        let style = if (m / 3) % 2 == 0 {
+            c.filled()
+        } else {
+            c.stroke_width(1)
+        };
+        match m % 3 {
+            0 => {
+                chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 3, style)))?;
+            }
+            1 => {
+                chart.draw_series(s.points.iter().map(|&p| TriangleMarker::new(p, 4, style)))?;
+            }
+            _ => {
+                chart.draw_series(
+                    s.points
+                        .iter()
+                        .map(|&p| EmptyElement::at(p) + Rectangle::new([(-3, -3), (3, 3)], style)),
+                )?;
+            }
+        }
         // The series' bound, dashed in its colour: how far above the search a strategy
         // could still score.
-        if let Some(b) = bounds.get(k).filter(|b| !b.is_empty()) {
-            chart.draw_series(DashedLineSeries::new(b.clone(), 5, 4, c.stroke_width(1)))?;
+        if !s.bound.is_empty() {
+            chart.draw_series(DashedLineSeries::new(
+                s.bound.clone(),
+                5,
+                4,
+                c.mix(0.8).stroke_width(1),
+            ))?;
         }
+        let cross = if lone { INFEASIBLE } else { c };
+        chart.draw_series(
+            s.infeasible_x
+                .iter()
+                .map(|&x| Cross::new((x, y_cross), 4, cross.stroke_width(2))),
+        )?;
     }
-    let y_cross = y0 + 0.05 * (y1 - y0);
-    chart.draw_series(
-        infeasible_x
-            .iter()
-            .map(|&x| Cross::new((x, y_cross), 4, INFEASIBLE.stroke_width(2))),
-    )?;
     if !entries.is_empty() {
         legend(&strip_area, &entries)?;
     }
     Ok(())
 }
 
-/// Horizontal bars with their labels and values; an item without a value (no feasible
-/// strategy) is named as such, in red, with no bar.
+/// Horizontal bars with their labels and values, each with its range over the seeds as
+/// a whisker; an item without a value (no feasible strategy) is named as such, in red,
+/// with no bar. With `zero_note`, the zero line says what it is (the baseline).
 fn bars<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     x_desc: &str,
-    items: &[(String, Option<f64>)],
+    items: &[Bar],
+    zero_note: Option<&str>,
 ) -> PlotResult {
-    let items: Vec<(&String, Option<f64>)> = items
+    let items: Vec<Bar> = items
         .iter()
-        .map(|(l, v)| (l, v.filter(|v| v.is_finite())))
+        .map(|b| Bar {
+            value: b.value.filter(|v| v.is_finite()),
+            ..b.clone()
+        })
         .collect();
     if items.is_empty() {
         return message(root, &format!("{title}: nothing to draw"));
     }
     let n = items.len();
-    let (x0, x1) = range(items.iter().filter_map(|(_, v)| *v), true);
+    let extents = items.iter().flat_map(|b| {
+        b.value
+            .into_iter()
+            .chain(b.range.into_iter().flat_map(|(lo, hi)| [lo, hi]))
+    });
+    let (x0, x1) = range(extents, true);
     let mut chart = ChartBuilder::on(root)
         .caption(title, (FONT, 14))
         .margin(8)
@@ -188,8 +344,8 @@ fn bars<DB: DrawingBackend>(
         .label_style((FONT, 11))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    chart.draw_series(items.iter().enumerate().filter_map(|(i, (_, v))| {
-        let v = (*v)?;
+    chart.draw_series(items.iter().enumerate().filter_map(|(i, b)| {
+        let v = b.value?;
         let top = (n - 1 - i) as f64;
         let c = if v < 0.0 { PALETTE[2] } else { PALETTE[1] };
         Some(Rectangle::new(
@@ -197,11 +353,28 @@ fn bars<DB: DrawingBackend>(
             c.mix(0.55).filled(),
         ))
     }))?;
-    chart.draw_series(items.iter().enumerate().map(|(i, (l, v))| {
+    // Each bar's range over the seeds: a whisker across its middle.
+    for (i, b) in items.iter().enumerate() {
+        let Some((lo, hi)) = b.range.filter(|_| b.value.is_some()) else {
+            continue;
+        };
+        let y = (n - 1 - i) as f64 + 0.5;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(lo, y), (hi, y)],
+            BLACK.stroke_width(1),
+        )))?;
+        for x in [lo, hi] {
+            chart.draw_series(std::iter::once(
+                EmptyElement::at((x, y))
+                    + PathElement::new(vec![(0, -4), (0, 4)], BLACK.stroke_width(1)),
+            ))?;
+        }
+    }
+    chart.draw_series(items.iter().enumerate().map(|(i, b)| {
         let top = (n - 1 - i) as f64;
-        let (text, colour) = match v {
-            Some(v) => (format!("{l}: {}", short(*v)), BLACK),
-            None => (format!("{l}: no feasible strategy"), INFEASIBLE),
+        let (text, colour) = match b.value {
+            Some(v) => (format!("{}: {}", b.label, short(v)), BLACK),
+            None => (format!("{}: no feasible strategy", b.label), INFEASIBLE),
         };
         Text::new(
             text,
@@ -213,7 +386,22 @@ fn bars<DB: DrawingBackend>(
         vec![(0.0, 0.0), (0.0, n as f64)],
         BLACK.stroke_width(1),
     )))?;
+    if let Some(note) = zero_note {
+        chart.draw_series(std::iter::once(Text::new(
+            note.to_string(),
+            (0.0, 0.02),
+            (FONT, 10).into_font().color(&RGBColor(90, 90, 90)),
+        )))?;
+    }
     Ok(())
+}
+
+/// One bar: its label, its value and its range over the seeds.
+#[derive(Debug, Clone)]
+struct Bar {
+    label: String,
+    value: Option<f64>,
+    range: Option<(f64, f64)>,
 }
 
 /// The chart of a study table on `root` (cleared first), as its study's
@@ -223,17 +411,33 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
     root.fill(&WHITE)?;
     match Study::from_name(&t.study) {
         Ok(s) => match s.plot() {
-            PlotSpec::Lines(l) => line_chart(root, t, &l),
+            PlotSpec::Lines(l) => line_chart(root, t, &l, true),
             PlotSpec::Panels(upper_spec, lower_spec) => {
+                // One legend, the upper panel's: the lower shares its x and its marks.
                 let (upper, lower) = root.split_vertically(root.dim_in_pixel().1 * 3 / 5);
-                line_chart(&upper, t, &upper_spec)?;
-                line_chart(&lower, t, &lower_spec)
+                line_chart(&upper, t, &upper_spec, true)?;
+                line_chart(&lower, t, &lower_spec, false)
             }
             PlotSpec::Bars {
                 title,
                 y_label,
                 items,
-            } => bars(root, title, y_label, &bar_items(t, &items)?),
+            } => {
+                // Bars of changes from a baseline left out: their zero is the baseline.
+                let zero = match items {
+                    BarItems::EachRow { skip: Some(b), .. } => {
+                        Some(format!("0: the {b}, this design"))
+                    }
+                    _ => None,
+                };
+                bars(
+                    root,
+                    title,
+                    y_label,
+                    &bar_items(t, &items)?,
+                    zero.as_deref(),
+                )
+            }
             PlotSpec::Sankey { title, column } => {
                 let j = col(t, column)?;
                 let links: Vec<(String, String, f64)> = t
@@ -251,17 +455,22 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
         Err(_) => {
             // A study this build does not chart: its first column, in that column's unit.
             let name = t.columns.first().cloned().unwrap_or_default();
-            let items: Vec<(String, Option<f64>)> = t
+            let items: Vec<Bar> = t
                 .labels
                 .iter()
                 .enumerate()
-                .map(|(r, l)| (l.clone(), value(t, r, 0)))
+                .map(|(r, l)| Bar {
+                    label: l.clone(),
+                    value: value(t, r, 0),
+                    range: None,
+                })
                 .collect();
             bars(
                 root,
                 &format!("{} study", t.study),
                 &name.replace('_', " "),
                 &items,
+                None,
             )
         }
     }
@@ -294,67 +503,85 @@ fn infeasible(t: &TableView, x: usize, y: usize, rows: &[usize]) -> Vec<f64> {
         .collect()
 }
 
+/// Row `r`'s range over the seeds of column `c` (its `…_min` and `…_max`), if the table
+/// has it.
+fn seed_range(t: &TableView, r: usize, c: &str) -> Option<(f64, f64)> {
+    let lo = value(t, r, t.col(&format!("{c}_min"))?)?;
+    let hi = value(t, r, t.col(&format!("{c}_max"))?)?;
+    (lo.is_finite() && hi.is_finite()).then_some((lo, hi))
+}
+
 /// One chart of lines as a [`LinesSpec`] says: one line, or one per group of rows whose
-/// labels agree but for their last word, each with its bounds when the spec names them.
+/// labels agree but for their last word, each with its seeds' ranges and its bounds when
+/// the spec names them; with its legend strip when `legend`.
 fn line_chart<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     t: &TableView,
     spec: &LinesSpec,
+    legend: bool,
 ) -> PlotResult {
-    let all: Vec<usize> = (0..t.rows.len()).collect();
     let (x, y) = (col(t, spec.x)?, col(t, spec.y)?);
     let whole = Whole {
         x: spec.whole.0,
         y: spec.whole.1,
     };
-    if !spec.grouped {
-        return lines(
-            root,
-            spec.title,
-            spec.x_label,
-            spec.y_label,
-            &[(spec.name.into(), t.xy(x, y, &all))],
-            &[],
-            &infeasible(t, x, y, &all),
-            whole,
-        );
-    }
     let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
-    for (r, l) in t.labels.iter().enumerate() {
-        let key = l
-            .rsplit_once(' ')
-            .map_or(l.as_str(), |(a, _)| a)
-            .to_string();
-        match groups.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, v)) => v.push(r),
-            None => groups.push((key, vec![r])),
+    if spec.grouped {
+        for (r, l) in t.labels.iter().enumerate() {
+            let key = l
+                .rsplit_once(' ')
+                .map_or(l.as_str(), |(a, _)| a)
+                .to_string();
+            match groups.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, v)) => v.push(r),
+                None => groups.push((key, vec![r])),
+            }
         }
+    } else {
+        groups.push((spec.name.into(), (0..t.rows.len()).collect()));
     }
     // Each curve's bounds (a table without the column draws none).
     let bound = spec.bound.and_then(|b| t.col(b));
-    type Curve = Vec<(f64, f64)>;
-    let (series, bounds): (Vec<(String, Curve)>, Vec<Curve>) = groups
+    let series: Vec<Series> = groups
         .into_iter()
-        .map(|(k, rows)| {
-            let b = bound.map_or_else(Vec::new, |c| t.xy(x, c, &rows));
-            ((k, t.xy(x, y, &rows)), b)
+        .map(|(name, rows)| {
+            let with_point: Vec<usize> = rows
+                .iter()
+                .copied()
+                .filter(|&r| !t.xy(x, y, &[r]).is_empty())
+                .collect();
+            Series {
+                name,
+                points: t.xy(x, y, &rows),
+                ranges: with_point
+                    .iter()
+                    .map(|&r| seed_range(t, r, spec.y))
+                    .collect(),
+                bound: bound.map_or_else(Vec::new, |c| t.xy(x, c, &rows)),
+                infeasible_x: infeasible(t, x, y, &rows),
+            }
         })
-        .filter(|((_, p), _)| !p.is_empty())
-        .unzip();
+        .collect();
+    let marks = Marks {
+        current: t.current.as_ref().map(|c| (c.x, c.text.clone())),
+        seeds: t.seeds,
+        legend,
+    };
     lines(
         root,
         spec.title,
         spec.x_label,
         spec.y_label,
         &series,
-        &bounds,
-        &infeasible(t, x, y, &all),
+        &marks,
         whole,
     )
 }
 
-/// The bars a [`BarItems`] names: one per row of a column, or the first row's columns.
-fn bar_items(t: &TableView, items: &BarItems) -> Result<Vec<(String, Option<f64>)>, PlotError> {
+/// The bars a [`BarItems`] names: one per row of a column, or the first row's columns,
+/// each with its range over the seeds; the design's own row says so.
+fn bar_items(t: &TableView, items: &BarItems) -> Result<Vec<Bar>, PlotError> {
+    let own = t.current.as_ref().and_then(|c| c.row);
     Ok(match *items {
         BarItems::EachRow { column, skip } => {
             let y = col(t, column)?;
@@ -362,12 +589,26 @@ fn bar_items(t: &TableView, items: &BarItems) -> Result<Vec<(String, Option<f64>
                 .iter()
                 .enumerate()
                 .filter(|(_, l)| Some(l.as_str()) != skip)
-                .map(|(r, l)| (l.clone(), value(t, r, y)))
+                .map(|(r, l)| Bar {
+                    label: if own == Some(r) {
+                        format!("{l} (this design)")
+                    } else {
+                        l.clone()
+                    },
+                    value: value(t, r, y),
+                    range: seed_range(t, r, column),
+                })
                 .collect()
         }
         BarItems::FirstRow(list) => list
             .iter()
-            .map(|(label, column)| Ok((label.to_string(), value(t, 0, col(t, column)?))))
+            .map(|(label, column)| {
+                Ok(Bar {
+                    label: label.to_string(),
+                    value: value(t, 0, col(t, column)?),
+                    range: seed_range(t, 0, column),
+                })
+            })
             .collect::<Result<_, PlotError>>()?,
     })
 }
