@@ -63,8 +63,17 @@ export function startOptimiser(settings = {}) {
   // From the bound (the DP solved first, its policy seeding the search) as `mileage
   // optimize` does, or without it as `mileage optimize --no-bound`: quicker, a little
   // further from the optimum, the bound then solved after the search for the gap.
-  send({ ...runMessage(studio.designJson(), view.track, settings), seedFromBound: $('opt-from-bound').checked });
+  send({ ...runMessage(studio.designJson(), view.track, { ...studio.optimiserSettings(), ...settings }), seedFromBound: $('opt-from-bound').checked });
 }
+// The optimiser's sections (an edit the core keeps, which a sections study's point sets
+// and Undo takes back).
+$('opt-sections').value = studio.optimiserSections();
+$('opt-sections').addEventListener('change', () => {
+  try { studio.setOptimiserSections(Number($('opt-sections').value)); $('opt-stale').textContent = ''; } catch (e) { $('opt-stale').textContent = messageOf(e); }
+  $('opt-sections').value = studio.optimiserSections();
+  changed({});
+});
+onChange(() => { $('opt-sections').value = studio.optimiserSections(); });
 const FROM_BOUND = 'mileage-studio.from-bound';
 $('opt-from-bound').checked = localStorage.getItem(FROM_BOUND) !== 'no';
 $('opt-from-bound').addEventListener('change', (e) => localStorage.setItem(FROM_BOUND, e.target.checked ? 'yes' : 'no'));

@@ -1,6 +1,7 @@
 // A pool worker: its own wasm instance simulates a share of a GA generation's laps
-// (EvaluatorHandle) or searches whole study points (StudyHandle.searchPoint) for the
-// coordinating worker (worker.js), which puts the answers together in order.
+// (EvaluatorHandle) or runs study jobs (StudyHandle.runJob: a point's bound, or one
+// seed's search of it) for the coordinating worker (worker.js), which puts the answers
+// together in order.
 import init, { EvaluatorHandle, StudyHandle, warmUp } from './pkg/mileage_studio.js';
 
 const ready = init();
@@ -23,10 +24,10 @@ onmessage = async (e) => {
       postMessage({ id: m.id, outcomes }, [outcomes.buffer]);
     } else if (m.type === 'study') {
       study?.free();
-      study = new StudyHandle(m.name, m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
-    } else if (m.type === 'point') {
-      const r = study.searchPoint(m.index);
-      postMessage({ id: m.id, genes: r.genes, evaluations: r.evaluations, bound: r.bound });
+      study = new StudyHandle(m.name, m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}), JSON.stringify(m.options ?? {}));
+    } else if (m.type === 'job') {
+      const r = study.runJob(m.job, m.start ?? '');
+      postMessage({ id: m.id, start: r.start ?? null, genes: r.genes ?? null, evaluations: r.evaluations ?? 0 }, r.genes ? [r.genes.buffer] : []);
     }
   } catch (err) {
     postMessage({ id: m.id, error: String(err?.message ?? err) });

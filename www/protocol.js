@@ -14,7 +14,7 @@ export const MSG = Object.freeze({
   DONE: 'done', // the optimiser stopped
   BOUND: 'bound', // the DP bound and the gap of the best to it
   ERROR: 'error', // the optimiser failed
-  STUDY_PROGRESS: 'study-progress', // one study point done
+  STUDY_PROGRESS: 'study-progress', // a study job done (a point's bound or one seed's search)
   STUDY_DONE: 'study-done', // the study finished
   STUDY_ERROR: 'study-error', // the study failed
   WARMED: 'warmed', // every worker has run its warm-up
@@ -28,8 +28,8 @@ export const run = (design, track, settings = {}, workers = 1) => ({ type: MSG.R
 export const warm = (workers = 1) => ({ type: MSG.WARM, workers });
 /** Page → worker: cancel the optimiser or the study. */
 export const cancel = () => ({ type: MSG.CANCEL });
-/** Page → worker: run study `name` for `design` on `track` with GA `settings`, its points shared over `workers` pool workers. */
-export const study = (name, design, track, settings = {}, workers = 1) => ({ type: MSG.STUDY, name, design, track, settings, workers });
+/** Page → worker: run study `name` for `design` on `track` with GA `settings` and study `options` (`{seeds, range, robust}`), its jobs (each point's bound, each seed's search) shared over `workers` pool workers. */
+export const study = (name, design, track, settings = {}, options = {}, workers = 1) => ({ type: MSG.STUDY, name, design, track, settings, options, workers });
 
 /** Worker → page: every worker has run its warm-up. */
 export const warmed = () => ({ type: MSG.WARMED });
@@ -45,8 +45,8 @@ export const bound = (report) => ({ type: MSG.BOUND, bound: report });
 export const error = (message) => ({ type: MSG.ERROR, message });
 /** Worker → page: `done` of `total` study points optimised, and the core's line on what is running. */
 export const studyProgress = (done, total, text) => ({ type: MSG.STUDY_PROGRESS, done, total, text });
-/** Worker → page: the study's table (of the points done), its CSV, the core's one-line summary, and whether it was cancelled. */
-export const studyDone = (table, csv, summary, cancelled = false) => ({ type: MSG.STUDY_DONE, table, csv, summary, cancelled });
+/** Worker → page: the study's table (of the points done), its CSV, the core's one-line summary, whether it was cancelled, and for a robustness check its answer and CSV (else null). */
+export const studyDone = (table, csv, summary, cancelled = false, robustness = null, robustnessCsv = '') => ({ type: MSG.STUDY_DONE, table, csv, summary, cancelled, robustness, robustnessCsv });
 /** Worker → page: the study failed with `message`. */
 export const studyError = (message) => ({ type: MSG.STUDY_ERROR, message });
 

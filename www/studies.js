@@ -1,11 +1,16 @@
-// The studies, run in the worker; each is plotted by the core from its table (on the
-// canvas, and as SVG) and its table saved as CSV.
-import { drawStudy, studySvg, studyList } from './pkg/mileage_studio.js';
-import { $, studio, view, download } from './state.js';
+// The studies, run in the worker from K seeds per point; each is plotted by the core from
+// its table (on the canvas, as a print-sized PNG and as SVG) and its table saved as CSV.
+// From the table the core also offers: to sweep further when a best lies on the edge,
+// "Use this point" (one edit of the design, which Undo takes back) and "Is the choice
+// robust?" (its three best re-run with mass, rolling resistance and drag area ±20 %).
+import { drawStudy, drawStudyExport, studySvg, studyList } from './pkg/mileage_studio.js';
+import { $, studio, view, download, changed, messageOf } from './state.js';
 import { MSG, study, cancel } from './protocol.js';
 import { send, on } from './jobs.js';
 
-let table = null, csv = '';
+// The last study's table and CSV, the run it came from, the run under way, and the last
+// robustness check's CSV.
+let table = null, csv = '', ran = null, pending = null, robustCsv = '';
 
 // The studies the core knows, in its order.
 for (const [name, title] of studyList()) {
@@ -14,16 +19,36 @@ for (const [name, title] of studyList()) {
   $('study-name').append(o);
 }
 
+// Seeds per point: the user's choice, kept across reloads.
+const SEEDS = 'mileage-studio.study-seeds';
+const storedSeeds = Number(localStorage.getItem(SEEDS));
+if (Number.isInteger(storedSeeds) && storedSeeds >= 1 && storedSeeds <= 10) $('study-seeds').value = String(storedSeeds);
+$('study-seeds').addEventListener('change', () => localStorage.setItem(SEEDS, $('study-seeds').value));
+
 const running = (yes) => {
-  $('study-run').disabled = yes; $('study-cancel').disabled = !yes;
+  for (const id of ['study-run', 'study-extend', 'study-robust', 'study-use']) $(id).disabled = yes;
+  $('study-cancel').disabled = !yes;
   $('study-bar').hidden = !yes;
 };
-$('study-run').addEventListener('click', () => {
+function start(run) {
+  pending = run;
   running(true);
   $('study-bar').value = 0;
-  $('study-progress').textContent = 'starting the study…';
+  $('study-progress').textContent = run.options.robust ? 'starting the robustness check…' : 'starting the study…';
   // Always the full search (the command line's): a quicker one could reach another conclusion.
-  send(study($('study-name').value, studio.designJson(), view.track, {}));
+  send(study(run.name, run.design, run.track, run.settings, run.options));
+}
+// A new run of the design as it is now, with the optimiser's settings.
+const fresh = (name, range = null) => ({
+  name, design: studio.designJson(), track: view.track, settings: studio.optimiserSettings(),
+  options: { seeds: Number($('study-seeds').value), range },
+});
+$('study-run').addEventListener('click', () => start(fresh($('study-name').value)));
+$('study-extend').addEventListener('click', () => {
+  if (table?.extension) start(fresh(ran.name, table.extension.range));
+});
+$('study-robust').addEventListener('click', () => {
+  if (table?.best_points.length) start({ ...ran, options: { ...ran.options, robust: table.best_points } });
 });
 $('study-cancel').addEventListener('click', () => send(cancel()));
 on(MSG.STUDY_PROGRESS, (m) => {
@@ -31,21 +56,83 @@ on(MSG.STUDY_PROGRESS, (m) => {
   $('study-progress').textContent = m.text;
 });
 on(MSG.STUDY_DONE, (m) => {
-  table = m.table; csv = m.csv;
   running(false);
+  const note = m.cancelled ? 'cancelled — the points done are kept. ' : '';
+  if (m.robustness) {
+    robustCsv = m.robustnessCsv;
+    $('study-progress').textContent = `${note}robustness check: ${m.summary}`;
+    showRobustness(m.robustness);
+    offer();
+    return;
+  }
+  table = m.table; csv = m.csv; ran = pending;
   for (const id of ['study-csv', 'study-png', 'study-svg']) $(id).disabled = false;
-  $('study-progress').textContent = (m.cancelled ? 'cancelled — the points done are kept. ' : '') + m.summary;
+  $('study-progress').textContent = note + m.summary;
   $('study-findings').textContent = m.table.findings.join('\n');
+  $('study-robustness').hidden = true;
+  $('study-use-note').textContent = '';
+  offer();
   drawStudyPlot();
 });
 on(MSG.STUDY_ERROR, (m) => {
   $('study-progress').textContent = `error: ${m.message}`;
   running(false);
+  offer();
 });
+
+// What the table offers: a wider sweep, its points to use, the robustness check.
+function offer() {
+  const ext = table?.extension;
+  $('study-extend').hidden = !ext;
+  $('study-extend').textContent = ext ? ext.text : '';
+  $('study-choice').hidden = !(table?.usable && table.points.length);
+  $('study-robust').hidden = !(table?.best_points.length > 1);
+  if ($('study-choice').hidden) return;
+  const pick = $('study-point');
+  const best = table.best_points[0] ?? table.current?.row ?? 0;
+  pick.replaceChildren(...table.points.map((p, row) => {
+    const o = document.createElement('option');
+    o.value = String(row); o.textContent = p.label;
+    o.selected = p.index === best;
+    return o;
+  }));
+}
+$('study-use').addEventListener('click', () => {
+  const p = table?.points[Number($('study-point').value)];
+  if (!p) return;
+  try {
+    $('study-use-note').textContent = studio.useStudyPoint(ran, p.index, p.strategy ?? null);
+    $('study-use-note').classList.remove('error');
+  } catch (e) {
+    $('study-use-note').textContent = messageOf(e);
+    $('study-use-note').classList.add('error');
+    return;
+  }
+  changed({ design: true });
+});
+
+// The robustness check as the core wrote it: a small table and its findings.
+function showRobustness(r) {
+  const row = (cells, tag) => {
+    const tr = document.createElement('tr');
+    for (const c of cells) { const td = document.createElement(tag); td.textContent = c; tr.append(td); }
+    return tr;
+  };
+  $('study-robust-table').replaceChildren(row(r.header, 'th'), ...r.cells.map((c) => row(c, 'td')));
+  $('study-robust-findings').textContent = r.findings.join('\n');
+  $('study-robustness').hidden = false;
+}
 
 export function drawStudyPlot() { if (table) drawStudy('study-plot', table); }
 $('study-csv').addEventListener('click', () => download(`${table.study}.csv`, new Blob([csv], { type: 'text/csv' })));
-$('study-png').addEventListener('click', () => $('study-plot').toBlob((b) => download(`${table.study}.png`, b)));
+$('study-robust-csv').addEventListener('click', () => download(`${table.study}-robustness.csv`, new Blob([robustCsv], { type: 'text/csv' })));
+// The PNG is drawn afresh at 800 × 500 CSS pixels, at least twice over (1600 × 1000 or
+// more), so that its text reads in a report.
+$('study-png').addEventListener('click', () => {
+  const c = document.createElement('canvas');
+  drawStudyExport(c, table, 800, 500, Math.max(2, devicePixelRatio));
+  c.toBlob((b) => download(`${table.study}.png`, b));
+});
 $('study-svg').addEventListener('click', () => {
   const c = $('study-plot');
   download(`${table.study}.svg`, new Blob([studySvg(table, c.clientWidth, c.clientHeight)], { type: 'image/svg+xml' }));

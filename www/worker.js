@@ -1,6 +1,7 @@
 // The coordinating worker: drives the GA's stepped API and the studies, and shares the
 // laps out over a pool of workers (pool.js, one wasm instance each): each generation's
-// batch in contiguous pieces, a study's points one at a time to whichever worker is free.
+// batch in contiguous pieces, a study's jobs (a point's bound, one seed's search) one at a
+// time to whichever worker is free.
 // Answers are put together in order, so the result is the same for any number of workers.
 // The messages with the page are those of protocol.js.
 import init, { OptimizerHandle, StudyHandle, warmUp } from './pkg/mileage_studio.js';
@@ -44,34 +45,45 @@ function retire(w) {
   pool = pool.filter((x) => x !== w);
 }
 
+// A study: the core hands out its jobs (each point's bound first, then each seed's
+// search from it) to whichever pool worker is free; a worker with nothing ready waits for
+// the next answer (a search waits for its point's bound). The core puts the answers in
+// point and seed order, so the table is the same for any number of workers.
 async function runStudy(m) {
   cancel = false;
   try {
-    const st = new StudyHandle(m.name, m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
+    const st = new StudyHandle(m.name, m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}), JSON.stringify(m.options ?? {}));
     const n = st.len();
     const workers = poolOf(m.workers);
-    for (const w of workers) w.post({ type: 'study', name: m.name, design: m.design, track: m.track, settings: m.settings });
-    const running = new Set();
-    const report = () => postMessage(msg.studyProgress(st.done(), n, st.progressText(Uint32Array.from(running))));
-    let next = 0;
+    for (const w of workers) w.post({ type: 'study', name: m.name, design: m.design, track: m.track, settings: m.settings, options: m.options });
+    const report = () => postMessage(msg.studyProgress(st.done(), n, st.progressText()));
     const stopped = new Promise((resolve) => { stopStudy = resolve; });
+    const waiting = [];
+    const wake = () => { while (waiting.length) waiting.pop()(); };
     const busy = new Set();
     const all = Promise.all(workers.map(async (w) => {
-      while (!cancel && next < n) {
-        const i = next++;
-        running.add(i); busy.add(w); report();
-        const r = await w.call({ type: 'point', index: i });
+      while (!cancel && !st.finished()) {
+        const job = st.nextJob();
+        if (!job) {
+          if (st.runningJobs() === 0) break;
+          await new Promise((r) => waiting.push(r));
+          continue;
+        }
+        busy.add(w); report();
+        const r = await w.call({ type: 'job', job, start: job.kind === 'search' ? st.startOf(job.point) : '' });
         busy.delete(w);
-        st.addPoint(i, r.genes ?? undefined, r.evaluations, r.bound ?? undefined);
-        running.delete(i); report();
+        if (cancel) break;
+        st.answer(job, r.start ?? undefined, r.genes ?? undefined, r.evaluations);
+        report(); wake();
       }
+      wake();
     }));
     const outcome = await Promise.race([all.then(() => 'done'), stopped.then(() => 'cancelled')]);
     stopStudy = null;
-    if (outcome === 'cancelled') { for (const w of busy) retire(w); all.catch(() => {}); }
-    postMessage(msg.studyDone(st.table(), st.csv(), st.summary(), outcome === 'cancelled'));
+    if (outcome === 'cancelled') { for (const w of busy) retire(w); all.catch(() => {}); st.cancel(); wake(); }
+    postMessage(msg.studyDone(st.table(), st.csv(), st.summary(), outcome === 'cancelled', st.robustness(), st.robustnessCsv()));
     st.free();
-  } catch (err) { stopStudy = null; postMessage(msg.studyError(msg.messageOf(err))); }
+  } catch (err) { stopStudy = null; cancel = true; postMessage(msg.studyError(msg.messageOf(err))); }
 }
 
 async function runOptimiser(m) {

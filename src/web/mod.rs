@@ -13,7 +13,7 @@ mod study;
 
 pub use optimize::{solve_bound, OptimizerHandle};
 pub use studio::Studio;
-pub use study::{draw_study, study_svg, StudyHandle};
+pub use study::{draw_study, draw_study_export, study_options, study_svg, StudyHandle};
 
 use crate::sim::TRACE_COLUMNS;
 use crate::track::{Track, BUILTIN_TRACKS, DEFAULT_TRACK};

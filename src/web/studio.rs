@@ -286,6 +286,8 @@ impl Studio {
         self.0.strip_end_label()
     }
 
+    /// The map's guide for colouring by `column` in `bands` bands: the scale, the
+    /// motoring colour, distance marks and arrows of the direction of travel.
     #[wasm_bindgen(js_name = mapGuide)]
     pub fn map_guide(&self, column: &str, bands: usize) -> Result<JsValue, JsError> {
         to_js(&self.0.map_guide(column, bands).map_err(err)?)
@@ -589,7 +591,7 @@ impl Studio {
     /// blank: found from the log's motor channel). Returns the calibration (`{rolling_resistance,
     /// cda_m2, ci95, residual_rms_kmh, samples, segments, …}`); a refusal says why.
     pub fn calibrate(&mut self, ranges: &str, fit_coast_mass: bool) -> Result<JsValue, JsError> {
-        let r = studio::parse_coast_ranges(ranges).map_err(err)?;
+        let r = crate::calibrate::parse_coast_ranges(ranges).map_err(err)?;
         to_js(self.0.calibrate(r, fit_coast_mass).map_err(err)?)
     }
 
@@ -599,7 +601,7 @@ impl Studio {
     pub fn calibration_text(&self) -> String {
         self.0
             .calibration()
-            .map(studio::calibration_text)
+            .map(crate::calibrate::calibration_text)
             .unwrap_or_default()
     }
 
@@ -683,6 +685,47 @@ impl Studio {
     #[wasm_bindgen(js_name = traceColumn)]
     pub fn trace_column(&self, name: &str) -> Result<Float64Array, JsError> {
         Ok(Float64Array::from(self.0.trace_column(name).map_err(err)?))
+    }
+
+    /// The number of sections the optimiser searches (the braking one included).
+    #[wasm_bindgen(js_name = optimiserSections)]
+    pub fn optimiser_sections(&self) -> usize {
+        self.0.optimiser_setup().sections
+    }
+
+    /// Set the number of sections the optimiser searches (2 to 20); an edit Undo takes
+    /// back. On error nothing changes.
+    #[wasm_bindgen(js_name = setOptimiserSections)]
+    pub fn set_optimiser_sections(&mut self, sections: usize) -> Result<(), JsError> {
+        self.0
+            .set_optimiser_sections(sections)
+            .map_err(|e| err(e.user_message()))
+    }
+
+    /// The GA settings the optimiser and the studies run with (an object for the
+    /// worker's messages).
+    #[wasm_bindgen(js_name = optimiserSettings)]
+    pub fn optimiser_settings(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.optimiser_settings())
+    }
+
+    /// "Use this point": write point `index` of a study run (`run`: `{name, design,
+    /// track, settings, options}` as the page sent it to the worker) into the design, with
+    /// `strategy` (the point's best in the table, or null) — one edit Undo takes back.
+    /// Returns what was done, in words; on error nothing changes.
+    #[wasm_bindgen(js_name = useStudyPoint)]
+    pub fn use_study_point(
+        &mut self,
+        run: JsValue,
+        index: usize,
+        strategy: JsValue,
+    ) -> Result<String, JsError> {
+        let run: studio::StudyRunInfo = serde_wasm_bindgen::from_value(run).map_err(err)?;
+        let strategy: Option<crate::strategy::Strategy> =
+            serde_wasm_bindgen::from_value(strategy).map_err(err)?;
+        self.0
+            .use_study_point(&run, index, strategy.as_ref())
+            .map_err(|e| err(e.user_message()))
     }
 }
 

@@ -44,6 +44,8 @@ test('a refused entry is explained in plain words right under its field', async 
 test('a study plot has one unit per axis, human names and filled findings', async () => {
   const ctx = await browserOf().newContext({ viewport: { width: 1366, height: 768 }, acceptDownloads: true });
   const { page, errors } = await open(ctx);
+  // One seed per point: this test is not about the seeds' spread (tests/e2e/studies.test.mjs is), and CI stays quick.
+  await page.fill('#study-seeds', '1');
   await page.selectOption('#study-name', 'supercap');
   await page.click('#study-run');
   await page.waitForFunction(() => !document.getElementById('study-svg').disabled, null, { timeout: 240000 });

@@ -62,6 +62,8 @@ test('once opened, the studio opens and simulates with no network', async () => 
   assert.ok(await page.evaluate(() => window.studioTest.runs) >= 1, 'a lap was simulated');
   assert.notEqual(await score(page), before);
   // The worker (its script and the wasm it imports) runs offline too: a study finishes.
+  // One seed per point: this test is not about the seeds' spread (tests/e2e/studies.test.mjs is), and CI stays quick.
+  await page.fill('#study-seeds', '1');
   await page.selectOption('#study-name', 'breakdown');
   await page.click('#study-run');
   await page.waitForSelector('#study-csv:not([disabled])', { timeout: 120000 });

@@ -41,6 +41,8 @@ test('a study can be cancelled and keeps its points; the next one runs in full',
   const { page, errors } = await open(ctx);
   await page.fill('#workers', '2');
   await page.dispatchEvent('#workers', 'change');
+  // One seed per point: this test is not about the seeds' spread (tests/e2e/studies.test.mjs is), and CI stays quick.
+  await page.fill('#study-seeds', '1');
   await page.selectOption('#study-name', 'sections');
   await page.click('#study-run');
   assert.equal(await page.isDisabled('#study-cancel'), false);

@@ -206,6 +206,8 @@ test('motor picked from the catalogue with provenance; a violation points to its
 test('a study runs in the worker from the page and its table can be saved', async () => {
   const ctx = await browserOf().newContext({ acceptDownloads: true });
   const { page, errors } = await open(ctx);
+  // One seed per point: this test is not about the seeds' spread (tests/e2e/studies.test.mjs is), and CI stays quick.
+  await page.fill('#study-seeds', '1');
   await page.selectOption('#study-name', 'time-limit');
   await page.click('#study-run');
   await page.waitForFunction(() => /time-limit: 6 points/.test(document.getElementById('study-progress').textContent), null, { timeout: 120000 });
