@@ -3,7 +3,7 @@
 // From the table the core also offers: to sweep further when a best lies on the edge,
 // "Use this point" (one edit of the design, which Undo takes back) and "Is the choice
 // robust?" (its three best re-run with mass, rolling resistance and drag area ±20 %).
-import { drawStudy, drawStudyExport, studySvg, studyList } from './pkg/mileage_studio.js';
+import { drawStudy, drawStudyExport, studySvg, studyList, studyOptions } from './pkg/mileage_studio.js';
 import { $, studio, view, download, changed, messageOf } from './state.js';
 import { MSG, study, cancel } from './protocol.js';
 import { send, on } from './jobs.js';
@@ -19,10 +19,10 @@ for (const [name, title] of studyList()) {
   $('study-name').append(o);
 }
 
-// Seeds per point: the user's choice, kept across reloads.
+// Seeds per point: the core's default (three), or the user's choice kept across reloads
+// (the core checks it when a study starts, and says what is valid).
 const SEEDS = 'mileage-studio.study-seeds';
-const storedSeeds = Number(localStorage.getItem(SEEDS));
-if (Number.isInteger(storedSeeds) && storedSeeds >= 1 && storedSeeds <= 10) $('study-seeds').value = String(storedSeeds);
+$('study-seeds').value = localStorage.getItem(SEEDS) || String(studyOptions().seeds);
 $('study-seeds').addEventListener('change', () => localStorage.setItem(SEEDS, $('study-seeds').value));
 
 const running = (yes) => {
