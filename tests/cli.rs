@@ -499,3 +499,50 @@ fn a_design_moved_to_silesia_takes_its_rules_as_in_the_page() {
     assert_eq!(v["lap_time_limit_s"], 322.5);
     assert!(!String::from_utf8_lossy(&o.stderr).contains("rules of"));
 }
+
+/// `mileage study` from two seeds per point over a range asked for: the count in the
+/// summary, the seeds' range in the table, a best on the edge of a two-point range with the
+/// range to run next; seeds and ranges out of bounds refused in words. A tiny GA: the
+/// study's figures are tests/studies.rs's.
+#[test]
+fn study_runs_from_several_seeds_over_a_range_and_offers_a_wider_one() {
+    let tiny = ["--generations", "3", "--population", "12", "--threads", "1"];
+    let mut args = vec!["study", "sections", "--seeds", "2", "--range", "3,4"];
+    args.extend(tiny);
+    let o = mileage(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains(": 2 points × 2 seeds,"), "{out}");
+    let header = out.lines().nth(1).unwrap_or_default();
+    for c in [
+        "hydrogen_g_min",
+        "hydrogen_g_max",
+        "km_per_m3_min",
+        "km_per_m3_max",
+    ] {
+        assert!(header.contains(c), "{header}");
+    }
+    // Both points are on the edge: the best is, and the wider range is offered.
+    assert!(
+        out.contains("is at the edge of the swept range (3 sections to 4 sections)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("to 4 sections and run again: --range 2,4")
+            || out.contains("to 8 sections and run again: --range 3,8"),
+        "{out}"
+    );
+
+    let mut bad = vec!["study", "sections", "--seeds", "0"];
+    bad.extend(tiny);
+    let o = mileage(&bad);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("from 1 to 10 seeds, not 0"), "{e}");
+    let mut bad = vec!["study", "regen", "--range", "3,20"];
+    bad.extend(tiny);
+    let o = mileage(&bad);
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("sweeps no range that can be changed"), "{e}");
+}

@@ -28,7 +28,7 @@ pub struct Args {
     seeds: usize,
     /// The swept range FROM,TO of the gear study (ratios, e.g. 3,20) or the sections
     /// study (section counts, e.g. 3,12).
-    #[arg(long, value_delimiter = ',', num_args = 2)]
+    #[arg(long, value_delimiter = ',')]
     range: Option<Vec<f64>>,
     /// Only these points (0-based indices, comma-separated).
     #[arg(long, value_delimiter = ',')]
@@ -107,7 +107,14 @@ pub fn run(a: Args) -> Result<(), String> {
     let ga = a.ga.settings();
     let options = StudyOptions {
         seeds: a.seeds,
-        range: a.range.as_deref().map(|r| [r[0], r[1]]),
+        range: match a.range.as_deref() {
+            None => None,
+            Some(&[from, to]) => Some([from, to]),
+            Some(_) => return Err(
+                "--range takes two numbers, the first and the last of the range (FROM,TO: 3,20)"
+                    .into(),
+            ),
+        },
         robust: Vec::new(),
     };
     let mut run =
@@ -169,6 +176,9 @@ pub fn run(a: Args) -> Result<(), String> {
     print!("{}", table.to_csv());
     for f in &table.findings {
         println!("• {f}");
+    }
+    if let Some(e) = &table.extension {
+        println!("• {}: --range {},{}", e.text, e.range[0], e.range[1]);
     }
     if let Some(r) = robustness {
         println!("\nIs the choice robust? (each point re-optimised)");
