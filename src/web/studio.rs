@@ -684,6 +684,47 @@ impl Studio {
     pub fn trace_column(&self, name: &str) -> Result<Float64Array, JsError> {
         Ok(Float64Array::from(self.0.trace_column(name).map_err(err)?))
     }
+
+    /// The number of sections the optimiser searches (the braking one included).
+    #[wasm_bindgen(js_name = optimiserSections)]
+    pub fn optimiser_sections(&self) -> usize {
+        self.0.optimiser_setup().sections
+    }
+
+    /// Set the number of sections the optimiser searches (2 to 20); an edit Undo takes
+    /// back. On error nothing changes.
+    #[wasm_bindgen(js_name = setOptimiserSections)]
+    pub fn set_optimiser_sections(&mut self, sections: usize) -> Result<(), JsError> {
+        self.0
+            .set_optimiser_sections(sections)
+            .map_err(|e| err(e.user_message()))
+    }
+
+    /// The GA settings the optimiser and the studies run with (an object for the
+    /// worker's messages).
+    #[wasm_bindgen(js_name = optimiserSettings)]
+    pub fn optimiser_settings(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.optimiser_settings())
+    }
+
+    /// "Use this point": write point `index` of a study run (`run`: `{name, design,
+    /// track, settings, options}` as the page sent it to the worker) into the design, with
+    /// `strategy` (the point's best in the table, or null) — one edit Undo takes back.
+    /// Returns what was done, in words; on error nothing changes.
+    #[wasm_bindgen(js_name = useStudyPoint)]
+    pub fn use_study_point(
+        &mut self,
+        run: JsValue,
+        index: usize,
+        strategy: JsValue,
+    ) -> Result<String, JsError> {
+        let run: studio::StudyRunInfo = serde_wasm_bindgen::from_value(run).map_err(err)?;
+        let strategy: Option<crate::strategy::Strategy> =
+            serde_wasm_bindgen::from_value(strategy).map_err(err)?;
+        self.0
+            .use_study_point(&run, index, strategy.as_ref())
+            .map_err(|e| err(e.user_message()))
+    }
 }
 
 impl From<studio::Studio> for Studio {
