@@ -271,9 +271,6 @@ impl Studio {
         self.0.map_metres_per_px(px, width, height)
     }
 
-    /// The map's guide for colouring by `column` in `bands` bands: `{title, colours,
-    /// low_text, high_text, motoring_colour, motoring_text, marks: [[node, label]],
-    /// arrows: [node]}`.
     /// The elevation profile's label, with its range.
     #[wasm_bindgen(js_name = profileLabel)]
     pub fn profile_label(&self) -> String {
@@ -286,6 +283,9 @@ impl Studio {
         self.0.strip_end_label()
     }
 
+    /// The map's guide for colouring by `column` in `bands` bands: `{title, colours,
+    /// low_text, high_text, motoring_colour, motoring_text, marks: [[node, label]],
+    /// arrows: [node]}`.
     #[wasm_bindgen(js_name = mapGuide)]
     pub fn map_guide(&self, column: &str, bands: usize) -> Result<JsValue, JsError> {
         to_js(&self.0.map_guide(column, bands).map_err(err)?)
@@ -589,7 +589,7 @@ impl Studio {
     /// blank: found from the log's motor channel). Returns the calibration (`{rolling_resistance,
     /// cda_m2, ci95, residual_rms_kmh, samples, segments, …}`); a refusal says why.
     pub fn calibrate(&mut self, ranges: &str, fit_coast_mass: bool) -> Result<JsValue, JsError> {
-        let r = studio::parse_coast_ranges(ranges).map_err(err)?;
+        let r = crate::calibrate::parse_coast_ranges(ranges).map_err(err)?;
         to_js(self.0.calibrate(r, fit_coast_mass).map_err(err)?)
     }
 
@@ -599,7 +599,7 @@ impl Studio {
     pub fn calibration_text(&self) -> String {
         self.0
             .calibration()
-            .map(studio::calibration_text)
+            .map(crate::calibrate::calibration_text)
             .unwrap_or_default()
     }
 
