@@ -10,6 +10,9 @@
 //! - **2**: motoring sections may ramp (`current_end_a`), and the design records each
 //!   value's provenance (`provenance`: field path → source). A schema-1 build refuses a
 //!   schema-2 file (unknown fields), hence the new number.
+//! - **3**: the event rules hold the lap-time margin the optimiser and the bound keep
+//!   below the limit (`event.lap_time_margin_s`, [`DEFAULT_LAP_TIME_MARGIN_S`] when a
+//!   schema-2 file is migrated). A schema-2 build refuses it (unknown field).
 //!
 //! [`migrate`] brings an older file up to [`SCHEMA`] step by step, saying what it did; a
 //! file from a newer build is refused with the reason, since its fields may mean what
@@ -26,7 +29,11 @@ use crate::vehicle::{TyreSpec, VehicleSpec};
 use serde::{Deserialize, Serialize};
 
 /// The schema version this build writes (it reads this one and every older one).
-pub const SCHEMA: u64 = 2;
+pub const SCHEMA: u64 = 3;
+
+/// The lap-time margin a design keeps unless it says otherwise, s: what a driver's laps
+/// vary by when they follow the strategy by eye (docs/model.md, "Lap-time margin").
+pub const DEFAULT_LAP_TIME_MARGIN_S: f64 = 5.0;
 
 /// Oldest schema this build can migrate.
 pub const OLDEST_SCHEMA: u64 = 1;
@@ -99,6 +106,23 @@ pub fn migrate(v: &mut serde_json::Value) -> Result<Option<Migration>, DesignErr
                     "schema 1 → 2: sections kept at their constant currents; no field provenance was recorded in schema 1".into(),
                 );
             }
+            2 => {
+                // 2 → 3: the optimiser keeps a margin below the lap-time limit; a file
+                // from before has none, and gets the default (said so).
+                let obj = v.as_object_mut().ok_or_else(|| DesignError::Invalid {
+                    field: "schema".into(),
+                    message: "a design file is a JSON object".into(),
+                })?;
+                obj.insert("schema".into(), 3.into());
+                if let Some(event) = obj.get_mut("event").and_then(|e| e.as_object_mut()) {
+                    event
+                        .entry("lap_time_margin_s")
+                        .or_insert_with(|| DEFAULT_LAP_TIME_MARGIN_S.into());
+                }
+                notes.push(format!(
+                    "schema 2 → 3: the optimiser now keeps a margin below the lap-time limit, set to {DEFAULT_LAP_TIME_MARGIN_S:.1} s (under Event rules; 0 s aims at the limit itself, as before)"
+                ));
+            }
             _ => unreachable!("every schema below SCHEMA has a step"),
         }
         at += 1;
@@ -161,6 +185,13 @@ impl Default for Environment {
 pub struct EventRules {
     /// Largest lap time, s (the seed: 8 laps in 43 min → 322.5 s).
     pub lap_time_limit_s: f64,
+    /// Seconds below the limit the optimiser, the DP bound and the studies aim at
+    /// (`Simulator::target_time_s`), so a driver whose laps vary has time in hand; the
+    /// lap itself is still judged at the limit. 0 aims at the limit itself; raise it for
+    /// a driver new to the strategy or gusty weather (each second costs a little score:
+    /// docs/model.md, "Lap-time margin").
+    #[serde(default = "default_margin")]
+    pub lap_time_margin_s: f64,
     /// Speed limit, km/h.
     pub speed_limit_kmh: f64,
     /// Laps in a run (for hydrogen per run).
@@ -169,6 +200,43 @@ pub struct EventRules {
     /// starts and ends at rest there).
     #[serde(default = "default_stops")]
     pub stops_m: Vec<f64>,
+}
+
+impl EventRules {
+    /// The lap time the optimiser and the bound aim at: the limit less the margin, s.
+    pub fn target_time_s(&self) -> f64 {
+        self.lap_time_limit_s - self.lap_time_margin_s
+    }
+
+    /// A completed lap's time against the limit and the margin the optimiser keeps, in
+    /// words, as the page and the command line show it: `185.9 s of 190.9 s, 5.0 s
+    /// margin kept`; `188.0 s of 190.9 s, 2.9 s to spare: less than the 5.0 s margin the
+    /// optimiser keeps`; `195.0 s of 190.9 s: 4.1 s over the limit`. With no margin,
+    /// `185.9 s of 190.9 s`.
+    pub fn lap_time_text(&self, lap_time_s: f64) -> String {
+        let (t, limit, m) = (lap_time_s, self.lap_time_limit_s, self.lap_time_margin_s);
+        let head = format!("{t:.1} s of {limit:.1} s");
+        // Compared as shown (to 0.1 s), so the words never contradict the figures.
+        let tenths = |x: f64| (x * 10.0).round() as i64;
+        let spare = limit - t;
+        if tenths(t) > tenths(limit) {
+            format!("{head}: {:.1} s over the limit", -spare)
+        } else if m <= 0.0 {
+            head
+        } else if tenths(spare) == tenths(m) {
+            format!("{head}, {m:.1} s margin kept")
+        } else if tenths(spare) > tenths(m) {
+            format!("{head}, {spare:.1} s to spare (the {m:.1} s margin kept)")
+        } else {
+            format!(
+                "{head}, {spare:.1} s to spare: less than the {m:.1} s margin the optimiser keeps"
+            )
+        }
+    }
+}
+
+fn default_margin() -> f64 {
+    DEFAULT_LAP_TIME_MARGIN_S
 }
 
 fn default_stops() -> Vec<f64> {
@@ -400,6 +468,17 @@ impl Design {
         .within(0.0, 100.0, true, "m³/L")?;
         let ev = &self.event;
         r("event.lap_time_limit_s", ev.lap_time_limit_s).within(0.0, 1.0e5, true, "s")?;
+        let m = ev.lap_time_margin_s;
+        if !(m.is_finite() && m >= 0.0 && m < ev.lap_time_limit_s) {
+            return Err(DesignError::OutOfRange {
+                field: "event.lap_time_margin_s".into(),
+                value: m,
+                valid: format!(
+                    "[0, {}) s (less than the lap-time limit)",
+                    ev.lap_time_limit_s
+                ),
+            });
+        }
         r("event.speed_limit_kmh", ev.speed_limit_kmh).within(0.0, 300.0, true, "km/h")?;
         r("event.laps", ev.laps as f64).within(1.0, 1000.0, false, "")?;
         for (i, s) in ev.stops_m.iter().enumerate() {

@@ -79,6 +79,7 @@ const LABELS: &[(&str, &str)] = &[
     ("cg_height_m", "CG height"),
     ("cg_to_rear_axle_m", "CG to rear axle"),
     ("lap_time_limit_s", "lap-time limit"),
+    ("lap_time_margin_s", "lap-time margin the optimiser keeps"),
     ("friction_dry", "tyre friction, dry"),
     ("friction_wet", "tyre friction, wet"),
 ];

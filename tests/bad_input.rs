@@ -232,7 +232,7 @@ fn unknown_field_and_wrong_schema() {
     assert!(e.to_string().contains("unknown field `colour`"), "{e}");
     // A newer schema is refused with the reason; one no build wrote, too.
     for (n, why) in [
-        (3u64, "newer Mileage Studio"),
+        (4u64, "newer Mileage Studio"),
         (0, "no Mileage Studio wrote"),
     ] {
         let e = design_with(|v| v["schema"] = n.into()).unwrap_err();
@@ -256,15 +256,16 @@ fn a_schema_1_file_migrates_and_says_so() {
     v.as_object_mut().unwrap().remove("provenance");
     let (d, m) = Design::from_json_migrating(&v.to_string()).unwrap();
     let m = m.expect("migrated");
-    assert_eq!((m.from, m.to), (1, 2));
+    assert_eq!((m.from, m.to), (1, 3));
     assert!(m.notes[0].contains("schema 1 → 2"), "{:?}", m.notes);
-    assert_eq!(d.schema, 2);
+    assert!(m.notes[1].contains("schema 2 → 3"), "{:?}", m.notes);
+    assert_eq!(d.schema, 3);
     assert!(d.provenance.is_empty());
     // Everything else reads as before: the same lap.
     let base = Design::default_design();
     assert_eq!(d.vehicle, base.vehicle);
     assert_eq!(d.strategy, base.strategy);
-    // Written back, it is a schema-2 file that loads without migration.
+    // Written back, it is a current file that loads without migration.
     let (_, again) = Design::from_json_migrating(&d.to_json()).unwrap();
     assert!(again.is_none());
     // The current schema needs no migration.
@@ -272,6 +273,44 @@ fn a_schema_1_file_migrates_and_says_so() {
         .unwrap()
         .1
         .is_none());
+}
+
+#[test]
+fn a_schema_2_file_gets_the_default_margin_and_says_so() {
+    // A schema-2 file had no lap-time margin: the optimiser aimed at the limit itself.
+    let mut v: serde_json::Value = serde_json::from_str(DEFAULT_DESIGN_JSON).unwrap();
+    v["schema"] = 2.into();
+    v["event"]
+        .as_object_mut()
+        .unwrap()
+        .remove("lap_time_margin_s");
+    let (d, m) = Design::from_json_migrating(&v.to_string()).unwrap();
+    let m = m.expect("migrated");
+    assert_eq!((m.from, m.to), (2, 3));
+    assert!(
+        m.notes[0].contains("schema 2 → 3") && m.notes[0].contains("5.0 s"),
+        "{:?}",
+        m.notes
+    );
+    assert_eq!(
+        d.event.lap_time_margin_s,
+        mileage_studio::design::DEFAULT_LAP_TIME_MARGIN_S
+    );
+    // A margin that leaves no time to drive is refused with the range.
+    let e = design_with(|v| v["event"]["lap_time_margin_s"] = 322.5.into()).unwrap_err();
+    match &e {
+        Error::Design(DesignError::OutOfRange {
+            field,
+            value,
+            valid,
+        }) => {
+            assert_eq!(field, "event.lap_time_margin_s");
+            assert_eq!(*value, 322.5);
+            assert!(valid.contains("322.5)"), "{valid}");
+        }
+        other => panic!("{other}"),
+    }
+    assert!(design_with(|v| v["event"]["lap_time_margin_s"] = (-1.0).into()).is_err());
 }
 
 #[test]

@@ -50,6 +50,9 @@ fn check(name: &str, mut d: Design, t: &Track, limit_s: f64) {
     };
     let b = bound::solve_with_refinement(&mut sim, &coarse).unwrap();
     assert!(b.exact, "{name}: {}", b.text);
+    // The bound is solved for the target (the limit less the margin the optimiser keeps):
+    // it holds for the laps that keep the margin.
+    let target = sim.target_time_s();
     let floor = b.hydrogen_j * (1.0 - b.discretisation_error_pct / 100.0);
     let mut checked = 0;
     let mut best_random = f64::INFINITY;
@@ -57,7 +60,7 @@ fn check(name: &str, mut d: Design, t: &Track, limit_s: f64) {
     for _ in 0..60 {
         let s = random_strategy(&mut rng, t.length_m);
         let lap = sim.simulate(&s, false);
-        if !lap.feasible {
+        if !(lap.feasible && lap.lap_time_s <= target) {
             continue;
         }
         checked += 1;
@@ -122,7 +125,7 @@ fn check(name: &str, mut d: Design, t: &Track, limit_s: f64) {
                 .collect(),
         };
         let lap = sim.simulate(&strategy, false);
-        if lap.feasible {
+        if lap.feasible && lap.lap_time_s <= target {
             near += 1;
             assert!(
                 lap.energy_j.hydrogen >= floor,

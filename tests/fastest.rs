@@ -155,8 +155,9 @@ fn a_design_that_cannot_meet_the_limit_is_refused_and_not_searched() {
         mileage_studio::study::search_point(&point, &t).unwrap(),
         mileage_studio::study::PointSearch::default()
     );
-    // Just over it: not ruled out (whether a strategy makes it is the search's to say).
-    d.event.lap_time_limit_s = (fastest * 1.01).ceil();
+    // Just over it, with the margin the optimiser keeps below the limit: not ruled out
+    // (whether a strategy makes it is the search's to say).
+    d.event.lap_time_limit_s = (fastest * 1.01).ceil() + d.event.lap_time_margin_s;
     let sim = Simulator::new(&d, &t).unwrap();
     assert!(sim.cannot_meet_time_limit().is_none());
     // The default design's own limit is well within reach.

@@ -134,3 +134,39 @@ fn converted_values_show_as_typed_and_lists_are_named() {
     .unwrap();
     assert!((n.environment.hydrogen.lower_heating_value_j_per_kg - 1.2e8).abs() < 1e-6);
 }
+
+#[test]
+fn the_lap_time_margin_is_an_event_rule_with_its_source() {
+    let d = Design::default_design();
+    let m = view(&d, "event.lap_time_margin_s");
+    assert_eq!(
+        (m.group, m.unit, m.label.as_str(), m.value),
+        (
+            "Event rules",
+            "s",
+            "lap-time margin the optimiser keeps",
+            5.0
+        )
+    );
+    assert!(m.provenance.unwrap().starts_with("estimated"));
+    // Shown right under the limit it is kept below.
+    let keys: Vec<String> = field_views(&d).into_iter().map(|f| f.key).collect();
+    let at = keys
+        .iter()
+        .position(|k| k == "event.lap_time_limit_s")
+        .unwrap();
+    assert_eq!(keys[at + 1], "event.lap_time_margin_s");
+    let e = set_field(&d, "event.lap_time_margin_s", 400.0).unwrap_err();
+    assert_eq!(
+        e.user_message(),
+        "Lap-time margin the optimiser keeps must be at least 0 and less than 322.5 s"
+    );
+    let d2 = set_field(&d, "event.lap_time_margin_s", 2.5).unwrap();
+    assert_eq!(d2.event.lap_time_margin_s, 2.5);
+    assert_eq!(
+        d2.provenance
+            .get("event.lap_time_margin_s")
+            .map(String::as_str),
+        Some("edited")
+    );
+}

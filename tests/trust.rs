@@ -319,3 +319,125 @@ fn a_study_point_without_a_valid_lap_says_so() {
     assert!(!v.valid);
     assert!(v.text.ends_with(why), "{}", v.text);
 }
+
+/// A short GA (so a test can run several), unseeded.
+fn short_ga() -> mileage_studio::optimize::GaSettings {
+    mileage_studio::optimize::GaSettings {
+        population: 24,
+        generations: 12,
+        polish_evaluations: 100,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_margin_of_zero_reproduces_the_results_from_before_the_margin() {
+    use mileage_studio::optimize::Optimizer;
+    let mut d = mileage_studio::Design::default_design();
+    d.event.lap_time_margin_s = 0.0;
+    let t = mileage_studio::Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut o = Optimizer::new(&d, &t, short_ga()).unwrap();
+    let p = o.step(12);
+    let b = o.best().expect("a feasible strategy");
+    // The same GA run before the margin existed (same settings, same seed): 374 laps,
+    // 81,492.85 J at 322.21 s of the 322.5 s limit, these bits.
+    assert_eq!(p.evaluations, 374);
+    assert_eq!(b.result.energy_j.hydrogen.to_bits(), 0x40f3e54d979eaa66);
+    assert!(b.result.lap_time_s > 322.0 && b.result.lap_time_s <= 322.5);
+}
+
+#[test]
+fn the_optimiser_and_the_bound_keep_the_margin() {
+    use mileage_studio::optimize::bound::{self, BoundSettings};
+    use mileage_studio::optimize::Optimizer;
+    let d = mileage_studio::Design::default_design();
+    let (limit, margin) = (d.event.lap_time_limit_s, d.event.lap_time_margin_s);
+    assert!(margin > 0.0, "the default design keeps a margin");
+    let t = mileage_studio::Track::builtin(DEFAULT_TRACK).unwrap();
+    let sim = mileage_studio::Simulator::new(&d, &t).unwrap();
+    assert_eq!(sim.target_time_s(), limit - margin);
+    assert_eq!(sim.lap_time_limit_s(), limit);
+    // The GA's best keeps the margin, and is judged at the limit.
+    let mut o = Optimizer::new(&d, &t, short_ga()).unwrap();
+    o.step(12);
+    let b = o.best().expect("a feasible strategy");
+    assert!(b.result.feasible && b.result.lap_time_limit_s == limit);
+    assert!(
+        b.result.lap_time_s <= limit - margin && b.result.lap_time_s > limit - margin - 1.0,
+        "lap {} s against a target of {} s",
+        b.result.lap_time_s,
+        limit - margin
+    );
+    // Aiming at limit − margin is the same search as a limit that much lower with no
+    // margin: the same laps, bit for bit.
+    let mut lower = d.clone();
+    lower.event.lap_time_limit_s = limit - margin;
+    lower.event.lap_time_margin_s = 0.0;
+    let mut o2 = Optimizer::new(&lower, &t, short_ga()).unwrap();
+    o2.step(12);
+    let b2 = o2.best().unwrap();
+    assert_eq!(b2.strategy, b.strategy);
+    assert_eq!(
+        b2.result.energy_j.hydrogen.to_bits(),
+        b.result.energy_j.hydrogen.to_bits()
+    );
+    // The bound likewise: solved for the target, it is the lower limit's bound.
+    let mut sim = mileage_studio::Simulator::new(&d, &t).unwrap();
+    let kept = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
+    let mut sim2 = mileage_studio::Simulator::new(&lower, &t).unwrap();
+    let low = bound::solve(&mut sim2, &BoundSettings::default()).unwrap();
+    assert_eq!(kept.hydrogen_j.to_bits(), low.hydrogen_j.to_bits());
+    assert!(kept.dp_lap_time_s <= limit - margin + 0.05);
+    // A design that can make the limit but not the margin is told so by the bound.
+    let fastest = sim.fastest_lap().lap_time_s;
+    let mut tight = d.clone();
+    tight.event.lap_time_limit_s = (fastest + 0.5 * margin).ceil();
+    let mut sim3 = mileage_studio::Simulator::new(&tight, &t).unwrap();
+    assert!(sim3.cannot_meet_time_limit().is_some());
+    let e = bound::solve(&mut sim3, &BoundSettings::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains(&format!("meet {} s", tight.event.lap_time_limit_s - margin)),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_lap_time_says_how_much_of_the_margin_is_kept() {
+    let ev = mileage_studio::Design::default_design().event;
+    assert_eq!(ev.lap_time_margin_s, 5.0);
+    assert_eq!(
+        ev.lap_time_text(317.5),
+        "317.5 s of 322.5 s, 5.0 s margin kept"
+    );
+    assert_eq!(
+        ev.lap_time_text(310.0),
+        "310.0 s of 322.5 s, 12.5 s to spare (the 5.0 s margin kept)"
+    );
+    assert_eq!(
+        ev.lap_time_text(320.0),
+        "320.0 s of 322.5 s, 2.5 s to spare: less than the 5.0 s margin the optimiser keeps"
+    );
+    assert_eq!(
+        ev.lap_time_text(330.04),
+        "330.0 s of 322.5 s: 7.5 s over the limit"
+    );
+    let mut none = ev.clone();
+    none.lap_time_margin_s = 0.0;
+    assert_eq!(none.lap_time_text(322.2), "322.2 s of 322.5 s");
+    // On the page: next to the lap time, and in the rules.
+    let mut s = Studio::default();
+    s.simulate();
+    let rows = s.result_rows().unwrap();
+    let lap = rows.iter().find(|r| r.key == "lap time").unwrap();
+    assert_eq!(
+        lap.text,
+        "310.0 s of 322.5 s, 12.5 s to spare (the 5.0 s margin kept)"
+    );
+    assert!(
+        s.rules_text()
+            .contains("aim at 317.5 s, keeping a 5.0 s margin below the limit"),
+        "{}",
+        s.rules_text()
+    );
+}

@@ -77,7 +77,11 @@ impl Evaluator {
         settings: &GaSettings,
     ) -> Result<Evaluator, Error> {
         settings.validate()?;
-        let sim = Simulator::new(design, track)?;
+        let mut sim = Simulator::new(design, track)?;
+        // The GA's laps are judged at the target (the limit less the margin the design
+        // keeps): feasibility, penalties and polish aim there. Its best is reported
+        // judged at the limit (`best`).
+        sim.judge_at_target(true);
         let motors: Vec<MotorSpec> = settings
             .motors
             .iter()
@@ -101,9 +105,12 @@ impl Evaluator {
     }
 
     /// Repaired genes as the GA reports its best: the strategy, gear ratio and motor they
-    /// decode to, and their lap with the trace.
+    /// decode to, and their lap with the trace, judged at the lap-time limit (the GA's
+    /// laps are judged at the target below it).
     pub fn best(&mut self, g: &[f64]) -> Best {
+        self.sim.judge_at_target(false);
         let result = self.simulate(g, true);
+        self.sim.judge_at_target(true);
         let d = self.genome.decode(g);
         Best {
             strategy: d.strategy,

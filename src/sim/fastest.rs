@@ -112,10 +112,13 @@ impl Simulator {
         }
     }
 
-    /// Whether no strategy can meet the lap-time limit: the [fastest lap there can
-    /// be](Simulator::fastest_lap) is slower than it (by more than the lap's rounding).
+    /// Whether no strategy can meet the lap time the optimiser and the bound aim at (the
+    /// [target](Simulator::target_time_s): the limit less the margin kept): the [fastest
+    /// lap there can be](Simulator::fastest_lap) is slower than it (by more than the
+    /// lap's rounding). With no margin, the limit itself.
     pub fn cannot_meet_time_limit(&self) -> Option<FastestLap> {
         let f = self.fastest_lap();
-        (f.lap_time_s > self.c.t_max * (1.0 + 1e-9) + 1e-6).then_some(f)
+        let target = self.target_time_s();
+        (f.lap_time_s > target * (1.0 + 1e-9) + 1e-6).then_some(f)
     }
 }

@@ -71,7 +71,15 @@ pub(crate) struct Consts {
     mu_road: f64,
     one_wheel: bool,
     v_max: f64,
+    /// The lap-time limit the lap is judged at, s: `t_limit`, or the target
+    /// (`t_limit − t_margin`) while [`Simulator::judge_at_target`] is on.
     t_max: f64,
+    /// The rules' lap-time limit, s.
+    t_limit: f64,
+    /// The margin the optimiser and the bound keep below it, s.
+    t_margin: f64,
+    /// Whether the lap is judged at the target rather than the limit.
+    at_target: bool,
     laps: u32,
     regen: bool,
 }
@@ -178,14 +186,41 @@ impl Simulator {
         self.c.n_t
     }
 
-    /// The lap-time limit, s.
+    /// The rules' lap-time limit, s.
     pub fn lap_time_limit_s(&self) -> f64 {
-        self.c.t_max
+        self.c.t_limit
     }
 
-    /// Change the lap-time limit (for the time-limit study), s.
+    /// The margin the optimiser and the bound keep below the lap-time limit, s (the
+    /// design's `event.lap_time_margin_s`).
+    pub fn lap_time_margin_s(&self) -> f64 {
+        self.c.t_margin
+    }
+
+    /// The lap time the optimiser and the DP bound aim at: the limit less the margin, s
+    /// (docs/model.md, "Lap-time margin"). A lap is still judged at the limit itself.
+    pub fn target_time_s(&self) -> f64 {
+        self.c.t_limit - self.c.t_margin
+    }
+
+    /// Change the lap-time limit (for the time-limit study), s; the margin stays.
     pub fn set_lap_time_limit_s(&mut self, limit_s: f64) {
-        self.c.t_max = limit_s;
+        self.c.t_limit = limit_s;
+        self.judge_at_target(self.c.at_target);
+    }
+
+    /// Judge the lap-time rule at the [target](Simulator::target_time_s) (`true`) or at
+    /// the limit (`false`, as built). The GA's evaluator judges its laps at the target,
+    /// so its feasibility, its penalties and its polish all aim there, and reports its
+    /// best judged at the limit; a lap then carries the time it was judged at in
+    /// [`LapResult::lap_time_limit_s`].
+    pub fn judge_at_target(&mut self, on: bool) {
+        self.c.at_target = on;
+        self.c.t_max = if on {
+            self.target_time_s()
+        } else {
+            self.c.t_limit
+        };
     }
 
     /// Build a simulator: validates the design, pre-maps the cornering model.
@@ -249,6 +284,9 @@ impl Simulator {
             one_wheel: v.driven_wheels == 1,
             v_max: design.event.speed_limit_kmh / 3.6,
             t_max: design.event.lap_time_limit_s,
+            t_limit: design.event.lap_time_limit_s,
+            t_margin: design.event.lap_time_margin_s,
+            at_target: false,
             laps: design.event.laps,
             regen: design.powertrain.regeneration,
         };

@@ -233,7 +233,7 @@ impl Studio {
             "no score: the lap does not count".to_string()
         };
         let lap_time = if r.completed {
-            format!("{:.1} s of {:.1} s", r.lap_time_s, r.lap_time_limit_s)
+            self.doc.design.event.lap_time_text(r.lap_time_s)
         } else {
             format!(
                 "none: stopped at {:.0} m of {:.0} m after {:.1} s (limit {:.1} s)",

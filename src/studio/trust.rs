@@ -144,8 +144,17 @@ pub fn stale_text(changes: &[String]) -> String {
 /// The rules in force in words, with where they come from.
 pub fn rules_text(rules: &EventRules, source: &str) -> String {
     let stops: Vec<String> = rules.stops_m.iter().map(|s| format!("{s:.0} m")).collect();
+    let margin = if rules.lap_time_margin_s > 0.0 {
+        format!(
+            " The optimiser and the bound aim at {:.1} s, keeping a {:.1} s margin below the limit for the driver.",
+            rules.target_time_s(),
+            rules.lap_time_margin_s
+        )
+    } else {
+        " The optimiser aims at the limit itself (no margin kept).".to_string()
+    };
     format!(
-        "Rules on this track: lap-time limit {:.1} s, {} laps, stops at {}; source: {source}. Edit them under Event rules.",
+        "Rules on this track: lap-time limit {:.1} s, {} laps, stops at {}; source: {source}.{margin} Edit them under Event rules.",
         rules.lap_time_limit_s,
         rules.laps,
         stops.join(", ")

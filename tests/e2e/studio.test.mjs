@@ -113,7 +113,7 @@ test('a schema-1 design file is migrated on import and says so', async () => {
   d.schema = 7;
   writeFileSync(join(dir, 'future.json'), JSON.stringify(d));
   await page.setInputFiles('#design-file', join(dir, 'old.json'));
-  await page.waitForFunction(() => /schema 1 .*migrated to schema 2/.test(document.getElementById('design-note').textContent));
+  await page.waitForFunction(() => /schema 1 .*migrated to schema 3/.test(document.getElementById('design-note').textContent));
   assert.equal(await page.inputValue('#f-vehicle-vehicle_mass_kg'), '120');
   await page.setInputFiles('#design-file', join(dir, 'future.json'));
   // The refusal is said right under the import control (not under the fields).

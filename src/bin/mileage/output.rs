@@ -11,9 +11,17 @@ use mileage_studio::track::Track;
 pub fn print_summary(d: &Design, track: &Track, r: &LapResult) {
     println!("design   {}", d.name);
     println!("track    {} ({:.1} m)", track.name, r.lap_length_m);
+    let lap = if r.completed {
+        d.event.lap_time_text(r.lap_time_s)
+    } else {
+        format!(
+            "none: stopped at {:.0} m of {:.0} m after {:.1} s (limit {:.1} s)",
+            r.distance_m, r.lap_length_m, r.lap_time_s, r.lap_time_limit_s
+        )
+    };
     println!(
-        "lap      {:.1} s (limit {:.1} s), mean {:.1} km/h, max {:.1} km/h",
-        r.lap_time_s, r.lap_time_limit_s, r.mean_speed_kmh, r.max_speed_kmh
+        "lap      {lap}; mean {:.1} km/h, max {:.1} km/h",
+        r.mean_speed_kmh, r.max_speed_kmh
     );
     println!("feasible {}", if r.feasible { "yes" } else { "NO" });
     for v in &r.violations {

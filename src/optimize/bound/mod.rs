@@ -291,7 +291,7 @@ fn solve_in(
     cache: &mut StepCache,
 ) -> Result<Bound, Error> {
     validate(s)?;
-    let limit = sim.lap_time_limit_s();
+    let limit = sim.target_time_s();
     if let Some(f) = sim.cannot_meet_time_limit() {
         return Err(no_lap_meets(limit, &f).into());
     }
