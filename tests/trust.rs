@@ -441,3 +441,111 @@ fn the_lap_time_says_how_much_of_the_margin_is_kept() {
         s.rules_text()
     );
 }
+
+#[test]
+fn a_lower_drag_is_worth_more_at_the_optimum_than_at_the_same_strategy() {
+    use mileage_studio::optimize::GaSettings;
+    use mileage_studio::studio::compare_at_optimum;
+    let base = mileage_studio::Design::default_design();
+    let mut low = base.clone();
+    low.vehicle.drag_coefficient = 0.12;
+    let t = mileage_studio::Track::builtin(DEFAULT_TRACK).unwrap();
+    let c = compare_at_optimum(&base, &low, &t, &GaSettings::default()).unwrap();
+    assert!(c.same_strategy);
+    assert_eq!(c.changes, ["drag coefficient 0.18 → 0.12"]);
+    // At the same strategy the lap is faster, and hardly more economical.
+    let (driven, optimum) = (c.driven_delta_pct.unwrap(), c.optimum_delta_pct.unwrap());
+    assert!(c.driven_delta_lap_s < -10.0, "{}", c.driven_delta_lap_s);
+    assert!(driven.abs() < 2.0, "{driven} %");
+    // Re-optimised, the slack becomes score: clearly more.
+    assert!(optimum > driven + 3.0, "{optimum} % against {driven} %");
+    // Both optima keep the margin, judged at the limit.
+    for side in [&c.baseline, &c.current] {
+        let r = side.optimum.as_ref().expect("an optimum");
+        assert!(
+            r.feasible && r.lap_time_s <= 322.5 - 5.0,
+            "{}",
+            r.lap_time_s
+        );
+    }
+    assert!(
+        c.sentence.starts_with(&format!(
+            "At the same strategy the change (drag coefficient 0.18 → 0.12) shows {driven:+.1} %, because the lap got {:.1} s faster instead of more economical; re-optimised, it is worth {optimum:+.1} %",
+            -c.driven_delta_lap_s
+        )),
+        "{}",
+        c.sentence
+    );
+    assert!(c
+        .sentence
+        .ends_with("the optimiser turns the slack into score."));
+    let keys: Vec<&str> = c.rows.iter().map(|r| r.key).collect();
+    assert_eq!(
+        keys,
+        [
+            "Δ as driven",
+            "Δ at the optimum",
+            "baseline's optimum",
+            "this design's optimum"
+        ]
+    );
+    eprintln!("{}\n{:#?}", c.sentence, c.rows);
+}
+
+#[test]
+fn the_page_composes_the_comparison_from_its_worker_runs() {
+    use mileage_studio::optimize::{GaSettings, Optimizer};
+    let mut s = Studio::default();
+    assert!(s
+        .compare_refusal()
+        .unwrap()
+        .contains("pin a baseline first"));
+    s.simulate();
+    s.pin_baseline().unwrap();
+    s.set_field("vehicle.drag_coefficient", 0.12).unwrap();
+    s.simulate();
+    assert_eq!(s.compare_refusal(), None);
+    s.begin_compare();
+    let t = s.track().clone();
+    let best = |json: &str| {
+        let d = mileage_studio::Design::from_json(json).unwrap();
+        let mut o = Optimizer::new(
+            &d,
+            &t,
+            GaSettings {
+                population: 24,
+                generations: 12,
+                polish_evaluations: 100,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        o.step(12);
+        OptimiserResult::from(&o.best().unwrap())
+    };
+    let (b, n) = (
+        best(&s.baseline_design_json().unwrap()),
+        best(&s.design_json()),
+    );
+    let c = s.optimum_comparison(Some(&b), Some(&n)).unwrap();
+    assert!(c.optimum_delta_pct.unwrap() > c.driven_delta_pct.unwrap());
+    // Without a valid optimum for one side, it says so.
+    let none = s.optimum_comparison(Some(&b), None).unwrap();
+    assert!(
+        none.sentence
+            .contains("no strategy within the rules for this design"),
+        "{}",
+        none.sentence
+    );
+    // A design changed since the comparison started: refused, saying what changed.
+    s.set_field("vehicle.vehicle_mass_kg", 110.0).unwrap();
+    let e = s.optimum_comparison(Some(&b), Some(&n)).unwrap_err();
+    assert!(
+        e.user_message().contains("vehicle mass 100 → 110 kg"),
+        "{e}"
+    );
+    assert_eq!(
+        Studio::compare_progress_text(0, "generation 3 of 250"),
+        "Re-optimising the baseline (1 of 2): generation 3 of 250"
+    );
+}

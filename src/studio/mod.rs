@@ -10,11 +10,13 @@
 //! [`track`] (track loading, rules, strategy notes), [`map`] (projection, guides, bands),
 //! [`sections`] (drags and section edits), [`results`] (rows, violations, traces,
 //! read-out, efficiency map), [`trust`] (verdicts, baseline, stale results),
-//! [`optimiser`] (results, bound report, progress, apply), [`logs`] (logged laps and
-//! calibration) and [`link`] (what a share link did).
+//! [`optimiser`] (results, bound report, progress, apply), [`compare`] (a baseline and
+//! the design compared at their optima), [`logs`] (logged laps and calibration) and
+//! [`link`] (what a share link did).
 //!
 //! Every edit either succeeds or returns the core's error and leaves the studio as it was.
 
+pub mod compare;
 pub mod editor;
 pub mod history;
 pub mod link;
@@ -28,6 +30,7 @@ pub mod trust;
 
 pub use crate::track::rules::TrackRules;
 pub use crate::track::TrackSource;
+pub use compare::{compare_at_optimum, ComparedSide, OptimumComparison};
 pub use editor::{ComponentView, FieldGroup};
 pub use history::HISTORY_LIMIT;
 pub use link::LinkNote;
@@ -122,6 +125,8 @@ struct Session {
     run_origin: Option<(Design, TrackSource)>,
     /// The pinned baseline.
     baseline: Option<Baseline>,
+    /// The design a comparison at the optimum started from (see [`Studio::begin_compare`]).
+    compare_origin: Option<Design>,
 }
 
 impl Studio {

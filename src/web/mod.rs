@@ -1,5 +1,6 @@
 //! The wasm-bindgen face: thin handles over the core types, nothing else. It mirrors the
-//! core: [`Studio`] wraps [`crate::studio::Studio`], [`OptimizerHandle`] the optimiser,
+//! core: [`Studio`] wraps [`crate::studio::Studio`] (its trust panel's exports in
+//! `trust`), [`OptimizerHandle`] the optimiser,
 //! [`StudyHandle`] a study, and `canvas` reaches the page's canvases through web-sys
 //! (sized to `devicePixelRatio`). Every export returns `Result<_, JsError>` carrying the
 //! core's message; structured values cross with serde-wasm-bindgen as plain objects,
@@ -10,6 +11,7 @@ mod canvas;
 mod optimize;
 mod studio;
 mod study;
+mod trust;
 
 pub use optimize::{solve_bound, OptimizerHandle};
 pub use studio::Studio;

@@ -10,7 +10,7 @@ use wasm_bindgen::prelude::*;
 /// A design, a track and a simulator for them, with the last lap, the drag in progress
 /// and the optimiser's overlay (all held by the core).
 #[wasm_bindgen]
-pub struct Studio(studio::Studio);
+pub struct Studio(pub(super) studio::Studio);
 
 impl Studio {
     /// The core studio.
@@ -383,66 +383,6 @@ impl Studio {
     #[wasm_bindgen(js_name = traceCsv)]
     pub fn trace_csv(&self) -> Result<String, JsError> {
         self.0.trace_csv().map_err(err)
-    }
-
-    /// Note that an optimiser run starts from the current design and track (call it when
-    /// sending them to the worker); `applyResult` refuses a result once they changed.
-    #[wasm_bindgen(js_name = beginRun)]
-    pub fn begin_run(&mut self) {
-        self.0.begin_run()
-    }
-
-    /// When the design or track changed since the last optimiser run started: the
-    /// message to show instead of applying its result, else undefined.
-    #[wasm_bindgen(js_name = staleText)]
-    pub fn stale_text(&self) -> Option<String> {
-        self.0.stale_text()
-    }
-
-    /// The verdict (`{valid, text}`) on an optimiser's result (`OptimizerHandle.best()`)
-    /// applied to a copy of the current design.
-    #[wasm_bindgen(js_name = resultVerdict)]
-    pub fn result_verdict(&self, best: JsValue) -> Result<JsValue, JsError> {
-        let r: OptimiserResult = serde_wasm_bindgen::from_value(best).map_err(err)?;
-        to_js(&self.0.result_verdict(&r).map_err(err)?)
-    }
-
-    /// Pin the last lap (design, strategy, track and result) as the baseline.
-    #[wasm_bindgen(js_name = pinBaseline)]
-    pub fn pin_baseline(&mut self) -> Result<(), JsError> {
-        self.0.pin_baseline().map_err(err)
-    }
-
-    /// Forget the baseline.
-    #[wasm_bindgen(js_name = clearBaseline)]
-    pub fn clear_baseline(&mut self) {
-        self.0.clear_baseline()
-    }
-
-    /// Whether a baseline is pinned.
-    #[wasm_bindgen(js_name = hasBaseline)]
-    pub fn has_baseline(&self) -> bool {
-        self.0.baseline().is_some()
-    }
-
-    /// The last lap against the baseline: `[{key, text, big, invalid}]` (Δ score, Δ lap
-    /// time, Δ hydrogen), empty without a baseline.
-    #[wasm_bindgen(js_name = baselineRows)]
-    pub fn baseline_rows(&self) -> Result<JsValue, JsError> {
-        to_js(&self.0.baseline_rows())
-    }
-
-    /// The rules in force on this track in words, with their source.
-    #[wasm_bindgen(js_name = rulesText)]
-    pub fn rules_text(&self) -> String {
-        self.0.rules_text()
-    }
-
-    /// Why the design's strategy was replaced by a starter on this track (and that the
-    /// optimiser can find one), or undefined.
-    #[wasm_bindgen(js_name = strategyNote)]
-    pub fn strategy_note(&self) -> Option<String> {
-        self.0.strategy_note()
     }
 
     /// Draw the last lap's energy breakdown as a Sankey diagram on the canvas `canvas_id`.

@@ -18,6 +18,9 @@ async function setField(page, id, value) {
   await page.locator(id).blur();
 }
 const text = (page, id) => page.textContent(id);
+// Cancel the optimiser if it is still running: a disabled button ignores the click, so
+// this holds whether or not the run has ended (it converges in about a second).
+const cancelIfRunning = (page) => page.evaluate(() => document.getElementById('opt-cancel').click());
 
 test('an invalid lap shows what is wrong where the score was', async () => {
   const ctx = await browserOf().newContext();
@@ -57,7 +60,7 @@ test('a result found for a changed design is not applied: the page says what cha
   // The design changes while the optimiser runs.
   await setField(page, '#f-vehicle-drag_coefficient', '0.35');
   // The run may already have ended (it converges in about a second): cancel only one still going.
-  if (await page.isEnabled('#opt-cancel')) await page.click('#opt-cancel');
+  await cancelIfRunning(page);
   await page.waitForFunction(() => !document.getElementById('opt-apply').disabled, null, { timeout: 60000 });
   // The finished result is judged on the current design.
   assert.equal(await page.getAttribute('#opt-progress', 'data-valid'), 'false');
@@ -71,7 +74,7 @@ test('a result found for a changed design is not applied: the page says what cha
   assert.equal(await text(page, '#opt-stale'), '');
   await page.waitForFunction(() => /generation [1-9]/.test(document.getElementById('opt-progress').textContent), null, { timeout: 120000 });
   // The run may already have ended (it converges in about a second): cancel only one still going.
-  if (await page.isEnabled('#opt-cancel')) await page.click('#opt-cancel');
+  await cancelIfRunning(page);
   await page.waitForFunction(() => !document.getElementById('opt-apply').disabled, null, { timeout: 120000 });
   await page.click('#opt-apply');
   assert.equal(await text(page, '#opt-stale'), '');
@@ -116,7 +119,7 @@ test('each track keeps its own strategy, through a reload; a strategy that does 
   await page.click('#strategy-optimise');
   await page.waitForFunction(() => /generation [1-9]/.test(document.getElementById('opt-progress').textContent), null, { timeout: 60000 });
   // The run may already have ended (it converges in about a second): cancel only one still going.
-  if (await page.isEnabled('#opt-cancel')) await page.click('#opt-cancel');
+  await cancelIfRunning(page);
   // A section of Silesia's own, from the keyboard.
   await page.fill('#add-start', '400'); await page.fill('#add-length', '150'); await page.fill('#add-current', '30');
   await page.click('#add-section button[type=submit]');
@@ -192,4 +195,50 @@ test('screenshots of an invalid lap with a baseline at four screen sizes', async
     assert.deepEqual(errors, []);
     await ctx.close();
   }
+});
+
+test('compare at the optimum: the baseline and the design each re-optimised, with the difference in words', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  assert.ok(await page.isDisabled('#compare-optimum'));
+  assert.match(await page.getAttribute('#compare-optimum', 'title'), /pin a baseline first/);
+  await page.click('#pin-baseline');
+  await setField(page, '#f-vehicle-drag_coefficient', '0.12');
+  assert.match(await text(page, '#baseline-rows'), /Δ score\+0\.9 km\/m³ \(\+0\.4 %\)/);
+  await page.click('#compare-optimum');
+  await page.waitForFunction(() => document.getElementById('compare-sentence').textContent !== '', null, { timeout: 240000 });
+  const sentence = await text(page, '#compare-sentence');
+  assert.match(sentence, /^At the same strategy the change \(drag coefficient 0\.18 → 0\.12\) shows \+0\.4 %, because the lap got 29\.6 s faster instead of more economical; re-optimised, it is worth \+\d+\.\d %: the optimiser turns the slack into score\.$/);
+  const worth = Number(sentence.match(/worth \+(\d+\.\d) %/)[1]);
+  assert.ok(worth > 5, `${worth} %`);
+  const rows = await text(page, '#compare-rows');
+  assert.match(rows, /Δ as driven\+0\.9 km\/m³ \(\+0\.4 %\), lap -29\.6 s \(at the same strategy\)/);
+  assert.match(rows, /Δ at the optimum\+\d+\.\d km\/m³ \(\+\d+\.\d %\)/);
+  // Both optima keep the margin below the limit.
+  assert.match(rows, /baseline's optimum\d+\.\d km\/m³, lap 317\.5 s of 322\.5 s, 5\.0 s margin kept/);
+  assert.match(rows, /this design's optimum\d+\.\d km\/m³, lap 317\.5 s of 322\.5 s, 5\.0 s margin kept/);
+  assert.equal(await text(page, '#compare-progress'), '');
+  // The Optimise button is free again, and an edit clears the comparison.
+  assert.ok(await page.isEnabled('#opt-run'));
+  await setField(page, '#f-vehicle-drag_coefficient', '0.13');
+  assert.equal(await text(page, '#compare-sentence'), '');
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
+
+test('the lap time says how much of the margin it keeps, and Apply keeps it', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  assert.match(await text(page, '#results'), /lap time310\.0 s of 322\.5 s, 12\.5 s to spare \(the 5\.0 s margin kept\)/);
+  assert.equal(await page.inputValue('#f-event-lap_time_margin_s'), '5');
+  assert.match(await text(page, '#track-rules'), /aim at 317\.5 s, keeping a 5\.0 s margin/);
+  await page.click('#opt-run');
+  await page.waitForFunction(() => !document.getElementById('opt-apply').disabled, null, { timeout: 120000 });
+  await page.click('#opt-apply');
+  assert.match(await text(page, '#results'), /lap time317\.5 s of 322\.5 s, 5\.0 s margin kept/);
+  // A refused margin says what would be valid, in the field's words.
+  await setField(page, '#f-event-lap_time_margin_s', '400');
+  assert.match(await text(page, '#f-event-lap_time_margin_s-error'), /at least 0 and less than 322\.5 s/);
+  assert.deepEqual(errors, []);
+  await ctx.close();
 });
