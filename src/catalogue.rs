@@ -49,7 +49,7 @@ mod tests {
         assert_eq!(
             motor::find("warp-drive").unwrap_err().to_string(),
             format!(
-                "`motor.catalogue` = `warp-drive`: no such motor; the catalogue has: {}",
+                "no motor “warp-drive” in the catalogue; it has: {}",
                 ids.join(", ")
             )
         );
@@ -59,7 +59,7 @@ mod tests {
         assert_eq!(
             fuel_cell::find("").unwrap_err().to_string(),
             format!(
-                "`fuel_cell.catalogue` = ``: no such fuel cell; the catalogue has: {}",
+                "no fuel cell “” in the catalogue; it has: {}",
                 ids.join(", ")
             )
         );

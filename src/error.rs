@@ -218,15 +218,16 @@ pub enum DesignError {
     #[error("{0}")]
     Parse(String),
     /// A schema version this build does not read.
-    #[error("`schema` = {found}: {why}")]
+    #[error("this design file is of schema {found}: {why}")]
     Schema {
         /// The version in the file.
         found: u64,
         /// Why it cannot be read, and what to do.
         why: String,
     },
-    /// A value outside its valid range.
-    #[error("`{field}` = {value}: valid range is {valid}")]
+    /// A value outside its valid range (said in words and the editor's units: which
+    /// field, the value, what would be valid).
+    #[error("{}", crate::labels::out_of_range_words(.field, *.value, .valid))]
     OutOfRange {
         /// Dotted path of the field, e.g. `vehicle.vehicle_mass_kg`.
         field: String,
@@ -236,7 +237,7 @@ pub enum DesignError {
         valid: String,
     },
     /// A combination of values that is not valid.
-    #[error("`{field}`: {message}")]
+    #[error("{}: {message}", crate::labels::key_label(.field))]
     Invalid {
         /// Dotted path of the field.
         field: String,
@@ -253,7 +254,7 @@ pub enum DesignError {
         message: String,
     },
     /// A motor id that is not in the catalogue.
-    #[error("`motor.catalogue` = `{id}`: no such motor; the catalogue has: {known}")]
+    #[error("no motor “{id}” in the catalogue; it has: {known}")]
     UnknownMotor {
         /// The id asked for.
         id: String,
@@ -261,7 +262,7 @@ pub enum DesignError {
         known: String,
     },
     /// A fuel-cell id that is not in the catalogue.
-    #[error("`fuel_cell.catalogue` = `{id}`: no such fuel cell; the catalogue has: {known}")]
+    #[error("no fuel cell “{id}” in the catalogue; it has: {known}")]
     UnknownFuelCell {
         /// The id asked for.
         id: String,
@@ -279,8 +280,9 @@ pub enum StrategyError {
     /// No sections at all.
     #[error("the strategy has no sections: it needs at least one motoring section from the start and a braking section to the stop")]
     Empty,
-    /// A section value out of range.
-    #[error("section {index}: `{field}` = {value}: valid range is {valid}")]
+    /// A section value out of range (said in words: `section 3: start 1485 m is out of
+    /// range: it must be at least 0 and less than 1319.6 m (the lap's length)`).
+    #[error("section {index}: {}", crate::labels::section_range_words(.field, *.value, .valid))]
     OutOfRange {
         /// 1-based section number.
         index: usize,
@@ -291,6 +293,10 @@ pub enum StrategyError {
         /// Valid range.
         valid: String,
     },
+    /// An edit of the strategy that cannot be made (a section added past the lap's end,
+    /// where there is no room, …): what and why, in words.
+    #[error("{0}")]
+    Refused(String),
     /// Two sections that overlap.
     #[error("sections {first} and {second} overlap: section {first} ends at {first_end_m} m but section {second} starts at {second_start_m} m; a section must start after the previous one ends")]
     Overlap {

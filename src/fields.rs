@@ -9,6 +9,9 @@
 
 use crate::design::{Component, Design};
 use crate::error::{DesignError, Error};
+use crate::labels::{
+    capitalised, editor_key, label_of_key, range_in_words, shown, unit_suffix, GROUPS,
+};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -34,113 +37,6 @@ pub struct FieldView {
     /// Where the value comes from, when known (datasheet, seed, estimated, edited…).
     pub provenance: Option<String>,
 }
-
-/// Suffix → (file unit, user unit, user units per file unit), longest first.
-const UNITS: &[(&str, &str, &str, f64)] = &[
-    ("_j_per_kg", "J/kg", "MJ/kg", 1.0e-6),
-    ("_m3_per_l", "m³/L", "m³/L", 1.0),
-    ("_n_per_rad", "N/rad", "N/rad", 1.0),
-    ("_nm_per_a", "N·m/A", "N·m/A", 1.0),
-    ("_efficiency", "", "%", 100.0),
-    ("_fraction", "", "%", 100.0),
-    ("_kg_m3", "kg/m³", "kg/m³", 1.0),
-    ("_m_s2", "m/s²", "m/s²", 1.0),
-    (
-        "_rad_s",
-        "rad/s",
-        "rpm",
-        60.0 / (2.0 * std::f64::consts::PI),
-    ),
-    ("_kgm2", "kg·m²", "kg·m²", 1.0),
-    ("_kmh", "km/h", "km/h", 1.0),
-    ("_mps", "m/s", "km/h", 3.6),
-    ("_rpm", "rpm", "rpm", 1.0),
-    ("_ohm", "Ω", "mΩ", 1.0e3),
-    ("_m2", "m²", "m²", 1.0),
-    ("_nm", "N·m", "N·m", 1.0),
-    ("_kg", "kg", "kg", 1.0),
-    ("_pa", "Pa", "kPa", 1.0e-3),
-    ("_h", "H", "mH", 1.0e3),
-    ("_m", "m", "m", 1.0),
-    ("_v", "V", "V", 1.0),
-    ("_a", "A", "A", 1.0),
-    ("_s", "s", "s", 1.0),
-    ("_w", "W", "W", 1.0),
-    ("_j", "J", "J", 1.0),
-    ("_c", "°C", "°C", 1.0),
-];
-
-/// Labels people use, for the file names that read badly once their unit is cut off.
-const LABELS: &[(&str, &str)] = &[
-    ("dcdc_efficiency", "DC-DC efficiency"),
-    ("supercap_efficiency", "supercapacitor efficiency"),
-    ("supercap_max_voltage_v", "supercapacitor maximum voltage"),
-    ("supercap_usable_fraction", "supercapacitor usable fraction"),
-    ("cg_height_m", "CG height"),
-    ("cg_to_rear_axle_m", "CG to rear axle"),
-    ("lap_time_limit_s", "lap-time limit"),
-    ("lap_time_margin_s", "lap-time margin the optimiser keeps"),
-    ("friction_dry", "tyre friction, dry"),
-    ("friction_wet", "tyre friction, wet"),
-];
-
-/// (label, file unit, user unit, factor) for a field name.
-fn unit_of(name: &str) -> (String, &'static str, &'static str, f64) {
-    let (label, file, user, factor) = unit_of_name(name);
-    match LABELS.iter().find(|(n, _)| *n == name) {
-        Some((_, l)) => ((*l).to_string(), file, user, factor),
-        None => (label, file, user, factor),
-    }
-}
-
-/// (label, file unit, user unit, factor) from the name's unit suffix.
-fn unit_of_name(name: &str) -> (String, &'static str, &'static str, f64) {
-    if name == "efficiency" {
-        return ("efficiency".into(), "", "%", 100.0);
-    }
-    for &(suffix, file, user, factor) in UNITS {
-        if let Some(stem) = name.strip_suffix(suffix) {
-            if !stem.is_empty() {
-                // A percentage keeps its noun (“dcdc efficiency”, “usable fraction”).
-                let label = if user == "%" { name } else { stem };
-                return (label.replace('_', " "), file, user, factor);
-            }
-        }
-    }
-    (name.replace('_', " "), "", "", 1.0)
-}
-
-/// The groups, in order: (title, path prefix, keys of the prefix's object it takes; empty
-/// for all).
-const GROUPS: &[(&str, &str, &[&str])] = &[
-    (
-        "Mass and geometry",
-        "vehicle",
-        &[
-            "vehicle_mass_kg",
-            "driver_mass_kg",
-            "wheelbase_m",
-            "front_track_m",
-            "rear_track_m",
-            "cg_height_m",
-            "cg_to_rear_axle_m",
-            "wheel_inertia_kgm2",
-            "driven_wheels",
-        ],
-    ),
-    (
-        "Aerodynamics",
-        "vehicle",
-        &["drag_coefficient", "frontal_area_m2"],
-    ),
-    ("Tyres", "tyres", &[]),
-    ("Transmission", "transmission", &[]),
-    ("Motor", "motor.custom", &[]),
-    ("Fuel cell", "fuel_cell.custom", &[]),
-    ("Supercapacitor and converters", "powertrain", &[]),
-    ("Environment", "environment", &[]),
-    ("Event rules", "event", &[]),
-];
 
 fn get<'a>(v: &'a Value, key: &str) -> Option<&'a Value> {
     key.split('.').try_fold(v, |v, k| match v {
@@ -176,17 +72,6 @@ fn leaves(v: &Value, key: &str, out: &mut Vec<(String, f64, bool)>) {
     }
 }
 
-/// A converted value as people would type it: 12 significant digits, so 119 930 000 J/kg
-/// shows as 119.93 MJ/kg and not 119.92999999999999.
-fn shown(v: f64) -> f64 {
-    if v == 0.0 || !v.is_finite() {
-        return v;
-    }
-    let digits = 11 - v.abs().log10().floor() as i32;
-    let p = 10f64.powi(digits.clamp(-300, 300));
-    (v * p).round() / p
-}
-
 /// Every editable numeric field of a design, grouped and in user units.
 pub fn field_views(design: &Design) -> Vec<FieldView> {
     let v = serde_json::to_value(design).unwrap_or(Value::Null);
@@ -210,35 +95,8 @@ pub fn field_views(design: &Design) -> Vec<FieldView> {
             }
         }
         for (key, si, integer) in found {
-            let parts: Vec<&str> = key.split('.').collect();
-            let row = |i: &str| i.parse::<usize>().map(|n| n + 1).ok();
-            let (label, file_unit, unit, factor) = match parts.as_slice() {
-                // A list of plain numbers (the stops): named after the list.
-                [.., list, i] if row(i).is_some() => {
-                    let (l, f, u, k) = unit_of(list);
-                    (
-                        format!("{} {}", l.trim_end_matches('s'), row(i).unwrap_or(0)),
-                        f,
-                        u,
-                        k,
-                    )
-                }
-                // A table (stages, curve points): the row, then the column.
-                [.., list, i, name] if row(i).is_some() => {
-                    let (l, f, u, k) = unit_of(name);
-                    (
-                        format!(
-                            "{} {}: {l}",
-                            list.trim_end_matches('s'),
-                            row(i).unwrap_or(0)
-                        ),
-                        f,
-                        u,
-                        k,
-                    )
-                }
-                [.., name] => unit_of(name),
-                [] => continue,
+            let Some((label, file_unit, unit, factor)) = label_of_key(&key) else {
+                continue;
             };
             let provenance = design.provenance.get(&key).cloned().or_else(|| {
                 key.strip_prefix("motor.custom.")
@@ -262,24 +120,6 @@ pub fn field_views(design: &Design) -> Vec<FieldView> {
     out
 }
 
-/// The field's label with a capital first letter, as a sentence starts.
-fn capitalised(label: &str) -> String {
-    let mut c = label.chars();
-    match c.next() {
-        Some(f) => f.to_uppercase().chain(c).collect(),
-        None => String::new(),
-    }
-}
-
-/// ` kg`, or nothing for a plain number.
-fn unit_suffix(unit: &str) -> String {
-    if unit.is_empty() {
-        String::new()
-    } else {
-        format!(" {unit}")
-    }
-}
-
 /// The plain words for text in a number field that is not a number:
 /// `Vehicle mass: not a number; type a number of kg`.
 pub fn not_a_number_message(view: &FieldView) -> String {
@@ -292,36 +132,6 @@ pub fn not_a_number_message(view: &FieldView) -> String {
             view.unit
         )
     }
-}
-
-/// A design check's range (`(0, 2000] kg`, `[0.3, 5] m`, `(0, 1.6) m (…)`) in words, in the
-/// field's user unit: `more than 0 and at most 2000 kg`. `None` for a range written
-/// otherwise.
-fn range_in_words(valid: &str, factor: f64, unit: &str) -> Option<String> {
-    let t = valid.trim();
-    let lo_open = match t.chars().next()? {
-        '(' => true,
-        '[' => false,
-        _ => return None,
-    };
-    let close = t.find([')', ']'])?;
-    let hi_open = t[close..].starts_with(')');
-    let (lo, hi) = t[1..close].split_once(',')?;
-    let lo: f64 = lo.trim().parse().ok()?;
-    let hi: f64 = hi.trim().parse().ok()?;
-    let (lo, hi) = (shown(lo * factor), shown(hi * factor));
-    Some(format!(
-        "{} {lo} and {} {hi}{}",
-        if lo_open { "more than" } else { "at least" },
-        if hi_open { "less than" } else { "at most" },
-        unit_suffix(unit)
-    ))
-}
-
-/// A dotted key as the design check writes it (`event.stops_m[0]`) in the editor's form
-/// (`event.stops_m.0`).
-fn editor_key(field: &str) -> String {
-    field.replace('[', ".").replace(']', "")
 }
 
 /// Plain words for a design refused after `view` was set to `user_value`: which field,

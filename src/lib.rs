@@ -30,6 +30,7 @@
 //! - [`design`]: the versioned design file (JSON, `"schema": 2`, older schemas migrated) and its validation.
 //! - [`plot`]: the charts (studies, Sankey diagram, efficiency map), drawn with plotters.
 //! - [`fields`]: the editor's view of a design: grouped fields in user units with provenance.
+//! - [`labels`]: the fields' names, units and editor groups, and ranges said in words.
 //! - [`glossary`]: the page's short glossary (km/m³, feasible, DP bound, …), tied to `docs/model.md`.
 //! - [`studio`]: the studio's state and edits (design, track, drags, lap, views), natively.
 //! - [`share`]: share links, the design and track compressed into the URL fragment.
@@ -79,6 +80,7 @@ pub mod fields;
 pub mod fuel_cell;
 pub mod glossary;
 pub mod hydrogen;
+pub mod labels;
 pub mod log;
 pub mod math;
 pub mod motor;

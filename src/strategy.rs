@@ -273,7 +273,7 @@ impl Strategy {
                     k + 1,
                     "start_m",
                     start,
-                    format!("[0, {lap_length_m:.1}) m"),
+                    format!("[0, {lap_length_m:.1}) m (the lap is {lap_length_m:.1} m long)"),
                 ));
             }
             if let Section::Motor {

@@ -170,7 +170,7 @@ fn errors_go_to_stderr_with_nonzero_exit() {
     assert!(!o.status.success());
     let e = String::from_utf8(o.stderr).unwrap();
     assert!(
-        e.contains("vehicle.vehicle_mass_kg") && e.contains("-3") && e.contains("(0, 2000]"),
+        e.contains("Vehicle mass -3 kg is out of range: it must be more than 0 and at most 2000 kg (Mass and geometry)"),
         "{e}"
     );
 }

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{design, hilly_loop, silesia};
+use common::{design, flat_oval, hilly_loop, silesia};
 use mileage_studio::optimize::bound::{self, BoundSettings};
 use mileage_studio::optimize::GaSettings;
 use mileage_studio::powertrain::Configuration;
@@ -143,7 +143,10 @@ fn a_design_that_cannot_meet_the_limit_is_refused_and_not_searched() {
     let err = bound::solve(&mut sim, &BoundSettings::default())
         .unwrap_err()
         .to_string();
-    assert!(err.contains("event.lap_time_limit_s"), "{err}");
+    assert!(
+        err.contains("Lap-time limit: no strategy can meet"),
+        "{err}"
+    );
     assert!(err.contains(&format!("{fastest:.1} s")), "{err}");
     let point = mileage_studio::study::Point {
         label: "too fast a limit".into(),
@@ -179,6 +182,25 @@ fn a_climb_no_current_can_make_stalls_the_envelope() {
     let at = f.stalls_at_m.expect("where");
     assert!(at > 0.0 && at < 900.0);
     assert!(sim.cannot_meet_time_limit().is_some());
+    // A real climb is called one, with its grade.
+    assert!(f.stall_grade_pct >= 2.0, "{f:?}");
+    let why = mileage_studio::optimize::bound::no_lap_meets(1.0e4, &f).to_string();
+    assert!(
+        why.contains(" % climb, even at the motor's current limit"),
+        "{why}"
+    );
+    // On level road it is no climb (a walk-through read "would make the climb" on a lap
+    // of gentle grades): the grade in figures, and what the motor falls short of.
+    let flat = flat_oval(900, 60.0);
+    d.tyres.rolling_resistance = 0.1;
+    let f = Simulator::new(&d, &flat).unwrap().fastest_lap();
+    assert!(f.stalls_at_m.is_some(), "{f:?}");
+    let why = mileage_studio::optimize::bound::no_lap_meets(1.0e4, &f).to_string();
+    assert!(
+        !why.contains("climb")
+            && why.contains("(on level road), even at the motor's current limit: the motor's force at the wheel there is less than the resistance"),
+        "{why}"
+    );
 }
 
 #[test]
@@ -198,6 +220,8 @@ fn a_gear_study_point_no_strategy_can_drive_says_why_and_is_not_searched() {
     let r = point_result(&point, &t, &PointSearch::default()).unwrap();
     let why = r.out_of_reach.clone().expect("ruled out");
     assert!(why.contains("no lap can get past"), "{why}");
+    // London's bridge is a climb of a few per cent: said so, with its grade.
+    assert!(why.contains(" % climb, even at the motor's current limit"), "{why}");
     let table = Study::from_name("gear").unwrap().table(&[r]);
     assert!(
         table

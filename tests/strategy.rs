@@ -147,7 +147,7 @@ fn an_end_current_out_of_range_names_the_field() {
         };
         let e = sim.check_strategy(&s).unwrap_err().to_string();
         assert!(
-            e.contains("section 1") && e.contains("current_end_a"),
+            e.contains("section 1: end current") && e.contains("is out of range"),
             "{e}"
         );
     }

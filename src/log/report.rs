@@ -20,11 +20,12 @@ pub fn match_report_text(r: &MatchReport) -> String {
         metres(r.p95_offset_m),
         metres(r.max_offset_m)
     );
+    // Laps counted from 1, as people count them (lap 1 is the one the log starts in).
     for l in &r.laps {
         let _ = writeln!(
             s,
             "  lap {}: {} samples, {:.0}–{:.0} m, covers {:.0} m{}, {:.1} s",
-            l.lap,
+            l.lap + 1,
             l.samples,
             l.start_m,
             l.end_m,

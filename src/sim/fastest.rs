@@ -18,6 +18,9 @@ pub struct FastestLap {
     /// Where the envelope first falls to rest if no lap can finish (a climb no current
     /// can make), m.
     pub stalls_at_m: Option<f64>,
+    /// The road's grade where it stalls, % (positive uphill; 0 without a stall): a climb
+    /// only when it is one.
+    pub stall_grade_pct: f64,
 }
 
 impl Simulator {
@@ -100,6 +103,7 @@ impl Simulator {
                 return FastestLap {
                     lap_time_s: f64::INFINITY,
                     stalls_at_m: Some(i as f64 * ds),
+                    stall_grade_pct: 100.0 * crate::math::tan(self.track.grade_rad[i]),
                 };
             }
             let next = uu.sqrt();
@@ -109,6 +113,7 @@ impl Simulator {
         FastestLap {
             lap_time_s: time,
             stalls_at_m: None,
+            stall_grade_pct: 0.0,
         }
     }
 

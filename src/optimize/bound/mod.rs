@@ -381,9 +381,28 @@ fn solve_in(
 /// slower than the lap-time limit: no strategy meets it, and no search need look.
 pub fn no_lap_meets(limit_s: f64, f: &crate::sim::FastestLap) -> DesignError {
     let message = match f.stalls_at_m {
-        Some(x) => format!(
-            "no strategy can finish the lap: no lap can get past {x:.0} m, even at the motor's current limit; a higher gear ratio, a stronger motor or a lighter car would make the climb"
+        // A climb only where the road climbs (2 % or more; a walk-through found "would
+        // make the climb" on a lap of ±1 % grades); elsewhere the grade in figures.
+        Some(x) if f.stall_grade_pct >= 2.0 => format!(
+            "no strategy can finish the lap: no lap can get past {x:.0} m, a {:.1} % climb, even at the motor's current limit; a higher gear ratio, a stronger motor or a lighter car would make the climb",
+            f.stall_grade_pct
         ),
+        Some(x) => {
+            let g = f.stall_grade_pct;
+            let road = if g.abs() < 0.05 {
+                "on level road".to_string()
+            } else {
+                format!("at a grade of {g:+.1} %")
+            };
+            let place = if x < 0.5 {
+                "no lap can leave the line".to_string()
+            } else {
+                format!("no lap can get past {x:.0} m")
+            };
+            format!(
+                "no strategy can finish the lap: {place} ({road}), even at the motor's current limit: the motor's force at the wheel there is less than the resistance (rolling, air and grade); a higher gear ratio, a stronger motor or a lighter car would let it through"
+            )
+        }
         None => format!(
             "no strategy can meet {limit_s} s: the fastest lap this design can drive takes at least {:.1} s, at the motor's current limit and the speed limit throughout; raise the limit or make the car faster (motor, gear ratio, mass, drag)",
             f.lap_time_s
