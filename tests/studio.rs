@@ -35,7 +35,7 @@ fn a_field_set_from_typed_text_changes_the_lap_and_bad_text_keeps_it() {
         assert!(e.contains("Vehicle mass: not a number"), "{e}");
         assert_eq!(
             s.field_refusal("vehicle.vehicle_mass_kg", bad).as_deref(),
-            Some("Vehicle mass: not a number; type a number in kg")
+            Some("Vehicle mass: not a number; type a number in kg. The lap uses the last valid value, 100 kg.")
         );
         assert_eq!(hydrogen(&mut s), before, "{bad:?} changed the lap");
     }
@@ -48,9 +48,10 @@ fn a_field_set_from_typed_text_changes_the_lap_and_bad_text_keeps_it() {
         e.contains("efficiency must be more than 0 and at most 100 %"),
         "{e}"
     );
+    // Which value the lap goes on using, too.
     assert_eq!(
         s.field_refusal("vehicle.vehicle_mass_kg", "-5").as_deref(),
-        Some("Vehicle mass must be more than 0 and at most 2000 kg")
+        Some("Vehicle mass must be more than 0 and at most 2000 kg. The lap uses the last valid value, 100 kg.")
     );
     assert_eq!(s.field_refusal("vehicle.vehicle_mass_kg", "125"), None);
     assert_eq!(hydrogen(&mut s), before);

@@ -63,10 +63,37 @@ impl Studio {
         Ok(self.session.migration.as_ref())
     }
 
+    /// A refused field edit's words with the value the lap goes on using (`… The lap uses
+    /// the last valid value, 100 kg.`): the design keeps it until the field is corrected.
+    fn with_last_valid(&self, e: Error) -> Error {
+        let Error::Design(DesignError::Field { field, message }) = e else {
+            return e;
+        };
+        let kept = fields::field_views(&self.doc.design)
+            .into_iter()
+            .find(|f| f.key == field)
+            .map(|f| {
+                let unit = if f.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {}", f.unit)
+                };
+                format!(" The lap uses the last valid value, {}{unit}.", f.value)
+            })
+            .unwrap_or_default();
+        DesignError::Field {
+            field,
+            message: format!("{message}.{kept}"),
+        }
+        .into()
+    }
+
     /// Set one field (by key) from a value in the unit shown (see [`fields::set_field`]).
+    /// A refused value says what would be valid and which value the lap goes on using.
     pub fn set_field(&mut self, key: &str, user_value: f64) -> Result<(), Error> {
         let before = self.snapshot();
-        let d = fields::set_field(&self.doc.design, key, user_value)?;
+        let d = fields::set_field(&self.doc.design, key, user_value)
+            .map_err(|e| self.with_last_valid(e))?;
         self.set_design(d)?;
         let label = self.field_label(key, user_value);
         self.record(before, label);
@@ -77,7 +104,9 @@ impl Studio {
     /// ignored, a decimal comma accepted); text that is not a number is refused with the
     /// field, the text and what to type.
     pub fn set_field_text(&mut self, key: &str, text: &str) -> Result<(), Error> {
-        let v = self.field_number(key, text)?;
+        let v = self
+            .field_number(key, text)
+            .map_err(|e| self.with_last_valid(e))?;
         self.set_field(key, v)
     }
 
@@ -116,7 +145,7 @@ impl Studio {
         self.field_number(key, text)
             .and_then(|v| fields::set_field(&self.doc.design, key, v))
             .err()
-            .map(|e| e.user_message())
+            .map(|e| self.with_last_valid(e).user_message())
     }
 
     /// Every editable field, in user units.

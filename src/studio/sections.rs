@@ -3,9 +3,14 @@
 //! they are drawn.
 
 use super::Studio;
-use crate::error::Error;
+use crate::error::{Error, StrategyError};
 use crate::strategy::{Part, Section, Strategy};
 use serde::Serialize;
+
+/// A typed number as people write it (at most three decimals).
+fn shown(v: f64) -> f64 {
+    (v * 1e3).round() / 1e3
+}
 
 /// Shortest section a drag or the add-section form makes, m.
 pub const MIN_SECTION_M: f64 = 5.0;
@@ -175,23 +180,59 @@ impl Studio {
     }
 
     /// Add a motoring section, clipped so it overlaps nothing (see
-    /// [`Strategy::add_motor_section`]); returns whether it was added.
+    /// [`Strategy::add_motor_section`]); `Ok(true)` when it was added. A section that
+    /// cannot be added is refused in words: which value, and what would be valid (a start
+    /// past the end of the lap, a length under [`MIN_SECTION_M`], a current the motor
+    /// cannot take, or no room left there).
     pub fn add_section(
         &mut self,
         start_m: f64,
         length_m: f64,
         current_a: f64,
     ) -> Result<bool, Error> {
+        let lap = self.derived.track.length_m;
+        let peak = self.derived.sim.motor().i_peak;
+        let refuse = |message: String| -> Error {
+            StrategyError::Refused(format!("new section: {message}")).into()
+        };
+        let last_start = lap - MIN_SECTION_M;
+        if !(start_m.is_finite() && length_m.is_finite() && current_a.is_finite()) {
+            return Err(refuse(
+                "type a number for its start (m), its length (m) and its current (A)".into(),
+            ));
+        }
+        if !(0.0..=last_start).contains(&start_m) {
+            return Err(refuse(format!(
+                "a start of {} m is {} this {lap:.1} m lap: give a start from 0 to {last_start:.1} m",
+                shown(start_m),
+                if start_m < 0.0 { "before the line of" } else { "past the end of" },
+            )));
+        }
+        if length_m < MIN_SECTION_M {
+            return Err(refuse(format!(
+                "a length of {} m is too short: a section is at least {MIN_SECTION_M} m long",
+                shown(length_m)
+            )));
+        }
+        if !(current_a > 0.0 && current_a <= peak) {
+            return Err(refuse(format!(
+                "a current of {} A is more than this motor can take: give more than 0 and at most {peak} A (its peak current)",
+                shown(current_a)
+            )));
+        }
         let mut s = self.doc.design.strategy.clone();
         if !s.add_motor_section(
             start_m,
             length_m,
             current_a,
-            self.derived.track.length_m,
+            lap,
             self.derived.sim.stops_m(),
             MIN_SECTION_M,
         ) {
-            return Ok(false);
+            return Err(refuse(format!(
+                "there is no room for it from {} m: the sections there leave less than {MIN_SECTION_M} m free before the next one (move or shorten one first)",
+                shown(start_m)
+            )));
         }
         self.replace_strategy(s, "add section")?;
         Ok(true)
