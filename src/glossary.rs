@@ -74,6 +74,42 @@ pub const GLOSSARY: &[Term] = &[
         text: "Where a design value comes from (a datasheet, the source paper's table, an estimate, or edited here). Hover the tag to read it.",
         model_heading: "provenance",
     },
+    Term {
+        id: "ga",
+        term: "GA",
+        text: "The genetic algorithm that searches the strategy: it breeds generations of strategies, keeps the better ones and mixes them, until the best stops improving. Only strategies that finish within the rules count.",
+        model_heading: "GA",
+    },
+    Term {
+        id: "lap-time-margin",
+        term: "lap-time margin",
+        text: "Seconds below the lap-time limit that the optimiser, the bound and the studies aim at, so a real driver has time in hand. The lap itself is still judged at the limit.",
+        model_heading: "lap-time margin",
+    },
+    Term {
+        id: "c-rr",
+        term: "C_rr",
+        text: "The rolling-resistance coefficient: the tyres' rolling drag as a share of the car's weight (0.002 is 2 N for every 1000 N). Fit it to your own coast-downs under Logged lap.",
+        model_heading: "rolling-resistance coefficient",
+    },
+    Term {
+        id: "cda",
+        term: "C_D·A",
+        text: "The drag area: the drag coefficient times the frontal area, in m². Air drag is half the air density times C_D·A times the speed squared; lower is better.",
+        model_heading: "drag area",
+    },
+    Term {
+        id: "coast-down",
+        term: "coast-down",
+        text: "A stretch where the car rolls with the motor off and slows by itself. How it slows at high and at low speed tells the rolling resistance from the air drag.",
+        model_heading: "coast-down",
+    },
+    Term {
+        id: "seed",
+        term: "seed",
+        text: "The source paper this studio's model starts from; a source marked seed Table 4.1 is a value from its Table 4.1. For the optimiser, its random seed: the same seed gives the same result.",
+        model_heading: "seed",
+    },
 ];
 
 /// The entry with anchor `id`.

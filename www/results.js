@@ -25,6 +25,8 @@ export function run() {
     const a = document.createElement('span'); a.textContent = key;
     // The score's unit explained right beside it.
     if (key === 'score') { const q = termLink('km-per-m3'); if (q) a.append(q); }
+    // The lap time's margin explained beside it.
+    if (key === 'lap time') { const q = termLink('lap-time-margin'); if (q) a.append(q); }
     const b = document.createElement('span'); b.textContent = text; b.dataset.key = key;
     if (big) b.className = 'big';
     // An invalid lap: the core's words of what is wrong stand where the score was.

@@ -138,23 +138,47 @@ pub fn live_traces(best: &Best) -> BTreeMap<String, Vec<f64>> {
         .collect()
 }
 
-/// One line of optimiser progress for the page.
+/// One line of optimiser progress for the page (see [`progress_text_of`], which also
+/// says how many strategies a generation has and the margin they keep).
 pub fn progress_text(p: &crate::optimize::Progress) -> String {
+    progress_text_of(p, None, 0.0)
+}
+
+/// One line of optimiser progress: the generation, the best so far, and what share of
+/// the generation's `population` strategies finish within the rules (and keep the
+/// lap-time margin, `margin_s`, the optimiser aims at): `generation 5 of 250: best
+/// 300.3 km/m³; 61 of this generation's 100 strategies (61 %) finish within the rules,
+/// keeping the 5.0 s lap-time margin`.
+pub fn progress_text_of(
+    p: &crate::optimize::Progress,
+    population: Option<usize>,
+    margin_s: f64,
+) -> String {
     let best = match p.best_km_per_m3 {
         Some(k) => format!("best {k:.1} km/m³"),
-        None => "no feasible strategy yet".into(),
+        None => "no strategy within the rules yet".into(),
+    };
+    let pct = p.feasible_share * 100.0;
+    let share = match population {
+        Some(n) => format!(
+            "{} of this generation's {n} strategies ({pct:.0} %)",
+            (p.feasible_share * n as f64).round()
+        ),
+        None => format!("{pct:.0} % of this generation's strategies"),
+    };
+    let rules = if margin_s > 0.0 {
+        format!("finish within the rules, keeping the {margin_s:.1} s lap-time margin")
+    } else {
+        "finish within the rules".to_string()
     };
     match p.converged_at {
         Some(g) => format!(
-            "converged at generation {g} of {} (the best stopped improving): {best}, {:.0} % feasible",
-            p.generations_planned,
-            p.feasible_share * 100.0
+            "converged at generation {g} of {} (the best stopped improving): {best}; {share} {rules}",
+            p.generations_planned
         ),
         None => format!(
-            "generation {} of {}: {best}, {:.0} % feasible",
-            p.generation,
-            p.generations_planned,
-            p.feasible_share * 100.0
+            "generation {} of {}: {best}; {share} {rules}",
+            p.generation, p.generations_planned
         ),
     }
 }

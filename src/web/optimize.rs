@@ -60,7 +60,7 @@ impl OptimizerHandle {
     /// line the page shows.
     pub fn step(&mut self, generations: usize) -> Result<JsValue, JsError> {
         let p = self.optimizer.step(generations);
-        progress_js(&p)
+        progress_js(&p, self.optimizer.settings().population, &self.design)
     }
 
     /// The next generation's laps to simulate, flat (`genesPerIndividual()` genes per
@@ -91,7 +91,7 @@ impl OptimizerHandle {
             )));
         }
         let p = self.optimizer.tell(&o).map_err(err)?;
-        progress_js(&p)
+        progress_js(&p, self.optimizer.settings().population, &self.design)
     }
 
     /// The best feasible strategy's live traces so far (`{position_m, time_s,
@@ -157,11 +157,17 @@ fn inputs(
     Ok((design, track, s))
 }
 
-/// A progress report for the page, with `text`, the line it shows.
-fn progress_js(p: &crate::optimize::Progress) -> Result<JsValue, JsError> {
+/// A progress report for the page, with `text`, the line it shows (how many of the
+/// generation's strategies finish within the rules and keep `design`'s margin).
+fn progress_js(
+    p: &crate::optimize::Progress,
+    population: usize,
+    design: &Design,
+) -> Result<JsValue, JsError> {
     let mut v = serde_json::to_value(p).map_err(err)?;
     if let Some(o) = v.as_object_mut() {
-        o.insert("text".into(), studio::progress_text(p).into());
+        let text = studio::progress_text_of(p, Some(population), design.event.lap_time_margin_s);
+        o.insert("text".into(), text.into());
     }
     to_js(&v)
 }

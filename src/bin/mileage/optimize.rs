@@ -58,6 +58,7 @@ pub fn run(a: Args) -> Result<(), String> {
         settings.motors = motor::catalogue().into_iter().map(|m| m.id).collect();
     }
     let total = settings.generations;
+    let population = settings.population;
     let searches_powertrain = settings.gear_ratio.is_some() || !settings.motors.is_empty();
     let mut o = Optimizer::new(&d, &tr, settings).map_err(|e| e.to_string())?;
     // The DP bound first: its policy, projected onto the sections, seeds the GA, and the
@@ -92,12 +93,14 @@ pub fn run(a: Args) -> Result<(), String> {
     while !last.finished && !stop.load(Ordering::SeqCst) {
         last = o.step_with(1, &mut pool);
         bar.set_position(last.generation as u64);
+        // How many of the generation's strategies finish within the rules (and the margin).
+        let within = format!(
+            "{} of {population} strategies within the rules",
+            (last.feasible_share * population as f64).round()
+        );
         bar.set_message(match last.best_km_per_m3 {
-            Some(k) => format!(
-                "best {k:.1} km/m³, {:.0} % feasible",
-                last.feasible_share * 100.0
-            ),
-            None => "no feasible strategy yet".into(),
+            Some(k) => format!("best {k:.1} km/m³; {within}"),
+            None => format!("no strategy within the rules yet; {within}"),
         });
     }
     bar.finish_and_clear();
