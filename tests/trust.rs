@@ -182,7 +182,7 @@ fn each_track_keeps_its_own_strategy_through_a_reload() {
         .strategy_note()
         .expect("London's strategy does not fit Silesia");
     eprintln!("{note}");
-    assert!(note.contains("does not fit this track") && note.contains("run the optimiser"));
+    assert!(note.contains("does not fit this track") && note.contains("Run the optimiser"));
     // The starter in its place finishes the lap (it is not optimised).
     let lap = s.simulate().clone();
     eprintln!(
@@ -191,7 +191,27 @@ fn each_track_keeps_its_own_strategy_through_a_reload() {
         s.verdict().unwrap().text
     );
     assert!(lap.completed, "{:?}", lap.violations);
-    assert!(note.contains("finishes the lap"), "{note}");
+    // It finishes, but over Silesia's own limit: the note says both, in words.
+    assert!(
+        note.contains("it finishes the lap, but not within the rules (lap ")
+            && note.contains("over the 190.9 s limit"),
+        "{note}"
+    );
+    assert!(
+        note.contains(
+            "section 3: start 1485 m is out of range: it must be at least 0 and less than 1319.6 m"
+        ),
+        "{note}"
+    );
+    for code in ["`", "start_m", "[0,", "valid range"] {
+        assert!(!note.contains(code), "{code} in {note}");
+    }
+    // The same track imported from its file: the note stays (the starter is still there).
+    s.set_track_text("silesia_ring_2025.csv", &silesia_text())
+        .unwrap();
+    assert_eq!(s.strategy_note().as_deref(), Some(note.as_str()));
+    s.use_builtin_track(SILESIA).unwrap();
+    assert_eq!(s.strategy_note().as_deref(), Some(note.as_str()));
     // Back to London: its own strategy, not the starter.
     s.use_builtin_track(DEFAULT_TRACK).unwrap();
     assert_eq!(s.design().strategy, london);

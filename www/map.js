@@ -15,8 +15,27 @@ for (const [column, label] of mapColourings()) {
   o.value = column; o.textContent = label;
   $('colour-by').append(o);
 }
-$('builtin').value = view.track.text ? '' : view.track.name;
+// The picker shows the track loaded: a built-in's name, or an imported file's own entry
+// (the core's words), never blank.
+function showPicker() {
+  const p = studio.trackPicker();
+  let imported = $('builtin').querySelector('option[data-imported]');
+  if (p.builtin === null) {
+    if (!imported) {
+      imported = document.createElement('option');
+      imported.dataset.imported = 'true'; imported.value = '';
+      $('builtin').prepend(imported);
+    }
+    imported.textContent = p.label;
+    $('builtin').value = '';
+  } else {
+    imported?.remove();
+    $('builtin').value = p.builtin;
+  }
+}
+showPicker();
 $('builtin').addEventListener('change', (e) => {
+  if (!e.target.value) return;
   try { studio.useBuiltinTrack(e.target.value); $('track-error').textContent = ''; } catch (err) { $('track-error').textContent = messageOf(err); return; }
   changed({ track: true });
 });
@@ -201,4 +220,4 @@ export function pagePixel(id, x_m) {
 }
 
 $('colour-by').addEventListener('change', () => drawMap());
-onChange((what) => { if (what.track) { cache = null; marker = null; $('builtin').value = view.track.text ? '' : view.track.name; showSummary(); } });
+onChange((what) => { if (what.track) { cache = null; marker = null; showPicker(); showSummary(); } });

@@ -97,9 +97,20 @@ struct Derived {
     last: Option<LapResult>,
     /// The motor's efficiency map, computed on first use.
     efficiency: Option<EfficiencyMap>,
-    /// The starter put in when the design's strategy did not fit the track, why, and
-    /// whether its lap finishes.
-    fit: Option<(Strategy, String, bool)>,
+    /// The starter put in when the design's strategy did not fit the track (see
+    /// [`StarterFit`]).
+    fit: Option<StarterFit>,
+}
+
+/// The starter put in when the design's strategy did not fit the track: it, why the
+/// design's did not fit (in words), whether its lap finishes, and what is wrong with its
+/// lap when that is not valid (in words).
+#[derive(Debug, Clone)]
+struct StarterFit {
+    starter: Strategy,
+    why: String,
+    finishes: bool,
+    problem: Option<String>,
 }
 
 /// The interaction around the document, never saved: the drag in progress, the undo
@@ -356,12 +367,21 @@ impl Studio {
             Ok(()) => None,
             Err(e) => {
                 let (starter, finishes) = trust::finishing_starter(&mut sim);
+                let lap = sim.simulate(&starter, false);
+                let problem = (!trust::lap_verdict(&lap).valid).then(|| trust::problem_text(&lap));
                 design.strategy = starter;
-                Some((design.strategy.clone(), e.to_string(), finishes))
+                Some(StarterFit {
+                    starter: design.strategy.clone(),
+                    why: e.to_string(),
+                    finishes,
+                    problem,
+                })
             }
         };
         let track_changed = source != self.doc.source;
-        if fit.is_some() || track_changed {
+        // The same track from another source (a built-in's own file imported) keeps its
+        // note: the starter is still the one put in, and still not optimised.
+        if fit.is_some() || source.key() != self.doc.source.key() {
             self.derived.fit = fit;
         }
         self.doc.design = design;

@@ -5,6 +5,16 @@
 use super::{trust, Studio, TrackMemory};
 use crate::error::Error;
 use crate::track::{rules, TrackSource, TrackSummary};
+use serde::Serialize;
+
+/// What the track picker shows (see [`Studio::track_picker`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrackPicker {
+    /// The built-in track loaded, or None for an imported file.
+    pub builtin: Option<String>,
+    /// Its entry in the picker, in words.
+    pub label: String,
+}
 
 /// A track summary in words for the page: name, format, length, closure, direction,
 /// elevation and grade ranges, and every corner.
@@ -136,17 +146,46 @@ impl Studio {
     /// When the design's strategy did not fit this track and a starter is in place (and
     /// unchanged): why, in words, and that the optimiser can find one. None otherwise.
     pub fn strategy_note(&self) -> Option<String> {
-        let (starter, why, finishes) = self.derived.fit.as_ref()?;
-        (*starter == self.doc.design.strategy).then(|| {
-            let starter = if *finishes {
-                "A starter strategy that finishes the lap is in place, not optimised"
-            } else {
-                "A starter strategy is in place, and it does not finish the lap"
+        let f = self.derived.fit.as_ref()?;
+        (f.starter == self.doc.design.strategy).then(|| {
+            // "Finishes" and "finishes within the rules" are two things: say which.
+            let starter = match (&f.problem, f.finishes) {
+                (None, _) => "A starter strategy is in place that finishes the lap within the rules; it is not optimised.".to_string(),
+                (Some(p), true) => format!(
+                    "A starter strategy is in place: it finishes the lap, but not within the rules ({p})."
+                ),
+                (Some(p), false) => format!(
+                    "A starter strategy is in place, but it does not finish the lap ({p})."
+                ),
             };
             format!(
-                "The design's strategy does not fit this track ({why}). {starter}: run the optimiser to find a strategy for this track."
+                "The design's strategy does not fit this track — {}. {starter} Run the optimiser to find a strategy for this track.",
+                f.why
             )
         })
+    }
+
+    /// What the track picker shows for the track loaded: the built-in track's name, or for
+    /// an imported file its own entry (`imported file silesia_ring_2025.csv (the same
+    /// track as silesia-ring-2025)`), so the picker never reads blank.
+    pub fn track_picker(&self) -> TrackPicker {
+        let src = &self.doc.source;
+        if src.text.is_empty() {
+            return TrackPicker {
+                builtin: Some(src.name.clone()),
+                label: src.name.clone(),
+            };
+        }
+        let key = self.track_key();
+        let label = if key.starts_with("file:") {
+            format!("imported file {}", src.name)
+        } else {
+            format!("imported file {} (the same track as {key})", src.name)
+        };
+        TrackPicker {
+            builtin: None,
+            label,
+        }
     }
 
     /// The track summary.

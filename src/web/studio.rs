@@ -209,6 +209,13 @@ impl Studio {
         to_js(self.0.track_source())
     }
 
+    /// What the track picker shows for the track loaded: `{builtin, label}` (`builtin`
+    /// null for an imported file, whose own entry `label` names it).
+    #[wasm_bindgen(js_name = trackPicker)]
+    pub fn track_picker(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.track_picker())
+    }
+
     /// The track summary.
     #[wasm_bindgen(js_name = trackSummary)]
     pub fn track_summary(&self) -> Result<JsValue, JsError> {
