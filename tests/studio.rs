@@ -509,7 +509,37 @@ fn a_log_is_matched_overlaid_and_kept_through_design_changes() {
     assert_eq!(d.covered, o.covered);
     assert!(d.rms_kmh > 0.0 && d.worst_end_m - d.worst_start_m <= 50.0 + 1e-9);
     assert!(d.worst_start_node <= d.worst_end_node && d.worst_end_node < nodes);
-    assert!(s.log_difference_text().contains("most different over"));
+    // The log passes the line at speed, the simulated lap starts from rest: said so, and
+    // the stretch where they differ most is looked for after the simulated car caught up.
+    let text = s.log_difference_text();
+    eprintln!("{text}");
+    assert!(d.flying_start, "{d:?}");
+    // (It ends at speed too: the simulated lap's final braking is left out the same way.)
+    assert!(d.flying_finish, "{d:?}");
+    assert!(
+        text.contains(&format!(
+            "the log passes the line at speed ({:.1} km/h at the start, {:.1} km/h at the end) while the simulated lap starts from rest and stops at the line (a flying lap against a standing one)",
+            d.logged_start_kmh.unwrap(),
+            d.logged_end_kmh.unwrap()
+        )),
+        "{text}"
+    );
+    assert!(
+        d.start_up_end_m > 0.0
+            && d.worst_start_m >= d.start_up_end_m
+            && d.worst_end_m <= d.braking_start_m,
+        "{d:?}"
+    );
+    assert!(
+        text.contains("they differ most over") && text.starts_with("logged lap 1 "),
+        "{text}"
+    );
+    // Each note once.
+    let log_text = s.log_text();
+    for n in ["skipped", "no speed"] {
+        assert!(log_text.matches(n).count() <= 1, "{log_text}");
+    }
+    assert!(!log_text.contains("lap 0"), "{log_text}");
     assert!(s.readout(nodes / 2).unwrap().contains("logged"));
     let svg = s.traces_svg("position_m", 520, 314).unwrap();
     // The legend ("simulated", "logged") and the caption saying what is shaded.

@@ -38,7 +38,9 @@ pub mod racechrono;
 mod report;
 mod rows;
 
-pub use compare::{speed_difference, SpeedDifference, DIFFERENCE_WINDOW_M};
+pub use compare::{
+    difference_text, speed_difference, SpeedDifference, DIFFERENCE_WINDOW_M, FLYING_START_KMH,
+};
 pub use onto::{geo_frame, match_onto};
 pub use report::match_report_text;
 

@@ -5,8 +5,8 @@
 use super::Studio;
 use crate::calibrate::{self, Calibration, CalibrationError, CalibrationOptions};
 use crate::log::{
-    match_onto, match_report_text, speed_difference, Log, LogError, LogSummary, MatchReport,
-    MatchedLog, Overlay, OverlayOptions, SpeedDifference,
+    difference_text, match_onto, match_report_text, speed_difference, Log, LogError, LogSummary,
+    MatchReport, MatchedLog, Overlay, OverlayOptions, SpeedDifference,
 };
 
 /// A logged lap held by the studio: the parsed log and its match onto the current track
@@ -91,15 +91,11 @@ impl Studio {
                 l.log.samples.len()
             ),
         };
+        // The import's notes say what was skipped (each reader notes its skipped rows
+        // once, in its own words).
         for n in &l.log.notes {
             s.push_str("\nnote: ");
             s.push_str(n);
-        }
-        if l.log.skipped_rows > 0 {
-            s.push_str(&format!(
-                "\n{} row(s) without a speed or a place skipped",
-                l.log.skipped_rows
-            ));
         }
         s
     }
@@ -122,22 +118,12 @@ impl Studio {
         speed_difference(o.lap, &o.position_m, v, &o.speed_kmh)
     }
 
-    /// The comparison in words (for the page under the traces). Empty when there is none.
+    /// The comparison in words (for the page under the traces; see [`difference_text`]),
+    /// the stretch where they differ most marked on the map. Empty when there is none.
     pub fn log_difference_text(&self) -> String {
-        let Some(d) = self.log_difference() else {
-            return String::new();
-        };
-        format!(
-            "logged lap {} against the simulated lap: covers {} of {} nodes; logged − simulated speed: mean {:+.1} km/h, rms {:.1} km/h; most different over {:.0}–{:.0} m ({:+.1} km/h on average, marked on the map)",
-            d.lap,
-            d.covered,
-            d.nodes,
-            d.mean_kmh,
-            d.rms_kmh,
-            d.worst_start_m,
-            d.worst_end_m,
-            d.worst_mean_kmh
-        )
+        self.log_difference()
+            .map(|d| format!("{}, marked on the map", difference_text(&d)))
+            .unwrap_or_default()
     }
 
     /// Fit C_rr and C_D·A to the loaded log's coast-downs on this track, for this design

@@ -6,7 +6,7 @@
 use crate::args::Common;
 use crate::io::{load_design_source, load_log, print_json, read, write};
 use crate::output::print_summary;
-use mileage_studio::log::{speed_difference, SpeedDifference};
+use mileage_studio::log::{difference_text, speed_difference, SpeedDifference};
 use mileage_studio::log::{Log, MatchedLog, Overlay, OverlayOptions};
 use mileage_studio::sim::Simulator;
 use mileage_studio::strategy::Strategy;
@@ -86,11 +86,11 @@ pub fn run(a: Args) -> Result<(), String> {
         print_summary(&d, &tr, &r);
         if let Some((log, _)) = &logged {
             match &comparison {
-                Some(c) => println!(
-                    "logged   {} lap {}: covers {} of {} nodes; logged − simulated speed mean {:+.1} km/h, rms {:.1} km/h; most different over {:.0}–{:.0} m ({:+.1} km/h)",
-                    log.name, c.lap, c.covered, c.nodes, c.mean_kmh, c.rms_kmh, c.worst_start_m, c.worst_end_m, c.worst_mean_kmh
+                Some(c) => println!("logged   {}: {}", log.name, difference_text(c)),
+                None => println!(
+                    "logged   {}: no lap of the log covers the simulated lap",
+                    log.name
                 ),
-                None => println!("logged   {}: no lap of the log covers the simulated lap", log.name),
             }
         }
         Ok(())
