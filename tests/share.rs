@@ -169,7 +169,7 @@ fn the_work_a_link_replaced_is_one_undo_away() {
         .link_note()
         .unwrap()
         .message
-        .contains("(Undo brings that back)"));
+        .contains("Undo (top right, or Ctrl+Z) brings that back"));
     assert_eq!(
         opened.undo_label().as_deref(),
         Some("undo: open the share link")

@@ -160,12 +160,25 @@ $('design-file').addEventListener('change', async (e) => {
 });
 // Copy link: the core writes the fragment (design and track, compressed) and the note
 // saying how long the link is and what it carries; the page only copies it.
-$('share').addEventListener('click', async () => {
-  const link = `${location.origin}${location.pathname}#${studio.shareFragment()}`;
+// A link too long for many apps (an imported track's file in it): the design alone, or
+// the files to send instead, are offered beside it.
+async function copy(fragment, note) {
+  const link = `${location.origin}${location.pathname}#${fragment}`;
   $('share-link').value = link;
   let copied = true;
   try { await navigator.clipboard.writeText(link); } catch { copied = false; $('share-link').select(); }
-  $('share-note').textContent = studio.shareCopyNote(link.length, copied);
+  $('share-note').textContent = note(link.length, copied);
+  return link.length;
+}
+$('share').addEventListener('click', async () => {
+  const n = await copy(studio.shareFragment(), (n, c) => studio.shareCopyNote(n, c));
+  $('share-long').hidden = !studio.shareLinkIsLong(n);
+});
+$('share-design-only').addEventListener('click', () => copy(studio.shareFragmentDesignOnly(), (n, c) => studio.shareDesignOnlyNote(n, c)));
+$('share-files').addEventListener('click', () => {
+  download('design.json', new Blob([studio.designJson()], { type: 'application/json' }));
+  const t = studio.trackSource();
+  if (t.text) download(t.name, new Blob([t.text], { type: 'text/plain' }));
 });
 // What became of the link this page was opened with (loaded, or refused and the work kept).
 const note = studio.linkNote();

@@ -33,7 +33,7 @@ pub use crate::track::TrackSource;
 pub use compare::{compare_at_optimum, ComparedSide, OptimumComparison};
 pub use editor::{ComponentView, FieldGroup};
 pub use history::HISTORY_LIMIT;
-pub use link::LinkNote;
+pub use link::{LinkNote, Replaced, LONG_LINK_CHARS};
 pub use map::{
     band_colour, colour_bands, nearest_position_m, MapGuide, PlanView, MAP_ARROW_EVERY_M,
     MAP_COLOURINGS, MAP_COLOURING_UNITS, MAP_MARGIN_PX, MAP_MARK_EVERY_M, MOTORING_COLOUR,
@@ -284,17 +284,33 @@ impl Studio {
                     // The work this browser had stays one Undo away.
                     let saved =
                         saved_state_json.and_then(|t| serde_json::from_str::<SavedState>(t).ok());
-                    if let Some(saved) = saved {
-                        let (before, lost) = Studio::restore(&saved.design, &saved.track);
-                        if lost.is_empty() {
-                            s.record(before.snapshot(), "open the share link");
+                    let replaced = match saved {
+                        None => link::Replaced::Nothing,
+                        Some(saved) => {
+                            let (before, lost) = Studio::restore(&saved.design, &saved.track);
+                            if lost.is_empty() {
+                                s.record(before.snapshot(), "open the share link");
+                            }
+                            if s.can_undo() {
+                                link::Replaced::Undoable
+                            } else if lost.is_empty() {
+                                // The same work as the link's: nothing was replaced.
+                                link::Replaced::Nothing
+                            } else {
+                                link::Replaced::Lost
+                            }
                         }
-                    }
+                    };
                     let track_note = (s.doc.source != shared.track).then(|| more.join("; "));
+                    // A design-only link names a track file the page does not have.
+                    let design_only = (shared.track.text.is_empty()
+                        && !BUILTIN_TRACKS.iter().any(|(n, _)| *n == shared.track.name))
+                    .then_some(shared.track.name.as_str());
                     s.session.link = Some(LinkNote::loaded(
                         &s.doc.source,
                         track_note.as_deref(),
-                        s.can_undo(),
+                        replaced,
+                        design_only,
                     ));
                     s.session.notes = more;
                     return s;
@@ -470,5 +486,30 @@ impl Studio {
     /// What the page says after "Copy link" (see [`link::copy_note`]).
     pub fn share_copy_note(&self, link_chars: usize, copied: bool) -> String {
         link::copy_note(&self.doc.source, link_chars, copied)
+    }
+
+    /// A share link's fragment with the design alone: the track by its built-in name
+    /// (also for an imported file that is a built-in track's), else by the file's name
+    /// only (whoever opens it imports the file; see [`link::design_only_note`]).
+    pub fn share_fragment_design_only(&self) -> String {
+        let key = self.track_key();
+        let name = if key.starts_with("file:") {
+            self.doc.source.name.clone()
+        } else {
+            key
+        };
+        crate::share::encode(
+            &self.design_json(),
+            &TrackSource {
+                name,
+                text: String::new(),
+            },
+        )
+    }
+
+    /// What the page says after "Copy a link to the design alone" (see
+    /// [`link::design_only_note`]).
+    pub fn share_design_only_note(&self, link_chars: usize, copied: bool) -> String {
+        link::design_only_note(&self.doc.source, link_chars, copied)
     }
 }

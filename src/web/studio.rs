@@ -75,6 +75,26 @@ impl Studio {
         self.0.share_copy_note(link_chars, copied)
     }
 
+    /// A share link's fragment with the design alone (the track by its built-in name, or
+    /// by the file's name for whoever opens it to import).
+    #[wasm_bindgen(js_name = shareFragmentDesignOnly)]
+    pub fn share_fragment_design_only(&self) -> String {
+        self.0.share_fragment_design_only()
+    }
+
+    /// What the page says after "Copy a link to the design alone".
+    #[wasm_bindgen(js_name = shareDesignOnlyNote)]
+    pub fn share_design_only_note(&self, link_chars: usize, copied: bool) -> String {
+        self.0.share_design_only_note(link_chars, copied)
+    }
+
+    /// Whether a link of `link_chars` characters is long enough that the page offers the
+    /// design alone or the files instead.
+    #[wasm_bindgen(js_name = shareLinkIsLong)]
+    pub fn share_link_is_long(&self, link_chars: usize) -> bool {
+        crate::studio::link::is_long(link_chars)
+    }
+
     /// Replace the design; on error the previous design stays. Returns what migrating an
     /// older schema did (`{from, to, notes}`), or null.
     #[wasm_bindgen(js_name = setDesign)]
