@@ -83,7 +83,9 @@ fn no_sankey_label_overlaps_another_label_or_a_bar() {
         // The page's canvas keeps its 640×420 aspect at any width from a phone's 340 px (the
         // results column at 1366×768 is about 460 px wide) to 640 px; an SVG export may
         // be any size.
-        let page = (340..=640).map(|w| (w as f64, (w as f64 * 420.0 / 640.0).round()));
+        let page = (340..=640)
+            .rev()
+            .map(|w| (w as f64, (w as f64 * 420.0 / 640.0).round()));
         let aspect = [(640.0, 480.0), (800.0, 340.0)].into_iter();
         for (w, h) in page.chain(aspect) {
             let l = plot::sankey_layout(w, h, links).unwrap();
@@ -106,6 +108,36 @@ fn no_sankey_label_overlaps_another_label_or_a_bar() {
                     .fold(0.0, f64::max);
                 let tall = (l.font_px + 2.0) * n.lines.len() as f64;
                 assert!(n.label.w >= widest - 1e-9 && n.label.h >= tall - 1e-9);
+            }
+            // No label over a band of another node (it would read as that band's), nor
+            // running into the next column's bars: from 350 px, the narrowest the canvas
+            // is on a 390 px phone (below it the labels only keep clear of each other and
+            // of the bars).
+            for (k, n) in l.nodes.iter().enumerate().filter(|_| w >= 350.0) {
+                for (band, &(a, b)) in l.bands.iter().zip(&l.band_nodes) {
+                    if a == k || b == k {
+                        continue;
+                    }
+                    assert!(
+                        !plot::band_overlaps(band, &n.label),
+                        "{name} at {w}×{h}: the label of {} {:?} lies over the band {} → {}",
+                        n.name,
+                        n.label,
+                        l.nodes[a].name,
+                        l.nodes[b].name
+                    );
+                }
+                let next = l
+                    .nodes
+                    .iter()
+                    .filter(|m| m.column == n.column + 1)
+                    .map(|m| m.bar.x)
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    n.label.x + n.label.w <= next,
+                    "{name} at {w}×{h}: the label of {} runs into the next column at {next}",
+                    n.name
+                );
             }
             for (i, (a, ba)) in boxes.iter().enumerate() {
                 for (b, bb) in &boxes[i + 1..] {
@@ -131,6 +163,26 @@ fn no_sankey_label_overlaps_another_label_or_a_bar() {
             assert!(!x.intersects(&y), "{a} and {b}");
         }
     }
+    // And the ones a walk-through saw (issue 22): the fuel-cell loss label off the DC-DC
+    // loss band, the fuel-cell output label short of the motor input's column.
+    let node = |n: &str| l.nodes.iter().position(|x| x.name == n).unwrap();
+    let (loss, out, dcdc, input) = (
+        node("fuel-cell loss"),
+        node("fuel-cell output"),
+        node("DC-DC loss"),
+        node("motor input"),
+    );
+    let dcdc_band = l
+        .band_nodes
+        .iter()
+        .position(|&(a, b)| a == out && b == dcdc)
+        .unwrap();
+    assert!(!plot::band_overlaps(
+        &l.bands[dcdc_band],
+        &l.nodes[loss].label
+    ));
+    let o = l.nodes[out].label;
+    assert!(o.x + o.w <= l.nodes[input].bar.x, "{o:?}");
 }
 
 #[test]
@@ -469,4 +521,98 @@ fn trace_legends_wrap_inside_a_phone_wide_panel() {
     // Wide enough, the legend stays on the title's line.
     let wide = plot::trace_legend_layout("power, W", &["motor input", "fuel-cell output"], 1200.0);
     assert!(wide.iter().all(|&(_, y)| y == 6.0));
+}
+
+/// The y coordinates of an SVG's `<text>` elements reading `what`, px.
+fn text_ys(svg: &str, what: &str) -> Vec<f64> {
+    svg.split("<text")
+        .skip(1)
+        .filter(|t| {
+            t.split('>')
+                .nth(1)
+                .is_some_and(|x| x.trim().starts_with(what))
+        })
+        .filter_map(|t| t.split("y=\"").nth(1)?.split('"').next()?.parse().ok())
+        .collect()
+}
+
+#[test]
+fn the_logged_speeds_legend_covers_no_trace_and_a_lap_that_does_not_start_says_so() {
+    let d = Design::default_design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    let r = sim.simulate(&d.strategy, true);
+    let trace = r.trace.as_ref().unwrap();
+    // A "log" a little faster than the model, to the end of the lap.
+    let logged: Vec<f64> = trace
+        .column("speed_kmh")
+        .unwrap()
+        .iter()
+        .map(|v| v + 2.0)
+        .collect();
+    for (w, h) in [(520, 314), (360, 314), (800, 400)] {
+        let mut svg = String::new();
+        {
+            use plotters::prelude::*;
+            let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+            let drawn =
+                plot::traces_with_log(&root, trace, "position_m", None, Some(&logged)).unwrap();
+            assert_eq!(drawn, ["simulated", "logged"]);
+            root.present().unwrap();
+        }
+        save(&format!("traces_logged_{w}.svg"), &svg);
+        // The legend (simulated, logged) sits in the speed panel's header: above every
+        // point of its lines, so none of the lap's end is hidden behind it.
+        let legend: Vec<f64> = ["simulated", "logged"]
+            .iter()
+            .flat_map(|n| text_ys(&svg, n))
+            .collect();
+        assert!(legend.len() >= 2, "{legend:?}");
+        let panel_h = (h - 32) / 3;
+        // (The data are drawn 1 px wide; the legend's swatches 3 px.)
+        let speed_points: Vec<f64> = svg
+            .split("<polyline")
+            .skip(1)
+            .filter(|p| p.contains("stroke-width=\"1\"") && !p.contains("stroke=\"#000000\""))
+            .filter_map(|p| p.split("points=\"").nth(1)?.split('"').next())
+            .flat_map(|pts| {
+                pts.split(' ')
+                    .filter_map(|p| p.split(',').nth(1)?.parse::<f64>().ok())
+            })
+            .filter(|&y| y < panel_h as f64)
+            .collect();
+        let top = speed_points.iter().copied().fold(f64::INFINITY, f64::min);
+        let lowest_legend = legend
+            .iter()
+            .copied()
+            .filter(|&y| y < panel_h as f64)
+            .fold(0.0, f64::max);
+        assert!(
+            lowest_legend + 11.0 <= top,
+            "{w}×{h}: legend down to {lowest_legend} px, a line up to {top} px"
+        );
+        assert!(
+            !svg.contains("fill-opacity=\"0.85\""),
+            "no legend box over the plot"
+        );
+    }
+    // A lap that never leaves the line: a sentence, not axes from 0 to 0.
+    let at_rest = mileage_studio::Strategy::from_json(
+        r#"[{"kind":"motor","start_m":100,"length_m":100,"current_a":20},{"kind":"brake","start_m":2190}]"#,
+    )
+    .unwrap();
+    let r = sim.simulate(&at_rest, true);
+    assert!(!r.completed && r.distance_m == 0.0);
+    let mut svg = String::new();
+    {
+        use plotters::prelude::*;
+        let root = SVGBackend::with_string(&mut svg, (520, 314)).into_drawing_area();
+        plot::traces(&root, r.trace.as_ref().unwrap(), "position_m", None).unwrap();
+        root.present().unwrap();
+    }
+    assert!(
+        svg.contains("No lap to draw: the car does not leave the line"),
+        "{svg}"
+    );
+    assert!(!svg.contains(">\n0.0\n<"), "no axis ticks of a lap of 0 m");
 }

@@ -1,6 +1,6 @@
 // The studies, run in the worker; each is plotted by the core from its table (on the
 // canvas, and as SVG) and its table saved as CSV.
-import { drawStudy, studySvg, studyList } from './pkg/mileage_studio.js';
+import { drawStudy, studySvg, studyList, studyPngSize } from './pkg/mileage_studio.js';
 import { $, studio, view, download } from './state.js';
 import { MSG, study, cancel } from './protocol.js';
 import { send, on } from './jobs.js';
@@ -45,7 +45,23 @@ on(MSG.STUDY_ERROR, (m) => {
 
 export function drawStudyPlot() { if (table) drawStudy('study-plot', table); }
 $('study-csv').addEventListener('click', () => download(`${table.study}.csv`, new Blob([csv], { type: 'text/csv' })));
-$('study-png').addEventListener('click', () => $('study-plot').toBlob((b) => download(`${table.study}.png`, b)));
+// The PNG is the core's SVG at the size it gives, rasterised (not the canvas, which is as
+// small as the page's column).
+$('study-png').addEventListener('click', () => {
+  const [w, h, scale] = studyPngSize();
+  const img = new Image();
+  const url = URL.createObjectURL(new Blob([studySvg(table, w, h)], { type: 'image/svg+xml' }));
+  img.onload = () => {
+    const c = document.createElement('canvas');
+    c.width = w * scale; c.height = h * scale;
+    const g = c.getContext('2d');
+    g.fillStyle = '#fff'; g.fillRect(0, 0, c.width, c.height);
+    g.drawImage(img, 0, 0, c.width, c.height);
+    URL.revokeObjectURL(url);
+    c.toBlob((b) => download(`${table.study}.png`, b));
+  };
+  img.src = url;
+});
 $('study-svg').addEventListener('click', () => {
   const c = $('study-plot');
   download(`${table.study}.svg`, new Blob([studySvg(table, c.clientWidth, c.clientHeight)], { type: 'image/svg+xml' }));

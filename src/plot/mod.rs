@@ -30,13 +30,13 @@ pub use coast::{coast_fit, coast_fit_svg};
 pub use efficiency::{efficiency_map, Layers};
 pub use error::{PlotError, PlotResult};
 pub use sankey::{
-    label_width_px, sankey, sankey_font_px, sankey_layout, sankey_svg, PxBox, SankeyLayout,
-    SankeyNode,
+    band_overlaps, label_width_px, sankey, sankey_font_px, sankey_layout, sankey_svg, PxBox,
+    SankeyLayout, SankeyNode,
 };
-pub use study::{study, study_svg};
+pub use study::{study, study_svg, STUDY_PNG_CSS_PX, STUDY_PNG_SCALE};
 pub use traces::{
-    trace_legend_layout, trace_x_at_pixel, trace_x_max, traces, traces_with_baseline,
-    traces_with_log, Columns, LOGGED_COLOUR, TRACE_LEFT_PX, TRACE_RIGHT_PX,
+    trace_header_px, trace_legend_layout, trace_x_at_pixel, trace_x_max, traces,
+    traces_with_baseline, traces_with_log, Columns, LOGGED_COLOUR, TRACE_LEFT_PX, TRACE_RIGHT_PX,
 };
 
 use plotters::coord::Shift;

@@ -56,8 +56,12 @@ pub struct SankeyNode {
 pub struct SankeyLayout {
     /// The nodes, in order of first appearance in the links.
     pub nodes: Vec<SankeyNode>,
-    /// Each positive link's band.
+    /// Each positive link's band: its upper edge from left to right, then its lower edge
+    /// from right to left.
     pub bands: Vec<Vec<(f64, f64)>>,
+    /// Each band's nodes (from, to), as indices into `nodes`: a node's label may lie over
+    /// its own bands, never over another's.
+    pub band_nodes: Vec<(usize, usize)>,
     /// The labels' font size, px (their line height is 2 px more).
     pub font_px: f64,
 }
@@ -77,6 +81,42 @@ pub fn sankey_font_px(width_px: f64) -> f64 {
 /// Font size of the Sankey labels on a chart 440 px wide or more, px.
 const SANKEY_FONT_PX: f64 = 11.0;
 
+/// Whether a band (as [`SankeyLayout::bands`] holds it) covers any of the box `b`.
+pub fn band_overlaps(band: &[(f64, f64)], b: &PxBox) -> bool {
+    let n = band.len() / 2;
+    if n < 2 {
+        return false;
+    }
+    let (upper, lower) = (&band[..n], &band[n..]);
+    let at = |edge: &[(f64, f64)], x: f64| -> f64 {
+        // The edge's height at `x` (the edge is monotone in x, either way).
+        for w in edge.windows(2) {
+            let ((xa, ya), (xb, yb)) = (w[0], w[1]);
+            let (lo, hi) = (xa.min(xb), xa.max(xb));
+            if x >= lo && x <= hi {
+                return if hi - lo < 1e-12 {
+                    ya.min(yb)
+                } else {
+                    ya + (yb - ya) * (x - xa) / (xb - xa)
+                };
+            }
+        }
+        f64::NAN
+    };
+    let (x0, x1) = (upper[0].0, upper[n - 1].0);
+    let (from, to) = (b.x.max(x0), (b.x + b.w).min(x1));
+    if from >= to {
+        return false;
+    }
+    let xs = std::iter::once(from)
+        .chain(upper.iter().map(|p| p.0).filter(|&x| x > from && x < to))
+        .chain(std::iter::once(to));
+    xs.into_iter().any(|x| {
+        let (yu, yl) = (at(upper, x), at(lower, x));
+        yu.is_finite() && yl.is_finite() && yu < b.y + b.h && yl > b.y
+    })
+}
+
 /// A generous estimate of a text's width at the Sankey font size (wider than the common
 /// sans-serif faces draw it, so a box holds its text).
 pub fn label_width_px(text: &str) -> f64 {
@@ -95,9 +135,41 @@ pub fn label_width_px(text: &str) -> f64 {
 fn energy_words(j: f64) -> String {
     if j.abs() >= 10_000.0 {
         format!("{:.1} kJ", j / 1000.0)
+    } else if j.abs() < 0.5 {
+        // Never a negative zero ("-0 J").
+        "0 J".to_string()
     } else {
         format!("{j:.0} J")
     }
+}
+
+/// `word` cut into pieces no wider than `max_px`, each but the last ending in a hyphen
+/// (`super-`, `capacitor`), at least three letters a piece; the word whole when it fits.
+fn hyphenate(word: &str, max_px: f64) -> Vec<String> {
+    if label_width_px(word) <= max_px || word.chars().count() < 6 {
+        return vec![word.to_string()];
+    }
+    let chars: Vec<char> = word.chars().collect();
+    let mut out = Vec::new();
+    let mut start = 0;
+    while start < chars.len() {
+        let rest: String = chars[start..].iter().collect();
+        if label_width_px(&rest) <= max_px || chars.len() - start < 6 {
+            out.push(rest);
+            break;
+        }
+        let mut end = start + 3;
+        while end + 1 < chars.len() - 2 {
+            let piece: String = chars[start..=end].iter().collect();
+            if label_width_px(&format!("{piece}-")) > max_px {
+                break;
+            }
+            end += 1;
+        }
+        out.push(format!("{}-", chars[start..end].iter().collect::<String>()));
+        start = end;
+    }
+    out
 }
 
 /// Words of `name` wrapped to lines no wider than `max_px` (a word wider stays whole).
@@ -225,8 +297,10 @@ pub fn sankey_layout(
     let mut out_at = y.clone();
     let mut in_at = y.clone();
     let mut bands = Vec::new();
+    let mut band_nodes = Vec::new();
     for l in &links {
         let (a, b) = (idx(&l.0), idx(&l.1));
+        band_nodes.push((a, b));
         let th = l.2 * scale;
         let (x0, x1) = (col_x(depth[a]) + node_w, col_x(depth[b]));
         let (s0, t0) = (out_at[a], in_at[b]);
@@ -318,37 +392,81 @@ pub fn sankey_layout(
         let mut narrow: Vec<String> = names[k].split(' ').map(str::to_string).collect();
         narrow.push(energy_words(value[k]));
         narrow.push(format!("{:.1} %", share[k]));
-        let forms = [vec![one], wrapped, narrow];
+        // Narrowest: long words hyphenated to the room, the figures on two lines.
+        let mut hyphenated: Vec<String> = names[k]
+            .split(' ')
+            .flat_map(|word| hyphenate(word, gap_room / scale_f))
+            .collect();
+        hyphenated.push(energy_words(value[k]));
+        hyphenated.push(format!("{:.1} %", share[k]));
+        let forms = [vec![one], wrapped, narrow, hyphenated];
+        // Between the columns beside the bar: to the right up to the next column's bars,
+        // to the left back to the previous column's (a label never runs into the next
+        // node); clear of every band but the node's own (a label beside another node's
+        // band reads as that band's).
+        let (right_end, left_end) = (
+            col_x(depth[k] + 1) - pad,
+            if depth[k] == 0 {
+                0.0
+            } else {
+                col_x(depth[k] - 1) + node_w + pad
+            },
+        );
+        let foreign: Vec<&Vec<(f64, f64)>> = bands
+            .iter()
+            .zip(&band_nodes)
+            .filter(|(_, &(a, b))| a != k && b != k)
+            .map(|(band, _)| band)
+            .collect();
         let mut best: Option<(f64, PxBox, Vec<String>)> = None;
-        for right in [true, false] {
-            for lines in &forms {
-                let lw = lines.iter().map(|l| tw(l)).fold(0.0, f64::max);
-                let lh = line_px * lines.len() as f64;
-                let x = if right {
-                    bar.x + bar.w + pad
-                } else {
-                    bar.x - pad - lw
-                };
-                let centre = bar.y + 0.5 * bar.h - 0.5 * lh;
-                // Offsets from the bar's middle, nearest first.
-                for step in 0..=(h as usize) {
-                    let dy = if step % 2 == 0 { 1.0 } else { -1.0 } * step.div_ceil(2) as f64 * 2.0;
-                    let b = PxBox {
-                        x,
-                        y: centre + dy,
-                        w: lw,
-                        h: lh,
+        // Three tries, each less strict: within the room and clear of other bands; within
+        // the room; anywhere free of labels and bars.
+        for (in_room, clear_of_bands) in [(true, true), (true, false), (false, false)] {
+            for right in [true, false] {
+                for lines in &forms {
+                    let lw = lines.iter().map(|l| tw(l)).fold(0.0, f64::max);
+                    let lh = line_px * lines.len() as f64;
+                    let x = if right {
+                        bar.x + bar.w + pad
+                    } else {
+                        bar.x - pad - lw
                     };
-                    if b.y < top || !b.inside(w, h) || placed.iter().any(|p| p.intersects(&b)) {
+                    if in_room && (x + lw > right_end || x < left_end) {
                         continue;
                     }
-                    // Nearest to the bar's middle, on its right, in fewest lines.
-                    let cost = dy.abs() + if right { 0.0 } else { 30.0 } + 6.0 * lines.len() as f64;
-                    if best.as_ref().is_none_or(|(c, _, _)| cost < *c) {
-                        best = Some((cost, b, lines.clone()));
+                    let centre = bar.y + 0.5 * bar.h - 0.5 * lh;
+                    // Offsets from the bar's middle, nearest first.
+                    for step in 0..=(h as usize) {
+                        let dy =
+                            if step % 2 == 0 { 1.0 } else { -1.0 } * step.div_ceil(2) as f64 * 2.0;
+                        let b = PxBox {
+                            x,
+                            y: centre + dy,
+                            w: lw,
+                            h: lh,
+                        };
+                        if b.y < top
+                            || !b.inside(w, h)
+                            || placed.iter().any(|p| p.intersects(&b))
+                            || (clear_of_bands
+                                && foreign.iter().any(|band| band_overlaps(band, &b)))
+                        {
+                            continue;
+                        }
+                        // Nearest to the bar's middle, on its right, in fewest lines.
+                        let cost =
+                            dy.abs() + if right { 0.0 } else { 30.0 } + 6.0 * lines.len() as f64;
+                        if best.as_ref().is_none_or(|(c, _, _)| cost < *c) {
+                            best = Some((cost, b, lines.clone()));
+                        }
+                        break;
                     }
-                    break;
                 }
+            }
+            // Only where no place keeps clear of the other bands and columns (a very small
+            // chart) is the label placed regardless of them.
+            if best.is_some() {
+                break;
             }
         }
         let (label, lines) = match best {
@@ -384,6 +502,7 @@ pub fn sankey_layout(
     Some(SankeyLayout {
         nodes,
         bands,
+        band_nodes,
         font_px,
     })
 }

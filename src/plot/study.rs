@@ -372,6 +372,15 @@ fn bar_items(t: &TableView, items: &BarItems) -> Result<Vec<(String, Option<f64>
     })
 }
 
+/// The size a study chart is saved at as PNG: drawn as SVG at this size, px (the labels
+/// as large against the chart as on the page's canvas), then rasterised at
+/// [`STUDY_PNG_SCALE`] times it: 1600 × 900 px (the canvas itself is as small as the
+/// page's column, 459 × 258 px on a laptop).
+pub const STUDY_PNG_CSS_PX: (u32, u32) = (800, 450);
+
+/// How many PNG pixels a study chart's SVG pixel becomes.
+pub const STUDY_PNG_SCALE: u32 = 2;
+
 /// A study's chart as an SVG document.
 pub fn study_svg(t: &TableView, width: u32, height: u32) -> Result<String, PlotError> {
     svg(width, height, |root| study(root, t))

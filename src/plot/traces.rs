@@ -3,7 +3,7 @@
 //! baseline, and their layout in pixels (the pointer's mapping, the legends).
 
 use super::sankey::label_width_px;
-use super::{range, PlotError, PlotResult, FONT, PALETTE};
+use super::{message, range, PlotError, PlotResult, FONT, PALETTE};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -110,6 +110,15 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
     let xs = lap.get(x).ok_or_else(|| PlotError::MissingTraceColumn {
         column: x.to_string(),
     })?;
+    // A lap that never leaves the line has nothing to draw against: say so, rather than
+    // draw axes from 0 to 0.
+    if xs.len() < 2 || xs.last().is_none_or(|&v| v < 1e-6) {
+        message(
+            root,
+            "No lap to draw: the car does not leave the line. Start a motoring section at 0 m.",
+        )?;
+        return Ok(Vec::new());
+    }
     let ox = overlay.and_then(|o| o.get(x));
     let x_max = trace_x_max(lap, x, overlay);
     let (_, h) = root.dim_in_pixel();
@@ -143,10 +152,32 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
                 ),
             false,
         );
+        // The panel's title and its legend sit in a header above the plotting area, so
+        // that neither covers a line (a legend in the corner hid the last 150 m).
+        let text = match (k == 0 && ox.is_some(), logged.is_some()) {
+            (true, _) => format!("{label} (dashed: the optimiser's best so far)"),
+            (false, true) => format!("{label} (shaded: logged − simulated)"),
+            (false, false) => label.to_string(),
+        };
+        let text = if k == 0 && baseline.is_some_and(|b| b.get(x).is_some()) {
+            format!("{text} (faint: the pinned baseline)")
+        } else {
+            text
+        };
+        // With a log, the speed panel's entries are the simulated and the logged speed.
+        let entries: Vec<(RGBColor, &str)> = if logged.is_some() {
+            vec![(lines[0].1, "simulated"), (LOGGED_COLOUR, "logged")]
+        } else {
+            lines.iter().map(|(_, c, n)| (*c, *n)).collect()
+        };
+        let names: Vec<&str> = entries.iter().map(|(_, n)| *n).collect();
+        let width = area.dim_in_pixel().0 as f64;
+        let legend = trace_legend_layout(&text, &names, width);
+        let header = trace_header_px(&legend);
         let mut chart = ChartBuilder::on(area)
             .margin_left(6)
             .margin_right(TRACE_RIGHT_PX)
-            .margin_top(4)
+            .margin_top(header as u32)
             .x_label_area_size(if last { axis } else { 0 })
             .y_label_area_size(TRACE_LEFT_PX - 6)
             .build_cartesian_2d(0.0..x_max, y0..y1)?;
@@ -200,16 +231,10 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
             }))?;
         }
         for ((_, colour, _), y) in lines.iter().zip(&ys) {
-            let series = chart.draw_series(LineSeries::new(
+            chart.draw_series(LineSeries::new(
                 xs.iter().copied().zip(y.iter().copied()),
                 colour.stroke_width(1),
             ))?;
-            if logged.is_some() {
-                let c = *colour;
-                series.label("simulated").legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
-                });
-            }
         }
         if let Some(logged) = logged {
             // Split at uncovered nodes so no line is drawn across a gap in the log.
@@ -223,22 +248,9 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
                     segs.push(Vec::new());
                 }
             }
-            for (j, seg) in segs.into_iter().filter(|s| !s.is_empty()).enumerate() {
-                let series =
-                    chart.draw_series(LineSeries::new(seg, LOGGED_COLOUR.stroke_width(1)))?;
-                if j == 0 {
-                    series.label("logged").legend(|(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 16, y)], LOGGED_COLOUR.stroke_width(2))
-                    });
-                }
+            for seg in segs.into_iter().filter(|s| !s.is_empty()) {
+                chart.draw_series(LineSeries::new(seg, LOGGED_COLOUR.stroke_width(1)))?;
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(200, 200, 200))
-                .label_font((FONT, 10))
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()?;
             drawn.push("logged");
         }
         if let Some(ox) = ox {
@@ -251,16 +263,6 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
                 ))?;
             }
         }
-        let text = match (k == 0 && ox.is_some(), logged.is_some()) {
-            (true, _) => format!("{label} (dashed: the optimiser's best so far)"),
-            (false, true) => format!("{label} (shaded: logged − simulated)"),
-            (false, false) => label.to_string(),
-        };
-        let text = if k == 0 && baseline.is_some_and(|b| b.get(x).is_some()) {
-            format!("{text} (faint: the pinned baseline)")
-        } else {
-            text
-        };
         let x_title = (TRACE_LEFT_PX + 4) as f64;
         area.draw(&Text::new(
             text.clone(),
@@ -268,11 +270,7 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
             (FONT, 11).into_font(),
         ))?;
         // The legend: a swatch and a name for every line of the panel.
-        let names: Vec<&str> = lines.iter().map(|(_, _, n)| *n).collect();
-        let width = area.dim_in_pixel().0 as f64;
-        for ((_, colour, name), (x, y)) in
-            lines.iter().zip(trace_legend_layout(&text, &names, width))
-        {
+        for ((colour, name), (x, y)) in entries.iter().zip(legend) {
             let (x, y) = (x as i32, y as i32);
             area.draw(&PathElement::new(
                 vec![(x, y + 5), (x + 14, y + 5)],
@@ -289,6 +287,12 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
         drawn.push("baseline");
     }
     Ok(drawn)
+}
+
+/// The height of a trace panel's header (its title and legend lines, above the plotting
+/// area) for legend entries placed by [`trace_legend_layout`], px.
+pub fn trace_header_px(legend: &[(f64, f64)]) -> f64 {
+    legend.iter().map(|&(_, y)| y).fold(6.0, f64::max) + 15.0
 }
 
 /// Where a trace panel's legend entries go (the top-left of each swatch and name, px):

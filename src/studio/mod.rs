@@ -39,15 +39,15 @@ pub use map::{
     MAP_COLOURINGS, MAP_COLOURING_UNITS, MAP_MARGIN_PX, MAP_MARK_EVERY_M, MOTORING_COLOUR,
 };
 pub use optimiser::{
-    apply_result, bound_report, bound_report_of, live_traces, progress_text, study_summary,
-    BoundReport, OptimiserResult,
+    apply_result, bound_report, bound_report_of, live_traces, progress_text, progress_text_of,
+    study_summary, BoundReport, OptimiserResult,
 };
 pub use results::{
-    violation_at_m, ResultRow, ViolationView, BREAKDOWN_TITLE, EFFICIENCY_MAP_GRID, LIVE_COLUMNS,
-    TRACE_AXES,
+    fixed, violation_at_m, ResultRow, ViolationView, BREAKDOWN_TITLE, EFFICIENCY_MAP_GRID,
+    LIVE_COLUMNS, TRACE_AXES,
 };
 pub use sections::{Drag, Hit, SectionView, MIN_SECTION_M};
-pub use track::summary_text;
+pub use track::{summary_text, TrackPicker};
 pub use trust::{lap_verdict, LapVerdict};
 
 use crate::design::{Design, Migration};

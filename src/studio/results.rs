@@ -51,6 +51,16 @@ pub struct ViolationView {
     pub at_m: Option<f64>,
 }
 
+/// `v` with `decimals` decimals, never a negative zero (`-0.3` with none reads `0`, not
+/// `-0`): for every figure of the lap the page prints.
+pub fn fixed(v: f64, decimals: usize) -> String {
+    let t = format!("{v:.decimals$}");
+    match t.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => t,
+    }
+}
+
 /// Where a violation is on the lap (its start for a stretch), if it has a place.
 pub fn violation_at_m(v: &Violation) -> Option<f64> {
     match *v {
@@ -164,19 +174,19 @@ impl Studio {
             .log_overlay()
             .and_then(|o| o.speed_kmh.get(index).copied())
             .filter(|v| v.is_finite())
-            .map_or(String::new(), |l| format!(" (logged {l:.1} km/h)"));
+            .map_or(String::new(), |l| format!(" (logged {} km/h)", fixed(l, 1)));
         Ok(format!(
-            "{:.0} m, {:.1} s: {:.1} km/h{logged}, motor {:.0} W at {:.1} A, {:.0} rpm, {:.2} N·m, η {:.1} %, fuel cell {:.0} W, supercap {:.0} J",
-            v("position_m"),
-            v("time_s"),
-            v("speed_kmh"),
-            v("motor_power_w"),
-            v("motor_current_a"),
-            v("motor_speed_rpm"),
-            v("motor_torque_nm"),
-            100.0 * v("motor_efficiency"),
-            v("fuel_cell_power_w"),
-            v("supercap_energy_j"),
+            "{} m, {} s: {} km/h{logged}, motor {} W at {} A, {} rpm, {} N·m, η {} %, fuel cell {} W, supercapacitor {} J",
+            fixed(v("position_m"), 0),
+            fixed(v("time_s"), 1),
+            fixed(v("speed_kmh"), 1),
+            fixed(v("motor_power_w"), 0),
+            fixed(v("motor_current_a"), 1),
+            fixed(v("motor_speed_rpm"), 0),
+            fixed(v("motor_torque_nm"), 2),
+            fixed(100.0 * v("motor_efficiency"), 1),
+            fixed(v("fuel_cell_power_w"), 0),
+            fixed(v("supercap_energy_j"), 0),
         ))
     }
 
@@ -260,8 +270,9 @@ impl Studio {
             row(
                 "supercapacitor",
                 format!(
-                    "{:.0} J, {:.1} F",
-                    r.supercap.required_capacity_j, r.supercap.required_capacitance_f
+                    "{} J, {} F",
+                    fixed(r.supercap.required_capacity_j, 0),
+                    fixed(r.supercap.required_capacitance_f, 1)
                 ),
             ),
             row(

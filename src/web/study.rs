@@ -25,6 +25,14 @@ pub fn study_svg(table: JsValue, width: u32, height: u32) -> Result<String, JsEr
     crate::plot::study_svg(&t, width.clamp(100, 4000), height.clamp(100, 4000)).map_err(err)
 }
 
+/// Exported to JavaScript: the size a study chart is saved at as PNG, `[width, height,
+/// scale]`: its SVG drawn at width × height px, rasterised at `scale` times that.
+#[wasm_bindgen(js_name = studyPngSize)]
+pub fn study_png_size() -> Vec<u32> {
+    let (w, h) = crate::plot::STUDY_PNG_CSS_PX;
+    vec![w, h, crate::plot::STUDY_PNG_SCALE]
+}
+
 /// A design study, one point at a time (for the worker).
 #[wasm_bindgen]
 pub struct StudyHandle {

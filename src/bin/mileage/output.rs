@@ -39,12 +39,14 @@ pub fn print_summary(d: &Design, track: &Track, r: &LapResult) {
         "fuel cell {} power cycle(s), {:.1} W constant / {:.1} W peak",
         r.power_cycles, r.fuel_cell_power_w, r.fuel_cell_peak_w
     );
+    // (Never a negative zero: a store that stays empty reads 0.0 J, not -0.0 J.)
+    let signed = |v: f64| format!("{:+.1}", if v.abs() < 0.05 { 0.0 } else { v });
     println!(
-        "supercap  {:+.1} J … {:+.1} J → capacity {:.0} J, {:.2} F",
-        r.supercap.min_j,
-        r.supercap.max_j,
-        r.supercap.required_capacity_j,
-        r.supercap.required_capacitance_f
+        "supercap  {} J … {} J → capacity {:.0} J, {:.2} F",
+        signed(r.supercap.min_j),
+        signed(r.supercap.max_j),
+        r.supercap.required_capacity_j.max(0.0),
+        r.supercap.required_capacitance_f.max(0.0)
     );
     println!(
         "traction  peak {:.1} N at {:.0} m; available there {:.0} N dry / {:.0} N wet",
