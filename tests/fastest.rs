@@ -221,7 +221,10 @@ fn a_gear_study_point_no_strategy_can_drive_says_why_and_is_not_searched() {
     let why = r.out_of_reach.clone().expect("ruled out");
     assert!(why.contains("no lap can get past"), "{why}");
     // London's bridge is a climb of a few per cent: said so, with its grade.
-    assert!(why.contains(" % climb, even at the motor's current limit"), "{why}");
+    assert!(
+        why.contains(" % climb, even at the motor's current limit"),
+        "{why}"
+    );
     let table = Study::from_name("gear").unwrap().table(&[r]);
     assert!(
         table
