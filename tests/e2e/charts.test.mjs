@@ -17,7 +17,7 @@ test('a refused entry is explained in plain words right under its field', async 
   const before = await score(page);
   await page.fill(f, '-5'); await page.dispatchEvent(f, 'change');
   const msg = page.locator(`${f}-error`);
-  assert.equal(await msg.textContent(), 'Vehicle mass must be more than 0 and at most 2000 kg');
+  assert.equal(await msg.textContent(), 'Vehicle mass must be more than 0 and at most 2000 kg. The lap uses the last valid value, 100 kg.');
   assert.doesNotMatch(await page.textContent('#editor'), /vehicle_mass_kg|file's units|design:/);
   // The message sits just under the field, not far down the panel.
   const box = await page.locator(f).boundingBox();
@@ -27,13 +27,13 @@ test('a refused entry is explained in plain words right under its field', async 
   // Text that is not a number (the browser hands the core an empty value).
   await page.focus(f); await page.keyboard.press('Control+A'); await page.keyboard.type('abc');
   await page.dispatchEvent(f, 'change');
-  assert.equal(await msg.textContent(), 'Vehicle mass: not a number; type a number in kg');
+  assert.equal(await msg.textContent(), 'Vehicle mass: not a number; type a number in kg. The lap uses the last valid value, 100 kg.');
   assert.doesNotMatch(await msg.textContent(), /NaN/);
   // A kept draft shows its message again after a reload.
   await page.fill(f, '2500'); await page.dispatchEvent(f, 'change');
   await page.reload();
   await page.waitForFunction(() => window.studioReady === true);
-  assert.equal(await page.locator(`${f}-error`).textContent(), 'Vehicle mass must be more than 0 and at most 2000 kg');
+  assert.equal(await page.locator(`${f}-error`).textContent(), 'Vehicle mass must be more than 0 and at most 2000 kg. The lap uses the last valid value, 100 kg.');
   await page.fill(f, '110'); await page.dispatchEvent(f, 'change');
   assert.equal(await page.locator(`${f}-error`).textContent(), '');
   assert.notEqual(await score(page), before);
@@ -56,6 +56,11 @@ test('a study plot has one unit per axis, human names and filled findings', asyn
   assert.match(svg, /energy, J/);
   assert.match(svg, /usable capacity needed/);
   assert.doesNotMatch(svg, /required capacitance|fuel cell power|_j|_f\b|_w\b/);
+  // The PNG is drawn large (the core's size), not the column-wide canvas: 1600 × 900 px.
+  const [png] = await Promise.all([page.waitForEvent('download'), page.click('#study-png')]);
+  const bytes = await (await import('node:fs/promises')).readFile(await png.path());
+  assert.equal(bytes.subarray(1, 4).toString(), 'PNG');
+  assert.deepEqual([bytes.readUInt32BE(16), bytes.readUInt32BE(20)], [1600, 900]);
   await page.locator('#study-plot').screenshot({ path: join(shots, 'study-supercap.png') });
   assert.deepEqual(errors, []);
   await ctx.close();

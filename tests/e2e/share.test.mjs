@@ -112,7 +112,7 @@ test('the work a link replaced comes back with Undo', async () => {
   await p2.goto(link);
   await p2.waitForFunction(() => window.studioReady === true);
   assert.equal(await mass(p2), '110');
-  assert.match(await p2.textContent('#link-note'), /\(Undo brings that back\)/);
+  assert.match(await p2.textContent('#link-note'), /It replaces the work this browser had: Undo \(top right, or Ctrl\+Z\) brings that back\./);
   await p2.click('#undo');
   assert.equal(await mass(p2), '123');
   assert.deepEqual(errors, []);

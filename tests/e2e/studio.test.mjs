@@ -20,7 +20,7 @@ test('loads with no console error, shows the lap, and a mass change changes it',
   // An invalid value is refused at the field with the core's message; the lap stays.
   await page.fill('#f-vehicle-vehicle_mass_kg', '-5');
   await page.dispatchEvent('#f-vehicle-vehicle_mass_kg', 'change');
-  assert.equal(await page.textContent('#f-vehicle-vehicle_mass_kg-error'), 'Vehicle mass must be more than 0 and at most 2000 kg');
+  assert.equal(await page.textContent('#f-vehicle-vehicle_mass_kg-error'), 'Vehicle mass must be more than 0 and at most 2000 kg. The lap uses the last valid value, 130 kg.');
   assert.equal(await score(page), afterMass);
   mkdirSync(join(root, 'target', 'e2e'), { recursive: true });
   await page.screenshot({ path: join(root, 'target', 'e2e', 'main.png'), fullPage: true });
@@ -85,7 +85,7 @@ test('fields show user units and provenance; a refused value is kept across a re
   assert.notEqual(worse, before);
   assert.match(await page.locator(f).locator('xpath=..').textContent(), /edited/);
   await page.fill(f, '120'); await page.dispatchEvent(f, 'change');
-  assert.equal(await page.textContent('#f-powertrain-dcdc_efficiency-error'), 'DC-DC efficiency must be more than 0 and at most 100 %');
+  assert.equal(await page.textContent('#f-powertrain-dcdc_efficiency-error'), 'DC-DC efficiency must be more than 0 and at most 100 %. The lap uses the last valid value, 80 %.');
   assert.equal(await score(page), worse);
   await page.reload();
   await page.waitForFunction(() => window.studioReady === true);
@@ -282,7 +282,7 @@ test('a logged lap is overlaid on the simulated one; a bad log shows its line an
   await page.setInputFiles('#log-file', join(root, 'tests', 'data', 'silesia_ring_2025_lap6_telemetry.csv'));
   await page.waitForFunction(() => document.getElementById('log-report').textContent.includes('614 samples'));
   assert.equal(await page.getAttribute('#traces', 'data-series'), 'simulated,logged');
-  assert.match(await page.textContent('#log-diff'), /most different over \d+–\d+ m/);
+  assert.match(await page.textContent("#log-diff"), /they differ most over \d+–\d+ m/);
   const report = await page.evaluate(() => window.studioTest.logReport());
   assert.equal(report.samples, 614);
   assert.equal(report.complete_laps, 1);

@@ -112,7 +112,7 @@ test('each track keeps its own strategy, through a reload; a strategy that does 
   const london = await strategy(page);
   await page.setInputFiles('#track-file', join(tracks, 'silesia_ring_2025.csv'));
   await page.waitForFunction(() => document.getElementById('track-summary').textContent.includes('1319.6'));
-  assert.match(await text(page, '#strategy-note'), /does not fit this track.*A starter strategy that finishes the lap is in place.*run the optimiser/);
+  assert.match(await text(page, '#strategy-note'), /does not fit this track.*A starter strategy is in place: it finishes the lap, but not within the rules.*Run the optimiser/);
   assert.ok(await page.isVisible('#strategy-optimise'));
   const starter = (await strategy(page)).length;
   // The optimiser is offered: it runs for this track.
