@@ -1127,6 +1127,7 @@ fn a_point_out_of_reach_says_what_holds_the_car_back_on_this_track() {
     // A level oval (and a car heavy enough for its rolling resistance to hold it): no
     // climb to speak of.
     let flat = why(&common::flat_oval(1200, 40.0), 1500.0);
-    assert!(flat.contains("where the road is nearly level"), "{flat}");
+    assert!(flat.contains("(on level road)"), "{flat}");
+    assert!(flat.contains("N at the wheel against"), "{flat}");
     assert!(!flat.contains("climb"), "{flat}");
 }

@@ -35,7 +35,7 @@ fn a_field_set_from_typed_text_changes_the_lap_and_bad_text_keeps_it() {
         assert!(e.contains("Vehicle mass: not a number"), "{e}");
         assert_eq!(
             s.field_refusal("vehicle.vehicle_mass_kg", bad).as_deref(),
-            Some("Vehicle mass: not a number; type a number in kg")
+            Some("Vehicle mass: not a number; type a number in kg. The lap uses the last valid value, 100 kg.")
         );
         assert_eq!(hydrogen(&mut s), before, "{bad:?} changed the lap");
     }
@@ -48,9 +48,10 @@ fn a_field_set_from_typed_text_changes_the_lap_and_bad_text_keeps_it() {
         e.contains("efficiency must be more than 0 and at most 100 %"),
         "{e}"
     );
+    // Which value the lap goes on using, too.
     assert_eq!(
         s.field_refusal("vehicle.vehicle_mass_kg", "-5").as_deref(),
-        Some("Vehicle mass must be more than 0 and at most 2000 kg")
+        Some("Vehicle mass must be more than 0 and at most 2000 kg. The lap uses the last valid value, 100 kg.")
     );
     assert_eq!(s.field_refusal("vehicle.vehicle_mass_kg", "125"), None);
     assert_eq!(hydrogen(&mut s), before);
@@ -508,7 +509,37 @@ fn a_log_is_matched_overlaid_and_kept_through_design_changes() {
     assert_eq!(d.covered, o.covered);
     assert!(d.rms_kmh > 0.0 && d.worst_end_m - d.worst_start_m <= 50.0 + 1e-9);
     assert!(d.worst_start_node <= d.worst_end_node && d.worst_end_node < nodes);
-    assert!(s.log_difference_text().contains("most different over"));
+    // The log passes the line at speed, the simulated lap starts from rest: said so, and
+    // the stretch where they differ most is looked for after the simulated car caught up.
+    let text = s.log_difference_text();
+    eprintln!("{text}");
+    assert!(d.flying_start, "{d:?}");
+    // (It ends at speed too: the simulated lap's final braking is left out the same way.)
+    assert!(d.flying_finish, "{d:?}");
+    assert!(
+        text.contains(&format!(
+            "the log passes the line at speed ({:.1} km/h at the start, {:.1} km/h at the end) while the simulated lap starts from rest and stops at the line (a flying lap against a standing one)",
+            d.logged_start_kmh.unwrap(),
+            d.logged_end_kmh.unwrap()
+        )),
+        "{text}"
+    );
+    assert!(
+        d.start_up_end_m > 0.0
+            && d.worst_start_m >= d.start_up_end_m
+            && d.worst_end_m <= d.braking_start_m,
+        "{d:?}"
+    );
+    assert!(
+        text.contains("they differ most over") && text.starts_with("logged lap 1 "),
+        "{text}"
+    );
+    // Each note once.
+    let log_text = s.log_text();
+    for n in ["skipped", "no speed"] {
+        assert!(log_text.matches(n).count() <= 1, "{log_text}");
+    }
+    assert!(!log_text.contains("lap 0"), "{log_text}");
     assert!(s.readout(nodes / 2).unwrap().contains("logged"));
     let svg = s.traces_svg("position_m", 520, 314).unwrap();
     // The legend ("simulated", "logged") and the caption saying what is shaded.

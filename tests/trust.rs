@@ -182,7 +182,7 @@ fn each_track_keeps_its_own_strategy_through_a_reload() {
         .strategy_note()
         .expect("London's strategy does not fit Silesia");
     eprintln!("{note}");
-    assert!(note.contains("does not fit this track") && note.contains("run the optimiser"));
+    assert!(note.contains("does not fit this track") && note.contains("Run the optimiser"));
     // The starter in its place finishes the lap (it is not optimised).
     let lap = s.simulate().clone();
     eprintln!(
@@ -191,7 +191,27 @@ fn each_track_keeps_its_own_strategy_through_a_reload() {
         s.verdict().unwrap().text
     );
     assert!(lap.completed, "{:?}", lap.violations);
-    assert!(note.contains("finishes the lap"), "{note}");
+    // It finishes, but over Silesia's own limit: the note says both, in words.
+    assert!(
+        note.contains("it finishes the lap, but not within the rules (lap ")
+            && note.contains("over the 190.9 s limit"),
+        "{note}"
+    );
+    assert!(
+        note.contains(
+            "section 3: start 1485 m is out of range: it must be at least 0 and less than 1319.6 m"
+        ),
+        "{note}"
+    );
+    for code in ["`", "start_m", "[0,", "valid range"] {
+        assert!(!note.contains(code), "{code} in {note}");
+    }
+    // The same track imported from its file: the note stays (the starter is still there).
+    s.set_track_text("silesia_ring_2025.csv", &silesia_text())
+        .unwrap();
+    assert_eq!(s.strategy_note().as_deref(), Some(note.as_str()));
+    s.use_builtin_track(SILESIA).unwrap();
+    assert_eq!(s.strategy_note().as_deref(), Some(note.as_str()));
     // Back to London: its own strategy, not the starter.
     s.use_builtin_track(DEFAULT_TRACK).unwrap();
     assert_eq!(s.design().strategy, london);
@@ -319,4 +339,234 @@ fn a_study_point_without_a_valid_lap_says_so() {
     let v = mileage_studio::studio::trust::point_verdict(&p);
     assert!(!v.valid);
     assert!(v.text.ends_with(why), "{}", v.text);
+}
+
+/// A short GA (so a test can run several), unseeded.
+fn short_ga() -> mileage_studio::optimize::GaSettings {
+    mileage_studio::optimize::GaSettings {
+        population: 24,
+        generations: 12,
+        polish_evaluations: 100,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_margin_of_zero_reproduces_the_results_from_before_the_margin() {
+    use mileage_studio::optimize::Optimizer;
+    let mut d = mileage_studio::Design::default_design();
+    d.event.lap_time_margin_s = 0.0;
+    let t = mileage_studio::Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut o = Optimizer::new(&d, &t, short_ga()).unwrap();
+    let p = o.step(12);
+    let b = o.best().expect("a feasible strategy");
+    // The same GA run before the margin existed (same settings, same seed): 374 laps,
+    // 81,492.85 J at 322.21 s of the 322.5 s limit, these bits.
+    assert_eq!(p.evaluations, 374);
+    assert_eq!(b.result.energy_j.hydrogen.to_bits(), 0x40f3e54d979eaa66);
+    assert!(b.result.lap_time_s > 322.0 && b.result.lap_time_s <= 322.5);
+}
+
+#[test]
+fn the_optimiser_and_the_bound_keep_the_margin() {
+    use mileage_studio::optimize::bound::{self, BoundSettings};
+    use mileage_studio::optimize::Optimizer;
+    let d = mileage_studio::Design::default_design();
+    let (limit, margin) = (d.event.lap_time_limit_s, d.event.lap_time_margin_s);
+    assert!(margin > 0.0, "the default design keeps a margin");
+    let t = mileage_studio::Track::builtin(DEFAULT_TRACK).unwrap();
+    let sim = mileage_studio::Simulator::new(&d, &t).unwrap();
+    assert_eq!(sim.target_time_s(), limit - margin);
+    assert_eq!(sim.lap_time_limit_s(), limit);
+    // The GA's best keeps the margin, and is judged at the limit.
+    let mut o = Optimizer::new(&d, &t, short_ga()).unwrap();
+    o.step(12);
+    let b = o.best().expect("a feasible strategy");
+    assert!(b.result.feasible && b.result.lap_time_limit_s == limit);
+    assert!(
+        b.result.lap_time_s <= limit - margin && b.result.lap_time_s > limit - margin - 1.0,
+        "lap {} s against a target of {} s",
+        b.result.lap_time_s,
+        limit - margin
+    );
+    // Aiming at limit − margin is the same search as a limit that much lower with no
+    // margin: the same laps, bit for bit.
+    let mut lower = d.clone();
+    lower.event.lap_time_limit_s = limit - margin;
+    lower.event.lap_time_margin_s = 0.0;
+    let mut o2 = Optimizer::new(&lower, &t, short_ga()).unwrap();
+    o2.step(12);
+    let b2 = o2.best().unwrap();
+    assert_eq!(b2.strategy, b.strategy);
+    assert_eq!(
+        b2.result.energy_j.hydrogen.to_bits(),
+        b.result.energy_j.hydrogen.to_bits()
+    );
+    // The bound likewise: solved for the target, it is the lower limit's bound.
+    let mut sim = mileage_studio::Simulator::new(&d, &t).unwrap();
+    let kept = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
+    let mut sim2 = mileage_studio::Simulator::new(&lower, &t).unwrap();
+    let low = bound::solve(&mut sim2, &BoundSettings::default()).unwrap();
+    assert_eq!(kept.hydrogen_j.to_bits(), low.hydrogen_j.to_bits());
+    assert!(kept.dp_lap_time_s <= limit - margin + 0.05);
+    // A design that can make the limit but not the margin is told so by the bound.
+    let fastest = sim.fastest_lap().lap_time_s;
+    let mut tight = d.clone();
+    tight.event.lap_time_limit_s = (fastest + 0.5 * margin).ceil();
+    let mut sim3 = mileage_studio::Simulator::new(&tight, &t).unwrap();
+    assert!(sim3.cannot_meet_time_limit().is_some());
+    let e = bound::solve(&mut sim3, &BoundSettings::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains(&format!("meet {} s", tight.event.lap_time_limit_s - margin)),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_lap_time_says_how_much_of_the_margin_is_kept() {
+    let ev = mileage_studio::Design::default_design().event;
+    assert_eq!(ev.lap_time_margin_s, 5.0);
+    assert_eq!(
+        ev.lap_time_text(317.5),
+        "317.5 s of 322.5 s, 5.0 s margin kept"
+    );
+    assert_eq!(
+        ev.lap_time_text(310.0),
+        "310.0 s of 322.5 s, 12.5 s to spare (the 5.0 s margin kept)"
+    );
+    assert_eq!(
+        ev.lap_time_text(320.0),
+        "320.0 s of 322.5 s, 2.5 s to spare: less than the 5.0 s margin the optimiser keeps"
+    );
+    assert_eq!(
+        ev.lap_time_text(330.04),
+        "330.0 s of 322.5 s: 7.5 s over the limit"
+    );
+    let mut none = ev.clone();
+    none.lap_time_margin_s = 0.0;
+    assert_eq!(none.lap_time_text(322.2), "322.2 s of 322.5 s");
+    // On the page: next to the lap time, and in the rules.
+    let mut s = Studio::default();
+    s.simulate();
+    let rows = s.result_rows().unwrap();
+    let lap = rows.iter().find(|r| r.key == "lap time").unwrap();
+    assert_eq!(
+        lap.text,
+        "310.0 s of 322.5 s, 12.5 s to spare (the 5.0 s margin kept)"
+    );
+    assert!(
+        s.rules_text()
+            .contains("aim at 317.5 s, keeping a 5.0 s margin below the limit"),
+        "{}",
+        s.rules_text()
+    );
+}
+
+#[test]
+fn a_lower_drag_is_worth_more_at_the_optimum_than_at_the_same_strategy() {
+    use mileage_studio::optimize::GaSettings;
+    use mileage_studio::studio::compare_at_optimum;
+    let base = mileage_studio::Design::default_design();
+    let mut low = base.clone();
+    low.vehicle.drag_coefficient = 0.12;
+    let t = mileage_studio::Track::builtin(DEFAULT_TRACK).unwrap();
+    let c = compare_at_optimum(&base, &low, &t, &GaSettings::default()).unwrap();
+    assert!(c.same_strategy);
+    assert_eq!(c.changes, ["drag coefficient 0.18 → 0.12"]);
+    // At the same strategy the lap is faster, and hardly more economical.
+    let (driven, optimum) = (c.driven_delta_pct.unwrap(), c.optimum_delta_pct.unwrap());
+    assert!(c.driven_delta_lap_s < -10.0, "{}", c.driven_delta_lap_s);
+    assert!(driven.abs() < 2.0, "{driven} %");
+    // Re-optimised, the slack becomes score: clearly more.
+    assert!(optimum > driven + 3.0, "{optimum} % against {driven} %");
+    // Both optima keep the margin, judged at the limit.
+    for side in [&c.baseline, &c.current] {
+        let r = side.optimum.as_ref().expect("an optimum");
+        assert!(
+            r.feasible && r.lap_time_s <= 322.5 - 5.0,
+            "{}",
+            r.lap_time_s
+        );
+    }
+    assert!(
+        c.sentence.starts_with(&format!(
+            "At the same strategy the change (drag coefficient 0.18 → 0.12) shows {driven:+.1} %, because the lap got {:.1} s faster instead of more economical; re-optimised, it is worth {optimum:+.1} %",
+            -c.driven_delta_lap_s
+        )),
+        "{}",
+        c.sentence
+    );
+    assert!(c
+        .sentence
+        .ends_with("the optimiser turns the slack into score."));
+    let keys: Vec<&str> = c.rows.iter().map(|r| r.key).collect();
+    assert_eq!(
+        keys,
+        [
+            "Δ as driven",
+            "Δ at the optimum",
+            "baseline's optimum",
+            "this design's optimum"
+        ]
+    );
+    eprintln!("{}\n{:#?}", c.sentence, c.rows);
+}
+
+#[test]
+fn the_page_composes_the_comparison_from_its_worker_runs() {
+    use mileage_studio::optimize::{GaSettings, Optimizer};
+    let mut s = Studio::default();
+    assert!(s
+        .compare_refusal()
+        .unwrap()
+        .contains("pin a baseline first"));
+    s.simulate();
+    s.pin_baseline().unwrap();
+    s.set_field("vehicle.drag_coefficient", 0.12).unwrap();
+    s.simulate();
+    assert_eq!(s.compare_refusal(), None);
+    s.begin_compare();
+    let t = s.track().clone();
+    let best = |json: &str| {
+        let d = mileage_studio::Design::from_json(json).unwrap();
+        let mut o = Optimizer::new(
+            &d,
+            &t,
+            GaSettings {
+                population: 24,
+                generations: 12,
+                polish_evaluations: 100,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        o.step(12);
+        OptimiserResult::from(&o.best().unwrap())
+    };
+    let (b, n) = (
+        best(&s.baseline_design_json().unwrap()),
+        best(&s.design_json()),
+    );
+    let c = s.optimum_comparison(Some(&b), Some(&n)).unwrap();
+    assert!(c.optimum_delta_pct.unwrap() > c.driven_delta_pct.unwrap());
+    // Without a valid optimum for one side, it says so.
+    let none = s.optimum_comparison(Some(&b), None).unwrap();
+    assert!(
+        none.sentence
+            .contains("no strategy within the rules for this design"),
+        "{}",
+        none.sentence
+    );
+    // A design changed since the comparison started: refused, saying what changed.
+    s.set_field("vehicle.vehicle_mass_kg", 110.0).unwrap();
+    let e = s.optimum_comparison(Some(&b), Some(&n)).unwrap_err();
+    assert!(
+        e.user_message().contains("vehicle mass 100 → 110 kg"),
+        "{e}"
+    );
+    assert_eq!(
+        Studio::compare_progress_text(0, "generation 3 of 250"),
+        "Re-optimising the baseline (1 of 2): generation 3 of 250"
+    );
 }

@@ -3,7 +3,7 @@
 // From the table the core also offers: to sweep further when a best lies on the edge,
 // "Use this point" (one edit of the design, which Undo takes back) and "Is the choice
 // robust?" (its three best re-run with mass, rolling resistance and drag area ±20 %).
-import { drawStudy, drawStudyExport, studySvg, studyList, studyOptions } from './pkg/mileage_studio.js';
+import { drawStudy, drawStudyExport, studySvg, studyList, studyOptions, studyPngSize } from './pkg/mileage_studio.js';
 import { $, studio, view, download, changed, messageOf } from './state.js';
 import { MSG, study, cancel } from './protocol.js';
 import { send, on } from './jobs.js';
@@ -126,11 +126,12 @@ function showRobustness(r) {
 export function drawStudyPlot() { if (table) drawStudy('study-plot', table); }
 $('study-csv').addEventListener('click', () => download(`${table.study}.csv`, new Blob([csv], { type: 'text/csv' })));
 $('study-robust-csv').addEventListener('click', () => download(`${table.study}-robustness.csv`, new Blob([robustCsv], { type: 'text/csv' })));
-// The PNG is drawn afresh at 800 × 500 CSS pixels, at least twice over (1600 × 1000 or
-// more), so that its text reads in a report.
+// The PNG is drawn afresh at the size the core gives (not the canvas, which is as small
+// as the page's column), so that its text reads in a report.
 $('study-png').addEventListener('click', () => {
+  const [w, h, scale] = studyPngSize();
   const c = document.createElement('canvas');
-  drawStudyExport(c, table, 800, 500, Math.max(2, devicePixelRatio));
+  drawStudyExport(c, table, w, h, scale);
   c.toBlob((b) => download(`${table.study}.png`, b));
 });
 $('study-svg').addEventListener('click', () => {

@@ -10,13 +10,15 @@
 //! [`track`] (track loading, rules, strategy notes), [`map`] (projection, guides, bands),
 //! [`sections`] (drags and section edits), [`results`] (rows, violations, traces,
 //! read-out, efficiency map), [`trust`] (verdicts, baseline, stale results),
-//! [`optimiser`] (results, bound report, progress, apply), [`choice`] (a study's point
-//! used in the design, the optimiser's sections), [`logs`] (logged laps and
-//! calibration) and [`link`] (what a share link did).
+//! [`optimiser`] (results, bound report, progress, apply), [`compare`] (a baseline and
+//! the design compared at their optima), [`choice`] (a study's point used in the design,
+//! the optimiser's sections), [`logs`] (logged laps and calibration) and [`link`] (what
+//! a share link did).
 //!
 //! Every edit either succeeds or returns the core's error and leaves the studio as it was.
 
 pub mod choice;
+pub mod compare;
 pub mod editor;
 pub mod history;
 pub mod link;
@@ -31,23 +33,24 @@ pub mod trust;
 pub use crate::track::rules::TrackRules;
 pub use crate::track::TrackSource;
 pub use choice::{OptimiserSetup, StudyRunInfo};
+pub use compare::{compare_at_optimum, ComparedSide, OptimumComparison};
 pub use editor::{ComponentView, FieldGroup};
 pub use history::HISTORY_LIMIT;
-pub use link::LinkNote;
+pub use link::{LinkNote, Replaced, LONG_LINK_CHARS};
 pub use map::{
     band_colour, colour_bands, nearest_position_m, MapGuide, PlanView, MAP_ARROW_EVERY_M,
     MAP_COLOURINGS, MAP_COLOURING_UNITS, MAP_MARGIN_PX, MAP_MARK_EVERY_M, MOTORING_COLOUR,
 };
 pub use optimiser::{
-    apply_result, bound_report, bound_report_of, live_traces, progress_text, study_summary,
-    BoundReport, OptimiserResult,
+    apply_result, bound_report, bound_report_of, live_traces, progress_text, progress_text_of,
+    study_summary, BoundReport, OptimiserResult,
 };
 pub use results::{
-    violation_at_m, ResultRow, ViolationView, BREAKDOWN_TITLE, EFFICIENCY_MAP_GRID, LIVE_COLUMNS,
-    TRACE_AXES,
+    fixed, violation_at_m, ResultRow, ViolationView, BREAKDOWN_TITLE, EFFICIENCY_MAP_GRID,
+    LIVE_COLUMNS, TRACE_AXES,
 };
 pub use sections::{Drag, Hit, SectionView, MIN_SECTION_M};
-pub use track::summary_text;
+pub use track::{summary_text, TrackPicker};
 pub use trust::{lap_verdict, LapVerdict};
 
 use crate::design::{Design, Migration};
@@ -99,9 +102,20 @@ struct Derived {
     last: Option<LapResult>,
     /// The motor's efficiency map, computed on first use.
     efficiency: Option<EfficiencyMap>,
-    /// The starter put in when the design's strategy did not fit the track, why, and
-    /// whether its lap finishes.
-    fit: Option<(Strategy, String, bool)>,
+    /// The starter put in when the design's strategy did not fit the track (see
+    /// [`StarterFit`]).
+    fit: Option<StarterFit>,
+}
+
+/// The starter put in when the design's strategy did not fit the track: it, why the
+/// design's did not fit (in words), whether its lap finishes, and what is wrong with its
+/// lap when that is not valid (in words).
+#[derive(Debug, Clone)]
+struct StarterFit {
+    starter: Strategy,
+    why: String,
+    finishes: bool,
+    problem: Option<String>,
 }
 
 /// The interaction around the document, never saved: the drag in progress, the undo
@@ -127,6 +141,8 @@ struct Session {
     run_origin: Option<(Design, TrackSource)>,
     /// The pinned baseline.
     baseline: Option<Baseline>,
+    /// The design a comparison at the optimum started from (see [`Studio::begin_compare`]).
+    compare_origin: Option<Design>,
 }
 
 impl Studio {
@@ -278,17 +294,33 @@ impl Studio {
                     // The work this browser had stays one Undo away.
                     let saved =
                         saved_state_json.and_then(|t| serde_json::from_str::<SavedState>(t).ok());
-                    if let Some(saved) = saved {
-                        let (before, lost) = Studio::restore(&saved.design, &saved.track);
-                        if lost.is_empty() {
-                            s.record(before.snapshot(), "open the share link");
+                    let replaced = match saved {
+                        None => link::Replaced::Nothing,
+                        Some(saved) => {
+                            let (before, lost) = Studio::restore(&saved.design, &saved.track);
+                            if lost.is_empty() {
+                                s.record(before.snapshot(), "open the share link");
+                            }
+                            if s.can_undo() {
+                                link::Replaced::Undoable
+                            } else if lost.is_empty() {
+                                // The same work as the link's: nothing was replaced.
+                                link::Replaced::Nothing
+                            } else {
+                                link::Replaced::Lost
+                            }
                         }
-                    }
+                    };
                     let track_note = (s.doc.source != shared.track).then(|| more.join("; "));
+                    // A design-only link names a track file the page does not have.
+                    let design_only = (shared.track.text.is_empty()
+                        && !BUILTIN_TRACKS.iter().any(|(n, _)| *n == shared.track.name))
+                    .then_some(shared.track.name.as_str());
                     s.session.link = Some(LinkNote::loaded(
                         &s.doc.source,
                         track_note.as_deref(),
-                        s.can_undo(),
+                        replaced,
+                        design_only,
                     ));
                     s.session.notes = more;
                     return s;
@@ -363,12 +395,21 @@ impl Studio {
             Ok(()) => None,
             Err(e) => {
                 let (starter, finishes) = trust::finishing_starter(&mut sim);
+                let lap = sim.simulate(&starter, false);
+                let problem = (!trust::lap_verdict(&lap).valid).then(|| trust::problem_text(&lap));
                 design.strategy = starter;
-                Some((design.strategy.clone(), e.to_string(), finishes))
+                Some(StarterFit {
+                    starter: design.strategy.clone(),
+                    why: e.to_string(),
+                    finishes,
+                    problem,
+                })
             }
         };
         let track_changed = source != self.doc.source;
-        if fit.is_some() || track_changed {
+        // The same track from another source (a built-in's own file imported) keeps its
+        // note: the starter is still the one put in, and still not optimised.
+        if fit.is_some() || source.key() != self.doc.source.key() {
             self.derived.fit = fit;
         }
         self.doc.design = design;
@@ -457,5 +498,30 @@ impl Studio {
     /// What the page says after "Copy link" (see [`link::copy_note`]).
     pub fn share_copy_note(&self, link_chars: usize, copied: bool) -> String {
         link::copy_note(&self.doc.source, link_chars, copied)
+    }
+
+    /// A share link's fragment with the design alone: the track by its built-in name
+    /// (also for an imported file that is a built-in track's), else by the file's name
+    /// only (whoever opens it imports the file; see [`link::design_only_note`]).
+    pub fn share_fragment_design_only(&self) -> String {
+        let key = self.track_key();
+        let name = if key.starts_with("file:") {
+            self.doc.source.name.clone()
+        } else {
+            key
+        };
+        crate::share::encode(
+            &self.design_json(),
+            &TrackSource {
+                name,
+                text: String::new(),
+            },
+        )
+    }
+
+    /// What the page says after "Copy a link to the design alone" (see
+    /// [`link::design_only_note`]).
+    pub fn share_design_only_note(&self, link_chars: usize, copied: bool) -> String {
+        link::design_only_note(&self.doc.source, link_chars, copied)
     }
 }

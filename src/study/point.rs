@@ -212,7 +212,7 @@ pub fn point_results(
     let out_of_reach = if !found && fixed_powertrain(point) {
         let sim = crate::Simulator::new(&point.design, track)?;
         sim.cannot_meet_time_limit().map(|f| {
-            match crate::optimize::bound::no_lap_meets(sim.lap_time_limit_s(), &f) {
+            match crate::optimize::bound::no_lap_meets(sim.target_time_s(), &f) {
                 DesignError::Invalid { message, .. } => message,
                 other => other.to_string(),
             }

@@ -25,7 +25,8 @@ pub fn draw_study(canvas_id: &str, table: JsValue) -> Result<(), JsError> {
 /// Exported to JavaScript: draw a study table for export on `canvas` (one not in the page
 /// will do): laid out at `width` × `height` CSS pixels, its backing store `scale` times
 /// as large (1 to 4), so that `canvas.toBlob` gives a PNG that reads at print size
-/// (800 × 500 at 2: 1600 × 1000 pixels).
+/// (at [`crate::plot::STUDY_PNG_CSS_PX`] and [`crate::plot::STUDY_PNG_SCALE`], 1600 × 900
+/// pixels).
 #[wasm_bindgen(js_name = drawStudyExport)]
 pub fn draw_study_export(
     canvas: web_sys::HtmlCanvasElement,
@@ -74,6 +75,14 @@ pub fn study_svg(table: JsValue, width: u32, height: u32) -> Result<String, JsEr
 #[wasm_bindgen(js_name = studyOptions)]
 pub fn study_options() -> Result<JsValue, JsError> {
     to_js(&StudyOptions::default())
+}
+
+/// Exported to JavaScript: the size a study chart is saved at as PNG, `[width, height,
+/// scale]`: drawn at width × height CSS px, its backing store `scale` times that.
+#[wasm_bindgen(js_name = studyPngSize)]
+pub fn study_png_size() -> Vec<u32> {
+    let (w, h) = crate::plot::STUDY_PNG_CSS_PX;
+    vec![w, h, crate::plot::STUDY_PNG_SCALE]
 }
 
 /// A design study's run, job by job (for the coordinating worker and each pool worker).

@@ -52,11 +52,11 @@ test('each point is searched from three seeds: the range in the table, the same 
     const findings = await page.textContent('#study-findings');
     assert.match(findings, /each point is the best of 3 searches from different random seeds \(the GA's seeds 1–3\)/);
     if (workers === 2) {
-      // Exported afresh at 800 × 500 CSS pixels, twice over: 1600 × 1000 or more.
+      // Exported afresh at the core's size (800 × 450 CSS pixels, twice over): 1600 × 900.
       const png = await download(page, '#study-png');
       assert.equal(png.toString('ascii', 1, 4), 'PNG');
       const [w, h] = [png.readUInt32BE(16), png.readUInt32BE(20)];
-      assert.ok(w >= 1600 && h >= 1000, `${w} × ${h}`);
+      assert.deepEqual([w, h], [1600, 900]);
       // The design's own braking is marked, and each bar has its whisker.
       const svg = String(await download(page, '#study-svg'));
       assert.match(svg, /mechanical braking \(this design\)/);

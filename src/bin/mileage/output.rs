@@ -11,9 +11,17 @@ use mileage_studio::track::Track;
 pub fn print_summary(d: &Design, track: &Track, r: &LapResult) {
     println!("design   {}", d.name);
     println!("track    {} ({:.1} m)", track.name, r.lap_length_m);
+    let lap = if r.completed {
+        d.event.lap_time_text(r.lap_time_s)
+    } else {
+        format!(
+            "none: stopped at {:.0} m of {:.0} m after {:.1} s (limit {:.1} s)",
+            r.distance_m, r.lap_length_m, r.lap_time_s, r.lap_time_limit_s
+        )
+    };
     println!(
-        "lap      {:.1} s (limit {:.1} s), mean {:.1} km/h, max {:.1} km/h",
-        r.lap_time_s, r.lap_time_limit_s, r.mean_speed_kmh, r.max_speed_kmh
+        "lap      {lap}; mean {:.1} km/h, max {:.1} km/h",
+        r.mean_speed_kmh, r.max_speed_kmh
     );
     println!("feasible {}", if r.feasible { "yes" } else { "NO" });
     for v in &r.violations {
@@ -31,12 +39,14 @@ pub fn print_summary(d: &Design, track: &Track, r: &LapResult) {
         "fuel cell {} power cycle(s), {:.1} W constant / {:.1} W peak",
         r.power_cycles, r.fuel_cell_power_w, r.fuel_cell_peak_w
     );
+    // (Never a negative zero: a store that stays empty reads 0.0 J, not -0.0 J.)
+    let signed = |v: f64| format!("{:+.1}", if v.abs() < 0.05 { 0.0 } else { v });
     println!(
-        "supercap  {:+.1} J … {:+.1} J → capacity {:.0} J, {:.2} F",
-        r.supercap.min_j,
-        r.supercap.max_j,
-        r.supercap.required_capacity_j,
-        r.supercap.required_capacitance_f
+        "supercap  {} J … {} J → capacity {:.0} J, {:.2} F",
+        signed(r.supercap.min_j),
+        signed(r.supercap.max_j),
+        r.supercap.required_capacity_j.max(0.0),
+        r.supercap.required_capacitance_f.max(0.0)
     );
     println!(
         "traction  peak {:.1} N at {:.0} m; available there {:.0} N dry / {:.0} N wet",
