@@ -10,7 +10,7 @@ use wasm_bindgen::prelude::*;
 /// A design, a track and a simulator for them, with the last lap, the drag in progress
 /// and the optimiser's overlay (all held by the core).
 #[wasm_bindgen]
-pub struct Studio(studio::Studio);
+pub struct Studio(pub(super) studio::Studio);
 
 impl Studio {
     /// The core studio.
@@ -73,6 +73,26 @@ impl Studio {
     #[wasm_bindgen(js_name = shareCopyNote)]
     pub fn share_copy_note(&self, link_chars: usize, copied: bool) -> String {
         self.0.share_copy_note(link_chars, copied)
+    }
+
+    /// A share link's fragment with the design alone (the track by its built-in name, or
+    /// by the file's name for whoever opens it to import).
+    #[wasm_bindgen(js_name = shareFragmentDesignOnly)]
+    pub fn share_fragment_design_only(&self) -> String {
+        self.0.share_fragment_design_only()
+    }
+
+    /// What the page says after "Copy a link to the design alone".
+    #[wasm_bindgen(js_name = shareDesignOnlyNote)]
+    pub fn share_design_only_note(&self, link_chars: usize, copied: bool) -> String {
+        self.0.share_design_only_note(link_chars, copied)
+    }
+
+    /// Whether a link of `link_chars` characters is long enough that the page offers the
+    /// design alone or the files instead.
+    #[wasm_bindgen(js_name = shareLinkIsLong)]
+    pub fn share_link_is_long(&self, link_chars: usize) -> bool {
+        crate::studio::link::is_long(link_chars)
     }
 
     /// Replace the design; on error the previous design stays. Returns what migrating an
@@ -225,6 +245,13 @@ impl Studio {
     #[wasm_bindgen(js_name = trackSource)]
     pub fn track_source(&self) -> Result<JsValue, JsError> {
         to_js(self.0.track_source())
+    }
+
+    /// What the track picker shows for the track loaded: `{builtin, label}` (`builtin`
+    /// null for an imported file, whose own entry `label` names it).
+    #[wasm_bindgen(js_name = trackPicker)]
+    pub fn track_picker(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.track_picker())
     }
 
     /// The track summary.
@@ -401,66 +428,6 @@ impl Studio {
     #[wasm_bindgen(js_name = traceCsv)]
     pub fn trace_csv(&self) -> Result<String, JsError> {
         self.0.trace_csv().map_err(err)
-    }
-
-    /// Note that an optimiser run starts from the current design and track (call it when
-    /// sending them to the worker); `applyResult` refuses a result once they changed.
-    #[wasm_bindgen(js_name = beginRun)]
-    pub fn begin_run(&mut self) {
-        self.0.begin_run()
-    }
-
-    /// When the design or track changed since the last optimiser run started: the
-    /// message to show instead of applying its result, else undefined.
-    #[wasm_bindgen(js_name = staleText)]
-    pub fn stale_text(&self) -> Option<String> {
-        self.0.stale_text()
-    }
-
-    /// The verdict (`{valid, text}`) on an optimiser's result (`OptimizerHandle.best()`)
-    /// applied to a copy of the current design.
-    #[wasm_bindgen(js_name = resultVerdict)]
-    pub fn result_verdict(&self, best: JsValue) -> Result<JsValue, JsError> {
-        let r: OptimiserResult = serde_wasm_bindgen::from_value(best).map_err(err)?;
-        to_js(&self.0.result_verdict(&r).map_err(err)?)
-    }
-
-    /// Pin the last lap (design, strategy, track and result) as the baseline.
-    #[wasm_bindgen(js_name = pinBaseline)]
-    pub fn pin_baseline(&mut self) -> Result<(), JsError> {
-        self.0.pin_baseline().map_err(err)
-    }
-
-    /// Forget the baseline.
-    #[wasm_bindgen(js_name = clearBaseline)]
-    pub fn clear_baseline(&mut self) {
-        self.0.clear_baseline()
-    }
-
-    /// Whether a baseline is pinned.
-    #[wasm_bindgen(js_name = hasBaseline)]
-    pub fn has_baseline(&self) -> bool {
-        self.0.baseline().is_some()
-    }
-
-    /// The last lap against the baseline: `[{key, text, big, invalid}]` (Δ score, Δ lap
-    /// time, Δ hydrogen), empty without a baseline.
-    #[wasm_bindgen(js_name = baselineRows)]
-    pub fn baseline_rows(&self) -> Result<JsValue, JsError> {
-        to_js(&self.0.baseline_rows())
-    }
-
-    /// The rules in force on this track in words, with their source.
-    #[wasm_bindgen(js_name = rulesText)]
-    pub fn rules_text(&self) -> String {
-        self.0.rules_text()
-    }
-
-    /// Why the design's strategy was replaced by a starter on this track (and that the
-    /// optimiser can find one), or undefined.
-    #[wasm_bindgen(js_name = strategyNote)]
-    pub fn strategy_note(&self) -> Option<String> {
-        self.0.strategy_note()
     }
 
     /// Draw the last lap's energy breakdown as a Sankey diagram on the canvas `canvas_id`.
@@ -701,6 +668,47 @@ impl Studio {
     #[wasm_bindgen(js_name = traceColumn)]
     pub fn trace_column(&self, name: &str) -> Result<Float64Array, JsError> {
         Ok(Float64Array::from(self.0.trace_column(name).map_err(err)?))
+    }
+
+    /// The number of sections the optimiser searches (the braking one included).
+    #[wasm_bindgen(js_name = optimiserSections)]
+    pub fn optimiser_sections(&self) -> usize {
+        self.0.optimiser_setup().sections
+    }
+
+    /// Set the number of sections the optimiser searches (2 to 20); an edit Undo takes
+    /// back. On error nothing changes.
+    #[wasm_bindgen(js_name = setOptimiserSections)]
+    pub fn set_optimiser_sections(&mut self, sections: usize) -> Result<(), JsError> {
+        self.0
+            .set_optimiser_sections(sections)
+            .map_err(|e| err(e.user_message()))
+    }
+
+    /// The GA settings the optimiser and the studies run with (an object for the
+    /// worker's messages).
+    #[wasm_bindgen(js_name = optimiserSettings)]
+    pub fn optimiser_settings(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.optimiser_settings())
+    }
+
+    /// "Use this point": write point `index` of a study run (`run`: `{name, design,
+    /// track, settings, options}` as the page sent it to the worker) into the design, with
+    /// `strategy` (the point's best in the table, or null) — one edit Undo takes back.
+    /// Returns what was done, in words; on error nothing changes.
+    #[wasm_bindgen(js_name = useStudyPoint)]
+    pub fn use_study_point(
+        &mut self,
+        run: JsValue,
+        index: usize,
+        strategy: JsValue,
+    ) -> Result<String, JsError> {
+        let run: studio::StudyRunInfo = serde_wasm_bindgen::from_value(run).map_err(err)?;
+        let strategy: Option<crate::strategy::Strategy> =
+            serde_wasm_bindgen::from_value(strategy).map_err(err)?;
+        self.0
+            .use_study_point(&run, index, strategy.as_ref())
+            .map_err(|e| err(e.user_message()))
     }
 }
 

@@ -341,7 +341,7 @@ fn solve_in(
     cache: &mut StepCache,
 ) -> Result<Bound, Error> {
     validate(s)?;
-    let limit = sim.lap_time_limit_s();
+    let limit = sim.target_time_s();
     if let Some(f) = sim.cannot_meet_time_limit() {
         return Err(no_lap_meets(limit, &f).into());
     }
@@ -485,9 +485,48 @@ fn solve_in(
 /// slower than the lap-time limit: no strategy meets it, and no search need look.
 pub fn no_lap_meets(limit_s: f64, f: &crate::sim::FastestLap) -> DesignError {
     let message = match f.stalls_at_m {
-        Some(x) => format!(
-            "no strategy can finish the lap: no lap can get past {x:.0} m, even at the motor's current limit; a higher gear ratio, a stronger motor or a lighter car would make the climb"
-        ),
+        Some(x) => {
+            // What holds the car there, from the track's own grade and the forces at rest:
+            // a climb only where the road climbs (2 % or more; a walk-through found "would
+            // make the climb" on a lap of gentle grades); elsewhere the grade in words.
+            let place = if x < 0.5 {
+                "no lap can leave the line".to_string()
+            } else {
+                format!("no lap can get past {x:.0} m")
+            };
+            let forces = |s: &crate::sim::Stall| {
+                format!(
+                    "from rest the motor at its current limit gives {:.1} N at the wheel against {:.1} N holding the car back there (rolling resistance, grade and cornering)",
+                    s.drive_n, s.resistance_n
+                )
+            };
+            match f.stall {
+                Some(s) if s.grade_pct >= 2.0 => format!(
+                    "no strategy can finish the lap: {place}, where the road climbs: a {:.1} % climb, even at the motor's current limit; {}; it needs more force at the wheel (a higher gear ratio, a stronger motor) or less holding it back (a lighter car)",
+                    s.grade_pct,
+                    forces(&s)
+                ),
+                Some(s) => {
+                    let g = s.grade_pct;
+                    let road = if g.abs() < 0.05 {
+                        "on level road".to_string()
+                    } else if g >= 0.5 {
+                        format!("where the road climbs {g:.1} %")
+                    } else if g <= -0.5 {
+                        format!("where the road falls {:.1} %", -g)
+                    } else {
+                        format!("where the road is nearly level, {g:+.1} %")
+                    };
+                    format!(
+                        "no strategy can finish the lap: {place} ({road}), even at the motor's current limit: the motor's force at the wheel there is less than the resistance; {}; a higher gear ratio, a stronger motor or a lighter car would let it through",
+                        forces(&s)
+                    )
+                }
+                None => {
+                    format!("no strategy can finish the lap: {place}, even at the motor's current limit")
+                }
+            }
+        }
         None => format!(
             "no strategy can meet {limit_s} s: the fastest lap this design can drive takes at least {:.1} s, at the motor's current limit and the speed limit throughout; raise the limit or make the car faster (motor, gear ratio, mass, drag)",
             f.lap_time_s
