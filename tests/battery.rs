@@ -185,3 +185,27 @@ fn the_dp_estimate_is_never_beaten_by_more_than_half_a_percent() {
         assert_eq!(b.score_unit, r.score_unit, "{id}");
     }
 }
+
+#[test]
+fn a_study_that_does_not_apply_to_a_battery_car_says_so() {
+    use mileage_studio::optimize::GaSettings;
+    use mileage_studio::study::Study;
+    let (d, _) = shipped("battery_urban_concept");
+    let e = Study::from_name("supercap")
+        .unwrap()
+        .points_in(&d, &GaSettings::default(), None)
+        .unwrap_err();
+    assert!(e.to_string().contains("has no supercapacitor"), "{e}");
+    let e = Study::from_name("gear")
+        .unwrap()
+        .points_in(&d, &GaSettings::default(), None)
+        .unwrap_err();
+    assert!(e.to_string().contains("not ready"), "{e}");
+    // A hydrogen design still runs them.
+    let (h, _) = shipped("hydrogen_prototype");
+    assert!(!Study::from_name("supercap")
+        .unwrap()
+        .points_in(&h, &GaSettings::default(), None)
+        .unwrap()
+        .is_empty());
+}

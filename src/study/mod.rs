@@ -425,6 +425,7 @@ impl Study {
         ga: &GaSettings,
         range: Option<[f64; 2]>,
     ) -> Result<Vec<Point>, DesignError> {
+        self.applies_to(base)?;
         let range = match (self.0.sweep, range) {
             (_, None) => None,
             (Some(s), r) => Some(s.check(r)?),
@@ -439,6 +440,27 @@ impl Study {
             }
         };
         Ok((self.0.points)(base, ga, range))
+    }
+
+    /// Whether the study applies to the design, and why not in words: the supercapacitor
+    /// sizing has no supercapacitor to size on a battery car, and the studies' tables
+    /// report hydrogen, so a battery-electric design is refused rather than shown zeros.
+    pub fn applies_to(self, base: &Design) -> Result<(), DesignError> {
+        if base.powertrain.configuration != Configuration::BatteryElectric {
+            return Ok(());
+        }
+        let message = if self.0.name == "supercap" {
+            "The supercapacitor sizing study does not apply to a battery-electric car: it has no supercapacitor".to_string()
+        } else {
+            format!(
+                "The {} study reports hydrogen and km/m³; for a battery-electric design it is not ready yet (the lap, the optimiser and the bound are)",
+                self.0.name
+            )
+        };
+        Err(DesignError::Field {
+            field: "study".into(),
+            message,
+        })
     }
 
     /// The design's own value as the chart marks it (None where the study has none).
