@@ -499,3 +499,51 @@ fn a_design_moved_to_silesia_takes_its_rules_as_in_the_page() {
     assert_eq!(v["lap_time_limit_s"], 322.5);
     assert!(!String::from_utf8_lossy(&o.stderr).contains("rules of"));
 }
+
+const COASTDOWN: &str = "tests/data/logs/coastdown_flat_2hz.csv";
+const FLAT_OVAL: &str = "tests/data/logs/flat_oval_track.csv";
+
+#[test]
+fn calibrate_answers_a_correlated_coast_down_with_the_road_load() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["calibrate", "--track", FLAT_OVAL, "--log", COASTDOWN];
+        args.extend_from_slice(extra);
+        mileage(&args)
+    };
+    let o = run(&["--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["correlation"].as_f64().unwrap() < -0.95);
+    assert!(v["fixed"].is_null());
+    assert_eq!(v["split"]["determined"], false);
+    let loads = v["road_load_n"].as_array().unwrap();
+    assert_eq!(loads.len(), 5);
+    for l in loads {
+        let [lo, hi] = [
+            l["ci95_n"][0].as_f64().unwrap(),
+            l["ci95_n"][1].as_f64().unwrap(),
+        ];
+        let f = l["force_n"].as_f64().unwrap();
+        assert!(
+            lo < f && f < hi && l["speed_kmh"].as_f64().unwrap() > 15.0,
+            "{l}"
+        );
+    }
+    let o = run(&[]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("road load") && text.contains("uncertain") && text.contains("--fix cda"),
+        "{text}"
+    );
+    // One held; several logs at once.
+    let o = run(&["--fix", "cda", "--json", "--log", COASTDOWN]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["fixed"], "cda");
+    assert!(v["correlation"].is_null());
+    assert_eq!(v["logs"].as_array().unwrap().len(), 2);
+    assert_eq!(v["segments"].as_array().unwrap().len(), 4);
+    let o = run(&["--fix", "mass"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8(o.stderr).unwrap().contains("crr"));
+}

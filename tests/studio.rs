@@ -563,7 +563,7 @@ fn calibration_in_the_studio_fits_refuses_in_words_and_writes_the_design() {
     let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
     // No log: refused in words.
     assert!(s
-        .calibrate(vec![], false)
+        .calibrate(vec![], false, None)
         .unwrap_err()
         .to_string()
         .contains("no log"));
@@ -572,7 +572,7 @@ fn calibration_in_the_studio_fits_refuses_in_words_and_writes_the_design() {
     // simulator with C_rr 0.0028 and C_D 0.21 (exactly: no noise), at 2 Hz by distance.
     let text = synthetic_log(&s);
     s.set_log_text("synthetic.csv", &text).unwrap();
-    let c = s.calibrate(vec![], false).unwrap().clone();
+    let c = s.calibrate(vec![], false, None).unwrap().clone();
     assert!(
         (c.rolling_resistance - 0.0028).abs() / 0.0028 < 0.05,
         "{c:?}"
@@ -688,7 +688,7 @@ fn undo_and_redo_walk_every_kind_of_edit_back_and_forth_exactly() {
     // 3: calibrated values from a log (loading it and fitting are not edits).
     let log = synthetic_log(&s);
     s.set_log_text("synthetic.csv", &log).unwrap();
-    s.calibrate(vec![], false).unwrap();
+    s.calibrate(vec![], false, None).unwrap();
     assert_eq!(s.undo_label().as_deref(), Some("undo: drag section 2"));
     s.use_calibration("2025-05-24").unwrap();
     assert_eq!(s.undo_label().as_deref(), Some("undo: use calibration"));

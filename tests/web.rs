@@ -263,6 +263,6 @@ fn a_logged_lap_crosses_the_boundary_and_a_bad_one_keeps_it() {
     );
     // The fit on the real lap (not the seed's car) answers with values or a refusal; it
     // never panics.
-    let _ = s.calibrate("", false);
-    assert!(s.calibrate("not a range", false).is_err());
+    let _ = s.calibrate("", false, "");
+    assert!(s.calibrate("not a range", false, "").is_err());
 }

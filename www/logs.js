@@ -21,7 +21,7 @@ $('log-clear').addEventListener('click', () => { studio.clearLog(); $('log-error
 
 $('calibrate').addEventListener('click', () => {
   try {
-    studio.calibrate($('coast-ranges').value, $('fit-mass').checked);
+    studio.calibrate($('coast-ranges').value, $('fit-mass').checked, $('fix-param').value);
     $('calibration-error').textContent = '';
   } catch (err) {
     $('calibration-error').textContent = messageOf(err);

@@ -33,6 +33,15 @@ pub enum CalibrationError {
         /// The valid range.
         valid: String,
     },
+    /// A name for `fix` that is neither coefficient.
+    #[error("`{text}` is not a coefficient to hold: choose crr (the rolling resistance) or cda (the drag area C_D·A)")]
+    BadFix {
+        /// The text given.
+        text: String,
+    },
+    /// No log was given.
+    #[error("no logs to fit: give at least one logged lap")]
+    NoLogs,
     /// No coast segment long enough.
     #[error("no usable coast-down: {candidates} coasting stretches found, none at least {min_segment_m} m long with {min_samples_per_segment} samples above {min_speed_kmh} km/h; coast longer (a few hundred metres from 30–35 km/h is ideal)")]
     NoSegments {
@@ -84,7 +93,7 @@ pub enum CalibrationError {
         why: String,
     },
     /// A fitted value at its physical bound (zero or negative would be nonsense).
-    #[error("the fitted `{parameter}` runs to its bound {value} (with {others}): the coast-downs' deceleration against speed is not the shape rolling resistance plus drag gives; check the segments for braking (into corners, before stops) or motoring, and the car's mass and the track's grade")]
+    #[error("the fitted `{parameter}` runs to its bound {value} (with {others}): the coast-downs' deceleration against speed is not the shape rolling resistance plus drag gives; check the segments for braking (into corners, before stops) or motoring, and the car's mass and the track's grade{hint}")]
     AtBound {
         /// The parameter.
         parameter: String,
@@ -92,5 +101,7 @@ pub enum CalibrationError {
         value: f64,
         /// The other fitted values, for the user to judge (`rolling_resistance = 0.0102`).
         others: String,
+        /// More to say when the two were strongly correlated (hold one), or empty.
+        hint: String,
     },
 }

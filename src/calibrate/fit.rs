@@ -3,9 +3,11 @@
 //! ([`student_t_975`]), and [`calibrate`], which finds the segments, fits, and judges the
 //! result from the Jacobian at the optimum.
 
+use super::road_load;
 use super::segments::{segments, SegData, MIN_SEGMENT_SAMPLES};
 use super::{
     Calibration, CalibrationError, CalibrationOptions, Ci95, CoastModel, CoastParams, CoastSegment,
+    Fixed,
 };
 use crate::design::Design;
 use crate::log::matching::MatchedLog;
@@ -107,12 +109,27 @@ pub fn calibrate(
     matched: &MatchedLog,
     opts: &CalibrationOptions,
 ) -> Result<Calibration, CalibrationError> {
+    calibrate_logs(design, track, &[matched], opts)
+}
+
+/// [`calibrate`] on several logs of one car on one track at once: the coast segments of
+/// every log in one fit (each segment its own start speed).
+pub fn calibrate_logs(
+    design: &Design,
+    track: &Track,
+    logs: &[&MatchedLog],
+    opts: &CalibrationOptions,
+) -> Result<Calibration, CalibrationError> {
+    if logs.is_empty() {
+        return Err(CalibrationError::NoLogs);
+    }
     opts.validate(track.length_m)?;
     let model = CoastModel::new(design, track)?;
-    let segs = coast_segments(design, track, matched, opts)?;
+    let segs = coast_segments(design, track, logs, opts)?;
     let (samples, n) = residual_count(&segs, opts)?;
     let d = model.design_params();
     let (scale, mut x, pars) = start_and_bounds(&d, &segs, opts);
+    let free: Vec<usize> = (0..x.len()).filter(|&i| !pars[i].fixed).collect();
     let mut config = MPConfig::new();
     config.max_iter = 200;
     let mut prob = Problem {
@@ -128,11 +145,42 @@ pub fn calibrate(
     };
     let status = least_squares(&mut prob, &mut x)?;
     let fitted = prob.params(&x);
-    let (r0, rss, jtj) = normal_matrix(&mut prob, &x);
-    let (cov, dof) = covariance(jtj, rss, n, x.len())?;
-    let correlation = separable(&cov, &segs, opts)?;
-    not_at_bound(&fitted)?;
+    let (r0, rss, jtj) = normal_matrix(&mut prob, &x, &free);
+    let (cov_free, dof) = covariance(jtj, rss, n, free.len())?;
+    let mut cov = DMatrix::<f64>::zeros(x.len(), x.len());
+    for (i, &fi) in free.iter().enumerate() {
+        for (j, &fj) in free.iter().enumerate() {
+            cov[(fi, fj)] = cov_free[(i, j)];
+        }
+    }
+    let (vmin, vmax) = speed_range(&segs);
+    let correlation = opts
+        .fix
+        .is_none()
+        .then(|| cov[(0, 1)] / (cov[(0, 0)] * cov[(1, 1)]).sqrt());
+    separable(correlation, [vmin, vmax], opts)?;
+    not_at_bound(&fitted, opts.fix, correlation)?;
     let (t, standard_error, ci95) = intervals(&cov, &scale, &fitted, dof, opts.fit_coast_mass);
+    let inputs = road_load::Inputs {
+        weight_n: model.weight_n(),
+        half_rho: model.half_rho(),
+        crr: fitted.rolling_resistance,
+        cda_m2: fitted.cda_m2,
+        cov: [
+            [
+                cov[(0, 0)] * scale[0] * scale[0],
+                cov[(0, 1)] * scale[0] * scale[1],
+            ],
+            [
+                cov[(1, 0)] * scale[0] * scale[1],
+                cov[(1, 1)] * scale[1] * scale[1],
+            ],
+        ],
+        t,
+        speeds_mps: [vmin, vmax],
+        fixed: opts.fix,
+        correlation,
+    };
     let seg_reports = segment_reports(
         &segs,
         &r0,
@@ -140,7 +188,9 @@ pub fn calibrate(
         prob.first_v0(),
         opts.fit_start_speeds,
         track.length_m,
+        logs,
     );
+    let names: Vec<String> = logs.iter().map(|m| m.report.log.clone()).collect();
     Ok(Calibration {
         rolling_resistance: fitted.rolling_resistance,
         cda_m2: fitted.cda_m2,
@@ -155,23 +205,35 @@ pub fn calibrate(
         start_speeds_fitted: opts.fit_start_speeds,
         standard_error,
         correlation,
+        fixed: opts.fix,
+        road_load_n: road_load::road_load(&inputs),
+        split: road_load::split(&inputs),
+        speed_range_kmh: [vmin * 3.6, vmax * 3.6],
         degrees_of_freedom: dof,
         interval: format!(
             "Student t 95 % (t = {t:.4}, {dof} degrees of freedom) on cov = σ²(JᵀJ)⁻¹, σ² = RSS/(n − p), J at the optimum"
         ),
         iterations: status.n_iter,
         design_values: [d.rolling_resistance, d.cda_m2],
-        log: matched.report.log.clone(),
+        log: names.join(", "),
+        logs: names,
         track: track.name.clone(),
     })
 }
 
-/// The coast segments of the matched log, the design's stops and the lap line excluded
-/// before; none usable is an error.
+/// The slowest and fastest coasting speed fitted, m/s.
+fn speed_range(segs: &[SegData]) -> (f64, f64) {
+    segs.iter()
+        .flat_map(|s| s.v.iter())
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)))
+}
+
+/// The coast segments of the matched logs (each segment knowing its log), the design's
+/// stops and the lap line excluded before; none usable is an error.
 fn coast_segments(
     design: &Design,
     track: &Track,
-    matched: &MatchedLog,
+    logs: &[&MatchedLog],
     opts: &CalibrationOptions,
 ) -> Result<Vec<SegData>, CalibrationError> {
     let mut stops: Vec<f64> = design
@@ -182,8 +244,14 @@ fn coast_segments(
         .filter(|s| *s > 0.0 && *s < track.length_m)
         .collect();
     stops.push(track.length_m);
-    let (segs, candidates) = segments(matched, &stops, track.length_m, opts)?;
-    if segs.is_empty() {
+    let mut all = Vec::new();
+    let mut candidates = 0;
+    for (k, m) in logs.iter().enumerate() {
+        let (segs, c) = segments(m, &stops, track.length_m, opts)?;
+        candidates += c;
+        all.extend(segs.into_iter().map(|s| SegData { log: k, ..s }));
+    }
+    if all.is_empty() {
         return Err(CalibrationError::NoSegments {
             candidates,
             min_segment_m: opts.min_segment_m,
@@ -191,7 +259,7 @@ fn coast_segments(
             min_speed_kmh: opts.min_speed_kmh,
         });
     }
-    Ok(segs)
+    Ok(all)
 }
 
 /// The coasting samples and the residuals they give (each segment's first sample gives
@@ -206,8 +274,9 @@ fn residual_count(
     } else {
         samples - segs.len()
     };
-    let p_count =
-        2 + usize::from(opts.fit_coast_mass) + if opts.fit_start_speeds { segs.len() } else { 0 };
+    let p_count = 2 - usize::from(opts.fix.is_some())
+        + usize::from(opts.fit_coast_mass)
+        + if opts.fit_start_speeds { segs.len() } else { 0 };
     let needed = opts.min_samples.max(p_count + 5);
     if n < needed {
         return Err(CalibrationError::TooFewSamples {
@@ -245,9 +314,21 @@ fn start_and_bounds(
         side: MPSide::Both,
         ..MPPar::new()
     };
-    // C_rr in [0, 0.1], C_D·A in [0, 5] m² (scaled), m_coast within ±50 %.
+    // C_rr in [0, 0.1], C_D·A in [0, 5] m² (scaled), m_coast within ±50 %; a held one
+    // exactly at the design's value.
     pars.push(bounded(0.0, 0.1 / scale[0]));
     pars.push(bounded(0.0, 5.0 / scale[1]));
+    let held = match opts.fix {
+        Some(Fixed::Crr) => Some((0, d.rolling_resistance)),
+        Some(Fixed::Cda) => Some((1, d.cda_m2)),
+        None => None,
+    };
+    if let Some((i, v)) = held {
+        x[i] = v / scale[i];
+        pars[i].fixed = true;
+        pars[i].limited_low = false;
+        pars[i].limited_up = false;
+    }
     if opts.fit_coast_mass {
         x.push(1.0);
         pars.push(bounded(0.5, 1.5));
@@ -277,22 +358,27 @@ fn least_squares(prob: &mut Problem<'_>, x: &mut [f64]) -> Result<MPStatus, Cali
     Ok(status)
 }
 
-/// The residuals at the optimum `x`, their sum of squares, and JᵀJ.
-fn normal_matrix(prob: &mut Problem<'_>, x: &[f64]) -> (Vec<f64>, f64, DMatrix<f64>) {
+/// The residuals at the optimum `x`, their sum of squares, and JᵀJ over the free
+/// parameters (`free`, indices into `x`).
+fn normal_matrix(
+    prob: &mut Problem<'_>,
+    x: &[f64],
+    free: &[usize],
+) -> (Vec<f64>, f64, DMatrix<f64>) {
     let n = prob.n;
     // Jacobian at the optimum by central differences of the model (not of the data).
-    let p = x.len();
     let mut r0 = vec![0.0; n];
     prob.residuals(x, &mut r0);
     let rss: f64 = r0.iter().map(|r| r * r).sum();
-    let mut jac = DMatrix::<f64>::zeros(n, p);
+    let mut jac = DMatrix::<f64>::zeros(n, free.len());
     let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
-    for (c, &xc) in x.iter().enumerate() {
+    for (c, &i) in free.iter().enumerate() {
+        let xc = x[i];
         let h = 1e-4 * xc.abs().max(1.0);
         let mut xp = x.to_vec();
         let mut xm = x.to_vec();
-        xp[c] += h;
-        xm[c] -= h;
+        xp[i] += h;
+        xm[i] -= h;
         prob.residuals(&xp, &mut rp);
         prob.residuals(&xm, &mut rm);
         for (r, (a, b)) in rp.iter().zip(&rm).enumerate() {
@@ -343,38 +429,52 @@ fn covariance(
     Ok((cov, dof))
 }
 
-/// The correlation of the C_rr and C_D·A estimates; beyond
-/// [`CalibrationOptions::max_correlation`] (the two cannot be told apart) it is an error.
+/// Estimates correlated beyond [`CalibrationOptions::max_correlation`] are an error when
+/// it is below 1 (by default a strong correlation is answered: see the module doc).
 fn separable(
-    cov: &DMatrix<f64>,
-    segs: &[SegData],
+    correlation: Option<f64>,
+    speeds_mps: [f64; 2],
     opts: &CalibrationOptions,
-) -> Result<f64, CalibrationError> {
-    let (vmin, vmax) = segs
-        .iter()
-        .flat_map(|s| s.v.iter())
-        .fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
-    let correlation = cov[(0, 1)] / (cov[(0, 0)] * cov[(1, 1)]).sqrt();
-    if correlation.is_nan() || correlation.abs() > opts.max_correlation {
+) -> Result<(), CalibrationError> {
+    let Some(correlation) = correlation else {
+        return Ok(());
+    };
+    let refuse = correlation.is_nan()
+        || (opts.max_correlation < 1.0 && correlation.abs() > opts.max_correlation);
+    if refuse {
         return Err(CalibrationError::CannotSeparate {
             correlation,
             max_correlation: opts.max_correlation,
-            speed_min_kmh: vmin * 3.6,
-            speed_max_kmh: vmax * 3.6,
+            speed_min_kmh: speeds_mps[0] * 3.6,
+            speed_max_kmh: speeds_mps[1] * 3.6,
         });
     }
-    Ok(correlation)
+    Ok(())
 }
 
-/// A fitted C_rr or C_D·A at zero is an error.
-fn not_at_bound(fitted: &CoastParams) -> Result<(), CalibrationError> {
-    // A value pegged at zero: only now, so that coasts that cannot separate the two
-    // parameters are told so (the usual reason one of them runs to zero).
-    for (name, v, lo) in [
-        ("rolling_resistance", fitted.rolling_resistance, 1e-7),
-        ("cda_m2", fitted.cda_m2, 1e-5),
+/// A fitted (not held) C_rr or C_D·A at zero is an error; with strongly correlated
+/// estimates it says that holding one would answer.
+fn not_at_bound(
+    fitted: &CoastParams,
+    fix: Option<Fixed>,
+    correlation: Option<f64>,
+) -> Result<(), CalibrationError> {
+    let hint = match correlation {
+        Some(r) if r.abs() > 0.95 => format!(
+            "; the two estimates are correlated at {r:.3} on these coasts, so noise alone can push one to zero: hold one at a known value (--fix cda or --fix crr on the command line, Hold in the page) and fit the other"
+        ),
+        _ => String::new(),
+    };
+    for (name, v, lo, held) in [
+        (
+            "rolling_resistance",
+            fitted.rolling_resistance,
+            1e-7,
+            fix == Some(Fixed::Crr),
+        ),
+        ("cda_m2", fitted.cda_m2, 1e-5, fix == Some(Fixed::Cda)),
     ] {
-        if v <= lo {
+        if v <= lo && !held {
             return Err(CalibrationError::AtBound {
                 parameter: name.into(),
                 value: v,
@@ -382,6 +482,7 @@ fn not_at_bound(fitted: &CoastParams) -> Result<(), CalibrationError> {
                     "rolling_resistance = {:.5}, cda_m2 = {:.4}",
                     fitted.rolling_resistance, fitted.cda_m2
                 ),
+                hint,
             });
         }
     }
@@ -424,6 +525,7 @@ fn segment_reports(
     j0: usize,
     fit_start_speeds: bool,
     lap_length_m: f64,
+    logs: &[&MatchedLog],
 ) -> Vec<CoastSegment> {
     let mut k = 0;
     segs.iter()
@@ -451,6 +553,9 @@ fn segment_reports(
                     .collect();
             let v0 = if fit_start_speeds { x[j0 + j] } else { s.v[0] };
             CoastSegment {
+                log: logs
+                    .get(s.log)
+                    .map_or(String::new(), |m| m.report.log.clone()),
                 lap: s.lap,
                 start_m: s.start_pos_m,
                 end_m: s.end_pos_m,

@@ -21,30 +21,83 @@
 //! `n − p` degrees of freedom; they assume independent speed errors, so for a logger that
 //! filters its speed they are optimistic.
 //!
+//! Coasts over a narrow speed range cannot split the road load between rolling resistance
+//! (constant) and drag (growing as v²): the two estimates are then strongly correlated and
+//! their intervals wide. That is answered, not refused: both values with their honest
+//! intervals, the correlation, and the **road load** `F(v) = M g C_rr + ½ ρ C_D·A v²` with
+//! its 95 % band from the covariance ([`RoadLoad`]), well determined over the coasted
+//! speeds even when the split is not, and what the lap mostly needs; in words, whether the
+//! split is determined and what would determine it. One of the two can be held at the
+//! design's value ([`CalibrationOptions::fix`]), and several logs of one car fitted at once
+//! ([`calibrate_logs`]).
+//!
 //! What cannot be fitted is refused in words ([`CalibrationError`]): too few coasting
-//! samples, segments too short or too slow to tell C_rr from C_D·A (the two estimates
-//! correlated beyond [`CalibrationOptions::max_correlation`]), a fit that does not converge.
+//! samples, no segment long enough, a singular fit, a value at its bound (braking or
+//! motoring in the coasts), a fit that does not converge, and, only when asked for with
+//! [`CalibrationOptions::max_correlation`] below 1, estimates correlated beyond it.
 //! [`calibrated_design`] returns the design with the fitted values and their provenance.
 //!
 //! Files: the error in `error.rs`, the model in `model.rs`, the coast segments in
-//! `segments.rs`, the least-squares fit and [`calibrate`] in `fit.rs`, the result and
-//! [`calibrated_design`] in `report.rs`; the options here.
+//! `segments.rs`, the least-squares fit and [`calibrate`] in `fit.rs`, the road load and
+//! the verdict on the split in `road_load.rs`, the result and [`calibrated_design`] in
+//! `report.rs`, the fit in words in `text.rs`; the options here.
 
 mod error;
 mod fit;
 mod model;
 mod report;
+mod road_load;
 mod segments;
 mod text;
 
 pub use error::CalibrationError;
-pub use fit::{calibrate, student_t_975};
+pub use fit::{calibrate, calibrate_logs, student_t_975};
 pub use model::{CoastModel, CoastParams};
 pub use report::{calibrated_design, Calibration, Ci95};
+pub use road_load::{RoadLoad, Split};
 pub use segments::CoastSegment;
 pub use text::{calibration_text, parse_coast_ranges};
 
 use serde::{Deserialize, Serialize};
+
+/// One of the two coefficients held at the design's value while the other is fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Fixed {
+    /// The rolling-resistance coefficient C_rr held (a tyre maker's figure, say).
+    Crr,
+    /// The drag area C_D·A held (from a wind tunnel or CFD, say).
+    Cda,
+}
+
+impl Fixed {
+    /// From its name as the command line and the page spell it: `crr` or `cda` (any case,
+    /// `C_D·A` and `rolling_resistance` too); blank or `none` holds neither (`Ok(None)`).
+    pub fn parse(text: &str) -> Result<Option<Fixed>, CalibrationError> {
+        let t: String = text
+            .trim()
+            .to_ascii_lowercase()
+            .chars()
+            .filter(|c| c.is_ascii_alphanumeric())
+            .collect();
+        match t.as_str() {
+            "" | "none" => Ok(None),
+            "crr" | "rollingresistance" => Ok(Some(Fixed::Crr)),
+            "cda" | "cdda" | "draga" | "dragarea" => Ok(Some(Fixed::Cda)),
+            _ => Err(CalibrationError::BadFix {
+                text: text.trim().into(),
+            }),
+        }
+    }
+
+    /// The name as the command line spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Fixed::Crr => "crr",
+            Fixed::Cda => "cda",
+        }
+    }
+}
 
 /// Options of [`calibrate`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -81,8 +134,12 @@ pub struct CalibrationOptions {
     /// Fit each segment's start speed (default true) rather than take its first logged
     /// speed as exact.
     pub fit_start_speeds: bool,
-    /// Largest |correlation| between the C_rr and C_D·A estimates accepted. Default 0.99.
+    /// Largest |correlation| between the C_rr and C_D·A estimates accepted. Default 1: a
+    /// strong correlation is answered with wide intervals and the road load, not refused;
+    /// set it below 1 (0.99, say) to refuse such coasts instead.
     pub max_correlation: f64,
+    /// Hold C_rr or C_D·A at the design's value and fit only the other. Default: neither.
+    pub fix: Option<Fixed>,
     /// When the log has time: place each segment's samples along the track by the logged
     /// speed integrated over time, offset onto the matched positions by least squares
     /// (default true). GPS position noise of a few metres otherwise biases the fit (a
@@ -105,7 +162,8 @@ impl Default for CalibrationOptions {
             min_samples: 30,
             fit_coast_mass: false,
             fit_start_speeds: true,
-            max_correlation: 0.99,
+            max_correlation: 1.0,
+            fix: None,
             positions_from_speed: true,
         }
     }

@@ -76,6 +76,16 @@ impl CoastModel {
         self.design_params
     }
 
+    /// The car's weight M g, N.
+    pub fn weight_n(&self) -> f64 {
+        self.weight_n
+    }
+
+    /// Half the air density, ½ ρ, kg/m³.
+    pub fn half_rho(&self) -> f64 {
+        self.half_rho
+    }
+
     #[inline]
     fn accel(&self, p: &CoastParams, node: i64, vv: f64) -> f64 {
         let i = node.rem_euclid(self.steps as i64) as usize;

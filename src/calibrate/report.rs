@@ -1,7 +1,7 @@
 //! The result of a coast-down fit ([`Calibration`], its intervals [`Ci95`]) and the design
 //! it calibrates ([`calibrated_design`]).
 
-use super::{CalibrationError, CoastSegment};
+use super::{CalibrationError, CoastSegment, Fixed, RoadLoad, Split};
 use crate::design::Design;
 use serde::Serialize;
 
@@ -24,7 +24,8 @@ pub struct Calibration {
     pub rolling_resistance: f64,
     /// Fitted drag area C_D·A, m².
     pub cda_m2: f64,
-    /// 95 % intervals (Student t, `degrees_of_freedom`).
+    /// 95 % intervals (Student t, `degrees_of_freedom`); a held coefficient's is its value
+    /// twice.
     pub ci95: Ci95,
     /// Root-mean-square speed residual of the fit, km/h.
     pub residual_rms_kmh: f64,
@@ -42,10 +43,19 @@ pub struct Calibration {
     pub coast_mass_fitted: bool,
     /// Whether each segment's start speed was fitted.
     pub start_speeds_fitted: bool,
-    /// Standard errors `[C_rr, C_D·A m²]`.
+    /// Standard errors `[C_rr, C_D·A m²]` (0 for a held one).
     pub standard_error: [f64; 2],
-    /// Correlation of the C_rr and C_D·A estimates.
-    pub correlation: f64,
+    /// Correlation of the C_rr and C_D·A estimates (`null` when one is held).
+    pub correlation: Option<f64>,
+    /// The coefficient held at the design's value (`crr`, `cda`), or `null`.
+    pub fixed: Option<Fixed>,
+    /// The road load `M g C_rr + ½ ρ C_D·A v²` with its 95 % interval at speeds across the
+    /// coasted range.
+    pub road_load_n: Vec<RoadLoad>,
+    /// Whether the coasts split the road load between rolling and drag, in words.
+    pub split: Split,
+    /// Slowest and fastest coasting speed fitted, km/h.
+    pub speed_range_kmh: [f64; 2],
     /// Residual degrees of freedom, n − p.
     pub degrees_of_freedom: usize,
     /// How the intervals were made.
@@ -54,8 +64,10 @@ pub struct Calibration {
     pub iterations: usize,
     /// The design's values before the fit: `[C_rr, C_D·A m²]`.
     pub design_values: [f64; 2],
-    /// The log's name.
+    /// The logs' names, comma-separated (one log: its name).
     pub log: String,
+    /// The logs fitted, by name.
+    pub logs: Vec<String>,
     /// The track's name.
     pub track: String,
 }
@@ -73,12 +85,17 @@ pub fn calibrated_design(
 ) -> Result<Design, CalibrationError> {
     let mut d = design.clone();
     let note = format!("calibrated from {source} on {date}");
-    d.tyres.rolling_resistance = cal.rolling_resistance;
-    d.vehicle.drag_coefficient = cal.cda_m2 / d.vehicle.frontal_area_m2;
-    d.provenance
-        .insert("tyres.rolling_resistance".into(), note.clone());
-    d.provenance
-        .insert("vehicle.drag_coefficient".into(), note.clone());
+    // A held coefficient is the design's own: its value and provenance stay.
+    if cal.fixed != Some(Fixed::Crr) {
+        d.tyres.rolling_resistance = cal.rolling_resistance;
+        d.provenance
+            .insert("tyres.rolling_resistance".into(), note.clone());
+    }
+    if cal.fixed != Some(Fixed::Cda) {
+        d.vehicle.drag_coefficient = cal.cda_m2 / d.vehicle.frontal_area_m2;
+        d.provenance
+            .insert("vehicle.drag_coefficient".into(), note.clone());
+    }
     if cal.coast_mass_fitted {
         let r = d.tyres.radius_m;
         let j = (cal.coast_mass_kg - d.vehicle.mass_kg()) * r * r;
@@ -91,6 +108,7 @@ pub fn calibrated_design(
                     cal.coast_mass_kg,
                     d.vehicle.mass_kg()
                 ),
+                hint: String::new(),
             });
         }
         d.vehicle.wheel_inertia_kgm2 = j;

@@ -10,6 +10,8 @@ use serde::Serialize;
 /// One coast segment used in the fit (JSON keys final).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CoastSegment {
+    /// The log it is from (its name).
+    pub log: String,
     /// Lap of its first sample.
     pub lap: usize,
     /// Where it starts, m along the lap.
@@ -36,6 +38,8 @@ pub struct CoastSegment {
 
 /// A segment's data for the fit.
 pub(super) struct SegData {
+    /// Which of the fitted logs it is from.
+    pub(super) log: usize,
     /// Lap of its first sample.
     pub(super) lap: usize,
     /// Its first sample's position, m along the lap.
@@ -156,6 +160,7 @@ pub(super) fn segments(
             pos = integral.iter().map(|i| offset + i).collect();
         }
         out.push(SegData {
+            log: 0,
             lap: f.lap,
             start_pos_m: f.position_m,
             end_pos_m: l.position_m,

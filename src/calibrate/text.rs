@@ -1,30 +1,48 @@
 //! A calibration in words and coasting ranges from text, as the page and `mileage
 //! calibrate` show and read them.
 
-use super::{Calibration, CalibrationError};
+use super::{Calibration, CalibrationError, Fixed};
 
-/// The fit in words: each value with its 95 % interval, the residual and the samples.
+/// The fit in words: each value with its 95 % interval (or held), the correlation, the
+/// road load with its band over the coasted speeds, whether the split is determined and
+/// what would determine it, the residual and the samples.
 pub fn calibration_text(c: &Calibration) -> String {
     use std::fmt::Write;
     let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "rolling resistance C_rr {:.5} [{:.5}, {:.5}] (design {:.5})",
-        c.rolling_resistance,
-        c.ci95.rolling_resistance[0],
-        c.ci95.rolling_resistance[1],
-        c.design_values[0]
-    );
-    let _ = writeln!(
-        s,
-        "drag area C_D·A {:.4} [{:.4}, {:.4}] m² (design {:.4}; C_D {:.4} on {:.3} m²)",
-        c.cda_m2,
-        c.ci95.cda_m2[0],
-        c.ci95.cda_m2[1],
-        c.design_values[1],
-        c.drag_coefficient,
-        c.frontal_area_m2
-    );
+    if c.fixed == Some(Fixed::Crr) {
+        let _ = writeln!(
+            s,
+            "rolling resistance C_rr {:.5} (held at the design's value)",
+            c.rolling_resistance
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "rolling resistance C_rr {:.5} [{:.5}, {:.5}] (design {:.5})",
+            c.rolling_resistance,
+            c.ci95.rolling_resistance[0],
+            c.ci95.rolling_resistance[1],
+            c.design_values[0]
+        );
+    }
+    if c.fixed == Some(Fixed::Cda) {
+        let _ = writeln!(
+            s,
+            "drag area C_D·A {:.4} m² (held at the design's value; C_D {:.4} on {:.3} m²)",
+            c.cda_m2, c.drag_coefficient, c.frontal_area_m2
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "drag area C_D·A {:.4} [{:.4}, {:.4}] m² (design {:.4}; C_D {:.4} on {:.3} m²)",
+            c.cda_m2,
+            c.ci95.cda_m2[0],
+            c.ci95.cda_m2[1],
+            c.design_values[1],
+            c.drag_coefficient,
+            c.frontal_area_m2
+        );
+    }
     if let Some([lo, hi]) = c.ci95.coast_mass_kg {
         let _ = writeln!(
             s,
@@ -34,11 +52,27 @@ pub fn calibration_text(c: &Calibration) -> String {
     }
     let _ = writeln!(
         s,
-        "residual rms {:.2} km/h over {} coasting samples in {} segment(s); correlation {:.3}",
+        "road load M g C_rr + ½ ρ C_D·A v² over the coasted {:.0}–{:.0} km/h (95 % band):",
+        c.speed_range_kmh[0], c.speed_range_kmh[1]
+    );
+    for r in &c.road_load_n {
+        let _ = writeln!(
+            s,
+            "  {:>5.1} km/h: {:>6.2} N [{:.2}, {:.2}]",
+            r.speed_kmh, r.force_n, r.ci95_n[0], r.ci95_n[1]
+        );
+    }
+    let _ = writeln!(s, "{}", c.split.words);
+    let correlation = c
+        .correlation
+        .map_or("none (one held)".to_string(), |r| format!("{r:.3}"));
+    let _ = writeln!(
+        s,
+        "residual rms {:.2} km/h over {} coasting samples in {} segment(s) of {} log(s); correlation {correlation}",
         c.residual_rms_kmh,
         c.samples,
         c.segments.len(),
-        c.correlation
+        c.logs.len().max(1)
     );
     let _ = write!(s, "intervals: 95 %, {}", c.interval);
     s

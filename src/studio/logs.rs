@@ -3,7 +3,7 @@
 //! calibration and its use in the design.
 
 use super::Studio;
-use crate::calibrate::{self, Calibration, CalibrationError, CalibrationOptions};
+use crate::calibrate::{self, Calibration, CalibrationError, CalibrationOptions, Fixed};
 use crate::log::{
     match_onto, match_report_text, speed_difference, Log, LogError, LogSummary, MatchReport,
     MatchedLog, Overlay, OverlayOptions, SpeedDifference,
@@ -142,16 +142,18 @@ impl Studio {
 
     /// Fit C_rr and C_D·A to the loaded log's coast-downs on this track, for this design
     /// (see [`calibrate::calibrate`]); `ranges_m` are coasting ranges in metres along the
-    /// lap (empty: found from the log's motor channel). The fit is kept until the design or
-    /// the track changes.
+    /// lap (empty: found from the log's motor channel); `fix` holds one coefficient at the
+    /// design's value. The fit is kept until the design or the track changes.
     pub fn calibrate(
         &mut self,
         ranges_m: Vec<[f64; 2]>,
         fit_coast_mass: bool,
+        fix: Option<Fixed>,
     ) -> Result<&Calibration, CalibrationError> {
         let opts = CalibrationOptions {
             ranges_m,
             fit_coast_mass,
+            fix,
             ..CalibrationOptions::default()
         };
         let Some(l) = self.session.log.as_mut() else {

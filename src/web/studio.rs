@@ -586,11 +586,18 @@ impl Studio {
 
     /// Fit C_rr and C_D·A to the logged lap's coast-downs for this design on this track.
     /// `ranges` is the text of coasting ranges in metres along the lap (`250-560, 900-1100`;
-    /// blank: found from the log's motor channel). Returns the calibration (`{rolling_resistance,
-    /// cda_m2, ci95, residual_rms_kmh, samples, segments, …}`); a refusal says why.
-    pub fn calibrate(&mut self, ranges: &str, fit_coast_mass: bool) -> Result<JsValue, JsError> {
+    /// blank: found from the log's motor channel); `fix` holds one at the design's value
+    /// (`crr`, `cda`, or blank for neither). Returns the calibration (`{rolling_resistance,
+    /// cda_m2, ci95, correlation, road_load_n, fixed, split, …}`); a refusal says why.
+    pub fn calibrate(
+        &mut self,
+        ranges: &str,
+        fit_coast_mass: bool,
+        fix: &str,
+    ) -> Result<JsValue, JsError> {
         let r = crate::calibrate::parse_coast_ranges(ranges).map_err(err)?;
-        to_js(self.0.calibrate(r, fit_coast_mass).map_err(err)?)
+        let fix = crate::calibrate::Fixed::parse(fix).map_err(err)?;
+        to_js(self.0.calibrate(r, fit_coast_mass, fix).map_err(err)?)
     }
 
     /// The last fit in words (values with 95 % intervals, residual, samples); empty when

@@ -1,21 +1,29 @@
 //! `mileage calibrate`: the rolling-resistance coefficient and C_D·A (optionally the
-//! coasting effective mass) fitted to the coast-downs of a logged lap, each with its 95 %
-//! interval, the residual and the samples used; `--out` writes the design with the fitted
-//! values and their provenance ("calibrated from LOG on TODAY").
+//! coasting effective mass) fitted to the coast-downs of one or several logged laps of one
+//! car, each with its 95 % interval, their correlation, the road load with its band over
+//! the coasted speeds, whether the split between them is determined, the residual and the
+//! samples used; `--fix` holds one at the design's value; `--out` writes the design with
+//! the fitted values and their provenance ("calibrated from LOG on TODAY").
 
 use crate::args::Common;
 use crate::io::{file_name, load_design_source, load_log, print_json, write};
 use mileage_studio::calibrate::calibration_text;
-use mileage_studio::calibrate::{calibrate, calibrated_design, CalibrationOptions};
+use mileage_studio::calibrate::{calibrate_logs, calibrated_design, CalibrationOptions, Fixed};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
     #[command(flatten)]
     common: Common,
-    /// The logged lap (CSV, GPX or RaceChrono) on the track.
-    #[arg(long)]
-    log: PathBuf,
+    /// A logged lap (CSV, GPX or RaceChrono) on the track; repeat it to fit
+    /// one car on several logs at once.
+    #[arg(long, required = true)]
+    log: Vec<PathBuf>,
+    /// Hold one coefficient at the design's value and fit the other: `crr` (the rolling
+    /// resistance, a tyre maker's figure) or `cda` (the drag area, from a wind tunnel or
+    /// CFD).
+    #[arg(long, value_name = "crr|cda", value_parser = parse_fix)]
+    fix: Option<Fixed>,
     /// A coasting range `FROM-TO` in metres along the lap (repeat for several; `FROM` after
     /// `TO` wraps over the lap line). Without it the coasts are found from the log's motor
     /// current (else power, else consumption) being zero.
@@ -25,12 +33,24 @@ pub struct Args {
     #[arg(long)]
     fit_mass: bool,
     /// Print JSON: `rolling_resistance`, `cda_m2`, `ci95` {`rolling_resistance`, `cda_m2`:
-    /// [low, high]}, `residual_rms_kmh`, `samples`, and the segments and diagnostics.
+    /// [low, high]}, `correlation` (null when one is held), `road_load_n` ([{`speed_kmh`,
+    /// `force_n`, `ci95_n`}] across the coasted speeds), `fixed` (`crr`, `cda` or null),
+    /// `split` {`determined`, `words`}, `residual_rms_kmh`, `samples`, and the segments and
+    /// diagnostics.
     #[arg(long)]
     json: bool,
     /// Write the design with the fitted values (and their provenance) to this file.
     #[arg(long)]
     out: Option<PathBuf>,
+}
+
+/// `crr` or `cda`.
+fn parse_fix(s: &str) -> Result<Fixed, String> {
+    match Fixed::parse(s) {
+        Ok(Some(f)) => Ok(f),
+        Ok(None) => Err("give crr or cda (or leave --fix out to fit both)".into()),
+        Err(e) => Err(e.to_string()),
+    }
 }
 
 /// `FROM-TO` in metres.
@@ -48,15 +68,22 @@ fn parse_range(s: &str) -> Result<[f64; 2], String> {
 /// Fit and print.
 pub fn run(a: Args) -> Result<(), String> {
     let (d, tr, source) = load_design_source(&a.common)?;
-    let (_, m) = load_log(&a.log, &tr, &source)?;
+    let matched = a
+        .log
+        .iter()
+        .map(|p| load_log(p, &tr, &source).map(|(_, m)| m))
+        .collect::<Result<Vec<_>, _>>()?;
     let opts = CalibrationOptions {
         ranges_m: a.coast.clone(),
         fit_coast_mass: a.fit_mass,
+        fix: a.fix,
         ..CalibrationOptions::default()
     };
-    let cal = calibrate(&d, &tr, &m, &opts).map_err(|e| format!("calibration: {e}"))?;
+    let refs: Vec<&_> = matched.iter().collect();
+    let cal = calibrate_logs(&d, &tr, &refs, &opts).map_err(|e| format!("calibration: {e}"))?;
     if let Some(p) = &a.out {
-        let fitted = calibrated_design(&d, &cal, &file_name(&a.log), &today())
+        let names: Vec<String> = a.log.iter().map(|p| file_name(p)).collect();
+        let fitted = calibrated_design(&d, &cal, &names.join(", "), &today())
             .map_err(|e| format!("calibration: {e}"))?;
         write(p, &fitted.to_json())?;
     }
@@ -67,8 +94,13 @@ pub fn run(a: Args) -> Result<(), String> {
     println!("{}", calibration_text(&cal));
     println!("segments");
     for s in &cal.segments {
+        let from = if cal.logs.len() > 1 {
+            format!("{} ", s.log)
+        } else {
+            String::new()
+        };
         println!(
-            "  lap {} {:>7.1}–{:<7.1} m ({:>5.0} m, {:>3} samples): {:>5.1} → {:>5.1} km/h, rms {:.2} km/h",
+            "  {from}lap {} {:>7.1}–{:<7.1} m ({:>5.0} m, {:>3} samples): {:>5.1} → {:>5.1} km/h, rms {:.2} km/h",
             s.lap, s.start_m, s.end_m, s.length_m, s.samples, s.logged_start_kmh, s.logged_end_kmh, s.rms_kmh
         );
     }
@@ -117,5 +149,7 @@ mod tests {
         assert_eq!(civil_from_days(-1), (1969, 12, 31));
         assert_eq!(parse_range("250-560").unwrap(), [250.0, 560.0]);
         assert!(parse_range("250").is_err());
+        assert_eq!(parse_fix("CdA").unwrap(), Fixed::Cda);
+        assert!(parse_fix("mass").is_err());
     }
 }

@@ -4,8 +4,8 @@
 //! - `mileage simulate … --log LOG [--trace out.csv]` (the logged lap beside the simulated)
 //! - `mileage track info T [--json]`
 //! - `mileage log info LOG --track T [--json]`
-//! - `mileage calibrate [--design D] [--track T] --log LOG [--coast FROM-TO]… [--fit-mass]
-//!   [--json] [--out design.json]`
+//! - `mileage calibrate [--design D] [--track T] --log LOG [--log LOG]… [--coast FROM-TO]…
+//!   [--fix crr|cda] [--fit-mass] [--json] [--out design.json]`
 //! - `mileage motor map M [--csv] [--json]`
 //! - `mileage optimize --design D [--track T] [--sections N] [--seed S] [--generations G]
 //!   [--population P] [--threads K] [--json] [--out best.json]`
