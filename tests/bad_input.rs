@@ -386,3 +386,148 @@ fn no_start_section_cannot_start() {
     assert_eq!(r.violations, vec![Violation::CannotStart { at_m: 0.0 }]);
     assert!(r.hydrogen_kg == 0.0 && r.km_per_m3 == 0.0);
 }
+
+// ---------------------------------------------------------------------------------------
+// Logs: each reader's broken files name the line and the column; in the studio the
+// previous log stays.
+
+mod logs {
+    use mileage_studio::log::{Log, LogError, ReadOptions, SpeedUnit};
+
+    fn kmh() -> ReadOptions {
+        ReadOptions {
+            speed_unit: Some(SpeedUnit::Kmh),
+            ..ReadOptions::default()
+        }
+    }
+
+    /// `n` rows of a position-less 1 Hz log, with `bad` put in at row `at` (0-based).
+    fn sem(n: usize, at: usize, bad: &str) -> String {
+        let mut t = String::from("Time,State,Ticks,Speed,Volts,Amps\n");
+        for k in 0..n {
+            let row = format!("{k}.0,DRIVE,{},25.0,24.0,12.0", 4 * k);
+            t.push_str(&if k == at { bad.to_string() } else { row });
+            t.push('\n');
+        }
+        t
+    }
+
+    #[test]
+    fn a_speed_without_a_unit_is_refused_naming_the_units() {
+        let e = Log::from_text("x", &sem(20, 99, "")).unwrap_err();
+        assert_eq!(
+            e,
+            LogError::SpeedUnitMissing {
+                line: 1,
+                column_number: 4,
+                column: "Speed".into(),
+                hint: String::new(),
+            }
+        );
+        let msg = e.to_string();
+        assert!(msg.contains("km/h, m/s or mph"), "{msg}");
+        // Positions and times say which unit it looks like (but it is still refused).
+        let mut t = String::from("time,lat,lon,speed\n");
+        for k in 0..30 {
+            // 10 m a second north: 36 in km/h.
+            t.push_str(&format!(
+                "{k},{},18.1,36.0\n",
+                50.5 + k as f64 * 10.0 / 111_195.0
+            ));
+        }
+        let e = Log::from_text("x", &t).unwrap_err();
+        assert!(e.to_string().contains("suggest km/h"), "{e}");
+        let log = Log::from_text_with("x", &t, &kmh()).unwrap();
+        assert!((log.samples[0].speed_mps - 10.0).abs() < 1e-9);
+        assert!(matches!(
+            mileage_studio::log::SpeedUnit::parse("furlongs"),
+            Err(LogError::BadSpeedUnit { .. })
+        ));
+    }
+
+    #[test]
+    fn broken_cells_of_a_positionless_log_name_their_line_and_column() {
+        let e = Log::from_text_with("x", &sem(20, 5, "5.0,DRIVE,20,fast,24.0,12.0"), &kmh())
+            .unwrap_err();
+        assert_eq!(
+            e,
+            LogError::BadNumber {
+                line: 7,
+                column: "Speed".into(),
+                text: "fast".into()
+            }
+        );
+        let wheel = ReadOptions {
+            wheel_circumference_m: Some(1.73),
+            ..kmh()
+        };
+        let e = Log::from_text_with("x", &sem(20, 5, "5.0,DRIVE,-3,25.0,24.0,12.0"), &wheel)
+            .unwrap_err();
+        assert!(
+            matches!(&e, LogError::OutOfRange { line: 7, column, .. } if column == "wheel ticks"),
+            "{e}"
+        );
+        // Time going backwards in a log placed by its time.
+        let e = Log::from_text_with("x", &sem(20, 8, "2.0,DRIVE,32,25.0,24.0,12.0"), &kmh())
+            .unwrap_err();
+        assert!(matches!(e, LogError::TimeBackwards { line: 10, .. }), "{e}");
+        // Ticks but no wheel and no time: nothing to place it by.
+        let e = Log::from_text_with("x", "Ticks,Speed\n1,20\n2,20\n", &kmh()).unwrap_err();
+        assert!(matches!(e, LogError::TicksNeedCircumference { .. }), "{e}");
+        assert!(e.to_string().contains("--wheel-circumference-m"));
+        // A wheel no car has.
+        let e = Log::from_text_with(
+            "x",
+            &sem(20, 99, ""),
+            &ReadOptions {
+                wheel_circumference_m: Some(40.0),
+                ..kmh()
+            },
+        )
+        .unwrap_err();
+        assert!(matches!(e, LogError::BadOption { .. }), "{e}");
+        // A lap number that is not one.
+        let mut t = String::from("time_s,distance_m,speed_kmh,lap\n");
+        for k in 0..20 {
+            t.push_str(&format!(
+                "{k},{},20,{}\n",
+                5 * k,
+                if k == 3 { "1.5" } else { "1" }
+            ));
+        }
+        let e = Log::from_text("x", &t).unwrap_err();
+        assert_eq!(
+            e,
+            LogError::BadLap {
+                line: 5,
+                column: "lap".into(),
+                text: "1.5".into()
+            }
+        );
+    }
+
+    #[test]
+    fn broken_racechrono_and_trackaddict_files_name_their_line() {
+        let rc = include_str!("data/logs/racechrono_data_logging.csv");
+        // A cell that is not a number in a data row.
+        let lines: Vec<&str> = rc.lines().collect();
+        let mut broken: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+        broken[14] = broken[14].replacen("50.5", "fifty", 1);
+        let e = Log::from_text("x", &broken.join("\n")).unwrap_err();
+        assert!(
+            matches!(&e, LogError::BadNumber { line: 15, column, .. } if column == "latitude"),
+            "{e}"
+        );
+        // A data row with a time stamp that is not a time.
+        let mut broken: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+        broken[16] = broken[16].replacen("1748081732.000", "soon", 1);
+        let e = Log::from_text("x", &broken.join("\n")).unwrap_err();
+        assert!(matches!(e, LogError::BadTime { line: 17, .. }), "{e}");
+        // TrackAddict with a ragged row between its markers.
+        let ta = "# RaceRender Data: TrackAddict 4.8.2 on Android 14\n\
+            \"Time\",\"GPS_Update\",\"Latitude\",\"Longitude\",\"Speed (Km/h)\"\n\
+            0.0,1,50.5,18.1,20\n# Lap 1: 00:01:00.000\n1.0,1,50.5001\n";
+        let e = Log::from_text("x", ta).unwrap_err();
+        assert!(matches!(e, LogError::BadRow { line: 5, .. }), "{e}");
+    }
+}

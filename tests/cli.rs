@@ -500,8 +500,54 @@ fn a_design_moved_to_silesia_takes_its_rules_as_in_the_page() {
     assert!(!String::from_utf8_lossy(&o.stderr).contains("rules of"));
 }
 
+const SEM_LOG: &str = "tests/data/logs/sem_car_1hz_no_gps.csv";
 const COASTDOWN: &str = "tests/data/logs/coastdown_flat_2hz.csv";
 const FLAT_OVAL: &str = "tests/data/logs/flat_oval_track.csv";
+
+#[test]
+fn log_info_places_a_log_without_gps_by_speed_and_time_or_wheel_ticks() {
+    let info = |extra: &[&str]| {
+        let mut args = vec!["log", "info", SEM_LOG, "--track", "synthetic-london-2016"];
+        args.extend_from_slice(extra);
+        mileage(&args)
+    };
+    // No unit in the speed's header: refused, naming the units and the option.
+    let o = info(&[]);
+    assert!(!o.status.success());
+    let e = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        e.contains("km/h, m/s or mph") && e.contains("--speed-unit") && e.contains("column 4"),
+        "{e}"
+    );
+    let o = info(&["--speed-unit", "furlongs"]);
+    assert!(!o.status.success());
+    let o = info(&["--speed-unit", "km/h", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["placed_by"], "speed_and_time");
+    assert_eq!(v["laps_from"], "track_length");
+    assert_eq!(v["complete_laps"], 2);
+    assert_eq!(v["summary"]["distance_source"], "speed_and_time");
+    let o = info(&["--speed-unit", "kmh", "--wheel-circumference-m", "1.7279"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("placed by wheel ticks") && text.contains("wheel ticks give"),
+        "{text}"
+    );
+    // A RaceChrono data-logging session (no laps, no track name) reads.
+    let o = mileage(&[
+        "log",
+        "info",
+        "tests/data/logs/racechrono_data_logging.csv",
+        "--track",
+        "silesia-ring-2025",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["matched"], 20);
+}
 
 #[test]
 fn calibrate_answers_a_correlated_coast_down_with_the_road_load() {

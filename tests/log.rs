@@ -1,12 +1,14 @@
 #![cfg(not(target_arch = "wasm32"))]
-//! Logged laps: the three importers on small files written for the purpose, the real
-//! Silesia Ring logged lap map-matched onto the built-in track, a synthetic two-lap log
-//! made by the simulator, the overlay resampling, and the bad logs each refused with a
-//! clear error.
+//! Logged laps: the importers on small files written for the purpose (CSV, GPX, RaceChrono
+//! with and without a track name and in a data-logging session, TrackAddict with its `#`
+//! markers, a Shell Eco-marathon car's own log without GPS), the real Silesia Ring logged
+//! lap map-matched onto the built-in track, a synthetic two-lap log made by the simulator,
+//! logs placed by speed and time, wheel ticks or lap markers, the overlay resampling, and
+//! the bad logs each refused with a clear error.
 
 use mileage_studio::log::{
-    match_log, Channel, GeoFrame, Log, LogError, LogFormat, MatchOptions, OverlayOptions,
-    UnmatchReason,
+    match_log, Channel, DistanceSource, GeoFrame, Log, LogError, LogFormat, MarkerKind,
+    MatchOptions, OverlayOptions, ReadOptions, SpeedUnit, UnmatchReason,
 };
 use mileage_studio::track::BUILTIN_TRACKS;
 use mileage_studio::{Design, Simulator, Track};
@@ -306,8 +308,8 @@ fn bad_logs_are_refused_with_clear_errors() {
     assert!(matches!(e, LogError::NoSpeed { .. }), "{e}");
     assert!(e.to_string().contains("speed_kmh"));
 
-    // Neither position nor distance.
-    let e = Log::from_text("x", "time_s,speed_kmh\n0,20\n").unwrap_err();
+    // Neither position nor distance nor time (a time alone places a log: by its speed).
+    let e = Log::from_text("x", "speed_kmh,current_a\n20,1\n").unwrap_err();
     assert!(matches!(e, LogError::NoPlace { .. }), "{e}");
 
     // All speeds zero.
@@ -383,8 +385,13 @@ fn bad_logs_are_refused_with_clear_errors() {
         Log::from_text("x", "\n\n"),
         Err(LogError::Empty { .. })
     ));
-    let e = Log::from_text("x", &SMALL_RC.replace("Format,3", "Format,2")).unwrap_err();
-    assert!(matches!(e, LogError::RaceChrono { line: 2, .. }), "{e}");
+    // A RaceChrono export with no row of channel names.
+    let e = Log::from_text(
+        "x",
+        "This file is created using RaceChrono v8\nFormat,3\nSession title,x\n\n1,2,3\n",
+    )
+    .unwrap_err();
+    assert!(matches!(e, LogError::RaceChrono { line: 1, .. }), "{e}");
 }
 
 #[test]
@@ -418,4 +425,410 @@ fn a_sample_off_the_track_and_one_going_backwards_are_reported_not_fatal() {
         ]
     );
     assert_eq!(r.unmatched_by_reason.get("going_backwards"), Some(&3));
+}
+
+// ---------------------------------------------------------------------------------------
+// Files a team actually has: RaceChrono without a track name and in a data-logging session,
+// TrackAddict with `#` markers inside the data, a Shell Eco-marathon car's own 1 Hz log with
+// no GPS. The last two are made here from the simulator's lap of the seed design (their
+// generators below; the committed files must be what they make).
+
+const RC_NO_TRACK: &str = include_str!("data/logs/racechrono_no_track_name.csv");
+const RC_DATA_LOGGING: &str = include_str!("data/logs/racechrono_data_logging.csv");
+const TRACKADDICT: &str = include_str!("data/logs/trackaddict_london.csv");
+const SEM_1HZ: &str = include_str!("data/logs/sem_car_1hz_no_gps.csv");
+
+/// The seed design's wheel: 2π × 0.275 m.
+const CIRCUMFERENCE_M: f64 = 2.0 * std::f64::consts::PI * 0.275;
+
+/// The committed file `tests/data/logs/NAME` must be `text`, what its generator makes
+/// (`MILEAGE_WRITE_TEST_DATA=1 cargo test --test log` writes it).
+fn generated(name: &str, committed: &str, text: &str) {
+    if std::env::var_os("MILEAGE_WRITE_TEST_DATA").is_some() {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/logs")
+            .join(name);
+        std::fs::write(&p, text).unwrap();
+        return;
+    }
+    assert!(
+        committed == text,
+        "tests/data/logs/{name} is not what its generator makes; MILEAGE_WRITE_TEST_DATA=1 cargo test --test log rewrites it"
+    );
+}
+
+/// The seed design's lap on London (its trace: time, position, speed, motor current).
+fn london_lap() -> (Design, Track, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+    let design = Design::default_design();
+    let track = Track::builtin(&design.track).unwrap();
+    let mut sim = Simulator::new(&design, &track).unwrap();
+    let lap = sim.simulate(&design.strategy, true);
+    let tr = lap.trace.unwrap();
+    let col = |n: &str| tr.column(n).unwrap().to_vec();
+    (
+        design,
+        track,
+        col("time_s"),
+        col("position_m"),
+        col("speed_kmh"),
+        col("motor_current_a"),
+    )
+}
+
+/// Where the car is `tl` seconds into the simulated lap: (position m, speed km/h, current A).
+fn at_time(t: &[f64], x: &[f64], v: &[f64], i: &[f64], tl: f64) -> (f64, f64, f64) {
+    let j = t.partition_point(|&s| s <= tl).clamp(1, t.len() - 1);
+    let f = ((tl - t[j - 1]) / (t[j] - t[j - 1])).clamp(0.0, 1.0);
+    (
+        x[j - 1] + f * (x[j] - x[j - 1]),
+        v[j - 1] + f * (v[j] - v[j - 1]),
+        i[j - 1],
+    )
+}
+
+/// Two laps of the simulated lap with a stand of `stand_s` at the line after each:
+/// for a time since the start, (lap index, position m, speed km/h, current A), or `None`
+/// after the end.
+fn two_laps(
+    t: &[f64],
+    x: &[f64],
+    v: &[f64],
+    i: &[f64],
+    length_m: f64,
+    stand_s: f64,
+    time: f64,
+) -> Option<(usize, f64, f64, f64)> {
+    let lap_time = *t.last().unwrap();
+    let period = lap_time + stand_s;
+    let k = (time / period).floor();
+    if k >= 2.0 {
+        return None;
+    }
+    let tl = time - k * period;
+    if tl > lap_time {
+        return Some((k as usize, length_m, 0.0, 0.0));
+    }
+    let (p, s, c) = at_time(t, x, v, i, tl);
+    Some((k as usize, p, s, c))
+}
+
+/// A Shell Eco-marathon car's own 1 Hz log, no GPS: `Time,State,Ticks,Speed,Target,Duty,
+/// Volts,Amps,Temp`, the speed in km/h without a unit in its header (as such loggers
+/// write it), ticks a running count of wheel turns (one magnet). Two laps of London from
+/// the lap line, 5 s at the line between them; speed noise 0.1 km/h (seeded).
+fn sem_log_text() -> String {
+    let (_, track, t, x, v, i) = london_lap();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(24);
+    let mut text = String::from("Time,State,Ticks,Speed,Target,Duty,Volts,Amps,Temp\n");
+    let boot_s = 812.0;
+    for k in 0.. {
+        let time = k as f64;
+        let Some((lap, p, s, c)) = two_laps(&t, &x, &v, &i, track.length_m, 5.0, time) else {
+            break;
+        };
+        let travelled = lap as f64 * track.length_m + p;
+        let ticks = (travelled / CIRCUMFERENCE_M).floor();
+        let speed = (s + 0.1 * gauss(&mut rng)).max(0.0);
+        let state = if c > 0.05 {
+            "DRIVE"
+        } else if s < 0.5 {
+            "STOP"
+        } else {
+            "COAST"
+        };
+        text.push_str(&format!(
+            "{:.1},{state},{ticks:.0},{speed:.1},26.0,{:.0},{:.2},{:.2},{:.1}\n",
+            boot_s + time,
+            (100.0 * c / 40.0).clamp(0.0, 100.0),
+            24.0 - 0.03 * c,
+            c,
+            31.0 + 0.01 * time
+        ));
+    }
+    text
+}
+
+/// TrackAddict's export (RaceRender's data format) of the same two laps from a phone: a
+/// `#` preamble, quoted header, rows at 5 Hz of which one a second has a new GPS fix
+/// (`GPS_Update` 1; the others repeat it), the `Lap` column, and `#` lines inside the data:
+/// `# Lap N: time` where the car crosses the line, `# Pit lane` while it stands after the
+/// second lap, `# Session End`. GPS noise 2 m, speed noise 0.3 km/h (seeded).
+fn trackaddict_text() -> String {
+    let (_, track, t, x, v, i) = london_lap();
+    let frame = GeoFrame::for_track(&track);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(42);
+    let mut text = String::from(
+        "# RaceRender Data: TrackAddict 4.8.2 on Android 14 [hand-made for the tests] (Mode: 0)\n\
+         # Vehicle: Urban Concept (synthetic)\n\
+         # GPS: Android; Mode: Android\n\
+         \"Time\",\"UTC Time\",\"Lap\",\"GPS_Update\",\"GPS_Delay\",\"Latitude\",\"Longitude\",\"Altitude (m)\",\"Speed (Km/h)\",\"Heading\",\"Accuracy (m)\",\"Accel X\",\"Accel Y\"\n",
+    );
+    let lap_time = *t.last().unwrap();
+    let mut fix = (0.0, 0.0, 0.0);
+    let mut last_lap = 0;
+    let mut pit = false;
+    for k in 0.. {
+        let time = k as f64 * 0.2;
+        let Some((lap, p, s, _)) = two_laps(&t, &x, &v, &i, track.length_m, 6.0, time) else {
+            break;
+        };
+        // The lap counter steps up when the car reaches the line (the stand there is the
+        // next lap's).
+        let counted = if p >= track.length_m { lap + 1 } else { lap };
+        if counted > last_lap {
+            let total = lap_time + if last_lap == 0 { 0.0 } else { 6.0 };
+            let (m, sec) = ((total / 60.0).floor(), total % 60.0);
+            text.push_str(&format!("# Lap {}: 00:{m:02.0}:{sec:06.3}\n", last_lap + 1));
+            last_lap = counted;
+        }
+        if lap == 1 && p >= track.length_m && !pit {
+            text.push_str("# Pit lane\n");
+            pit = true;
+        }
+        let update = k % 5 == 0;
+        if update {
+            let node = track.node_at(p.min(track.length_m));
+            let [lon, lat] = frame.to_lon_lat(
+                track.east_m[node] + 2.0 * gauss(&mut rng),
+                track.north_m[node] + 2.0 * gauss(&mut rng),
+            );
+            fix = (lat, lon, (s + 0.3 * gauss(&mut rng)).max(0.0));
+        }
+        text.push_str(&format!(
+            "{time:.3},{:.3},{},{},0.000,{:.7},{:.7},12.0,{:.2},90.0,4.0,0.00,0.00\n",
+            1_748_081_730.0 + time,
+            counted + 1,
+            u8::from(update),
+            fix.0,
+            fix.1,
+            fix.2
+        ));
+    }
+    text.push_str("# Session End\n");
+    text
+}
+
+#[test]
+fn the_generated_logs_are_what_their_generators_make() {
+    generated("sem_car_1hz_no_gps.csv", SEM_1HZ, &sem_log_text());
+    generated("trackaddict_london.csv", TRACKADDICT, &trackaddict_text());
+}
+
+#[test]
+fn racechrono_without_a_track_name_and_a_data_logging_session_read() {
+    let (track, frame) = silesia();
+    let opts = MatchOptions::default();
+    // A lap timing session with no `Track name` line and a blank line after the first.
+    let a = Log::from_text("racechrono_no_track_name.csv", RC_NO_TRACK).unwrap();
+    assert_eq!(a.format, LogFormat::Racechrono);
+    assert_eq!(a.samples.len(), 20);
+    assert!(a.notes.iter().any(|n| n.contains("no track named")));
+    assert_eq!(a.summary().logged_laps, Some(1));
+    // A data logging session: no laps, a blank line where the track name would be (the
+    // reader used to take `Driver name,` for the channel names), the speed three times.
+    let b = Log::from_text("racechrono_data_logging.csv", RC_DATA_LOGGING).unwrap();
+    eprintln!("data logging notes: {:#?}", b.notes);
+    assert_eq!(b.samples.len(), 20);
+    assert!(b.samples.iter().all(|s| s.lap.is_none()));
+    assert!(b.notes.iter().any(|n| n.contains("Data logging")));
+    // The GPS speed (column 15), not the calculated one (column 14, 0.05 m/s low) nor the
+    // OBD one: the notes name the others by their sources.
+    assert!((b.samples[4].speed_mps - 7.04).abs() < 1e-12);
+    let speed = b
+        .columns
+        .iter()
+        .find(|c| c.channel == Channel::Speed)
+        .unwrap();
+    assert_eq!(speed.source.as_deref(), Some("100: gps"));
+    for source in ["calc", "200: obd"] {
+        assert!(
+            b.notes
+                .iter()
+                .any(|n| n.contains(&format!("source `{source}`")) && n.contains("ignored")),
+            "{source}: {:?}",
+            b.notes
+        );
+    }
+    assert_eq!(b.samples[3].current_a, Some(12.5));
+    for log in [&a, &b] {
+        let m = match_log(log, &track, &frame, &opts).unwrap();
+        assert_eq!(m.report.matched, 20, "{}", log.name);
+        assert!(m.report.p95_offset_m.unwrap() < 0.5);
+    }
+    // Another format version is read by its header rows, and says so.
+    let c = Log::from_text("v2", &RC_NO_TRACK.replace("Format,3", "Format,2")).unwrap();
+    assert!(c.notes.iter().any(|n| n.contains("Format,2")));
+}
+
+#[test]
+fn a_trackaddict_log_reads_its_markers_and_one_sample_per_gps_fix() {
+    let log = Log::from_text("trackaddict_london.csv", TRACKADDICT).unwrap();
+    assert_eq!(log.format, LogFormat::Trackaddict);
+    let rows = TRACKADDICT
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with('"'))
+        .count();
+    // One sample per fix: a fifth of the 5 Hz rows.
+    assert_eq!(log.samples.len(), rows.div_ceil(5));
+    assert!(log.notes.iter().any(|n| n.contains("GPS_Update")));
+    assert!(log.notes.iter().any(|n| n.contains("TrackAddict 4.8.2")));
+    // `# Lap 1: …`, `# Lap 2: …`, `# Pit lane`, `# Session End`: markers, not errors.
+    let kinds: Vec<&MarkerKind> = log.markers.iter().map(|m| &m.kind).collect();
+    assert_eq!(log.markers.len(), 4, "{:?}", log.markers);
+    assert!(matches!(
+        kinds[0],
+        MarkerKind::Lap {
+            lap: Some(1),
+            lap_time_s: Some(_)
+        }
+    ));
+    assert_eq!(*kinds[2], MarkerKind::Pit);
+    assert_eq!(*kinds[3], MarkerKind::Other);
+    assert_eq!(log.summary().logged_laps, Some(3));
+    let design = Design::default_design();
+    let track = Track::builtin(&design.track).unwrap();
+    let frame = GeoFrame::for_track(&track);
+    let m = match_log(&log, &track, &frame, &MatchOptions::default()).unwrap();
+    eprintln!("trackaddict: {:?}", m.report.placement);
+    assert_eq!(m.report.complete_laps, 2);
+    assert_eq!(m.report.laps_from, "line_crossings");
+    assert!(m
+        .report
+        .placement
+        .iter()
+        .any(|p| p.contains("numbered 3 laps")));
+}
+
+/// The TrackAddict log without its position and lap columns: only the `#` lap lines tell
+/// the laps.
+fn without_position(text: &str) -> String {
+    let drop = [2usize, 5, 6];
+    text.lines()
+        .map(|l| {
+            if l.starts_with('#') {
+                return l.to_string();
+            }
+            l.split(',')
+                .enumerate()
+                .filter(|(k, _)| !drop.contains(k))
+                .map(|(_, c)| c)
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn a_log_without_position_takes_its_laps_from_its_lap_markers() {
+    let (design, track, ..) = london_lap();
+    let text = without_position(TRACKADDICT);
+    let log = Log::from_text("no-position.csv", &text).unwrap();
+    assert!(!log.has_position());
+    assert_eq!(log.distance_source, Some(DistanceSource::SpeedAndTime));
+    let frame = GeoFrame::for_track(&track);
+    let m = match_log(&log, &track, &frame, &MatchOptions::default()).unwrap();
+    let r = &m.report;
+    eprintln!("laps from markers: {:?} {:?}", r.placement, r.laps);
+    assert_eq!(r.placed_by, "speed_and_time");
+    assert_eq!(r.laps_from, "lap_markers");
+    assert_eq!(r.complete_laps, 2);
+    assert!(r.placement.iter().any(|p| p.contains("scaled")));
+    // The log starts at the line, and the second lap where the marker says.
+    assert_eq!(r.laps[0].start_m, 0.0);
+    let second = r.laps.iter().filter(|l| l.complete).nth(1).unwrap();
+    assert!(second.start_m < 15.0, "{second:?}");
+    let _ = design;
+}
+
+#[test]
+fn a_sem_car_log_without_gps_is_placed_by_speed_and_time_or_by_wheel_ticks() {
+    let (design, track, t, x, v, _) = london_lap();
+    // A speed with no unit in its header is refused, naming the units to choose from and
+    // where; never guessed.
+    let e = Log::from_text("sem.csv", SEM_1HZ).unwrap_err();
+    eprintln!("{e}");
+    match &e {
+        LogError::SpeedUnitMissing {
+            line,
+            column_number,
+            column,
+            hint,
+        } => {
+            assert_eq!((*line, *column_number, column.as_str()), (1, 4, "Speed"));
+            assert!(hint.is_empty(), "{hint}");
+        }
+        other => panic!("{other}"),
+    }
+    let msg = e.to_string();
+    for w in ["km/h", "m/s", "mph", "--speed-unit", "line 1, column 4"] {
+        assert!(msg.contains(w), "{w}: {msg}");
+    }
+    // With the wheel given, the ticks tell which unit the speed is in (still refused).
+    let wheel = ReadOptions {
+        wheel_circumference_m: Some(CIRCUMFERENCE_M),
+        ..ReadOptions::default()
+    };
+    let e = Log::from_text_with("sem.csv", SEM_1HZ, &wheel).unwrap_err();
+    assert!(e.to_string().contains("suggest km/h"), "{e}");
+
+    let frame = GeoFrame::for_track(&track);
+    let kmh = ReadOptions {
+        speed_unit: Some(SpeedUnit::Kmh),
+        ..ReadOptions::default()
+    };
+    let positions: Vec<f64> = (0..=track.steps()).map(|i| track.x_m(i)).collect();
+    for (opts, source, placed_by, tolerance) in [
+        (kmh, DistanceSource::SpeedAndTime, "speed_and_time", 0.01),
+        (
+            ReadOptions {
+                wheel_circumference_m: Some(CIRCUMFERENCE_M),
+                ..kmh
+            },
+            DistanceSource::WheelTicks,
+            "wheel_ticks",
+            0.002,
+        ),
+    ] {
+        let log = Log::from_text_with("sem.csv", SEM_1HZ, &opts).unwrap();
+        assert_eq!(log.distance_source, Some(source));
+        assert!(log.has_motor_channel(), "the Amps column is the current");
+        let m = match_log(&log, &track, &frame, &MatchOptions::default()).unwrap();
+        let r = &m.report;
+        eprintln!(
+            "sem {placed_by}: {:?} laps {:?} notes {:?}",
+            r.placement, r.laps, log.notes
+        );
+        assert_eq!(r.placed_by, placed_by);
+        assert_eq!(r.laps_from, "track_length");
+        assert_eq!(r.time, "logged");
+        assert!(mileage_studio::log::match_report_text(r).contains("no lap markers"));
+        // Two laps of 2204.7 m: the log's distance at its end within the tolerance.
+        let end = m.samples.last().unwrap().distance_m;
+        eprintln!(
+            "sem {placed_by}: {end:.1} m at the end, {:+.3} % of two laps",
+            100.0 * (end / (2.0 * track.length_m) - 1.0)
+        );
+        assert!(
+            (end / (2.0 * track.length_m) - 1.0).abs() < tolerance,
+            "{placed_by}: {end} m"
+        );
+        assert_eq!(r.complete_laps, 2, "{:?}", r.laps);
+        // Placed right: the logged lap overlays the simulated one within a km/h or so.
+        let o = m.overlay(0, &positions, &OverlayOptions::default());
+        let sim: Vec<f64> = positions
+            .iter()
+            .map(|&p| {
+                let j = x.partition_point(|&s| s <= p).clamp(1, x.len() - 1);
+                v[j - 1] + (p - x[j - 1]) / (x[j] - x[j - 1]).max(1e-9) * (v[j] - v[j - 1])
+            })
+            .collect();
+        let d = mileage_studio::log::speed_difference(0, &positions, &sim, &o.speed_kmh).unwrap();
+        eprintln!(
+            "sem {placed_by}: logged − simulated rms {:.2} km/h",
+            d.rms_kmh
+        );
+        assert!(d.rms_kmh < 1.5, "{placed_by}: {}", d.rms_kmh);
+    }
+    let _ = (design, t);
 }

@@ -7,11 +7,20 @@ use super::LogError;
 /// Parse a number cell (trimmed), with a typed error naming line and column.
 pub(crate) fn number(text: &str, line: usize, column: &str) -> Result<f64, LogError> {
     let t = text.trim();
-    let v: f64 = t.parse().map_err(|_| LogError::BadNumber {
-        line,
-        column: column.into(),
-        text: t.into(),
-    })?;
+    // A decimal comma (`12,5`, from a semicolon- or tab-separated export) is read too.
+    let v: f64 = t
+        .parse()
+        .ok()
+        .or_else(|| {
+            (t.matches(',').count() == 1 && !t.contains('.'))
+                .then(|| t.replace(',', ".").parse().ok())
+                .flatten()
+        })
+        .ok_or_else(|| LogError::BadNumber {
+            line,
+            column: column.into(),
+            text: t.into(),
+        })?;
     if !v.is_finite() {
         return Err(LogError::NonFinite {
             line,

@@ -2,7 +2,7 @@
 //! stands for and in which unit ([`recognise`]), and the recognised columns of a header
 //! ([`ColumnMap`]), shared by the CSV and RaceChrono readers.
 
-use super::{Channel, ColumnUse, LogError};
+use super::{Channel, ColumnUse, LogError, SpeedUnit};
 
 /// How a recognised column's values become SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +22,9 @@ pub(crate) struct Recognised {
     pub channel: Channel,
     pub scale: Scale,
     pub use_: ColumnUse,
+    /// A speed whose header names no unit and for which none was chosen: read with factor
+    /// 1 so the refusal can say what the log suggests, then refused.
+    pub unit_missing: bool,
 }
 
 /// Names (normalised: lower case, `_` for spaces and dashes) that each channel goes by.
@@ -83,13 +86,73 @@ const NAMES: &[(Channel, &[&str])] = &[
     ),
     (
         Channel::Current,
-        &["current", "motor_current", "battery_current", "bus_current"],
+        &[
+            "current",
+            "motor_current",
+            "battery_current",
+            "bus_current",
+            "amps",
+            "amp",
+            "amperes",
+            "motor_amps",
+            "battery_amps",
+        ],
     ),
     (
         Channel::Power,
-        &["power", "motor_power", "electrical_power", "battery_power"],
+        &[
+            "power",
+            "motor_power",
+            "electrical_power",
+            "battery_power",
+            "watts",
+            "motor_watts",
+        ],
+    ),
+    (
+        Channel::Lap,
+        &[
+            "lap",
+            "lap_number",
+            "lap_#",
+            "lap_no",
+            "lap_nr",
+            "lap_count",
+            "lapnumber",
+        ],
+    ),
+    (
+        Channel::Ticks,
+        &[
+            "ticks",
+            "tick",
+            "wheel_ticks",
+            "wheel_tick",
+            "pulses",
+            "wheel_pulses",
+            "encoder",
+            "encoder_ticks",
+            "hall_ticks",
+            "hall_count",
+        ],
     ),
 ];
+
+/// A channel in words, for notes and messages.
+pub(crate) fn channel_words(channel: Channel) -> &'static str {
+    match channel {
+        Channel::Latitude => "latitude",
+        Channel::Longitude => "longitude",
+        Channel::Speed => "speed",
+        Channel::Time => "time",
+        Channel::Distance => "distance",
+        Channel::Current => "current",
+        Channel::Power => "power",
+        Channel::Consumption => "consumption",
+        Channel::Lap => "lap number",
+        Channel::Ticks => "wheel ticks",
+    }
+}
 
 /// Units each channel accepts: (spelling, SI factor, shown as).
 fn units(channel: Channel) -> &'static [(&'static str, f64, &'static str)] {
@@ -126,24 +189,21 @@ fn units(channel: Channel) -> &'static [(&'static str, f64, &'static str)] {
             ("°", 1.0, "deg"),
             ("degrees", 1.0, "deg"),
         ],
-        Channel::Consumption => &[],
+        Channel::Consumption | Channel::Lap | Channel::Ticks => &[],
     }
 }
 
-/// The default unit when the header gives none (with a note when it is a guess).
-fn default_unit(channel: Channel) -> (f64, &'static str, Option<&'static str>) {
+/// The unit of a column whose header gives none, where the quantity has a conventional
+/// one (a speed has none: it is chosen by the user or refused).
+fn default_unit(channel: Channel) -> (f64, &'static str) {
     match channel {
-        Channel::Speed => (
-            1.0 / 3.6,
-            "km/h",
-            Some("has no unit: read as km/h (name it `speed_mps` or `speed (m/s)` if it is m/s)"),
-        ),
-        Channel::Time => (1.0, "s", None),
-        Channel::Distance => (1.0, "m", None),
-        Channel::Current => (1.0, "A", None),
-        Channel::Power => (1.0, "W", None),
-        Channel::Latitude | Channel::Longitude => (1.0, "deg", None),
-        Channel::Consumption => (1.0, "", None),
+        Channel::Speed => (1.0, "(no unit)"),
+        Channel::Time => (1.0, "s"),
+        Channel::Distance => (1.0, "m"),
+        Channel::Current => (1.0, "A"),
+        Channel::Power => (1.0, "W"),
+        Channel::Latitude | Channel::Longitude => (1.0, "deg"),
+        Channel::Consumption | Channel::Lap | Channel::Ticks => (1.0, ""),
     }
 }
 
@@ -177,12 +237,14 @@ fn split_unit(header: &str) -> (String, Option<String>) {
     (normalise(h), None)
 }
 
-/// Recognise one column from its header text (and, for RaceChrono, its separate unit).
+/// Recognise one column from its header text (and, for RaceChrono, its separate unit); a
+/// speed without a unit takes `speed_unit` when given, else is marked `unit_missing`.
 /// `Ok(None)` for a column that is none of the channels.
 pub(crate) fn recognise(
     index: usize,
     header: &str,
     unit_row: Option<&str>,
+    speed_unit: Option<SpeedUnit>,
     notes: &mut Vec<String>,
 ) -> Result<Option<Recognised>, LogError> {
     let (name, mut unit) = split_unit(header);
@@ -198,7 +260,9 @@ pub(crate) fn recognise(
                 column: header.trim().into(),
                 channel: Channel::Consumption,
                 unit: unit.unwrap_or_default(),
+                source: None,
             },
+            unit_missing: false,
         }));
     }
     for (channel, names) in NAMES {
@@ -218,14 +282,27 @@ pub(crate) fn recognise(
             }
         }
         let Some(unit) = found else { continue };
+        let mut unit_missing = false;
         let (factor, shown) = match unit.as_deref() {
-            None => {
-                let (f, shown, note) = default_unit(*channel);
-                if let Some(n) = note {
-                    notes.push(format!("column `{}` {n}", header.trim()));
+            None if *channel == Channel::Speed => match speed_unit {
+                Some(u) => {
+                    notes.push(format!(
+                        "column `{}` has no unit in its header: read in {} as chosen",
+                        header.trim(),
+                        u.name()
+                    ));
+                    (u.mps_per_unit(), u.name().to_string())
                 }
+                None => {
+                    unit_missing = true;
+                    (1.0, "(no unit)".to_string())
+                }
+            },
+            None => {
+                let (f, shown) = default_unit(*channel);
                 (f, shown.to_string())
             }
+            Some(_) if us.is_empty() => (1.0, String::new()),
             Some(u) => match us.iter().find(|(s, _, _)| *s == u) {
                 Some((_, f, shown)) => (*f, shown.to_string()),
                 None => {
@@ -250,7 +327,9 @@ pub(crate) fn recognise(
                 column: header.trim().into(),
                 channel: *channel,
                 unit: shown,
+                source: None,
             },
+            unit_missing,
         }));
     }
     Ok(None)
@@ -268,17 +347,35 @@ impl ColumnMap {
     /// read them (the first column of each channel is used), checked for a speed and a
     /// place ([`ColumnMap::require`]; `found` lists the header for messages).
     pub(crate) fn from_header<'a>(
-        columns: impl IntoIterator<Item = (usize, &'a str, Option<&'a str>)>,
+        columns: impl IntoIterator<Item = (usize, &'a str, Option<&'a str>, Option<&'a str>)>,
         found: &str,
+        speed_unit: Option<SpeedUnit>,
         notes: &mut Vec<String>,
     ) -> Result<ColumnMap, LogError> {
         let mut map = ColumnMap::default();
-        for (i, name, unit) in columns {
-            if let Some(r) = recognise(i, name, unit, notes)? {
+        for (i, name, unit, source) in columns {
+            if let Some(mut r) = recognise(i, name, unit, speed_unit, notes)? {
+                r.use_.source = source
+                    .map(str::trim)
+                    .filter(|s| !s.is_empty())
+                    .map(String::from);
                 map.push(r, notes);
             }
         }
         map.require(found)?;
+        if let (Some(u), Some(r)) = (speed_unit, map.get(Channel::Speed)) {
+            if !notes
+                .iter()
+                .any(|n| n.contains("read in") && n.contains(&r.use_.column))
+            {
+                notes.push(format!(
+                    "the chosen speed unit {} is not used: column `{}` names its own ({})",
+                    u.name(),
+                    r.use_.column,
+                    r.use_.unit
+                ));
+            }
+        }
         Ok(map)
     }
 
@@ -287,14 +384,21 @@ impl ColumnMap {
     }
 
     pub(crate) fn push(&mut self, r: Recognised, notes: &mut Vec<String>) {
+        let from = |u: &ColumnUse| {
+            u.source
+                .as_ref()
+                .map_or(String::new(), |s| format!(", source `{s}`"))
+        };
         if let Some(first) = self.get(r.channel) {
             notes.push(format!(
-                "column `{}` (column {}) ignored: `{}` (column {}) is already read as the {:?} channel",
+                "column `{}` (column {}{}) ignored: `{}` (column {}{}) is read as the {}",
                 r.use_.column,
                 r.index + 1,
+                from(&r.use_),
                 first.use_.column,
                 first.index + 1,
-                r.channel
+                from(&first.use_),
+                channel_words(r.channel)
             ));
         } else {
             self.cols.push(r);
@@ -319,9 +423,15 @@ impl ColumnMap {
                 missing: "a latitude (`lat`, `latitude`)".into(),
                 found: found.into(),
             }),
-            (None, None) if self.get(Channel::Distance).is_none() => Err(LogError::NoPlace {
-                found: found.into(),
-            }),
+            (None, None)
+                if self.get(Channel::Distance).is_none()
+                    && self.get(Channel::Time).is_none()
+                    && self.get(Channel::Ticks).is_none() =>
+            {
+                Err(LogError::NoPlace {
+                    found: found.into(),
+                })
+            }
             _ => Ok(()),
         }
     }
@@ -340,23 +450,49 @@ mod tests {
     #[test]
     fn headers_give_channel_and_unit() {
         let mut notes = vec![];
-        let r = recognise(0, "Speed (km/h)", None, &mut notes)
+        let r = recognise(0, "Speed (km/h)", None, None, &mut notes)
             .unwrap()
             .unwrap();
         assert_eq!(r.channel, Channel::Speed);
         assert_eq!(r.scale, Scale::Factor(1.0 / 3.6));
-        let r = recognise(0, "speed_mps", None, &mut notes)
+        let r = recognise(0, "speed_mps", None, None, &mut notes)
             .unwrap()
             .unwrap();
         assert_eq!(r.scale, Scale::Factor(1.0));
-        let r = recognise(0, "time_s", None, &mut notes).unwrap().unwrap();
+        let r = recognise(0, "time_s", None, None, &mut notes)
+            .unwrap()
+            .unwrap();
         assert_eq!(r.channel, Channel::Time);
-        let r = recognise(0, "lng", None, &mut notes).unwrap().unwrap();
+        let r = recognise(0, "lng", None, None, &mut notes)
+            .unwrap()
+            .unwrap();
         assert_eq!(r.channel, Channel::Longitude);
-        assert!(recognise(0, "rpm", None, &mut notes).unwrap().is_none());
-        assert!(recognise(0, "speed (furlongs)", None, &mut notes).is_err());
+        assert!(recognise(0, "rpm", None, None, &mut notes)
+            .unwrap()
+            .is_none());
+        assert!(recognise(0, "speed (furlongs)", None, None, &mut notes).is_err());
         assert!(notes.is_empty());
-        recognise(0, "speed", None, &mut notes).unwrap();
+        // A bare speed is never read in a guessed unit: marked, or read as chosen.
+        let r = recognise(0, "speed", None, None, &mut notes)
+            .unwrap()
+            .unwrap();
+        assert!(r.unit_missing && notes.is_empty());
+        let r = recognise(0, "Speed", None, Some(SpeedUnit::Mph), &mut notes)
+            .unwrap()
+            .unwrap();
+        assert!(!r.unit_missing && r.scale == Scale::Factor(0.44704));
         assert_eq!(notes.len(), 1);
+        let r = recognise(3, "Amps", None, None, &mut notes)
+            .unwrap()
+            .unwrap();
+        assert_eq!((r.channel, r.use_.unit.as_str()), (Channel::Current, "A"));
+        let r = recognise(2, "Ticks", None, None, &mut notes)
+            .unwrap()
+            .unwrap();
+        assert_eq!(r.channel, Channel::Ticks);
+        let r = recognise(2, "Lap #", None, None, &mut notes)
+            .unwrap()
+            .unwrap();
+        assert_eq!(r.channel, Channel::Lap);
     }
 }

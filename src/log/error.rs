@@ -32,11 +32,49 @@ pub enum LogError {
         /// The columns (or the GPX fields) that were found.
         found: String,
     },
-    /// Neither latitude/longitude nor distance along the lap.
-    #[error("the log has no place: neither latitude and longitude nor a distance column (columns found: {found}); name them `lat`,`lon` (or `latitude`,`longitude`, `lng`) or `distance_m`")]
+    /// Neither latitude/longitude, nor a distance, nor a time (or wheel ticks) to integrate.
+    #[error("the log has no place: no latitude and longitude, no distance column, and no time or wheel ticks to work the distance out from (columns found: {found}); name them `lat`,`lon` (or `latitude`,`longitude`, `lng`), `distance_m`, or `time_s` beside the speed")]
     NoPlace {
         /// The columns found.
         found: String,
+    },
+    /// A speed column whose header names no unit, and no unit chosen for it.
+    #[error("line {line}, column {column_number} (`{column}`): the speed's header names no unit, and a unit is never guessed; choose km/h, m/s or mph (on the command line `--speed-unit km/h`, in the page the speed unit choice), or name the column `{column} (km/h)`{hint}")]
+    SpeedUnitMissing {
+        /// 1-based line of the header.
+        line: usize,
+        /// 1-based column number.
+        column_number: usize,
+        /// The column as written in the header.
+        column: String,
+        /// What the log's positions or wheel ticks suggest (`; its positions and times
+        /// suggest km/h …`), or empty.
+        hint: String,
+    },
+    /// Wheel ticks but neither a circumference to turn them into distance nor a time to
+    /// integrate the speed over.
+    #[error("column `{column}` counts wheel ticks, but the log has no position, no distance and no time: give the wheel circumference (`--wheel-circumference-m 1.73` on the command line, the wheel circumference field in the page) to place it by its ticks")]
+    TicksNeedCircumference {
+        /// The tick column.
+        column: String,
+    },
+    /// A speed unit that is none of the choices.
+    #[error("speed unit `{text}` is not known; choose km/h, m/s or mph")]
+    BadSpeedUnit {
+        /// The text given.
+        text: String,
+    },
+    /// A lap number that is not a whole number ≥ 0.
+    #[error(
+        "line {line}, column `{column}`: lap number `{text}` is not a whole number of 0 or more"
+    )]
+    BadLap {
+        /// 1-based line number.
+        line: usize,
+        /// The column.
+        column: String,
+        /// The text found.
+        text: String,
     },
     /// A latitude without a longitude or the other way round.
     #[error("column `{present}` has no partner: a log with `{present}` needs `{missing}` too (columns found: {found})")]
@@ -163,6 +201,16 @@ pub enum LogError {
         /// The value given.
         value: f64,
         /// The valid range.
+        valid: String,
+    },
+    /// An option typed as text that is not what it should be.
+    #[error("{field}: `{text}` is not valid; give {valid}")]
+    BadOptionText {
+        /// The option.
+        field: String,
+        /// The text given.
+        text: String,
+        /// What would be valid.
         valid: String,
     },
     /// A geographic frame that cannot be built (too few or degenerate reference points).

@@ -103,11 +103,13 @@ pub fn read(name: &str, text: &str) -> Result<Log, LogError> {
             column: "lat".into(),
             channel: Channel::Latitude,
             unit: "deg".into(),
+            source: None,
         },
         ColumnUse {
             column: "lon".into(),
             channel: Channel::Longitude,
             unit: "deg".into(),
+            source: None,
         },
         ColumnUse {
             column: if any_speed {
@@ -118,6 +120,7 @@ pub fn read(name: &str, text: &str) -> Result<Log, LogError> {
             .into(),
             channel: Channel::Speed,
             unit: "m/s".into(),
+            source: None,
         },
     ];
     if any_time {
@@ -125,6 +128,7 @@ pub fn read(name: &str, text: &str) -> Result<Log, LogError> {
             column: "time".into(),
             channel: Channel::Time,
             unit: "ISO-8601".into(),
+            source: None,
         });
     }
     if any_power {
@@ -132,6 +136,7 @@ pub fn read(name: &str, text: &str) -> Result<Log, LogError> {
             column: "power".into(),
             channel: Channel::Power,
             unit: "W".into(),
+            source: None,
         });
     }
     if any_current {
@@ -139,6 +144,7 @@ pub fn read(name: &str, text: &str) -> Result<Log, LogError> {
             column: "current".into(),
             channel: Channel::Current,
             unit: "A".into(),
+            source: None,
         });
     }
     Log {
@@ -150,6 +156,8 @@ pub fn read(name: &str, text: &str) -> Result<Log, LogError> {
         start_unix_s: t0,
         skipped_rows: 0,
         notes,
+        markers: Vec::new(),
+        distance_source: None,
     }
     .checked()
 }

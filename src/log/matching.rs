@@ -12,15 +12,16 @@
 //!
 //! A sample further than [`MatchOptions::max_offset_m`] from the track is unmatched
 //! ("too far"); one whose nearest point lies behind the previous match by more than
-//! [`MatchOptions::backward_tolerance_m`] is unmatched ("going backwards"). A log with a
-//! distance column and no position is placed by its distance (modulo the lap length; a
-//! drop by more than half a lap starts a new lap).
+//! [`MatchOptions::backward_tolerance_m`] is unmatched ("going backwards"). A log with no
+//! position is placed by its distance (`distance`): logged (modulo the lap length; a drop
+//! by more than half a lap starts a new lap), or worked out from wheel ticks or speed and
+//! time, its laps then cut at its lap markers or every track length.
 //!
 //! Where the log has no time, time is rebuilt from distance and speed by the trapezoid
 //! on 1/v: `t_k = t_{k−1} + (s_k − s_{k−1}) · ½ (1/max(v_{k−1}, v_min) + 1/max(v_k, v_min))`.
 
 pub use super::geo::GeoFrame;
-use super::{Log, LogError, LogFormat, LogSample};
+use super::{DistanceSource, Log, LogError, LogFormat, LogSample};
 use crate::track::Track;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -192,8 +193,14 @@ pub struct MatchReport {
     pub unmatched: Vec<Unmatched>,
     /// `logged` or `reconstructed` (from distance and speed).
     pub time: String,
-    /// `lat_lon` or `distance`: what placed the samples.
+    /// What placed the samples: `lat_lon`, `distance` (a distance column), `speed_and_time`
+    /// or `wheel_ticks` (worked out for a log without position).
     pub placed_by: String,
+    /// What cut the laps: `line_crossings` (positions), `logged_distance`, `lap_markers`
+    /// or `track_length`.
+    pub laps_from: String,
+    /// How the log was placed, in words (one sentence each).
+    pub placement: Vec<String>,
     /// The geographic frame used (`null` for a distance-only log).
     pub frame: Option<GeoFrame>,
 }
@@ -371,6 +378,8 @@ pub fn match_log(
     // (index, cumulative s, its own projection, offset) of each matched sample.
     let mut placed: Vec<(usize, f64, f64, Option<f64>)> = Vec::new();
     let mut unmatched: Vec<Unmatched> = Vec::new();
+    let mut laps_from = "line_crossings";
+    let mut placement_notes: Vec<String> = Vec::new();
     let mut nearest_overall = f64::INFINITY;
     if by_position {
         let plan: Vec<Option<[f64; 2]>> = log
@@ -464,39 +473,20 @@ pub fn match_log(
             });
         }
     } else {
-        // Distance-only: modulo the lap; a drop of more than half a lap is a new lap.
-        let mut base = 0.0;
-        let mut prev: Option<f64> = None;
-        let mut s_prev = f64::NEG_INFINITY;
-        for (k, smp) in log.samples.iter().enumerate() {
-            let Some(d) = smp.distance_m else { continue };
-            if let Some(p) = prev {
-                if d < p - 0.5 * line.length {
-                    // A per-lap distance that restarted at the lap line.
-                    base += line.length * ((p - d) / line.length).round().max(1.0);
-                }
-            }
-            let s = base + d;
-            if s < s_prev - opts.backward_tolerance_m {
-                unmatched.push(Unmatched {
-                    index: k,
-                    line: smp.line,
-                    reason: UnmatchReason::DistanceBackwards,
-                    distance_to_track_m: None,
-                });
-                continue;
-            }
-            let raw = s;
-            let s = s.max(s_prev);
-            placed.push((k, s, raw, None));
-            prev = Some(d);
-            s_prev = s;
-        }
-        if placed.is_empty() {
-            return Err(LogError::NoPlace {
-                found: "no sample with a distance".into(),
-            });
-        }
+        let p = super::distance::place(log, line.length, opts.backward_tolerance_m)?;
+        placed = p.placed;
+        unmatched = p
+            .backwards
+            .iter()
+            .map(|&k| Unmatched {
+                index: k,
+                line: log.samples[k].line,
+                reason: UnmatchReason::DistanceBackwards,
+                distance_to_track_m: None,
+            })
+            .collect();
+        laps_from = p.laps_from;
+        placement_notes = p.notes;
     }
     // Shift so the lap the log starts in is lap 0.
     let lap0 = (placed[0].1 / line.length).floor();
@@ -585,6 +575,7 @@ pub fn match_log(
             .unwrap_or_default();
         *by_reason.entry(key).or_default() += 1;
     }
+    let placement = placement_words(log, by_position, &laps, placement_notes);
     let report = MatchReport {
         log: log.name.clone(),
         format: log.format,
@@ -605,7 +596,18 @@ pub fn match_log(
             "reconstructed"
         }
         .into(),
-        placed_by: if by_position { "lat_lon" } else { "distance" }.into(),
+        placed_by: if by_position {
+            "lat_lon"
+        } else {
+            match log.distance_source {
+                Some(DistanceSource::SpeedAndTime) => "speed_and_time",
+                Some(DistanceSource::WheelTicks) => "wheel_ticks",
+                _ => "distance",
+            }
+        }
+        .into(),
+        laps_from: laps_from.into(),
+        placement,
         frame: by_position.then(|| frame.clone()),
     };
     Ok(MatchedLog { samples, report })
@@ -697,4 +699,33 @@ impl MatchedLog {
             covered,
         }
     }
+}
+
+/// How the log was placed, in words: what placed it, what cut its laps, and for a log
+/// with positions how the logger's own lap numbers compare with the crossings found.
+fn placement_words(
+    log: &Log,
+    by_position: bool,
+    laps: &[LapMatch],
+    mut notes: Vec<String>,
+) -> Vec<String> {
+    let mut out = Vec::new();
+    if by_position {
+        out.push(
+            "placed by latitude and longitude; laps from its crossings of the lap line".into(),
+        );
+        let logged: std::collections::BTreeSet<u32> =
+            log.samples.iter().filter_map(|s| s.lap).collect();
+        if logged.len() > 1 {
+            out.push(format!(
+                "the logger numbered {} laps; the crossings give {}",
+                logged.len(),
+                laps.len()
+            ));
+        }
+    } else if let Some(d) = log.distance_source {
+        out.push(format!("placed by {}", d.words()));
+    }
+    out.append(&mut notes);
+    out
 }

@@ -4,11 +4,19 @@
 //!
 //! Formats, recognised from the content ([`Log::from_text`]), one importer each:
 //! - [`csv`]: a CSV whose header names its columns (`lat,lng,speed_kmh`, `time_s,distance_m,
-//!   speed (m/s),current_a`, …); units come from the header;
+//!   speed (m/s),current_a`, `Time,State,Ticks,Speed,…,Amps`, …); units come from the header
+//!   (a speed without one is refused unless [`ReadOptions::speed_unit`] says it); TrackAddict
+//!   and other phone loggers' files (RaceRender's data format) with their `#` comment lines
+//!   inside the data read as markers (`markers`: lap boundaries, pit lane);
 //! - [`gpx`]: GPX track points with `<time>` and, optionally, a speed (GPX 1.0 `<speed>` or a
 //!   `…:speed` extension such as Garmin's `gpxtpx:speed`);
-//! - [`racechrono`]: RaceChrono's CSV v3 export (a key/value preamble, then rows of channel
-//!   names, units and sources; a blank cell means "no update").
+//! - [`racechrono`]: RaceChrono's CSV export (any preamble, with or without `Track name`,
+//!   lap timing or data logging; then rows of channel names, units and sources; a blank cell
+//!   means "no update"; a channel logged from several sources read from the GPS).
+//!
+//! A log with neither position nor distance is placed by the distance travelled: from wheel
+//! ticks and the circumference given ([`ReadOptions`]), else from its speed and time
+//! (`odometry`); the laps then come from its lap markers or the track's length.
 //!
 //! [`matching`] places each sample on the lap (distance along it, lateral offset, lap
 //! number), reconstructs time where the log has none, and resamples the log onto given
@@ -29,11 +37,15 @@ mod cells;
 mod columns;
 pub mod compare;
 pub mod csv;
+mod distance;
 mod error;
 pub mod geo;
 pub mod gpx;
+mod markers;
 pub mod matching;
+mod odometry;
 mod onto;
+mod options;
 pub mod racechrono;
 mod report;
 mod rows;
@@ -44,10 +56,13 @@ pub use report::match_report_text;
 
 pub use error::LogError;
 pub use geo::GeoFrame;
+pub use markers::{LogMarker, MarkerKind};
 pub use matching::{
     match_log, LapMatch, MatchOptions, MatchReport, MatchedLog, MatchedSample, Overlay,
     OverlayOptions, UnmatchReason, Unmatched,
 };
+pub use odometry::DistanceSource;
+pub use options::{ReadOptions, SpeedUnit, SPEED_UNIT_CHOICES};
 
 use serde::Serialize;
 
@@ -68,6 +83,9 @@ pub enum LogFormat {
     Gpx,
     /// RaceChrono CSV v3 ([`racechrono`]).
     Racechrono,
+    /// TrackAddict's CSV (RaceRender's data format: a `# RaceRender Data` preamble, `#`
+    /// markers inside the data), read by [`csv`].
+    Trackaddict,
 }
 
 /// What a column of the file was read as.
@@ -90,6 +108,12 @@ pub enum Channel {
     Power,
     /// A consumption or energy channel, kept as logged (unit as in the file).
     Consumption,
+    /// The lap number as the logger counted it (RaceChrono's `lap_number`, TrackAddict's
+    /// `Lap`).
+    Lap,
+    /// Wheel ticks (a running count, or counts per sample), turned into distance with the
+    /// wheel circumference given in [`ReadOptions`].
+    Ticks,
 }
 
 /// One column of the file and how it was read.
@@ -101,6 +125,9 @@ pub struct ColumnUse {
     pub channel: Channel,
     /// The unit it was read in (`km/h`, `m/s`, `s`, `ISO-8601`, `deg`, …).
     pub unit: String,
+    /// The source the file names for it (RaceChrono's `100: gps`, `calc`, `200: obd`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
 }
 
 /// One logged sample.
@@ -124,6 +151,10 @@ pub struct LogSample {
     pub power_w: Option<f64>,
     /// Consumption channel, in the file's unit.
     pub consumption: Option<f64>,
+    /// Lap number as the logger counted it (a lap column, or the log's lap markers).
+    pub lap: Option<u32>,
+    /// Wheel ticks as logged.
+    pub ticks: Option<f64>,
 }
 
 impl LogSample {
@@ -139,6 +170,8 @@ impl LogSample {
             current_a: None,
             power_w: None,
             consumption: None,
+            lap: None,
+            ticks: None,
         }
     }
 
@@ -166,8 +199,12 @@ pub struct Log {
     pub start_unix_s: Option<f64>,
     /// Data rows skipped for lacking a speed or a place (blank cells: "no update").
     pub skipped_rows: usize,
-    /// Assumptions the reader made (a unit it guessed, a duplicate column it ignored…).
+    /// Assumptions the reader made (a unit it was told, a duplicate column it ignored…).
     pub notes: Vec<String>,
+    /// The `#` comment lines inside the data (lap markers, pit lane, …).
+    pub markers: Vec<LogMarker>,
+    /// Where the samples' distance came from (`None`: they carry positions, no distance).
+    pub distance_source: Option<DistanceSource>,
 }
 
 /// What an import produced, for the user to check.
@@ -201,13 +238,36 @@ pub struct LogSummary {
     pub start_unix_s: Option<f64>,
     /// Assumptions the reader made.
     pub notes: Vec<String>,
+    /// Where the distance came from (`null`: positions place the log).
+    pub distance_source: Option<DistanceSource>,
+    /// `#` markers inside the data.
+    pub markers: Vec<LogMarker>,
+    /// Laps numbered by the logger (a lap column or lap markers), when there are any.
+    pub logged_laps: Option<usize>,
 }
 
 impl Log {
     /// Read a log from its text, recognising the format from the content: a RaceChrono
-    /// v3 export by its preamble (`This file is created using RaceChrono` or `Format,3`),
-    /// GPX by its XML prolog or `<gpx` element, anything else as a CSV with a header.
+    /// export by its preamble (`This file is created using RaceChrono` or `Format,3`),
+    /// GPX by its XML prolog or `<gpx` element, anything else as a CSV with a header
+    /// (TrackAddict's by its `# RaceRender Data` first line). Nothing is assumed beyond the
+    /// file: see [`Log::from_text_with`] for a speed unit or a wheel circumference.
     pub fn from_text(name: &str, text: &str) -> Result<Log, LogError> {
+        Log::from_text_with(name, text, &ReadOptions::default())
+    }
+
+    /// [`Log::from_bytes`] with what the file does not say ([`ReadOptions`]).
+    pub fn from_bytes_with(name: &str, bytes: &[u8], opts: &ReadOptions) -> Result<Log, LogError> {
+        let text = std::str::from_utf8(bytes).map_err(|e| LogError::NotText {
+            offset: e.valid_up_to(),
+        })?;
+        Log::from_text_with(name, text, opts)
+    }
+
+    /// [`Log::from_text`] with what the file does not say: the unit of a speed column
+    /// whose header names none, the wheel's circumference for wheel ticks.
+    pub fn from_text_with(name: &str, text: &str, opts: &ReadOptions) -> Result<Log, LogError> {
+        opts.validate()?;
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let first = text
             .lines()
@@ -222,18 +282,15 @@ impl Log {
         if first.starts_with("<?xml") || first.starts_with("<gpx") {
             gpx::read(name, text)
         } else if racechrono::looks_like(text) {
-            racechrono::read(name, text)
+            racechrono::read_with(name, text, opts)
         } else {
-            csv::read(name, text)
+            csv::read_with(name, text, opts)
         }
     }
 
     /// [`Log::from_text`] from bytes (a dropped file), refusing what is not UTF-8.
     pub fn from_bytes(name: &str, bytes: &[u8]) -> Result<Log, LogError> {
-        let text = std::str::from_utf8(bytes).map_err(|e| LogError::NotText {
-            offset: e.valid_up_to(),
-        })?;
-        Log::from_text(name, text)
+        Log::from_bytes_with(name, bytes, &ReadOptions::default())
     }
 
     /// Whether the samples carry latitude/longitude.
@@ -289,6 +346,13 @@ impl Log {
             has_motor_channel: self.has_motor_channel(),
             start_unix_s: self.start_unix_s,
             notes: self.notes.clone(),
+            distance_source: self.distance_source,
+            markers: self.markers.clone(),
+            logged_laps: {
+                let laps: std::collections::BTreeSet<u32> =
+                    self.samples.iter().filter_map(|s| s.lap).collect();
+                (!laps.is_empty()).then_some(laps.len())
+            },
         }
     }
 
@@ -304,7 +368,7 @@ impl Log {
         let mut previous: Option<f64> = None;
         let mut max_v = 0.0f64;
         for s in &self.samples {
-            let fields: [(&str, Option<f64>); 8] = [
+            let fields: [(&str, Option<f64>); 9] = [
                 ("speed", Some(s.speed_mps)),
                 ("time", s.time_s),
                 ("latitude", s.lat_deg),
@@ -313,6 +377,7 @@ impl Log {
                 ("current", s.current_a),
                 ("power", s.power_w),
                 ("consumption", s.consumption),
+                ("wheel ticks", s.ticks),
             ];
             for (column, v) in fields {
                 if let Some(v) = v {
@@ -331,6 +396,14 @@ impl Log {
                     column: "speed".into(),
                     value: s.speed_mps,
                     valid: "≥ 0 m/s (a speed is a magnitude)".into(),
+                });
+            }
+            if let Some(t) = s.ticks.filter(|v| *v < 0.0) {
+                return Err(LogError::OutOfRange {
+                    line: s.line,
+                    column: "wheel ticks".into(),
+                    value: t,
+                    valid: "≥ 0 (a count of wheel ticks)".into(),
                 });
             }
             if let Some(lat) = s.lat_deg.filter(|v| v.abs() > 90.0) {

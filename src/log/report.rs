@@ -9,7 +9,17 @@ pub fn match_report_text(r: &MatchReport) -> String {
     let _ = writeln!(
         s,
         "log {} ({:?}) on {} ({:.1} m): {} samples, {} matched, placed by {}, time {}",
-        r.log, r.format, r.track, r.lap_length_m, r.samples, r.matched, r.placed_by, r.time
+        r.log,
+        r.format,
+        r.track,
+        r.lap_length_m,
+        r.samples,
+        r.matched,
+        match r.placed_by.as_str() {
+            "lat_lon" => "latitude and longitude".to_string(),
+            other => other.replace('_', " "),
+        },
+        r.time
     );
     let _ = writeln!(
         s,
@@ -20,6 +30,9 @@ pub fn match_report_text(r: &MatchReport) -> String {
         metres(r.p95_offset_m),
         metres(r.max_offset_m)
     );
+    for p in &r.placement {
+        let _ = writeln!(s, "  {p}");
+    }
     for l in &r.laps {
         let _ = writeln!(
             s,

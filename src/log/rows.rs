@@ -1,15 +1,48 @@
 //! Rows into samples and a [`Log`]: what the CSV and RaceChrono readers share once the
 //! header is recognised. A cell's value in SI ([`cell_value`], times counted from the log's
 //! first time stamp by a [`Clock`]), a sample from the values of its row by channel
-//! ([`sample`]), and the [`Log`] they make, checked ([`finish`]).
+//! ([`sample`]), and the [`Log`] they make, checked and placed ([`finish`]: a speed without
+//! a unit refused, lap numbers from markers, distance from wheel ticks or speed and time
+//! when there is no position).
 
 use super::cells::{number, time_cell};
 use super::columns::{ColumnMap, Recognised, Scale};
-use super::{Channel, Log, LogError, LogFormat, LogSample};
+use super::markers::{self, LogMarker};
+use super::odometry;
+use super::{Channel, Log, LogError, LogFormat, LogSample, ReadOptions};
+
+/// The 1-based line of a record from its byte offset in the text the reader read: the
+/// reader's own line count skips the blank lines between records, and its byte offset is
+/// where it started reading, before the blank lines it skipped, so the record's line is the
+/// first line there that is not blank.
+pub(crate) struct LineIndex {
+    starts: Vec<usize>,
+    blank: Vec<bool>,
+}
+
+impl LineIndex {
+    /// The line starts of `text`, and which lines are blank.
+    pub(crate) fn new(text: &str) -> LineIndex {
+        let mut starts = vec![0];
+        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        let blank = text.split('\n').map(|l| l.trim().is_empty()).collect();
+        LineIndex { starts, blank }
+    }
+
+    /// The line of a record or error position (`fallback` without one).
+    pub(crate) fn line(&self, pos: Option<&::csv::Position>, fallback: usize) -> usize {
+        let Some(p) = pos else { return fallback };
+        let mut l = self.starts.partition_point(|&s| s as u64 <= p.byte());
+        while self.blank.get(l - 1).copied().unwrap_or(false) {
+            l += 1;
+        }
+        l
+    }
+}
 
 /// How many channels there are (the length of [`Values`]).
-pub(crate) const CHANNELS: usize = 8;
-const _: () = assert!(Channel::Consumption as usize + 1 == CHANNELS);
+pub(crate) const CHANNELS: usize = 10;
+const _: () = assert!(Channel::Ticks as usize + 1 == CHANNELS);
 
 /// One value per channel, indexed by [`slot`] (`None`: no value).
 pub(crate) type Values = [Option<f64>; CHANNELS];
@@ -57,6 +90,17 @@ pub(crate) fn cell_value(
     line: usize,
     clock: &mut Clock,
 ) -> Result<f64, LogError> {
+    if r.channel == Channel::Lap {
+        let v = number(text, line, &r.use_.column).ok();
+        return match v {
+            Some(v) if v >= 0.0 && v.fract() == 0.0 && v <= u32::MAX as f64 => Ok(v),
+            _ => Err(LogError::BadLap {
+                line,
+                column: r.use_.column.clone(),
+                text: text.trim().into(),
+            }),
+        };
+    }
     Ok(match r.scale {
         Scale::Time(f) => {
             let (t, abs) = time_cell(text, f, line, &r.use_.column)?;
@@ -77,29 +121,87 @@ pub(crate) fn sample(line: usize, speed_mps: f64, values: &Values) -> LogSample 
     s.current_a = values[slot(Channel::Current)];
     s.power_w = values[slot(Channel::Power)];
     s.consumption = values[slot(Channel::Consumption)];
+    s.lap = values[slot(Channel::Lap)].map(|v| v as u32);
+    s.ticks = values[slot(Channel::Ticks)];
     s
 }
 
-/// The log the samples make, with the columns `map` read and the times `clock` counted,
-/// through [`Log::checked`].
-pub(crate) fn finish(
-    name: &str,
-    format: LogFormat,
-    samples: Vec<LogSample>,
-    map: &ColumnMap,
-    clock: &Clock,
-    skipped_rows: usize,
-    notes: Vec<String>,
-) -> Result<Log, LogError> {
-    Log {
-        name: name.into(),
-        format,
-        samples,
-        columns: map.uses(),
-        consumption_column: map.get(Channel::Consumption).map(|r| r.use_.column.clone()),
-        start_unix_s: clock.start_unix_s(),
-        skipped_rows,
-        notes,
+/// Which channel places a row of a log with these columns: latitude (with longitude), else
+/// the distance, else the wheel ticks (with a circumference given), else the time. A row
+/// without it is skipped.
+pub(crate) fn placing_channel(map: &ColumnMap, opts: &ReadOptions) -> Channel {
+    if map.get(Channel::Latitude).is_some() {
+        Channel::Latitude
+    } else if map.get(Channel::Distance).is_some() {
+        Channel::Distance
+    } else if map.get(Channel::Ticks).is_some() && opts.wheel_circumference_m.is_some() {
+        Channel::Ticks
+    } else {
+        Channel::Time
     }
-    .checked()
+}
+
+/// What a reader hands [`finish`] besides its samples.
+pub(crate) struct Parts<'a> {
+    /// The log's name.
+    pub name: &'a str,
+    /// The importer.
+    pub format: LogFormat,
+    /// The recognised columns.
+    pub map: &'a ColumnMap,
+    /// The times counted.
+    pub clock: &'a Clock,
+    /// Rows skipped for lacking a speed or a place.
+    pub skipped_rows: usize,
+    /// What the reader noted.
+    pub notes: Vec<String>,
+    /// The `#` markers inside the data (their `before_sample` set here).
+    pub markers: Vec<LogMarker>,
+    /// 1-based line of the header row (the channel names).
+    pub header_line: usize,
+    /// What the user told the importer.
+    pub opts: &'a ReadOptions,
+}
+
+/// The log the samples make, with the columns `map` read and the times `clock` counted:
+/// a speed column without a unit refused (saying what the log suggests), then
+/// [`Log::checked`], lap numbers from the lap markers when there is no lap column, and a
+/// log without position or distance placed by wheel ticks or by speed and time.
+pub(crate) fn finish(mut samples: Vec<LogSample>, p: Parts<'_>) -> Result<Log, LogError> {
+    if let Some(r) = p.map.get(Channel::Speed).filter(|r| r.unit_missing) {
+        return Err(LogError::SpeedUnitMissing {
+            line: p.header_line,
+            column_number: r.index + 1,
+            column: r.use_.column.clone(),
+            hint: odometry::suggest_speed_unit(&samples, p.opts.metres_per_tick()),
+        });
+    }
+    let mut notes = p.notes;
+    let mut markers = p.markers;
+    markers::place_markers(&mut markers, &samples);
+    let has_lap_column = p.map.get(Channel::Lap).is_some();
+    let laps_from_markers = !has_lap_column && markers::lap_numbers(&markers, &mut samples);
+    notes.extend(markers::note(&markers, samples.len(), laps_from_markers));
+    let mut log = Log {
+        name: p.name.into(),
+        format: p.format,
+        samples,
+        columns: p.map.uses(),
+        consumption_column: p
+            .map
+            .get(Channel::Consumption)
+            .map(|r| r.use_.column.clone()),
+        start_unix_s: p.clock.start_unix_s(),
+        skipped_rows: p.skipped_rows,
+        notes,
+        markers,
+        distance_source: p
+            .map
+            .get(Channel::Distance)
+            .map(|_| super::DistanceSource::Logged),
+    }
+    .checked()?;
+    let ticks = p.map.get(Channel::Ticks).map(|r| r.use_.column.clone());
+    odometry::place(&mut log, p.opts, ticks.as_deref())?;
+    Ok(log)
 }

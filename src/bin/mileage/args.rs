@@ -1,8 +1,43 @@
-//! Arguments several commands share: the design and track (`Common`) and the GA's
-//! (`GaArgs`), turned into the core's settings.
+//! Arguments several commands share: the design and track (`Common`), what a log file
+//! does not say (`LogArgs`) and the GA's (`GaArgs`), turned into the core's settings.
 
+use mileage_studio::log::{ReadOptions, SpeedUnit};
 use mileage_studio::optimize::GaSettings;
 use std::path::PathBuf;
+
+/// What a log file does not say: the unit of a speed column whose header names none, and
+/// the wheel for a log that counts wheel ticks.
+#[derive(clap::Args)]
+pub struct LogArgs {
+    /// The unit of a speed column whose header names none: km/h, m/s or mph (a unit in the
+    /// header wins; without either such a log is refused).
+    #[arg(long, value_name = "UNIT")]
+    pub speed_unit: Option<String>,
+    /// The wheel's rolling circumference, m: with it, a wheel-tick column places a log that
+    /// has no position (distance = ticks × circumference / ticks per turn).
+    #[arg(long, value_name = "M")]
+    pub wheel_circumference_m: Option<f64>,
+    /// Wheel ticks per turn of the wheel (magnets on it).
+    #[arg(long, value_name = "N", default_value_t = 1.0)]
+    pub ticks_per_rev: f64,
+}
+
+impl LogArgs {
+    /// The core's read options, checked.
+    pub fn read_options(&self) -> Result<ReadOptions, String> {
+        let speed_unit = match &self.speed_unit {
+            Some(u) => SpeedUnit::parse(u).map_err(|e| e.to_string())?,
+            None => None,
+        };
+        let o = ReadOptions {
+            speed_unit,
+            wheel_circumference_m: self.wheel_circumference_m,
+            ticks_per_revolution: self.ticks_per_rev,
+        };
+        o.validate().map_err(|e| e.to_string())?;
+        Ok(o)
+    }
+}
 
 /// Which design, on which track.
 #[derive(clap::Args)]

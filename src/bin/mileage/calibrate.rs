@@ -5,7 +5,7 @@
 //! samples used; `--fix` holds one at the design's value; `--out` writes the design with
 //! the fitted values and their provenance ("calibrated from LOG on TODAY").
 
-use crate::args::Common;
+use crate::args::{Common, LogArgs};
 use crate::io::{file_name, load_design_source, load_log, print_json, write};
 use mileage_studio::calibrate::calibration_text;
 use mileage_studio::calibrate::{calibrate_logs, calibrated_design, CalibrationOptions, Fixed};
@@ -15,10 +15,13 @@ use std::path::PathBuf;
 pub struct Args {
     #[command(flatten)]
     common: Common,
-    /// A logged lap (CSV, GPX or RaceChrono) on the track; repeat it to fit
+    /// A logged lap (CSV, GPX, RaceChrono or TrackAddict) on the track; repeat it to fit
     /// one car on several logs at once.
     #[arg(long, required = true)]
     log: Vec<PathBuf>,
+    /// What the log files do not say (the same for every log).
+    #[command(flatten)]
+    read: LogArgs,
     /// Hold one coefficient at the design's value and fit the other: `crr` (the rolling
     /// resistance, a tyre maker's figure) or `cda` (the drag area, from a wind tunnel or
     /// CFD).
@@ -68,10 +71,11 @@ fn parse_range(s: &str) -> Result<[f64; 2], String> {
 /// Fit and print.
 pub fn run(a: Args) -> Result<(), String> {
     let (d, tr, source) = load_design_source(&a.common)?;
+    let read = a.read.read_options()?;
     let matched = a
         .log
         .iter()
-        .map(|p| load_log(p, &tr, &source).map(|(_, m)| m))
+        .map(|p| load_log(p, &tr, &source, &read).map(|(_, m)| m))
         .collect::<Result<Vec<_>, _>>()?;
     let opts = CalibrationOptions {
         ranges_m: a.coast.clone(),

@@ -4,7 +4,7 @@
 
 use crate::args::Common;
 use mileage_studio::design::{Design, DEFAULT_DESIGN_JSON};
-use mileage_studio::log::{match_onto, Log, MatchedLog};
+use mileage_studio::log::{match_onto, Log, MatchedLog, ReadOptions};
 use mileage_studio::track::{rules, Track, TrackOptions, TrackSource, BUILTIN_TRACKS};
 use std::path::{Path, PathBuf};
 
@@ -95,15 +95,17 @@ pub fn load_track_source(spec: &str, base: Option<&Path>) -> Result<(Track, Trac
     Ok((t, TrackSource { name, text }))
 }
 
-/// A log file read and matched onto a track (the track's geographic frame from its
-/// source); errors name the file and say which line and why.
+/// A log file read (with what the file does not say, `opts`) and matched onto a track (the
+/// track's geographic frame from its source); errors name the file and say which line and
+/// why.
 pub fn load_log(
     path: &Path,
     track: &Track,
     source: &TrackSource,
+    opts: &ReadOptions,
 ) -> Result<(Log, MatchedLog), String> {
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let log = Log::from_bytes(&file_name(path), &bytes)
+    let log = Log::from_bytes_with(&file_name(path), &bytes, opts)
         .map_err(|e| format!("{}: {e}", path.display()))?;
     let m = match_onto(&log, track, source).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok((log, m))

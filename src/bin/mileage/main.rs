@@ -3,7 +3,7 @@
 //! - `mileage simulate --design D [--track T] [--strategy S] [--json] [--trace out.csv]`
 //! - `mileage simulate … --log LOG [--trace out.csv]` (the logged lap beside the simulated)
 //! - `mileage track info T [--json]`
-//! - `mileage log info LOG --track T [--json]`
+//! - `mileage log info LOG --track T [--speed-unit U] [--wheel-circumference-m M] [--json]`
 //! - `mileage calibrate [--design D] [--track T] --log LOG [--log LOG]… [--coast FROM-TO]…
 //!   [--fix crr|cda] [--fit-mass] [--json] [--out design.json]`
 //! - `mileage motor map M [--csv] [--json]`

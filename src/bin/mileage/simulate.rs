@@ -3,7 +3,7 @@
 //! a logged lap is matched onto the track and compared with the simulated one, and its
 //! speed (and any logged current, power or consumption) is added to the trace.
 
-use crate::args::Common;
+use crate::args::{Common, LogArgs};
 use crate::io::{load_design_source, load_log, print_json, read, write};
 use crate::output::print_summary;
 use mileage_studio::log::{speed_difference, SpeedDifference};
@@ -33,6 +33,9 @@ pub struct Args {
     /// is left empty.
     #[arg(long)]
     log: Option<PathBuf>,
+    /// What the log file does not say.
+    #[command(flatten)]
+    read: LogArgs,
 }
 
 /// Simulate the lap and print it.
@@ -45,7 +48,7 @@ pub fn run(a: Args) -> Result<(), String> {
         None => d.strategy.clone(),
     };
     let logged = match &a.log {
-        Some(p) => Some(load_log(p, &tr, &source)?),
+        Some(p) => Some(load_log(p, &tr, &source, &a.read.read_options()?)?),
         None => None,
     };
     let mut sim = Simulator::new(&d, &tr).map_err(|e| e.to_string())?;
