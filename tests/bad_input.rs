@@ -393,6 +393,7 @@ fn no_start_section_cannot_start() {
 
 mod logs {
     use mileage_studio::log::{Log, LogError, ReadOptions, SpeedUnit};
+    use mileage_studio::studio::Studio;
 
     fn kmh() -> ReadOptions {
         ReadOptions {
@@ -529,5 +530,26 @@ mod logs {
             0.0,1,50.5,18.1,20\n# Lap 1: 00:01:00.000\n1.0,1,50.5001\n";
         let e = Log::from_text("x", ta).unwrap_err();
         assert!(matches!(e, LogError::BadRow { line: 5, .. }), "{e}");
+    }
+
+    #[test]
+    fn in_the_studio_a_refused_log_keeps_the_previous_one() {
+        let mut s = Studio::default();
+        let good = sem(60, 99, "");
+        s.set_log_text_with("good.csv", &good, &kmh()).unwrap();
+        let before = s.log_text();
+        let saved = s.saved_state();
+        for (text, opts) in [
+            (sem(20, 99, ""), ReadOptions::default()),
+            (sem(20, 5, "5.0,DRIVE,20,fast,24.0,12.0"), kmh()),
+            ("Ticks,Speed\n1,20\n".to_string(), kmh()),
+        ] {
+            assert!(s.set_log_text_with("bad.csv", &text, &opts).is_err());
+            assert_eq!(s.log_text(), before);
+            assert_eq!(s.saved_state(), saved);
+        }
+        // Re-reading with options that do not work keeps it too.
+        assert!(s.set_log_options(&ReadOptions::default()).is_err());
+        assert_eq!(s.log_text(), before);
     }
 }

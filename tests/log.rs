@@ -3,8 +3,8 @@
 //! with and without a track name and in a data-logging session, TrackAddict with its `#`
 //! markers, a Shell Eco-marathon car's own log without GPS), the real Silesia Ring logged
 //! lap map-matched onto the built-in track, a synthetic two-lap log made by the simulator,
-//! logs placed by speed and time, wheel ticks or lap markers, the overlay resampling, and
-//! the bad logs each refused with a clear error.
+//! logs placed by speed and time, wheel ticks or lap markers, the overlay resampling, the
+//! log kept in the studio's saved state, and the bad logs each refused with a clear error.
 
 use mileage_studio::log::{
     match_log, Channel, DistanceSource, GeoFrame, Log, LogError, LogFormat, MarkerKind,
@@ -831,4 +831,121 @@ fn a_sem_car_log_without_gps_is_placed_by_speed_and_time_or_by_wheel_ticks() {
         assert!(d.rms_kmh < 1.5, "{placed_by}: {}", d.rms_kmh);
     }
     let _ = (design, t);
+}
+
+// ---------------------------------------------------------------------------------------
+// A log lives in the browser like the design and the track: the studio's saved state
+// carries it, and opening from that state reads and matches it again.
+
+#[test]
+fn the_log_comes_back_with_the_saved_state() {
+    use mileage_studio::studio::{SavedState, Studio};
+    let mut s = Studio::default();
+    s.use_builtin_track("silesia-ring-2025").unwrap();
+    s.set_log_text("silesia_ring_2025_lap6_telemetry.csv", SILESIA_LOG)
+        .unwrap();
+    let saved = s.saved_state();
+    let state: SavedState = serde_json::from_str(&saved).unwrap();
+    let log = state.log.as_ref().unwrap();
+    assert_eq!(log.name, "silesia_ring_2025_lap6_telemetry.csv");
+    assert_eq!(log.text().unwrap(), SILESIA_LOG);
+    let back = Studio::open("", Some(&saved));
+    assert!(back.notes().is_empty(), "{:?}", back.notes());
+    assert_eq!(back.log_report().unwrap().matched, 614);
+    assert_eq!(back.log_text(), s.log_text());
+    // Without the log (what the page saves when it does not fit): no log after opening.
+    let without = Studio::open("", Some(&s.saved_state_without_log()));
+    assert!(!without.has_log());
+    // A state saved before logs were kept still opens.
+    let old = serde_json::json!({"design": state.design, "track": state.track}).to_string();
+    let o = Studio::open("", Some(&old));
+    assert!(o.notes().is_empty() && !o.has_log(), "{:?}", o.notes());
+
+    // The options travel with it: the SEM log read in km/h with its wheel, back the same.
+    let mut s = Studio::default();
+    let opts = ReadOptions {
+        speed_unit: Some(SpeedUnit::Kmh),
+        wheel_circumference_m: Some(CIRCUMFERENCE_M),
+        ticks_per_revolution: 1.0,
+    };
+    // Refused without a unit; nothing loaded.
+    assert!(s.set_log_text("sem.csv", SEM_1HZ).is_err());
+    assert!(!s.has_log());
+    s.set_log_text_with("sem.csv", SEM_1HZ, &opts).unwrap();
+    let back = Studio::open("", Some(&s.saved_state()));
+    assert_eq!(back.log_options(), opts);
+    assert_eq!(back.log_report().unwrap().placed_by, "wheel_ticks");
+
+    // A long log is saved packed, and comes back whole.
+    let mut s = Studio::default();
+    s.set_log_text("trackaddict_london.csv", TRACKADDICT)
+        .unwrap();
+    let saved = s.saved_state();
+    assert!(saved.len() < TRACKADDICT.len() / 2, "{} chars", saved.len());
+    let back = Studio::open("", Some(&saved));
+    assert_eq!(
+        back.log_summary().unwrap().samples,
+        s.log_summary().unwrap().samples
+    );
+    // A damaged one is dropped with a note; the rest of the state opens.
+    let damaged = saved.replace("\"packed\":\"", "\"packed\":\"!");
+    let d = Studio::open("", Some(&damaged));
+    assert!(!d.has_log());
+    assert!(
+        d.notes().iter().any(|n| n.contains("not restored")),
+        "{:?}",
+        d.notes()
+    );
+}
+
+#[test]
+fn a_log_that_does_not_fit_the_storage_says_so_and_options_reread_it() {
+    use mileage_studio::studio::Studio;
+    let mut s = Studio::default();
+    s.set_log_text_with(
+        "sem.csv",
+        SEM_1HZ,
+        &ReadOptions {
+            speed_unit: Some(SpeedUnit::Kmh),
+            ..ReadOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(s.log_report().unwrap().placed_by, "speed_and_time");
+    s.mark_log_stored(false, true);
+    assert!(
+        s.log_text().contains("too large for its storage"),
+        "{}",
+        s.log_text()
+    );
+    s.mark_log_stored(false, false);
+    assert!(s.log_text().contains("keeps nothing"));
+    s.mark_log_stored(true, true);
+    assert!(!s.log_text().contains("not kept"));
+    // Other options read the log again; bad ones leave it as it was.
+    s.set_log_options(&ReadOptions {
+        speed_unit: Some(SpeedUnit::Kmh),
+        wheel_circumference_m: Some(CIRCUMFERENCE_M),
+        ticks_per_revolution: 1.0,
+    })
+    .unwrap();
+    assert_eq!(s.log_report().unwrap().placed_by, "wheel_ticks");
+    let e = s
+        .set_log_options(&ReadOptions {
+            speed_unit: None,
+            ..ReadOptions::default()
+        })
+        .unwrap_err();
+    assert!(matches!(e, LogError::SpeedUnitMissing { .. }), "{e}");
+    assert_eq!(s.log_report().unwrap().placed_by, "wheel_ticks");
+    assert!(ReadOptions::from_fields("", "abc", "").is_err());
+    assert!(ReadOptions::from_fields("knots", "", "").is_err());
+    assert_eq!(
+        ReadOptions::from_fields("mph", "1,73", "2").unwrap(),
+        ReadOptions {
+            speed_unit: Some(SpeedUnit::Mph),
+            wheel_circumference_m: Some(1.73),
+            ticks_per_revolution: 2.0
+        }
+    );
 }

@@ -243,7 +243,7 @@ fn a_logged_lap_crosses_the_boundary_and_a_bad_one_keeps_it() {
     s.use_builtin_track("silesia-ring-2025").unwrap();
     let text = include_str!("data/silesia_ring_2025_lap6_telemetry.csv");
     let r = s
-        .set_log("silesia_ring_2025_lap6_telemetry.csv", text)
+        .set_log("silesia_ring_2025_lap6_telemetry.csv", text, "", "", "")
         .unwrap();
     assert_eq!(get(&r, "samples").as_f64(), Some(614.0));
     s.simulate().unwrap();
@@ -254,7 +254,7 @@ fn a_logged_lap_crosses_the_boundary_and_a_bad_one_keeps_it() {
         covered > nodes - 10.0 && nodes > 1000.0,
         "{covered} of {nodes}"
     );
-    let e = s.set_log("bad.csv", "time_s,lat,lon,speed_kmh\n0,1,2,x\n");
+    let e = s.set_log("bad.csv", "time_s,lat,lon,speed_kmh\n0,1,2,x\n", "", "", "");
     assert!(e.is_err());
     assert!(s.has_log());
     assert_eq!(

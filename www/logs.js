@@ -1,23 +1,52 @@
-// A logged lap: import by file picker or drop, the core's match report, the logged speed
-// drawn with the simulated one on the traces (results.js) and where they differ most on
-// the map (map.js), and the coast-down calibration with its chart (drawn by the core) and
-// "Use these values" for the design. The core holds the log: it stays through design
-// changes and is matched again when the track changes.
+// A logged lap: import by file picker or drop (with what the file does not say: a speed
+// unit, a wheel circumference), the core's match report, the logged speed drawn with the
+// simulated one on the traces (results.js) and where they differ most on the map
+// (map.js), and the coast-down calibration with its chart (drawn by the core) and "Use
+// these values" for the design. The core holds the log: it stays through design changes,
+// is matched again when the track changes and is saved with the page's state (state.js).
 import { $, studio, changed, onChange, messageOf, acceptFiles } from './state.js';
 
-async function importLog(file) {
-  const text = await file.text();
+const OPTION_FIELDS = ['log-speed-unit', 'log-wheel', 'log-ticks'];
+const options = () => OPTION_FIELDS.map((id) => $(id).value);
+// A file the core refused (a speed without a unit, say): changing the options reads it again.
+let refused = null;
+
+function importText(name, text) {
   try {
-    studio.setLog(file.name, text);
+    studio.setLog(name, text, ...options());
     $('log-error').textContent = '';
+    refused = null;
   } catch (err) {
-    $('log-error').textContent = `${file.name}: ${messageOf(err)} (${studio.hasLog() ? 'the previous log is kept' : 'no log loaded'})`;
+    refused = { name, text };
+    $('log-error').textContent = `${name}: ${messageOf(err)} (${studio.hasLog() ? 'the previous log is kept' : 'no log loaded'})`;
     return;
   }
   changed({ log: true });
 }
-acceptFiles('log-file', ['log-panel', 'traces'], importLog);
-$('log-clear').addEventListener('click', () => { studio.clearLog(); $('log-error').textContent = ''; changed({ log: true }); });
+acceptFiles('log-file', ['log-panel', 'traces'], async (file) => importText(file.name, await file.text()));
+$('log-clear').addEventListener('click', () => { studio.clearLog(); refused = null; $('log-error').textContent = ''; changed({ log: true }); });
+for (const id of OPTION_FIELDS) {
+  $(id).addEventListener('change', () => {
+    if (refused) { importText(refused.name, refused.text); return; }
+    if (!studio.hasLog()) return;
+    try {
+      studio.setLogOptions(...options());
+      $('log-error').textContent = '';
+    } catch (err) {
+      $('log-error').textContent = `${messageOf(err)} (the log is kept as it was read)`;
+      return;
+    }
+    changed({ log: true });
+  });
+}
+// The fields as the loaded log was read (after a reload, the saved log's).
+function showOptions() {
+  const o = studio.logOptions();
+  $('log-speed-unit').value = o.speed_unit ?? '';
+  $('log-wheel').value = o.wheel_circumference_m ?? '';
+  $('log-ticks').value = o.ticks_per_revolution === 1 ? '' : o.ticks_per_revolution;
+}
+if (studio.hasLog()) showOptions();
 
 $('calibrate').addEventListener('click', () => {
   try {

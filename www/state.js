@@ -39,8 +39,10 @@ export function sync({ persist = true, track = false } = {}) {
   if (persist) save();
 }
 
+// A log too large for the storage is left out of it, and the core says so in the log's text.
 function save() {
-  try { localStorage.setItem(KEY, studio.savedState()); } catch { /* storage full or off */ }
+  try { localStorage.setItem(KEY, studio.savedState()); studio.markLogStored(true, true); return; } catch { /* too large, or storage off */ }
+  try { localStorage.setItem(KEY, studio.savedStateWithoutLog()); studio.markLogStored(false, true); } catch { studio.markLogStored(false, false); }
 }
 
 // What the user typed into a field the core refused is kept (and survives a reload)

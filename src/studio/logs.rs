@@ -1,21 +1,38 @@
-//! Logged laps in the page (`www/logs.js`): a log imported and matched onto the track,
-//! its overlay on the traces, the comparison with the simulated lap, and the coast-down
-//! calibration and its use in the design.
+//! Logged laps in the page (`www/logs.js`): a log imported (with the options the file does
+//! not say: a speed unit, a wheel circumference) and matched onto the track, kept with the
+//! studio's saved state so it comes back after a reload, its overlay on the traces, the
+//! comparison with the simulated lap, and the coast-down calibration and its use in the
+//! design.
 
+use super::saved_log::SavedLog;
 use super::Studio;
 use crate::calibrate::{self, Calibration, CalibrationError, CalibrationOptions, Fixed};
 use crate::log::{
     match_onto, match_report_text, speed_difference, Log, LogError, LogSummary, MatchReport,
-    MatchedLog, Overlay, OverlayOptions, SpeedDifference,
+    MatchedLog, Overlay, OverlayOptions, ReadOptions, SpeedDifference,
 };
 
-/// A logged lap held by the studio: the parsed log and its match onto the current track
-/// (or why it does not match it), and the last coast-down fit on it.
+/// A logged lap held by the studio (its text, name and options are in the document: see
+/// [`SavedLog`]): the parsed log, its match onto the current track (or why it does not
+/// match it), the last coast-down fit on it, and whether the browser could store it.
 #[derive(Debug, Clone)]
 pub(super) struct LoadedLog {
     pub(super) log: Log,
     pub(super) matched: Result<MatchedLog, LogError>,
     pub(super) calibration: Option<Calibration>,
+    pub(super) storage: LogStorage,
+}
+
+/// What became of the log when the page last saved its state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(super) enum LogStorage {
+    /// Saved with the state (or not tried yet).
+    #[default]
+    Stored,
+    /// Too large: the state was saved without it.
+    TooLarge,
+    /// The browser keeps nothing for the page (storage off or full).
+    Unavailable,
 }
 
 /// Logged laps: import, match, overlay, compare and calibrate (docs/model.md, "Logged laps
@@ -28,12 +45,25 @@ impl Studio {
     /// line that cannot be read, or a log that is not on this track) the previous log
     /// stays.
     pub fn set_log_text(&mut self, name: &str, text: &str) -> Result<&MatchReport, LogError> {
-        let log = Log::from_text(name, text)?;
+        self.set_log_text_with(name, text, &ReadOptions::default())
+    }
+
+    /// [`Studio::set_log_text`] with what the file does not say (a speed unit, a wheel
+    /// circumference: [`ReadOptions`]).
+    pub fn set_log_text_with(
+        &mut self,
+        name: &str,
+        text: &str,
+        opts: &ReadOptions,
+    ) -> Result<&MatchReport, LogError> {
+        let log = Log::from_text_with(name, text, opts)?;
         let matched = match_onto(&log, &self.derived.track, &self.doc.source)?;
+        self.doc.log = Some(SavedLog::new(name, text, *opts));
         let loaded = self.session.log.insert(LoadedLog {
             log,
             matched: Ok(matched),
             calibration: None,
+            storage: LogStorage::Stored,
         });
         match &loaded.matched {
             Ok(m) => Ok(&m.report),
@@ -41,9 +71,78 @@ impl Studio {
         }
     }
 
+    /// Read the loaded log again with other options (a speed unit chosen, a circumference
+    /// given); on error the log stays as it was. Without a log, nothing to do.
+    pub fn set_log_options(&mut self, opts: &ReadOptions) -> Result<(), LogError> {
+        let Some(l) = self.doc.log.as_ref() else {
+            return Ok(());
+        };
+        let (name, text) = (
+            l.name.clone(),
+            l.text().map_err(|why| LogError::BadRow {
+                line: 0,
+                message: format!("the saved log {why}; import it again"),
+            })?,
+        );
+        self.set_log_text_with(&name, &text, opts).map(|_| ())
+    }
+
+    /// The options the loaded log was read with (the defaults without a log).
+    pub fn log_options(&self) -> ReadOptions {
+        self.doc
+            .log
+            .as_ref()
+            .map_or_else(ReadOptions::default, |l| l.options)
+    }
+
+    /// The log as the page saves it (name, options, text packed when long).
+    pub fn saved_log(&self) -> Option<&SavedLog> {
+        self.doc.log.as_ref()
+    }
+
+    /// Say what became of the log when the page saved its state: `stored`, else whether
+    /// the browser's storage works at all (`false`: it keeps nothing for the page). The
+    /// log's text says it, until the next import.
+    pub fn mark_log_stored(&mut self, stored: bool, storage_available: bool) {
+        if let Some(l) = self.session.log.as_mut() {
+            l.storage = match (stored, storage_available) {
+                (true, _) => LogStorage::Stored,
+                (false, true) => LogStorage::TooLarge,
+                (false, false) => LogStorage::Unavailable,
+            };
+        }
+    }
+
+    /// The log back from a saved state: read and matched again (see [`Studio::open`]).
+    /// A log that no longer reads is dropped and `notes` says why; one that reads but is
+    /// not on this track stays, saying so.
+    pub(super) fn restore_log(&mut self, saved: SavedLog, notes: &mut Vec<String>) {
+        let text = match saved.text() {
+            Ok(t) => t,
+            Err(why) => {
+                notes.push(format!("saved log `{}` not restored: {why}", saved.name));
+                return;
+            }
+        };
+        match Log::from_text_with(&saved.name, &text, &saved.options) {
+            Ok(log) => {
+                let matched = match_onto(&log, &self.derived.track, &self.doc.source);
+                self.doc.log = Some(saved);
+                self.session.log = Some(LoadedLog {
+                    log,
+                    matched,
+                    calibration: None,
+                    storage: LogStorage::Stored,
+                });
+            }
+            Err(e) => notes.push(format!("saved log `{}` not restored: {e}", saved.name)),
+        }
+    }
+
     /// Forget the log.
     pub fn clear_log(&mut self) {
         self.session.log = None;
+        self.doc.log = None;
     }
 
     /// Whether a log is loaded (matched onto this track or not).
@@ -94,6 +193,16 @@ impl Studio {
         for n in &l.log.notes {
             s.push_str("\nnote: ");
             s.push_str(n);
+        }
+        match l.storage {
+            LogStorage::Stored => {}
+            LogStorage::TooLarge => s.push_str(&format!(
+                "\nnot kept in this browser: at {:.1} MB as saved the log is too large for its storage, so it will not come back after a reload (the design and the track do); import it again then",
+                self.doc.log.as_ref().map_or(0, SavedLog::stored_chars) as f64 / 1.0e6
+            )),
+            LogStorage::Unavailable => s.push_str(
+                "\nnot kept in this browser: it keeps nothing for this page (its storage is off or full), so the log will not come back after a reload",
+            ),
         }
         if l.log.skipped_rows > 0 {
             s.push_str(&format!(

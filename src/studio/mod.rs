@@ -11,7 +11,7 @@
 //! [`sections`] (drags and section edits), [`results`] (rows, violations, traces,
 //! read-out, efficiency map), [`trust`] (verdicts, baseline, stale results),
 //! [`optimiser`] (results, bound report, progress, apply), [`logs`] (logged laps and
-//! calibration) and [`link`] (what a share link did).
+//! calibration; [`saved_log`] the log as saved) and [`link`] (what a share link did).
 //!
 //! Every edit either succeeds or returns the core's error and leaves the studio as it was.
 
@@ -22,6 +22,7 @@ pub mod logs;
 pub mod map;
 pub mod optimiser;
 pub mod results;
+pub mod saved_log;
 pub mod sections;
 pub mod track;
 pub mod trust;
@@ -43,6 +44,7 @@ pub use results::{
     violation_at_m, ResultRow, ViolationView, BREAKDOWN_TITLE, EFFICIENCY_MAP_GRID, LIVE_COLUMNS,
     TRACE_AXES,
 };
+pub use saved_log::SavedLog;
 pub use sections::{Drag, Hit, SectionView, MIN_SECTION_M};
 pub use track::summary_text;
 pub use trust::{lap_verdict, LapVerdict};
@@ -71,7 +73,8 @@ pub struct Studio {
 }
 
 /// What the page saves between visits (as [`SavedState`]): the design, where the track
-/// came from and what each track keeps. Everything else is derived from it or transient.
+/// came from, what each track keeps and the logged lap's text. Everything else is derived
+/// from it or transient.
 #[derive(Debug, Clone)]
 struct Document {
     /// The design (its strategy included).
@@ -80,6 +83,9 @@ struct Document {
     source: TrackSource,
     /// Each track's own strategy and rules, by [`crate::track::rules::track_key`].
     per_track: BTreeMap<String, TrackMemory>,
+    /// The logged lap as imported (name, options, text); read and matched in
+    /// [`Session::log`].
+    log: Option<SavedLog>,
 }
 
 /// What follows from the document: the track read from its source, the simulator, the
@@ -100,8 +106,8 @@ struct Derived {
 }
 
 /// The interaction around the document, never saved: the drag in progress, the undo
-/// history, the optimiser's overlay and run, the baseline, the log, and what opening
-/// the page did.
+/// history, the optimiser's overlay and run, the baseline, the log as read and matched
+/// (its text is the document's), and what opening the page did.
 #[derive(Debug, Clone, Default)]
 struct Session {
     /// The drag in progress.
@@ -114,7 +120,7 @@ struct Session {
     notes: Vec<String>,
     /// What became of the share link the page opened with.
     link: Option<LinkNote>,
-    /// The logged lap and its calibration.
+    /// The logged lap read and matched, its calibration, and whether the browser stored it.
     log: Option<LoadedLog>,
     /// Undo and redo.
     history: History,
@@ -162,8 +168,8 @@ pub struct Baseline {
     pub result: LapResult,
 }
 
-/// What the page saves between visits (its browser storage): the design file and the
-/// track's source.
+/// What the page saves between visits (its browser storage): the design file, the
+/// track's source and the logged lap.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SavedState {
     /// The design file (JSON).
@@ -173,6 +179,10 @@ pub struct SavedState {
     /// Each track's own strategy and rules (see [`TrackMemory`]), by track key.
     #[serde(default)]
     pub per_track: BTreeMap<String, TrackMemory>,
+    /// The logged lap (its name, options and text), read and matched again on opening.
+    /// Absent in states saved before logs were kept, and when it was too large to store.
+    #[serde(default)]
+    pub log: Option<SavedLog>,
 }
 
 /// The error of an operation that needs a lap before one was simulated.
@@ -193,6 +203,7 @@ impl Default for Studio {
             design,
             source: TrackSource::default_track(),
             per_track: BTreeMap::new(),
+            log: None,
         };
         Studio::assemble(doc, track, sim)
     }
@@ -217,6 +228,7 @@ impl Studio {
             design,
             source,
             per_track: BTreeMap::new(),
+            log: None,
         };
         let mut s = Studio::assemble(doc, track, sim);
         s.session.migration = migration;
@@ -264,14 +276,17 @@ impl Studio {
         match crate::share::decode(share_fragment) {
             Ok(Some(shared)) => match Studio::new(&shared.design_json) {
                 Ok(_) => {
-                    let (mut s, more) = Studio::restore(&shared.design_json, &shared.track);
-                    // The work this browser had stays one Undo away.
+                    let (mut s, mut more) = Studio::restore(&shared.design_json, &shared.track);
+                    // The work this browser had stays one Undo away, and its log stays.
                     let saved =
                         saved_state_json.and_then(|t| serde_json::from_str::<SavedState>(t).ok());
                     if let Some(saved) = saved {
                         let (before, lost) = Studio::restore(&saved.design, &saved.track);
                         if lost.is_empty() {
                             s.record(before.snapshot(), "open the share link");
+                        }
+                        if let Some(l) = saved.log {
+                            s.restore_log(l, &mut more);
                         }
                     }
                     let track_note = (s.doc.source != shared.track).then(|| more.join("; "));
@@ -306,8 +321,11 @@ impl Studio {
         });
         let (mut s, more) = match saved {
             Some(saved) => {
-                let (mut s, more) = Studio::restore(&saved.design, &saved.track);
+                let (mut s, mut more) = Studio::restore(&saved.design, &saved.track);
                 s.doc.per_track = saved.per_track;
+                if let Some(l) = saved.log {
+                    s.restore_log(l, &mut more);
+                }
                 (s, more)
             }
             None => (Studio::default(), Vec::new()),
@@ -328,14 +346,30 @@ impl Studio {
         &self.session.notes
     }
 
-    /// What the page saves ([`SavedState`] as JSON).
+    /// What the page saves ([`SavedState`] as JSON), the log included.
     pub fn saved_state(&self) -> String {
-        serde_json::json!({
+        self.saved_state_json(true)
+    }
+
+    /// [`Studio::saved_state`] without the log: what the page saves when the log does not
+    /// fit the browser's storage.
+    pub fn saved_state_without_log(&self) -> String {
+        self.saved_state_json(false)
+    }
+
+    fn saved_state_json(&self, with_log: bool) -> String {
+        let mut v = serde_json::json!({
             "design": self.design_json(),
             "track": self.doc.source,
             "per_track": self.doc.per_track,
-        })
-        .to_string()
+        });
+        if let (true, Some(l), Some(o)) = (with_log, &self.doc.log, v.as_object_mut()) {
+            o.insert(
+                "log".into(),
+                serde_json::to_value(l).unwrap_or(serde_json::Value::Null),
+            );
+        }
+        v.to_string()
     }
 
     /// Rebuild for a design and track; a strategy that does not fit the track is replaced

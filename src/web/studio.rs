@@ -48,7 +48,8 @@ impl Studio {
         self.0.notes().to_vec()
     }
 
-    /// What the page saves between visits (JSON: `{design, track: {name, text}}`).
+    /// What the page saves between visits (JSON: `{design, track: {name, text}, per_track,
+    /// log: {name, text, packed, options}}`).
     #[wasm_bindgen(js_name = savedState)]
     pub fn saved_state(&self) -> String {
         self.0.saved_state()
@@ -536,12 +537,66 @@ impl Studio {
         Ok(drawn.into_iter().map(String::from).collect())
     }
 
-    /// Import a logged lap's text (CSV, GPX or RaceChrono) named `name` and match it onto
-    /// the track; returns the match report. On error (which says which line and why, or
-    /// that the log is not on this track) the previous log stays.
+    /// Import a logged lap's text (CSV, GPX, RaceChrono or TrackAddict) named `name` and
+    /// match it onto the track, with the page's import fields as typed (`speed_unit`:
+    /// `km/h`, `m/s`, `mph` or blank; the wheel circumference in m and the ticks per turn,
+    /// blank for none); returns the match report. On error (which says which line and why,
+    /// or that the log is not on this track) the previous log stays.
     #[wasm_bindgen(js_name = setLog)]
-    pub fn set_log(&mut self, name: &str, text: &str) -> Result<JsValue, JsError> {
-        to_js(self.0.set_log_text(name, text).map_err(err)?)
+    pub fn set_log(
+        &mut self,
+        name: &str,
+        text: &str,
+        speed_unit: &str,
+        wheel_circumference_m: &str,
+        ticks_per_revolution: &str,
+    ) -> Result<JsValue, JsError> {
+        let o = crate::log::ReadOptions::from_fields(
+            speed_unit,
+            wheel_circumference_m,
+            ticks_per_revolution,
+        )
+        .map_err(err)?;
+        to_js(self.0.set_log_text_with(name, text, &o).map_err(err)?)
+    }
+
+    /// Read the loaded log again with the import fields as typed (see `setLog`); on error
+    /// the log stays as it was.
+    #[wasm_bindgen(js_name = setLogOptions)]
+    pub fn set_log_options(
+        &mut self,
+        speed_unit: &str,
+        wheel_circumference_m: &str,
+        ticks_per_revolution: &str,
+    ) -> Result<(), JsError> {
+        let o = crate::log::ReadOptions::from_fields(
+            speed_unit,
+            wheel_circumference_m,
+            ticks_per_revolution,
+        )
+        .map_err(err)?;
+        self.0.set_log_options(&o).map_err(err)
+    }
+
+    /// The options the loaded log was read with, for the page's fields after a reload:
+    /// `{speed_unit, wheel_circumference_m, ticks_per_revolution}` (null for none).
+    #[wasm_bindgen(js_name = logOptions)]
+    pub fn log_options(&self) -> Result<JsValue, JsError> {
+        to_js(&self.0.log_options())
+    }
+
+    /// What the page saves when the log does not fit the browser's storage: the saved
+    /// state without the log.
+    #[wasm_bindgen(js_name = savedStateWithoutLog)]
+    pub fn saved_state_without_log(&self) -> String {
+        self.0.saved_state_without_log()
+    }
+
+    /// Tell the core what became of the log when the page saved its state (`stored`; else
+    /// whether the storage works at all): the log's text says so.
+    #[wasm_bindgen(js_name = markLogStored)]
+    pub fn mark_log_stored(&mut self, stored: bool, storage_available: bool) {
+        self.0.mark_log_stored(stored, storage_available)
     }
 
     /// Forget the logged lap.
