@@ -188,3 +188,124 @@ pub fn studio_rebuild(design: &Design, track: &Track) -> bool {
     }
     true
 }
+
+/// What the log targets are told beside the file, from a leading control byte
+/// (`0x01`–`0x1f`, stripped; any other first byte: the defaults, so plain log files seed the
+/// corpus): bits 0–1 the speed unit (none, km/h, m/s, mph), bit 2 a 1.73 m wheel, bit 3
+/// four ticks per turn.
+pub fn log_options(data: &[u8]) -> (mileage_studio::log::ReadOptions, &[u8]) {
+    use mileage_studio::log::{ReadOptions, SpeedUnit};
+    match data.first() {
+        Some(&b) if (1..0x20).contains(&b) && b != b'\n' && b != b'\r' && b != b'\t' => (
+            ReadOptions {
+                speed_unit: [
+                    None,
+                    Some(SpeedUnit::Kmh),
+                    Some(SpeedUnit::Mps),
+                    Some(SpeedUnit::Mph),
+                ][usize::from(b & 3)],
+                wheel_circumference_m: (b & 4 != 0).then_some(1.73),
+                ticks_per_revolution: if b & 8 != 0 { 4.0 } else { 1.0 },
+            },
+            &data[1..],
+        ),
+        _ => (ReadOptions::default(), data),
+    }
+}
+
+/// The invariants of a parsed log: enough samples, finite values, speeds ≥ 0, latitude and
+/// longitude in range, time never backwards, a worked-out distance never backwards,
+/// markers in order and pointing at samples, and a summary of finite numbers.
+pub fn check_log(log: &mileage_studio::log::Log) {
+    use mileage_studio::log::{DistanceSource, MIN_SAMPLES};
+    assert!(
+        log.samples.len() >= MIN_SAMPLES,
+        "{} samples",
+        log.samples.len()
+    );
+    let mut t_prev = f64::NEG_INFINITY;
+    let mut d_prev = f64::NEG_INFINITY;
+    let worked_out = matches!(
+        log.distance_source,
+        Some(DistanceSource::SpeedAndTime | DistanceSource::WheelTicks)
+    );
+    for s in &log.samples {
+        finite("speed_mps", s.speed_mps);
+        assert!(
+            s.speed_mps >= 0.0,
+            "speed {} at line {}",
+            s.speed_mps,
+            s.line
+        );
+        for (what, v) in [
+            ("time_s", s.time_s),
+            ("lat_deg", s.lat_deg),
+            ("lon_deg", s.lon_deg),
+            ("distance_m", s.distance_m),
+            ("current_a", s.current_a),
+            ("power_w", s.power_w),
+            ("consumption", s.consumption),
+            ("ticks", s.ticks),
+        ] {
+            if let Some(v) = v {
+                finite(what, v);
+            }
+        }
+        assert!(s.lat_deg.is_none_or(|v| v.abs() <= 90.0));
+        assert!(s.lon_deg.is_none_or(|v| v.abs() <= 180.0));
+        if let Some(t) = s.time_s {
+            assert!(t >= t_prev, "time {t} after {t_prev} at line {}", s.line);
+            t_prev = t;
+        }
+        if worked_out {
+            let d = s.distance_m.expect("a worked-out distance on every sample");
+            assert!(d >= d_prev, "worked-out distance {d} after {d_prev}");
+            d_prev = d;
+        }
+    }
+    assert!(
+        log.has_position() || log.has_distance(),
+        "a log with no place"
+    );
+    let mut last = 0;
+    for m in &log.markers {
+        assert!(m.before_sample <= log.samples.len());
+        assert!(m.before_sample >= last, "markers out of order");
+        last = m.before_sample;
+    }
+    let s = log.summary();
+    all_finite("speed_range_kmh", &s.speed_range_kmh);
+    for v in [s.duration_s, s.rate_hz].into_iter().flatten() {
+        finite("summary", v);
+    }
+}
+
+/// A parsed log matched onto the default lap: when it matches, positions within the lap,
+/// cumulative distances never backwards, laps in order, every number finite; the report in
+/// words does not panic.
+pub fn check_match(log: &mileage_studio::log::Log) {
+    use mileage_studio::log::{match_log, match_report_text, GeoFrame, MatchOptions};
+    let track = default_track();
+    let frame = GeoFrame::for_track(track);
+    let Ok(m) = match_log(log, track, &frame, &MatchOptions::default()) else {
+        return;
+    };
+    let mut prev = f64::NEG_INFINITY;
+    for s in &m.samples {
+        finite("distance_m", s.distance_m);
+        finite("time_s", s.time_s);
+        assert!(
+            s.distance_m >= prev,
+            "matched distance {} after {prev}",
+            s.distance_m
+        );
+        prev = s.distance_m;
+        assert!(
+            (0.0..=track.length_m).contains(&s.position_m),
+            "position {} off the lap",
+            s.position_m
+        );
+    }
+    assert!(m.report.laps.windows(2).all(|w| w[0].lap < w[1].lap));
+    let _ = match_report_text(&m.report);
+}
