@@ -88,6 +88,18 @@ pub enum LogFormat {
     Trackaddict,
 }
 
+impl LogFormat {
+    /// The format's name as a person writes it (`RaceChrono`, `TrackAddict`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            LogFormat::Csv => "CSV",
+            LogFormat::Gpx => "GPX",
+            LogFormat::Racechrono => "RaceChrono",
+            LogFormat::Trackaddict => "TrackAddict",
+        }
+    }
+}
+
 /// What a column of the file was read as.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]

@@ -8,9 +8,9 @@ pub fn match_report_text(r: &MatchReport) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "log {} ({:?}) on {} ({:.1} m): {} samples, {} matched, placed by {}, time {}",
+        "log {} ({}) on {} ({:.1} m): {} samples, {} matched, placed by {}, time {}",
         r.log,
-        r.format,
+        r.format.name(),
         r.track,
         r.lap_length_m,
         r.samples,
