@@ -546,3 +546,97 @@ fn study_runs_from_several_seeds_over_a_range_and_offers_a_wider_one() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("sweeps no range that can be changed"), "{e}");
 }
+
+const SEM_LOG: &str = "tests/data/logs/sem_car_1hz_no_gps.csv";
+const COASTDOWN: &str = "tests/data/logs/coastdown_flat_2hz.csv";
+const FLAT_OVAL: &str = "tests/data/logs/flat_oval_track.csv";
+
+#[test]
+fn log_info_places_a_log_without_gps_by_speed_and_time_or_wheel_ticks() {
+    let info = |extra: &[&str]| {
+        let mut args = vec!["log", "info", SEM_LOG, "--track", "synthetic-london-2016"];
+        args.extend_from_slice(extra);
+        mileage(&args)
+    };
+    // No unit in the speed's header: refused, naming the units and the option.
+    let o = info(&[]);
+    assert!(!o.status.success());
+    let e = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        e.contains("km/h, m/s or mph") && e.contains("--speed-unit") && e.contains("column 4"),
+        "{e}"
+    );
+    let o = info(&["--speed-unit", "furlongs"]);
+    assert!(!o.status.success());
+    let o = info(&["--speed-unit", "km/h", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["placed_by"], "speed_and_time");
+    assert_eq!(v["laps_from"], "track_length");
+    assert_eq!(v["complete_laps"], 2);
+    assert_eq!(v["summary"]["distance_source"], "speed_and_time");
+    let o = info(&["--speed-unit", "kmh", "--wheel-circumference-m", "1.7279"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("placed by wheel ticks") && text.contains("wheel ticks give"),
+        "{text}"
+    );
+    // A RaceChrono data-logging session (no laps, no track name) reads.
+    let o = mileage(&[
+        "log",
+        "info",
+        "tests/data/logs/racechrono_data_logging.csv",
+        "--track",
+        "silesia-ring-2025",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["matched"], 20);
+}
+
+#[test]
+fn calibrate_answers_a_correlated_coast_down_with_the_road_load() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["calibrate", "--track", FLAT_OVAL, "--log", COASTDOWN];
+        args.extend_from_slice(extra);
+        mileage(&args)
+    };
+    let o = run(&["--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["correlation"].as_f64().unwrap() < -0.95);
+    assert!(v["fixed"].is_null());
+    assert_eq!(v["split"]["determined"], false);
+    let loads = v["road_load_n"].as_array().unwrap();
+    assert_eq!(loads.len(), 5);
+    for l in loads {
+        let [lo, hi] = [
+            l["ci95_n"][0].as_f64().unwrap(),
+            l["ci95_n"][1].as_f64().unwrap(),
+        ];
+        let f = l["force_n"].as_f64().unwrap();
+        assert!(
+            lo < f && f < hi && l["speed_kmh"].as_f64().unwrap() > 15.0,
+            "{l}"
+        );
+    }
+    let o = run(&[]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("road load") && text.contains("uncertain") && text.contains("--fix cda"),
+        "{text}"
+    );
+    // One held; several logs at once.
+    let o = run(&["--fix", "cda", "--json", "--log", COASTDOWN]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["fixed"], "cda");
+    assert!(v["correlation"].is_null());
+    assert_eq!(v["logs"].as_array().unwrap().len(), 2);
+    assert_eq!(v["segments"].as_array().unwrap().len(), 4);
+    let o = run(&["--fix", "mass"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8(o.stderr).unwrap().contains("crr"));
+}

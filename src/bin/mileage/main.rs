@@ -3,9 +3,9 @@
 //! - `mileage simulate --design D [--track T] [--strategy S] [--json] [--trace out.csv]`
 //! - `mileage simulate … --log LOG [--trace out.csv]` (the logged lap beside the simulated)
 //! - `mileage track info T [--json]`
-//! - `mileage log info LOG --track T [--json]`
-//! - `mileage calibrate [--design D] [--track T] --log LOG [--coast FROM-TO]… [--fit-mass]
-//!   [--json] [--out design.json]`
+//! - `mileage log info LOG --track T [--speed-unit U] [--wheel-circumference-m M] [--json]`
+//! - `mileage calibrate [--design D] [--track T] --log LOG [--log LOG]… [--coast FROM-TO]…
+//!   [--fix crr|cda] [--fit-mass] [--json] [--out design.json]`
 //! - `mileage motor map M [--csv] [--json]`
 //! - `mileage optimize --design D [--track T] [--sections N] [--seed S] [--generations G]
 //!   [--population P] [--threads K] [--json] [--out best.json]`
