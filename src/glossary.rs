@@ -35,7 +35,7 @@ pub const GLOSSARY: &[Term] = &[
     Term {
         id: "dp-bound",
         term: "DP bound",
-        text: "An estimate of the least energy any way of driving this car on this track could use, found by dynamic programming on a grid of speeds and currents. A strategy between its grid points can do slightly better (0.4 % has been seen); the gap says roughly what is left.",
+        text: "An estimate of the least energy any way of driving this car here could use, found by dynamic programming on a grid. A strategy between grid points can do slightly better (0.4 % seen); the gap says roughly what is left.",
         model_heading: "DP bound",
     },
     Term {

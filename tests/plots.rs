@@ -234,7 +234,7 @@ fn a_gear_table_draws_one_curve_per_motor_and_skips_infeasible_points() {
     }
     let svg_b = plot::study_svg(&with, 520, 300).unwrap();
     save("gear_bound.svg", &svg_b);
-    assert!(svg_b.contains("dashed: the DP's estimate of the best any strategy can score"));
+    assert!(svg_b.contains("dashed: the DP estimate of the best any strategy can score"));
     assert!(
         count(&svg_b, "polyline") + count(&svg_b, "<line")
             > count(&svg, "polyline") + count(&svg, "<line") + 4,

@@ -744,7 +744,11 @@ fn seeds_and_ranges_are_checked_in_words() {
     assert!(e.contains("sweeps no range"), "{e}");
     // Up to 20:1: 18 ratios per motor and configuration, labelled as people write them.
     let p = gear.points_in(&d, &tiny(), Some([3.0, 20.0])).unwrap();
-    assert_eq!(p.len(), 3 * 2 * 18);
+    let geared = mileage_studio::motor::catalogue()
+        .iter()
+        .filter(|m| !m.in_wheel)
+        .count();
+    assert_eq!(p.len(), geared * 2 * 18);
     assert!(p.iter().any(|p| p.label.ends_with(" 20:1")));
     assert_eq!(StudyOptions::default().seeds, 3);
     // The design's own value on the gear chart: its 7.5:1.
@@ -1136,4 +1140,46 @@ fn a_point_out_of_reach_says_what_holds_the_car_back_on_this_track() {
     assert!(flat.contains("(on level road)"), "{flat}");
     assert!(flat.contains("N at the wheel against"), "{flat}");
     assert!(!flat.contains("climb"), "{flat}");
+}
+
+/// A point above its DP estimate is called out in the findings: the estimate is the
+/// optimum on the DP's grid, not a proven bound (issue: the 7-section point at −0.155 %).
+#[test]
+fn points_above_their_dp_estimate_are_said_so() {
+    use mileage_studio::study::row_findings;
+    let columns: Vec<String> = [
+        "sections",
+        "hydrogen_g",
+        "km_per_m3",
+        "bound_km_per_m3",
+        "gap_to_bound_pct",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let rows = vec![
+        vec![Some(6.0), Some(0.63), Some(301.2), Some(301.4), Some(0.05)],
+        vec![
+            Some(7.0),
+            Some(0.62),
+            Some(301.86),
+            Some(301.39),
+            Some(-0.155),
+        ],
+    ];
+    let labels = vec!["6 sections".to_string(), "7 sections".to_string()];
+    let f = row_findings(
+        Study::from_name("sections").unwrap(),
+        &columns,
+        &rows,
+        &labels,
+    );
+    assert!(
+        f.iter().any(|s| s.contains(
+            "1 of 2 points score above their DP estimate, 7 sections by the most (0.15 %)"
+        ) || s.contains(
+            "1 of 2 points score above their DP estimate, 7 sections by the most (0.16 %)"
+        )),
+        "{f:?}"
+    );
 }

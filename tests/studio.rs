@@ -267,7 +267,7 @@ fn the_bound_report_words_the_gap() {
     assert!(
         worse
             .text
-            .contains("best uses 5.00 % more hydrogen than the least any strategy could use"),
+            .contains("best uses 5.00 % more energy than the DP's estimate of the least any strategy could use"),
         "{}",
         worse.text
     );

@@ -123,7 +123,7 @@ fn lines<DB: DrawingBackend>(
     }
     if series.iter().any(|s| !s.bound.is_empty()) {
         entries.push((
-            "dashed: the DP's estimate of the best any strategy can score".into(),
+            "dashed: the DP estimate of the best any strategy can score".into(),
             RGBColor(120, 120, 120),
             Swatch::Dashed,
         ));

@@ -467,7 +467,7 @@ impl Simulator {
             tr.min_margin = 0.0;
         }
         let battery = pack.map(|p| {
-            if let Some(tc) = trace.as_deref_mut() {
+            if let Some(tc) = trace {
                 tc.set(TraceColumn::Soc, steps_done, p.soc);
                 tc.set(
                     TraceColumn::TerminalVoltageV,

@@ -56,7 +56,7 @@ pub struct PointResult {
     /// not searched).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub out_of_reach: Option<String>,
-    /// The point's DP bound as a score, km/m³ (no strategy scores above it), when its
+    /// The point's DP bound as a score, km/m³ (the DP's estimate of the best any strategy scores), when its
     /// search solved it and it holds as a true bound (not with regeneration or mid-lap
     /// stops).
     pub bound_km_per_m3: Option<f64>,

@@ -407,6 +407,20 @@ fn findings_for(study: Study, t: &Rows) -> Vec<String> {
             }
         ));
     }
+    // Points above the DP's figure: it is the optimum on its grid, an estimate, and a
+    // continuous strategy can beat it (docs/model.md#the-dp-bound-is-an-estimate).
+    let gap = t.col("gap_to_bound_pct");
+    let above: Vec<(usize, f64)> = (0..t.rows.len())
+        .filter_map(|i| t.at(i, gap).filter(|g| *g < 0.0).map(|g| (i, -g)))
+        .collect();
+    if let Some(&(worst, by)) = above.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
+        out.push(format!(
+            "{} of {} points score above their DP estimate, {} by the most ({by:.2} %): the estimate is the optimum on the DP's grid, not a proven bound",
+            above.len(),
+            t.rows.len(),
+            t.label(worst)
+        ));
+    }
     if out.is_empty() {
         out.push(if t.rows.is_empty() {
             "no point has been run".to_string()

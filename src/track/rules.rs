@@ -14,6 +14,8 @@ pub struct TrackRules {
     pub lap_time_limit_s: f64,
     /// Laps in a run.
     pub laps: u32,
+    /// The whole attempt's time limit, s.
+    pub attempt_time_limit_s: f64,
     /// Mandatory stops, m from the lap line (0, the lap line, always).
     pub stops_m: Vec<f64>,
     /// Where these figures come from.
@@ -26,6 +28,7 @@ pub fn builtin_rules(track: &str) -> Option<TrackRules> {
         "synthetic-london-2016" => Some(TrackRules {
             lap_time_limit_s: 322.5,
             laps: 8,
+            attempt_time_limit_s: 2580.0,
             stops_m: vec![0.0],
             source: "the seed design: 8 laps in 43 min (London 2016)",
         }),
@@ -35,6 +38,7 @@ pub fn builtin_rules(track: &str) -> Option<TrackRules> {
         "silesia-ring-2025" => Some(TrackRules {
             lap_time_limit_s: 190.9,
             laps: 11,
+            attempt_time_limit_s: 2100.0,
             stops_m: vec![0.0],
             source: "11 laps in 35 min (2100 s / 11 = 190.9 s), as the track file's source repository (schto173/ecomarathon_strategy_sim) runs an attempt for its prototype; not checked against the 2025 Urban Concept rules",
         }),
@@ -54,11 +58,13 @@ pub fn track_key(name: &str, text: &str) -> String {
     }
 }
 
-/// `rules` with a track's known figures written in (the speed limit is the design's).
+/// `rules` with a track's known figures written in (the speed limit, flying laps and the
+/// battery limits are the design's: its class's).
 pub fn with_rules(rules: &EventRules, known: &TrackRules) -> EventRules {
     EventRules {
         lap_time_limit_s: known.lap_time_limit_s,
         laps: known.laps,
+        attempt_time_limit_s: Some(known.attempt_time_limit_s),
         stops_m: known.stops_m.clone(),
         ..rules.clone()
     }

@@ -238,7 +238,7 @@ pub struct RefinedBound {
     pub exact: bool,
     /// The bound on hydrogen per lap, J: the lower of the two grids' values.
     pub hydrogen_j: f64,
-    /// The bound as a score, km/m³ (no strategy scores above it).
+    /// The bound as a score, km/m³ (the DP's estimate of the best any strategy scores).
     pub km_per_m3: f64,
     /// Change of the hydrogen bound from coarse to fine, % of coarse: the stated
     /// discretisation error.
