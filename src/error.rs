@@ -84,7 +84,7 @@ pub enum TrackError {
         expected: String,
     },
     /// The header matches no known track format.
-    #[error("unrecognised track file: header `{header}`; expected the organisers' track file (`Distance from Lap Line (m),Elevation (m),UTMX,UTMY,…`), the native CSV (`distance_m,elevation_m,curvature_per_m[,east_m,north_m]`), a segment table (`type,length_m,radius_m,elevation_m`) or GPX")]
+    #[error("unrecognised track file: header `{header}`; expected a table whose header names a position (latitude and longitude, such as `lat,lon,altitude (m)`, or east and north, such as `UTMX,UTMY`), the organisers' track file (`Distance from Lap Line (m),Elevation (m),UTMX,UTMY,…`), the native CSV (`distance_m,elevation_m,curvature_per_m[,east_m,north_m]`), a segment table (`type,length_m,radius_m,elevation_m`), OpenLAP's segment table (`Type,Section Length,Corner Radius`) or workbook (.xlsx), or GPX")]
     UnknownFormat {
         /// The first line of the file.
         header: String,
@@ -97,6 +97,30 @@ pub enum TrackError {
         /// What the CSV reader said.
         message: String,
     },
+    /// A column whose meaning or unit cannot be settled: a unit the header does not give
+    /// and the positions cannot decide, a unit the studio does not read, values that
+    /// disagree with the positions.
+    #[error("column `{column}`: {message}")]
+    Column {
+        /// The column as named in the file.
+        column: String,
+        /// What is wrong and what would be valid.
+        message: String,
+    },
+    /// A cell with no value in a column every row needs.
+    #[error("row {row}, column `{column}`: the cell is empty; every row needs a value here")]
+    EmptyCell {
+        /// 1-based line number (or sheet row).
+        row: usize,
+        /// Column name.
+        column: String,
+    },
+    /// A spreadsheet workbook that cannot be read, or a sheet of it that is not valid.
+    #[error("workbook: {0}")]
+    Workbook(String),
+    /// A logged lap from which no track can be made.
+    #[error("track from a log: {0}")]
+    FromLog(String),
     /// A cell that is not a number.
     #[error("row {row}, column `{column}`: `{text}` is not a number")]
     BadNumber {

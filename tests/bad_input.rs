@@ -144,9 +144,15 @@ fn elevation_spike() {
 
 #[test]
 fn unknown_track_format() {
-    let e = import("lat,lon\n1,2\n").unwrap_err();
+    let e = import("speed,time\n1,2\n").unwrap_err();
     assert!(matches!(e, TrackError::UnknownFormat { .. }));
     assert!(e.to_string().contains("Distance from Lap Line"));
+    assert!(e.to_string().contains("latitude and longitude"));
+    // A header that names a position goes to the header-named table, which counts rows.
+    assert!(matches!(
+        import("lat,lon\n1,2\n"),
+        Err(TrackError::TooFewRows { rows: 1, .. })
+    ));
     assert!(matches!(
         import("<gpx><trk></trk></gpx>"),
         Err(TrackError::Gpx(_))

@@ -2,24 +2,34 @@
 //! grade, signed curvature and plan coordinates at each node, and the summary a user needs
 //! to trust an import (length, closure, direction, elevation and grade ranges, corners).
 //!
-//! Importers ([`shell`], [`gpx`], [`native`], [`segments`]) turn a file into [`RawTrack`]
-//! samples; [`Track::from_raw`] validates, resamples and smooths them. Smoothing windows are
-//! given in metres, not samples, so results do not depend on the file's sampling.
+//! Importers ([`shell`], [`table`], [`gpx`], [`native`], [`segments`], [`openlap`])
+//! turn a file into [`RawTrack`] samples, each saying which columns it used for
+//! what and what it assumed; [`Track::from_raw`] validates, resamples and smooths them.
+//! Smoothing windows are given in metres, not samples, so results do not depend on the
+//! file's sampling.
 //!
-//! The numerics of resampling and smoothing are in `resample`, the CSV cells the importers
-//! share in `cells`, the corners and the summary in `summary`, the built-in tracks in
-//! `builtin`; this file holds the types and the import itself.
+//! Which reader a file goes to is in `recognise`; delimited text as a spreadsheet opens
+//! it in `text`, header names and units in `header`, GPX's XML in `xml`. The numerics of
+//! resampling and smoothing are in `resample`, the CSV cells of the fixed layouts in
+//! `cells`, the corners and the summary in `summary`, the built-in tracks in `builtin`;
+//! this file holds the types and the import itself.
 
 mod builtin;
 mod cells;
 pub mod gpx;
+mod header;
 pub mod native;
+pub mod openlap;
+mod recognise;
 mod resample;
 pub mod rules;
 pub mod segments;
 pub mod shell;
 pub mod source;
 mod summary;
+pub mod table;
+mod text;
+mod xml;
 
 pub use builtin::{BUILTIN_TRACKS, DEFAULT_TRACK};
 pub(crate) use cells::{column, parse_cell, read_csv};
@@ -143,6 +153,18 @@ pub enum Plan {
     },
 }
 
+/// One column of a track file (or element of a GPX file) and what it was read as.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackColumn {
+    /// The column as named in the file (`altitude (m)`, `UTMX`, `<ele>`).
+    pub column: String,
+    /// What it was used for, in words (`latitude`, `elevation`, `not used`…).
+    pub used_for: String,
+    /// The unit it was read in (`deg`, `m`, `km`), with what was assumed and why when the
+    /// header gave none; empty for a column not used.
+    pub unit: String,
+}
+
 /// Samples as read from a file: strictly increasing distance, elevation, and the plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RawTrack {
@@ -165,6 +187,11 @@ pub struct RawTrack {
     pub ends_at_start: bool,
     /// Whether the plan is exact (authored) rather than measured: no curvature smoothing.
     pub exact_plan: bool,
+    /// What each column of the file was read as.
+    pub columns: Vec<TrackColumn>,
+    /// What the reader assumed or did that the user should know (a unit it decided, a lap
+    /// closed by hand, no elevation so a flat track…), in words.
+    pub notes: Vec<String>,
 }
 
 /// Turn direction of a lap seen from above.
@@ -227,6 +254,13 @@ pub struct TrackSummary {
     pub stops_m: Vec<f64>,
     /// The corners, in lap order.
     pub corners: Vec<Corner>,
+    /// What each column of the file was read as (and in which unit).
+    #[serde(default)]
+    pub columns: Vec<TrackColumn>,
+    /// What the import assumed or did, in words (a unit decided from the positions, no
+    /// elevation so a flat track, a lap closed by hand…).
+    #[serde(default)]
+    pub notes: Vec<String>,
 }
 
 /// A closed lap resampled at a uniform step. Node `i` is at `x = i · step_m`, for
@@ -259,6 +293,10 @@ pub struct Track {
     pub closure_gap_m: f64,
     /// Corners found.
     pub corners: Vec<Corner>,
+    /// What each column of the file was read as.
+    pub columns: Vec<TrackColumn>,
+    /// What the import assumed or did, in words.
+    pub notes: Vec<String>,
 }
 
 impl Track {
@@ -275,6 +313,8 @@ impl Track {
             origin_lon_lat,
             ends_at_start,
             exact_plan,
+            columns,
+            notes,
         } = raw;
         const MIN_ROWS: usize = 4;
         if distance_m.len() < MIN_ROWS {
@@ -417,6 +457,8 @@ impl Track {
             stops_m: vec![0.0],
             closure_gap_m,
             corners: Vec::new(),
+            columns,
+            notes,
         };
         track.corners = track.find_corners(opts);
         Ok(track)
@@ -455,31 +497,8 @@ impl Track {
     }
 
     /// Read any supported track file from its text, recognising the format from the
-    /// header (or the XML prolog for GPX). `name` is shown to the user.
+    /// content (the XML prolog for GPX, else the header). `name` is shown to the user.
     pub fn from_text(name: &str, text: &str, opts: &TrackOptions) -> Result<Track, TrackError> {
-        let first = text
-            .lines()
-            .map(str::trim)
-            .find(|l| !l.is_empty() && !l.starts_with('#'))
-            .unwrap_or("");
-        let raw = if first.is_empty() {
-            return Err(TrackError::Empty { min_rows: 4 });
-        } else if first.starts_with("<?xml") || first.starts_with("<gpx") {
-            gpx::read(name, text)?
-        } else {
-            let lower = first.to_ascii_lowercase();
-            if lower.starts_with("distance from lap line") {
-                shell::read(name, text)?
-            } else if lower.starts_with("distance_m") {
-                native::read(name, text)?
-            } else if lower.starts_with("type") {
-                segments::read(name, text)?
-            } else {
-                return Err(TrackError::UnknownFormat {
-                    header: first.chars().take(120).collect(),
-                });
-            }
-        };
-        Track::from_raw(raw, opts)
+        Track::from_raw(recognise::raw_from_text(name, text)?, opts)
     }
 }

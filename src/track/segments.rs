@@ -4,11 +4,79 @@
 //! elevation at the lap line; `elevation_m` on a segment row is the elevation at its end
 //! (linear in between). `#` starts a comment. See `tracks/README.md`.
 
-use super::{parse_cell, read_csv, Plan, RawTrack, Track};
+use super::{parse_cell, read_csv, Plan, RawTrack, Track, TrackColumn};
 use crate::error::TrackError;
 use std::fmt::Write;
 
 const EXPECTED: &str = "type,length_m,radius_m,elevation_m";
+
+/// One segment of a lap: its length, its curvature (1/m, positive left; 0 for a
+/// straight) and the file row it came from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Segment {
+    /// Length along the lap, m.
+    pub length_m: f64,
+    /// Signed curvature, 1/m.
+    pub curvature_per_m: f64,
+    /// The file row (1-based line or sheet row).
+    pub row: usize,
+}
+
+/// Samples of a lap of segments, the plan integrated exactly (arcs): every 0.5 m within
+/// each segment plus each boundary, the curvature of the segment a sample is in, and the
+/// elevation interpolated linearly between the points (`elev_d`, `elev_z`: distance and
+/// elevation, increasing distance; held flat beyond the first and last). Returns
+/// (distance, curvature, rows, elevation, coordinates).
+pub(crate) type Samples = (Vec<f64>, Vec<f64>, Vec<usize>, Vec<f64>, Vec<[f64; 2]>);
+
+/// See [`Samples`].
+pub(crate) fn sample(segs: &[Segment], elev_d: &[f64], elev_z: &[f64]) -> Samples {
+    let total: f64 = segs.iter().map(|s| s.length_m).sum();
+    let mut d = Vec::new();
+    let mut k = Vec::new();
+    let mut rows = Vec::new();
+    let mut a = 0.0;
+    for (i, s) in segs.iter().enumerate() {
+        let b = if i + 1 == segs.len() {
+            total
+        } else {
+            a + s.length_m
+        };
+        let m = ((b - a) / 0.5).ceil().max(1.0) as usize;
+        for j in 0..m {
+            d.push(a + (b - a) * j as f64 / m as f64);
+            k.push(s.curvature_per_m);
+            rows.push(s.row);
+        }
+        a = b;
+    }
+    d.push(total);
+    k.push(segs.first().map_or(0.0, |s| s.curvature_per_m));
+    rows.push(segs.last().map_or(0, |s| s.row));
+    let z: Vec<f64> = d
+        .iter()
+        .map(|&x| super::interp(elev_d, elev_z, x))
+        .collect();
+    // Integrate the plan exactly (arcs) for the closure gap and the map.
+    let mut c = Vec::with_capacity(d.len());
+    let (mut x, mut y, mut psi) = (0.0f64, 0.0f64, 0.0f64);
+    c.push([x, y]);
+    for i in 1..d.len() {
+        let h = d[i] - d[i - 1];
+        let kk = k[i - 1];
+        if kk.abs() < 1e-12 {
+            x += h * crate::math::cos(psi);
+            y += h * crate::math::sin(psi);
+        } else {
+            let psi1 = psi + kk * h;
+            x += (crate::math::sin(psi1) - crate::math::sin(psi)) / kk;
+            y -= (crate::math::cos(psi1) - crate::math::cos(psi)) / kk;
+            psi = psi1;
+        }
+        c.push([x, y]);
+    }
+    (d, k, rows, z, c)
+}
 
 /// Read a segment table. The plan is exact (piecewise-constant curvature); coordinates
 /// are integrated from it and the plan closure gap checked.
@@ -22,12 +90,9 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
         col("elevation_m")?,
     );
     let mut dist = 0.0;
-    // Segment boundaries (distance) with curvature of the segment starting there.
-    let mut seg_d: Vec<f64> = Vec::new();
-    let mut seg_k: Vec<f64> = Vec::new();
+    let mut segs: Vec<Segment> = Vec::new();
     let mut elev_d: Vec<f64> = Vec::new();
     let mut elev_z: Vec<f64> = Vec::new();
-    let mut first_row = 0;
     for (idx, (line, r)) in records.iter().enumerate() {
         let kind = r.get(ct).unwrap_or("").to_ascii_lowercase();
         let cell = |i: usize| r.get(i).unwrap_or("").trim().to_string();
@@ -54,7 +119,6 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
             };
             elev_d.push(0.0);
             elev_z.push(z0);
-            first_row = *line;
             continue;
         }
         let length = opt(cl)?.unwrap_or(f64::NAN);
@@ -89,17 +153,20 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
                 })
             }
         };
-        seg_d.push(dist);
-        seg_k.push(k);
+        segs.push(Segment {
+            length_m: length,
+            curvature_per_m: k,
+            row: *line,
+        });
         dist += length;
         if let Some(z) = opt(cz)? {
             elev_d.push(dist);
             elev_z.push(z);
         }
     }
-    if seg_d.len() < 2 {
+    if segs.len() < 2 {
         return Err(TrackError::TooFewRows {
-            rows: seg_d.len(),
+            rows: segs.len(),
             min_rows: 2,
         });
     }
@@ -110,55 +177,24 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
             max_m: super::MAX_LAP_LENGTH_M,
         });
     }
-    // Samples: every 0.5 m within the segments, plus each boundary; curvature of the
-    // segment the sample is in, elevation interpolated between points.
-    let total = dist;
-    let mut d = Vec::new();
-    let mut k = Vec::new();
-    let mut rows = Vec::new();
-    for s in 0..seg_d.len() {
-        let a = seg_d[s];
-        let b = if s + 1 < seg_d.len() {
-            seg_d[s + 1]
-        } else {
-            total
-        };
-        let m = ((b - a) / 0.5).ceil().max(1.0) as usize;
-        for j in 0..m {
-            d.push(a + (b - a) * j as f64 / m as f64);
-            k.push(seg_k[s]);
-            rows.push(first_row + 1 + s);
-        }
-    }
-    d.push(total);
-    k.push(seg_k[0]);
-    rows.push(first_row + seg_d.len());
-    if elev_d.last().copied() != Some(total) {
-        elev_d.push(total);
+    if elev_d.last().copied() != Some(dist) {
+        elev_d.push(dist);
         elev_z.push(*elev_z.last().unwrap_or(&0.0));
     }
-    let z: Vec<f64> = d
-        .iter()
-        .map(|&x| super::interp(&elev_d, &elev_z, x))
-        .collect();
-    // Integrate the plan exactly (arcs) for the closure gap and the map.
-    let mut c = Vec::with_capacity(d.len());
-    let (mut x, mut y, mut psi) = (0.0f64, 0.0f64, 0.0f64);
-    c.push([x, y]);
-    for i in 1..d.len() {
-        let h = d[i] - d[i - 1];
-        let kk = k[i - 1];
-        if kk.abs() < 1e-12 {
-            x += h * crate::math::cos(psi);
-            y += h * crate::math::sin(psi);
-        } else {
-            let psi1 = psi + kk * h;
-            x += (crate::math::sin(psi1) - crate::math::sin(psi)) / kk;
-            y -= (crate::math::cos(psi1) - crate::math::cos(psi)) / kk;
-            psi = psi1;
-        }
-        c.push([x, y]);
-    }
+    let (d, k, rows, z, c) = sample(&segs, &elev_d, &elev_z);
+    let columns = [
+        ("type", "segment kind (start, straight, left, right)", ""),
+        ("length_m", "segment length", "m"),
+        ("radius_m", "corner radius", "m"),
+        ("elevation_m", "elevation at the segment's end", "m"),
+    ]
+    .iter()
+    .map(|(c, u, n)| TrackColumn {
+        column: (*c).into(),
+        used_for: (*u).into(),
+        unit: (*n).into(),
+    })
+    .collect();
     Ok(RawTrack {
         name: name.into(),
         format: "segments".into(),
@@ -173,6 +209,8 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
         origin_lon_lat: None,
         ends_at_start: true,
         exact_plan: true,
+        columns,
+        notes: Vec::new(),
     })
 }
 

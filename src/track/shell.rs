@@ -3,7 +3,7 @@
 //! the lap line at distance 0 and the last row back at the lap line. UTM coordinates are
 //! used for the plan (metres); longitude/latitude of the first row is kept as the origin.
 
-use super::{column, parse_cell, read_csv, Plan, RawTrack};
+use super::{column, parse_cell, read_csv, Plan, RawTrack, TrackColumn};
 use crate::error::TrackError;
 
 const FORMAT: &str = "the organisers' track file";
@@ -39,6 +39,26 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
         c.push([e - e0, n - n0]);
         rows.push(*line);
     }
+    let mut columns: Vec<TrackColumn> = [
+        (cd, "distance along the lap", "m"),
+        (cz, "elevation", "m"),
+        (cx, "east coordinate (UTM)", "m"),
+        (cy, "north coordinate (UTM)", "m"),
+    ]
+    .iter()
+    .map(|(i, u, n)| TrackColumn {
+        column: header[*i].clone(),
+        used_for: (*u).into(),
+        unit: (*n).into(),
+    })
+    .collect();
+    for i in [clon, clat].into_iter().flatten() {
+        columns.push(TrackColumn {
+            column: header[i].clone(),
+            used_for: "the map's geographic origin (first row)".into(),
+            unit: "deg".into(),
+        });
+    }
     Ok(RawTrack {
         name: name.into(),
         format: "shell".into(),
@@ -49,5 +69,7 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
         origin_lon_lat: origin,
         ends_at_start: true,
         exact_plan: false,
+        columns,
+        notes: Vec::new(),
     })
 }

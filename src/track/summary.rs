@@ -118,6 +118,8 @@ impl Track {
             total_climb_m: climb,
             stops_m: self.stops_m.clone(),
             corners: self.corners.clone(),
+            columns: self.columns.clone(),
+            notes: self.notes.clone(),
         }
     }
 }
