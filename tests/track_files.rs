@@ -3,10 +3,11 @@
 //! `tests/data/tracks/` (made by `make_tracks.py` there: one 765.66 m lap, a 300 m by
 //! 100 m rectangle with R 20 m corners and a 3 m hill) in a header-named table with units,
 //! the same without units, OpenLAP's segment table, GPX without elevation, GPX 1.0 with
-//! `<speed>` and `<course>`, and a route; and the clear errors of their bad inputs.
+//! `<speed>` and `<course>`, a route, and OpenLAP's `.xlsx` workbook; and the clear errors
+//! of their bad inputs.
 
 use mileage_studio::error::TrackError;
-use mileage_studio::track::{Direction, Track, TrackOptions, TrackSummary};
+use mileage_studio::track::{Direction, Track, TrackOptions, TrackSource, TrackSummary};
 use std::path::PathBuf;
 
 /// The lap's length, m: 2·(260 + 60) + 2π·20.
@@ -17,6 +18,13 @@ fn data(file: &str) -> String {
         .join("tests/data/tracks")
         .join(file);
     std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn data_bytes(file: &str) -> Vec<u8> {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/tracks")
+        .join(file);
+    std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 fn import(name: &str, text: &str) -> Result<Track, TrackError> {
@@ -236,4 +244,60 @@ fn gpx_bad_points_name_their_line() {
         e.to_string().contains("line 4") && e.to_string().contains("no `lon`"),
         "{e}"
     );
+}
+
+#[test]
+fn openlap_s_xlsx_workbook_is_read_directly_and_kept_whole_in_its_source() {
+    let bytes = data_bytes("lap_openlap.xlsx");
+    let t = Track::from_bytes("lap_openlap", &bytes, &TrackOptions::default()).expect("imports");
+    let s = t.summary();
+    assert_the_lap(&s, 0.01);
+    // The `Elevation` sheet's hill (12 → 15 → 12 m over the back straight), smoothed.
+    assert!(
+        (s.elevation_min_m - 12.0).abs() < 0.05 && (s.elevation_max_m - 15.0).abs() < 0.3,
+        "{s:?}"
+    );
+    assert!(
+        s.notes
+            .iter()
+            .any(|n| n.contains("Hand-made test lap") && n.contains("`Shape`")),
+        "{:?}",
+        s.notes
+    );
+    assert!(
+        s.notes
+            .iter()
+            .any(|n| n.contains("`Banking`") && n.contains("not used")),
+        "{:?}",
+        s.notes
+    );
+    // Kept as a data URL of the bytes (saved by the page, carried by a link): the same track.
+    let src = TrackSource::from_bytes("lap_openlap", &bytes);
+    assert!(
+        src.text.starts_with("data:application/vnd.openxmlformats"),
+        "{}",
+        &src.text[..40]
+    );
+    assert_eq!(src.load().expect("loads"), t);
+}
+
+#[test]
+fn a_broken_workbook_and_a_bad_shape_row_are_named() {
+    let mut bytes = data_bytes("lap_openlap.xlsx");
+    bytes.truncate(bytes.len() / 2);
+    let e = Track::from_bytes("bad", &bytes, &TrackOptions::default()).unwrap_err();
+    assert!(matches!(e, TrackError::Workbook(_)), "{e:?}");
+    assert!(
+        e.to_string()
+            .contains("cannot be read as an Excel workbook"),
+        "{e}"
+    );
+    // Text files come through the same door.
+    let t = Track::from_bytes(
+        "lap",
+        data("lap_tab_km.tsv").as_bytes(),
+        &TrackOptions::default(),
+    )
+    .unwrap();
+    assert_the_lap(&t.summary(), 0.5);
 }

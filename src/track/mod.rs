@@ -2,19 +2,21 @@
 //! grade, signed curvature and plan coordinates at each node, and the summary a user needs
 //! to trust an import (length, closure, direction, elevation and grade ranges, corners).
 //!
-//! Importers ([`shell`], [`table`], [`gpx`], [`native`], [`segments`], [`openlap`])
-//! turn a file into [`RawTrack`] samples, each saying which columns it used for
+//! Importers ([`shell`], [`table`], [`gpx`], [`native`], [`segments`], [`openlap`],
+//! [`xlsx`]) turn a file into [`RawTrack`] samples, each saying which columns it used for
 //! what and what it assumed; [`Track::from_raw`] validates, resamples and smooths them.
 //! Smoothing windows are given in metres, not samples, so results do not depend on the
 //! file's sampling.
 //!
-//! Which reader a file goes to is in `recognise`; delimited text as a spreadsheet opens
+//! Which reader a file goes to is in `recognise` (text) and `bytes` (a workbook, text
+//! encodings, the data URL a workbook is kept as); delimited text as a spreadsheet opens
 //! it in `text`, header names and units in `header`, GPX's XML in `xml`. The numerics of
 //! resampling and smoothing are in `resample`, the CSV cells of the fixed layouts in
 //! `cells`, the corners and the summary in `summary`, the built-in tracks in `builtin`;
 //! this file holds the types and the import itself.
 
 mod builtin;
+pub mod bytes;
 mod cells;
 pub mod gpx;
 mod header;
@@ -29,6 +31,7 @@ pub mod source;
 mod summary;
 pub mod table;
 mod text;
+pub mod xlsx;
 mod xml;
 
 pub use builtin::{BUILTIN_TRACKS, DEFAULT_TRACK};
@@ -497,8 +500,19 @@ impl Track {
     }
 
     /// Read any supported track file from its text, recognising the format from the
-    /// content (the XML prolog for GPX, else the header). `name` is shown to the user.
+    /// content (the XML prolog for GPX, else the header); a workbook kept as a data URL
+    /// (see [`bytes::data_url`]) is read from its bytes. `name` is shown to the user.
     pub fn from_text(name: &str, text: &str, opts: &TrackOptions) -> Result<Track, TrackError> {
-        Track::from_raw(recognise::raw_from_text(name, text)?, opts)
+        let raw = match bytes::from_data_url(text) {
+            Some(b) => xlsx::read(name, &b?)?,
+            None => recognise::raw_from_text(name, text)?,
+        };
+        Track::from_raw(raw, opts)
+    }
+
+    /// Read any supported track file from its bytes: an Excel workbook (`.xlsx`), or text
+    /// in UTF-8, UTF-16 or Latin-1 (see [`bytes`]). `name` is shown to the user.
+    pub fn from_bytes(name: &str, bytes: &[u8], opts: &TrackOptions) -> Result<Track, TrackError> {
+        Track::from_raw(bytes::raw_from_bytes(name, bytes)?, opts)
     }
 }

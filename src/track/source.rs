@@ -25,6 +25,21 @@ impl TrackSource {
         }
     }
 
+    /// The source of an imported file's bytes: its text (decoded from UTF-8, UTF-16 or
+    /// Latin-1), or, for an Excel workbook, the workbook as a data URL of its bytes (see
+    /// [`super::bytes::data_url`]), so what the user imported is kept whole.
+    pub fn from_bytes(name: &str, bytes: &[u8]) -> TrackSource {
+        let text = if super::bytes::is_zip(bytes) {
+            super::bytes::data_url(bytes)
+        } else {
+            super::bytes::decode_text(bytes)
+        };
+        TrackSource {
+            name: name.into(),
+            text,
+        }
+    }
+
     /// Read the track: the built-in by name when `text` is empty, else the file's text.
     pub fn load(&self) -> Result<Track, Error> {
         Ok(if self.text.is_empty() {

@@ -84,15 +84,17 @@ pub fn load_track_source(spec: &str, base: Option<&Path>) -> Result<(Track, Trac
             p = b.join(spec);
         }
     }
-    let text = read(&p)?;
+    // Bytes, not text: an Excel workbook is read too (kept in the source as a data URL).
+    let bytes = std::fs::read(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
     let name = p
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or(spec)
         .to_string();
-    let t = Track::from_text(&name, &text, &TrackOptions::default())
+    let src = TrackSource::from_bytes(&name, &bytes);
+    let t = Track::from_text(&name, &src.text, &TrackOptions::default())
         .map_err(|e| format!("{}: {e}", p.display()))?;
-    Ok((t, TrackSource { name, text }))
+    Ok((t, src))
 }
 
 /// A log file read and matched onto a track (the track's geographic frame from its

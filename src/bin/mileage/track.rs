@@ -40,6 +40,20 @@ pub fn run(c: Command) -> Result<(), String> {
         "grade      {:.2} % … {:.2} %",
         s.grade_min_pct, s.grade_max_pct
     );
+    if !s.columns.is_empty() {
+        println!("columns");
+        for c in &s.columns {
+            let unit = if c.unit.is_empty() {
+                String::new()
+            } else {
+                format!(", {}", c.unit)
+            };
+            println!("  {:<24} {}{unit}", c.column, c.used_for);
+        }
+    }
+    for n in &s.notes {
+        println!("note       {n}");
+    }
     println!("corners    {}", s.corners.len());
     for c in &s.corners {
         println!(

@@ -109,3 +109,61 @@ rte = "".join(f'  <rtept lat="{lat_lon(e, n)[0]:.8f}" lon="{lat_lon(e, n)[1]:.8f
 open("lap_route.gpx", "w").write(gpx("<rte><name>planned</name>\n" + rte + "</rte>\n"))
 
 print(f"lap length {LENGTH:.3f} m")
+
+
+# 7. OpenLAP's OpenTRACK workbook (.xlsx): sheets Info, Shape, Elevation, Banking, written
+#    here as plain Office Open XML with inline strings.
+def cell(ref, v):
+    if isinstance(v, str):
+        return f'<c r="{ref}" t="inlineStr"><is><t>{v}</t></is></c>'
+    return f'<c r="{ref}"><v>{v!r}</v></c>'
+
+
+def sheet_xml(rows):
+    out = []
+    for i, row in enumerate(rows, start=1):
+        cells = "".join(cell(f"{chr(65 + j)}{i}", v) for j, v in enumerate(row) if v is not None)
+        out.append(f'<row r="{i}">{cells}</row>')
+    return ('<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
+            '<worksheet xmlns="http://schemas.openxmlformats.org/spreadsheetml/2006/main">'
+            f'<sheetData>{"".join(out)}</sheetData></worksheet>')
+
+
+sheets = {
+    "Info": [["Name", "Hand-made test lap"], ["Country", "none"], ["Configuration", "Closed"],
+             ["Direction", "Forward"], ["Mirror", "Off"]],
+    "Shape": [["Type", "Section Length", "Corner Radius"]] + [[t, L, float(r)] for t, L, r in shape],
+    "Elevation": [["Point [m]", "Elevation [m]"], [0.0, 12.0], [382.832, 12.0], [512.832, 15.0],
+                  [642.832, 12.0], [LENGTH, 12.0]],
+    "Banking": [["Point [m]", "Banking [deg]"], [0.0, 0.0]],
+}
+ns = "http://schemas.openxmlformats.org/"
+with zipfile.ZipFile("lap_openlap.xlsx", "w", zipfile.ZIP_DEFLATED) as z:
+    names = list(sheets)
+    z.writestr("[Content_Types].xml",
+               '<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
+               '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
+               '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
+               '<Default Extension="xml" ContentType="application/xml"/>'
+               '<Override PartName="/xl/workbook.xml" ContentType="application/vnd.openxmlformats-officedocument.spreadsheetml.sheet.main+xml"/>'
+               + "".join(f'<Override PartName="/xl/worksheets/sheet{i + 1}.xml" ContentType="application/vnd.openxmlformats-officedocument.spreadsheetml.worksheet+xml"/>'
+                         for i in range(len(names)))
+               + '</Types>')
+    z.writestr("_rels/.rels",
+               '<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
+               '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+               f'<Relationship Id="rId1" Type="{ns}officeDocument/2006/relationships/officeDocument" Target="xl/workbook.xml"/>'
+               '</Relationships>')
+    z.writestr("xl/workbook.xml",
+               '<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
+               f'<workbook xmlns="{ns}spreadsheetml/2006/main" xmlns:r="{ns}officeDocument/2006/relationships"><sheets>'
+               + "".join(f'<sheet name="{n}" sheetId="{i + 1}" r:id="rId{i + 1}"/>' for i, n in enumerate(names))
+               + '</sheets></workbook>')
+    z.writestr("xl/_rels/workbook.xml.rels",
+               '<?xml version="1.0" encoding="UTF-8" standalone="yes"?>\n'
+               '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+               + "".join(f'<Relationship Id="rId{i + 1}" Type="{ns}officeDocument/2006/relationships/worksheet" Target="worksheets/sheet{i + 1}.xml"/>'
+                         for i in range(len(names)))
+               + '</Relationships>')
+    for i, n in enumerate(names):
+        z.writestr(f"xl/worksheets/sheet{i + 1}.xml", sheet_xml(sheets[n]))
