@@ -499,3 +499,44 @@ fn a_design_moved_to_silesia_takes_its_rules_as_in_the_page() {
     assert_eq!(v["lap_time_limit_s"], 322.5);
     assert!(!String::from_utf8_lossy(&o.stderr).contains("rules of"));
 }
+
+#[test]
+fn track_from_log_writes_a_track_the_log_matches_again() {
+    let dir = temp_dir("from-log");
+    let out = dir.join("made.csv");
+    let out_s = out.to_str().unwrap();
+    let log = "tests/data/tracks/synthetic_lap_log.csv";
+    let o = mileage(&["track", "from-log", log, "--out", out_s]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("gate crossings") && text.contains("twiced local-linear Gaussian"),
+        "{text}"
+    );
+    let o = mileage(&["track", "info", out_s, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // The simulated lap is 657.08 m.
+    let length = v["length_m"].as_f64().unwrap();
+    assert!((length - 657.08).abs() < 0.01 * 657.08, "length {length}");
+    let o = mileage(&["log", "info", log, "--track", out_s, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let median = v["median_offset_m"].as_f64().unwrap();
+    assert!(median < 3.0, "median offset {median} m");
+    // A lap that is not there: refused in words, non-zero, nothing written.
+    let other = dir.join("none.csv");
+    let o = mileage(&[
+        "track",
+        "from-log",
+        log,
+        "--lap",
+        "9",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8(o.stderr).unwrap().contains("no lap 9"));
+    assert!(!other.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -6,7 +6,7 @@
 //! [`xlsx`]) turn a file into [`RawTrack`] samples, each saying which columns it used for
 //! what and what it assumed; [`Track::from_raw`] validates, resamples and smooths them.
 //! Smoothing windows are given in metres, not samples, so results do not depend on the
-//! file's sampling.
+//! file's sampling. [`from_log`] makes a track from a logged lap's positions.
 //!
 //! Which reader a file goes to is in `recognise` (text) and `bytes` (a workbook, text
 //! encodings, the data URL a workbook is kept as); delimited text as a spreadsheet opens
@@ -18,6 +18,7 @@
 mod builtin;
 pub mod bytes;
 mod cells;
+pub mod from_log;
 pub mod gpx;
 mod header;
 pub mod native;

@@ -279,7 +279,12 @@ fn openlap_workbook(name: &str, sheets: &[Sheet], shape: &Sheet) -> Result<RawTr
         .collect();
     if !ignored.is_empty() {
         notes.push(format!(
-            "sheets {} not used: the studio's model has no banking, grip factor or sectors",
+            "{} {} not used: the studio's model has no banking, grip factor or sectors",
+            if ignored.len() == 1 {
+                "sheet"
+            } else {
+                "sheets"
+            },
             ignored
                 .iter()
                 .map(|n| format!("`{n}`"))
