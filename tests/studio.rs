@@ -815,3 +815,41 @@ fn the_map_guide_gives_the_scale_distance_marks_and_direction() {
     assert_eq!(s.map_guide("elevation_m", 8).unwrap().title, "elevation, m");
     assert!(s.map_guide("colour", 8).is_err());
 }
+
+#[test]
+fn a_workbook_picked_in_the_page_imports_and_its_summary_says_what_was_read() {
+    let p =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tracks/lap_openlap.xlsx");
+    let bytes = std::fs::read(p).unwrap();
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let summary = s
+        .set_track_source(TrackSource::from_bytes("lap_openlap.xlsx", &bytes))
+        .unwrap();
+    assert!(
+        (summary.length_m - 765.66).abs() < 0.01,
+        "{}",
+        summary.length_m
+    );
+    assert!(s
+        .track_source()
+        .text
+        .starts_with("data:application/vnd.openxmlformats"));
+    let text = studio::summary_text(&s.track_summary());
+    assert!(
+        text.contains("columns:\n  Shape: Type:")
+            && text.contains("note: OpenLAP's track workbook"),
+        "{text}"
+    );
+    // A text file through the same door: the summary names the assumed unit.
+    let csv = std::fs::read(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tracks/lap_no_units.csv"),
+    )
+    .unwrap();
+    s.set_track_source(TrackSource::from_bytes("lap_no_units.csv", &csv))
+        .unwrap();
+    let text = studio::summary_text(&s.track_summary());
+    assert!(
+        text.contains("distance: distance along the lap, km (assumed"),
+        "{text}"
+    );
+}

@@ -21,9 +21,10 @@ $('builtin').addEventListener('change', (e) => {
   changed({ track: true });
 });
 async function importFile(file) {
-  const text = await file.text();
+  // Bytes, not text: the core reads a workbook (.xlsx) and any text encoding.
+  const bytes = new Uint8Array(await file.arrayBuffer());
   try {
-    studio.setTrack(file.name, text);
+    studio.setTrackFile(file.name, bytes);
     $('track-error').textContent = '';
   } catch (err) {
     $('track-error').textContent = `${file.name}: ${messageOf(err)} (the current track is kept)`;

@@ -7,7 +7,8 @@ use crate::error::Error;
 use crate::track::{rules, TrackSource, TrackSummary};
 
 /// A track summary in words for the page: name, format, length, closure, direction,
-/// elevation and grade ranges, and every corner.
+/// elevation and grade ranges, every corner, the file's columns and what each was used
+/// for, and what the import assumed.
 pub fn summary_text(s: &TrackSummary) -> String {
     let direction = match s.direction {
         crate::track::Direction::Clockwise => "clockwise",
@@ -36,6 +37,20 @@ pub fn summary_text(s: &TrackSummary) -> String {
         })
         .collect();
     t.push_str(&corners.join("\n"));
+    if !s.columns.is_empty() {
+        t.push_str("\ncolumns:");
+        for c in &s.columns {
+            let unit = if c.unit.is_empty() {
+                String::new()
+            } else {
+                format!(", {}", c.unit)
+            };
+            t.push_str(&format!("\n  {}: {}{unit}", c.column, c.used_for));
+        }
+    }
+    for n in &s.notes {
+        t.push_str(&format!("\nnote: {n}"));
+    }
     t
 }
 

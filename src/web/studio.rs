@@ -197,6 +197,15 @@ impl Studio {
         to_js(&self.0.set_track_text(name, text).map_err(err)?)
     }
 
+    /// Import a track file's bytes: an Excel workbook (`.xlsx`, kept as a data URL of its
+    /// bytes) or text in UTF-8, UTF-16 or Latin-1, in any supported format; on error the
+    /// current track stays. Returns the summary.
+    #[wasm_bindgen(js_name = setTrackFile)]
+    pub fn set_track_file(&mut self, name: &str, bytes: &[u8]) -> Result<JsValue, JsError> {
+        let source = crate::track::TrackSource::from_bytes(name, bytes);
+        to_js(&self.0.set_track_source(source).map_err(err)?)
+    }
+
     /// Use a built-in track; returns its summary.
     #[wasm_bindgen(js_name = useBuiltinTrack)]
     pub fn use_builtin_track(&mut self, name: &str) -> Result<JsValue, JsError> {
