@@ -172,3 +172,35 @@ fn design_saves_and_loads_back_bit_for_bit() {
     let loaded = Design::from_json(&text).unwrap();
     assert_eq!(loaded.vehicle.vehicle_mass_kg, 100.00000000000001);
 }
+
+/// `track_from_log` found by the fuzzer: a log whose speeds make a lap of thousands of
+/// kilometres ran out of memory writing it at 1 m; it is refused as too long first.
+#[test]
+fn track_from_log_too_long_is_refused_not_out_of_memory() {
+    use mileage_studio::log::Log;
+    use mileage_studio::track::from_log::{track_from_log, FromLogOptions, LapPoint};
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/tracks/fuzz_from_log_too_long.csv");
+    let text = std::fs::read_to_string(p).unwrap();
+    let log = Log::from_text("fuzz", &text).unwrap();
+    let points: Vec<LapPoint> = log
+        .samples
+        .iter()
+        .filter_map(|s| {
+            Some(LapPoint {
+                line: s.line,
+                lat_deg: s.lat_deg?,
+                lon_deg: s.lon_deg?,
+                time_s: s.time_s,
+                speed_mps: Some(s.speed_mps),
+            })
+        })
+        .collect();
+    match track_from_log("fuzz", &points, Some(&text), &FromLogOptions::default()) {
+        Err(e) => assert!(
+            matches!(e, TrackError::TooLong { .. } | TrackError::FromLog(_)),
+            "{e:?}"
+        ),
+        Ok(made) => assert!(made.track.length_m <= 1.0e5, "{}", made.track.length_m),
+    }
+}

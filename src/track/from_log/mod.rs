@@ -366,6 +366,12 @@ pub fn track_from_log(
         (u, s)
     };
     let (mut u, mut period) = (u2, total0);
+    if period > super::MAX_LAP_LENGTH_M {
+        return Err(TrackError::TooLong {
+            length_m: period,
+            max_m: super::MAX_LAP_LENGTH_M,
+        });
+    }
     if period < 200.0 || period < laps::MIN_LAP_M {
         return Err(fail(format!(
             "lap {} is {period:.0} m long: too short for a track",
@@ -403,6 +409,12 @@ pub fn track_from_log(
             .map(|(e, n)| [*e, *n])
             .collect();
         (u, period) = param(&c);
+    }
+    if period > super::MAX_LAP_LENGTH_M {
+        return Err(TrackError::TooLong {
+            length_m: period,
+            max_m: super::MAX_LAP_LENGTH_M,
+        });
     }
     if period < 8.0 * sigma {
         return Err(fail(format!(
