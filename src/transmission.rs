@@ -55,7 +55,7 @@ impl Stage {
                 if a == 0 || b == 0 || a > 500 || b > 500 {
                     Err(DesignError::Invalid {
                         field: field.into(),
-                        message: format!("teeth {a}→{b}: tooth counts must be in 1..=500"),
+                        message: format!("teeth {a}→{b}: tooth counts must be from 1 to 500"),
                     })
                 } else {
                     Ok(b as f64 / a as f64)

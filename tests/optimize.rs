@@ -113,7 +113,12 @@ fn bad_settings_are_refused() {
         },
     )
     .unwrap_err();
-    assert!(e.to_string().contains("ga.sections"), "{e}");
+    // In words: the setting, the value and what is valid (no code notation).
+    assert!(
+        e.to_string()
+            .contains("Sections 1 is out of range: it must be at least 2 and at most 20"),
+        "{e}"
+    );
     let e = Optimizer::new(
         &d,
         &t,

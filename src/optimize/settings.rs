@@ -106,23 +106,27 @@ impl GaSettings {
             })
         };
         if !(2..=20).contains(&self.sections) {
-            return bad(
-                "sections",
-                self.sections as f64,
-                "2..=20 (one of them the braking section)",
-            );
+            return bad("sections", self.sections as f64, "[2, 20]");
         }
         if !(4..=10_000).contains(&self.population) {
-            return bad("population", self.population as f64, "4..=10000");
+            return bad("population", self.population as f64, "[4, 10000]");
         }
         if self.generations == 0 || self.generations > 100_000 {
-            return bad("generations", self.generations as f64, "1..=100000");
+            return bad("generations", self.generations as f64, "[1, 100000]");
         }
         if !(1..=self.population).contains(&self.tournament) {
-            return bad("tournament", self.tournament as f64, "1..=population");
+            return bad(
+                "tournament",
+                self.tournament as f64,
+                &format!("[1, {}] (the population)", self.population),
+            );
         }
         if self.elitism >= self.population {
-            return bad("elitism", self.elitism as f64, "0..population");
+            return bad(
+                "elitism",
+                self.elitism as f64,
+                &format!("[0, {}) (the population)", self.population),
+            );
         }
         for (f, v) in [
             ("crossover_rate", self.crossover_rate),

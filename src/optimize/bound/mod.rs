@@ -225,7 +225,7 @@ fn validate(s: &BoundSettings) -> Result<(), Error> {
         return Err(DesignError::OutOfRange {
             field: "bound.bisection_iterations".into(),
             value: s.bisection_iterations as f64,
-            valid: "1..=200".into(),
+            valid: "[1, 200]".into(),
         }
         .into());
     }
