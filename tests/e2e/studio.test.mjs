@@ -357,3 +357,30 @@ test('Ctrl+Z undoes a mass change, Shift+Ctrl+Z and Ctrl+Y redo it, and the butt
   assert.deepEqual(errors, []);
   await ctx.close();
 });
+
+test('a shipped battery design scores in km/kWh with its pack fields, and the powertrain switch shows the right fields', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  const options = await page.$$eval('#design-builtin option', (os) => os.map((o) => o.value));
+  for (const id of ['seed_urban_concept', 'battery_urban_concept', 'battery_prototype', 'hydrogen_prototype']) assert.ok(options.includes(id), options.join());
+  await page.selectOption('#design-builtin', 'battery_prototype');
+  await page.waitForFunction(() => /km\/kWh/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
+  assert.match(await score(page), /km\/kWh/);
+  assert.equal(await page.inputValue('#configuration'), 'battery_electric');
+  assert.ok(await page.$('#f-battery-cells_series'), 'the pack fields are shown');
+  const legends = await page.$$eval('#fields legend', (ls) => ls.map((l) => l.textContent));
+  assert.ok(legends.includes('Battery pack') && !legends.includes('Fuel cell'), legends.join());
+  const results = await page.textContent('#results');
+  assert.match(results, /joulemeter/);
+  assert.match(results, /flying lap/);
+  // Back to the fuel cell with the supercapacitor: the pack fields go, the score is km/m³ again.
+  await page.selectOption('#configuration', 'parallel_hybrid');
+  await page.waitForFunction(() => /km\/m³/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
+  assert.equal(await page.$('#f-battery-cells_series'), null);
+  assert.ok((await page.$$eval('#fields legend', (ls) => ls.map((l) => l.textContent))).includes('Fuel cell'));
+  // Undo brings the battery car back.
+  await page.click('#undo');
+  await page.waitForFunction(() => /km\/kWh/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
