@@ -373,10 +373,13 @@ test('a shipped battery design scores in km/kWh with its pack fields, and the po
   const results = await page.textContent('#results');
   assert.match(results, /joulemeter/);
   assert.match(results, /flying lap/);
-  // Back to the fuel cell with the supercapacitor: the pack fields go, the score is km/m³ again.
+  // Back to the fuel cell with the supercapacitor: the pack fields go and the lap is a
+  // hydrogen car's (its fixed 43.2 V bus holds the small motor below what the strategy
+  // asks on one stretch, so the lap may not count; no km/kWh either way).
   await page.selectOption('#configuration', 'parallel_hybrid');
-  await page.waitForFunction(() => /km\/m³/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
-  assert.equal(await page.$('#f-battery-cells_series'), null);
+  await page.waitForFunction(() => document.querySelector('#f-battery-cells_series') === null);
+  assert.doesNotMatch(await score(page), /km\/kWh/);
+  assert.match(await page.textContent('#results'), /hydrogen/);
   assert.ok((await page.$$eval('#fields legend', (ls) => ls.map((l) => l.textContent))).includes('Fuel cell'));
   // Undo brings the battery car back.
   await page.click('#undo');
