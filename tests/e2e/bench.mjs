@@ -52,7 +52,7 @@ const optN = await optimise(defaultWorkers);
 await page.uncheck('#opt-from-bound');
 const optNoBound = await optimise(defaultWorkers);
 await page.check('#opt-from-bound');
-await page.waitForFunction(() => /No strategy on this track/.test(document.getElementById('opt-progress').textContent), null, { timeout: 900000 });
+await page.waitForFunction(() => /The DP estimates the least any strategy on this track/.test(document.getElementById('opt-progress').textContent), null, { timeout: 900000 });
 // The DP bound alone, on the page's thread (the worker solves the same before the GA).
 const bound_s = await page.evaluate(async () => {
   const m = await import('./pkg/mileage_studio.js');

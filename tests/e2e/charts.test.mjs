@@ -101,7 +101,8 @@ test('the energy Sankey has no label over another label or a bar', async () => {
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#sankey-svg')]);
   const svg = await (await import('node:fs/promises')).readFile(await download.path(), 'utf8');
   assert.match(svg, />\s*motor( loss)?\s*</);
-  assert.match(svg, /transmission/);
+  // A long name may be wrapped at a hyphen to fit between the columns (transmiss- / ion).
+  assert.match(svg, /transmiss/);
   assert.match(svg, /freewheel/);
   const { out, texts } = await overlapsIn(ctx, svg);
   assert.ok(texts > 14, `${texts} labels`);
@@ -209,7 +210,7 @@ test('a glossary reached from ? marks, sources as tags, no developer leftovers',
   // A ? next to a term leads to its entry.
   const q = page.locator('a.q[href="#g-dp-bound"]');
   assert.equal(await q.count(), 1);
-  assert.match(await q.getAttribute('title'), /^DP bound: The least hydrogen/);
+  assert.match(await q.getAttribute('title'), /^DP bound: An estimate of the least energy/);
   await q.click();
   assert.equal(await page.evaluate(() => location.hash), '', 'the address (a share link) is left alone');
   assert.match(await page.getAttribute('#g-dp-bound', 'class'), /current/);

@@ -85,7 +85,7 @@ test('without the bound the search starts at once (as --no-bound), and the choic
   assert.ok(seen.some((t) => /generation 1 of 250/.test(t)), 'it reports generations');
   assert.ok(!seen.some((t) => /computing the bound \(/.test(t)), 'no bound before the search');
   // The bound follows the search, said so while it runs, then in words.
-  await page.waitForFunction(() => /finished · No strategy on this track can use less than/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
+  await page.waitForFunction(() => /finished · The DP estimates the least any strategy on this track can use at about/.test(document.getElementById('opt-progress').textContent), null, { timeout: 180000 });
   const after = await page.evaluate(() => window.seen);
   assert.ok(after.some((t) => /finished · computing the bound…$/.test(t)), 'computing the bound… after the search');
   assert.deepEqual(errors, []);

@@ -128,7 +128,7 @@ test('an imported track travels in the link, compressed', async () => {
   const s = await score(page);
   const link = await copyLink(page);
   console.log(`design with the imported Silesia Ring file: ${link.length} characters`);
-  assert.match(await page.textContent('#share-note'), /it carries the design and the imported track silesia_ring_2025\.csv \(its file, compressed, in the link\)\.$/);
+  assert.match(await page.textContent('#share-note'), /it carries the design and the imported track silesia_ring_2025\.csv \(its file, compressed, in the link\)\./);
   assert.deepEqual(errors, []);
   await a.close();
 

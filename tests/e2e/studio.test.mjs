@@ -226,7 +226,7 @@ test('a study runs in the worker from the page and its table can be saved', asyn
   }
   // The bound and the gap are reported after an optimisation.
   await page.click('#opt-run');
-  await page.waitForFunction(() => /No strategy on this track can use less than \d+\.\d+ g of hydrogen per lap.*\d+\.\d+ % (more|less) hydrogen than the/.test(document.getElementById('opt-progress').textContent), null, { timeout: 120000 });
+  await page.waitForFunction(() => /The DP estimates the least any strategy on this track can use at about \d+\.\d+ g of hydrogen per lap.*\d+\.\d+ % (more|less) energy than the DP/.test(document.getElementById('opt-progress').textContent), null, { timeout: 120000 });
   assert.deepEqual(errors, []);
   await ctx.close();
 });

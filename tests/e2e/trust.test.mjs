@@ -46,7 +46,7 @@ test('an invalid lap shows what is wrong where the score was', async () => {
   await page.keyboard.press('Enter');
   assert.equal(await page.locator('#sections tbody tr').count(), rows - 1);
   assert.match(await score(page), /^No valid lap: the car stops at 1202 m — add a motoring section before it/);
-  assert.match(await text(page, '#results'), /lap time\s*none: stopped at 1202 m/);
+  assert.match(await text(page, '#results'), /lap time\??\s*none: stopped at 1202 m/);
   assert.deepEqual(errors, []);
   await ctx.close();
 });
@@ -229,13 +229,13 @@ test('compare at the optimum: the baseline and the design each re-optimised, wit
 test('the lap time says how much of the margin it keeps, and Apply keeps it', async () => {
   const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
-  assert.match(await text(page, '#results'), /lap time310\.0 s of 322\.5 s, 12\.5 s to spare \(the 5\.0 s margin kept\)/);
+  assert.match(await text(page, '#results'), /lap time\??310\.0 s of 322\.5 s, 12\.5 s to spare \(the 5\.0 s margin kept\)/);
   assert.equal(await page.inputValue('#f-event-lap_time_margin_s'), '5');
   assert.match(await text(page, '#track-rules'), /aim at 317\.5 s, keeping a 5\.0 s margin/);
   await page.click('#opt-run');
   await page.waitForFunction(() => !document.getElementById('opt-apply').disabled, null, { timeout: 120000 });
   await page.click('#opt-apply');
-  assert.match(await text(page, '#results'), /lap time317\.5 s of 322\.5 s, 5\.0 s margin kept/);
+  assert.match(await text(page, '#results'), /lap time\??317\.5 s of 322\.5 s, 5\.0 s margin kept/);
   // A refused margin says what would be valid, in the field's words.
   await setField(page, '#f-event-lap_time_margin_s', '400');
   assert.match(await text(page, '#f-event-lap_time_margin_s-error'), /at least 0 and less than 322\.5 s/);
