@@ -94,7 +94,7 @@ async function runOptimiser(m) {
     for (const w of workers) w.post({ type: 'ga', design: m.design, track: m.track, settings: m.settings });
     // The DP bound first, as the command line does: its policy seeds the search.
     if (m.seedFromBound !== false) {
-      postMessage(msg.progress({ ...o.step(0), text: 'computing the bound (the DP's estimate of the least any strategy could use) to start the search from…' }, 0, workers.length));
+      postMessage(msg.progress({ ...o.step(0), text: 'computing the bound (the DP estimate of the least any strategy could use) to start the search from…' }, 0, workers.length));
       o.seedFromBound();
     }
     const g = o.genesPerIndividual();
