@@ -178,24 +178,12 @@ fn design_saves_and_loads_back_bit_for_bit() {
 #[test]
 fn track_from_log_too_long_is_refused_not_out_of_memory() {
     use mileage_studio::log::Log;
-    use mileage_studio::track::from_log::{track_from_log, FromLogOptions, LapPoint};
+    use mileage_studio::track::from_log::{track_from_log, FromLogOptions};
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/tracks/fuzz_from_log_too_long.csv");
     let text = std::fs::read_to_string(p).unwrap();
     let log = Log::from_text("fuzz", &text).unwrap();
-    let points: Vec<LapPoint> = log
-        .samples
-        .iter()
-        .filter_map(|s| {
-            Some(LapPoint {
-                line: s.line,
-                lat_deg: s.lat_deg?,
-                lon_deg: s.lon_deg?,
-                time_s: s.time_s,
-                speed_mps: Some(s.speed_mps),
-            })
-        })
-        .collect();
+    let points = log.lap_points();
     match track_from_log("fuzz", &points, Some(&text), &FromLogOptions::default()) {
         Err(e) => assert!(
             matches!(e, TrackError::TooLong { .. } | TrackError::FromLog(_)),

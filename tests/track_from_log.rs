@@ -119,19 +119,7 @@ fn lerp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 
 fn rebuild(name: &str, text: &str, opts: &FromLogOptions) -> (Log, FromLog) {
     let log = Log::from_text(name, text).expect("the log reads");
-    let points: Vec<LapPoint> = log
-        .samples
-        .iter()
-        .filter_map(|s| {
-            Some(LapPoint {
-                line: s.line,
-                lat_deg: s.lat_deg?,
-                lon_deg: s.lon_deg?,
-                time_s: s.time_s,
-                speed_mps: Some(s.speed_mps),
-            })
-        })
-        .collect();
+    let points = log.lap_points();
     let made = track_from_log(name, &points, Some(text), opts).expect("a track is made");
     (log, made)
 }

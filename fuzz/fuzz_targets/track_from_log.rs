@@ -5,25 +5,13 @@
 
 use libfuzzer_sys::fuzz_target;
 use mileage_studio::log::Log;
-use mileage_studio::track::from_log::{track_from_log, FromLogOptions, LapPoint};
+use mileage_studio::track::from_log::{track_from_log, FromLogOptions};
 use mileage_studio_fuzz::{check_track, text};
 
 fuzz_target!(|data: &[u8]| {
     let Some(text) = text(data) else { return };
     let Ok(log) = Log::from_text("fuzz", text) else { return };
-    let points: Vec<LapPoint> = log
-        .samples
-        .iter()
-        .filter_map(|s| {
-            Some(LapPoint {
-                line: s.line,
-                lat_deg: s.lat_deg?,
-                lon_deg: s.lon_deg?,
-                time_s: s.time_s,
-                speed_mps: Some(s.speed_mps),
-            })
-        })
-        .collect();
+    let points = log.lap_points();
     if let Ok(made) = track_from_log("fuzz", &points, Some(text), &FromLogOptions::default()) {
         check_track(&made.track);
     }

@@ -261,6 +261,23 @@ pub struct LogSummary {
 }
 
 impl Log {
+    /// The samples with a position, as the points a track is made from
+    /// ([`crate::track::from_log::track_from_log`]).
+    pub fn lap_points(&self) -> Vec<crate::track::from_log::LapPoint> {
+        self.samples
+            .iter()
+            .filter_map(|s| {
+                Some(crate::track::from_log::LapPoint {
+                    line: s.line,
+                    lat_deg: s.lat_deg?,
+                    lon_deg: s.lon_deg?,
+                    time_s: s.time_s,
+                    speed_mps: Some(s.speed_mps),
+                })
+            })
+            .collect()
+    }
+
     /// Read a log from its text, recognising the format from the content: a RaceChrono
     /// export by its preamble (`This file is created using RaceChrono` or `Format,3`),
     /// GPX by its XML prolog or `<gpx` element, anything else as a CSV with a header

@@ -92,36 +92,29 @@ fn findings(t: &Rows) -> Vec<String> {
 pub fn sankey_links(e: &EnergyLedger) -> Vec<(&'static str, &'static str, f64)> {
     let shaft = e.motor_input - e.motor_loss;
     let wheel = shaft - e.transmission_loss;
-    if e.joulemeter > 0.0 {
-        // A battery car: the pack's chemical energy, its own loss before the joulemeter,
-        // then the controller (and a DC-DC) before the motor.
-        return vec![
+    // Where the motor's input comes from: a battery car's pack (its own loss before the
+    // joulemeter, then the controller and a DC-DC), else the fuel cell.
+    let mut links = if e.joulemeter > 0.0 {
+        vec![
             ("battery", "battery loss (not scored)", e.battery_loss),
             ("battery", "joulemeter", e.joulemeter),
             ("joulemeter", "controller and DC-DC loss", e.controller_loss),
             ("joulemeter", "motor input", e.motor_input),
-            ("motor input", "motor loss", e.motor_loss),
-            ("motor input", "transmission loss", e.transmission_loss),
-            ("motor input", "wheel", wheel),
-            ("wheel", "aerodynamic drag", e.aero),
-            ("wheel", "rolling resistance", e.rolling),
-            ("wheel", "cornering drag", e.cornering),
-            ("wheel", "compensation drag", e.compensation),
-            ("wheel", "mechanical braking", e.mechanical_braking),
-            ("wheel", "grade (net)", e.grade),
-            ("wheel", "rotor freewheel", e.rotor_freewheel),
-        ];
-    }
-    vec![
-        ("hydrogen", "fuel-cell loss", e.fuel_cell_loss),
-        (
-            "hydrogen",
-            "fuel-cell output",
-            e.hydrogen - e.fuel_cell_loss,
-        ),
-        ("fuel-cell output", "DC-DC loss", e.dcdc_loss),
-        ("fuel-cell output", "supercapacitor loss", e.supercap_loss),
-        ("fuel-cell output", "motor input", e.motor_input),
+        ]
+    } else {
+        vec![
+            ("hydrogen", "fuel-cell loss", e.fuel_cell_loss),
+            (
+                "hydrogen",
+                "fuel-cell output",
+                e.hydrogen - e.fuel_cell_loss,
+            ),
+            ("fuel-cell output", "DC-DC loss", e.dcdc_loss),
+            ("fuel-cell output", "supercapacitor loss", e.supercap_loss),
+            ("fuel-cell output", "motor input", e.motor_input),
+        ]
+    };
+    links.extend([
         ("motor input", "motor loss", e.motor_loss),
         ("motor input", "transmission loss", e.transmission_loss),
         ("motor input", "wheel", wheel),
@@ -132,5 +125,6 @@ pub fn sankey_links(e: &EnergyLedger) -> Vec<(&'static str, &'static str, f64)> 
         ("wheel", "mechanical braking", e.mechanical_braking),
         ("wheel", "grade (net)", e.grade),
         ("wheel", "rotor freewheel", e.rotor_freewheel),
-    ]
+    ]);
+    links
 }

@@ -4,7 +4,7 @@
 
 use crate::io::{file_name, load_track, print_json, write};
 use mileage_studio::log::Log;
-use mileage_studio::track::from_log::{report_text, track_from_log, FromLogOptions, LapPoint};
+use mileage_studio::track::from_log::{report_text, track_from_log, FromLogOptions};
 use std::path::PathBuf;
 
 #[derive(clap::Subcommand)]
@@ -43,19 +43,7 @@ fn from_log(log: PathBuf, lap: Option<i64>, out: PathBuf, json: bool) -> Result<
         .and_then(|s| s.to_str())
         .map_or_else(|| file_name(&log), str::to_string);
     let read = Log::from_bytes(&name, &bytes).map_err(|e| format!("{}: {e}", log.display()))?;
-    let points: Vec<LapPoint> = read
-        .samples
-        .iter()
-        .filter_map(|s| {
-            Some(LapPoint {
-                line: s.line,
-                lat_deg: s.lat_deg?,
-                lon_deg: s.lon_deg?,
-                time_s: s.time_s,
-                speed_mps: Some(s.speed_mps),
-            })
-        })
-        .collect();
+    let points = read.lap_points();
     let text = String::from_utf8_lossy(&bytes);
     let opts = FromLogOptions {
         lap,
