@@ -39,6 +39,12 @@ pub const GLOSSARY: &[Term] = &[
         model_heading: "DP bound",
     },
     Term {
+        id: "proven-floor",
+        term: "proven floor",
+        text: "The least energy any valid lap could use, proven from the lap's own equations at the best efficiency of every part. It always holds but is loose; the DP estimate is the figure to judge a strategy by.",
+        model_heading: "proven floor",
+    },
+    Term {
         id: "power-cycles",
         term: "power cycles",
         text: "How many times the fuel cell is started in a lap (off to on, the first start counted). Fewer cycles mean less wear.",

@@ -92,19 +92,26 @@ fn a_subset_of_points_runs_and_tabulates_with_units() {
     assert_eq!(csv.lines().count(), 4);
     // Every point carries the bound it was searched from, and how far its best ended
     // from it: never below it beyond the bound's discretisation (0.07 % on this lap).
+    // And its proven floor, which no point ever beats.
     let n = table.columns.len();
     assert_eq!(
-        &table.columns[n - 2..],
-        ["bound_km_per_m3", "gap_to_bound_pct"]
+        &table.columns[n - 3..],
+        ["bound_km_per_m3", "gap_to_bound_pct", "floor_km_per_m3"]
     );
     assert!(csv
         .lines()
         .next()
         .unwrap()
-        .ends_with(",bound_km_per_m3,gap_to_bound_pct"));
+        .ends_with(",bound_km_per_m3,gap_to_bound_pct,floor_km_per_m3"));
     for (row, r) in table.rows.iter().zip(&res) {
-        let (bound, gap) = (row[n - 2].expect("a bound"), row[n - 1].expect("a gap"));
+        let (bound, gap) = (row[n - 3].expect("a bound"), row[n - 2].expect("a gap"));
         let km = r.best.as_ref().expect("a best").result.km_per_m3;
+        let floor = row[n - 1].expect("a floor");
+        assert!(
+            km < floor && bound < floor,
+            "{}: {km} km/m³ against a floor of {floor}",
+            r.label
+        );
         assert!(
             gap > -0.1 && bound > km * (1.0 - 0.001),
             "{}: {km} km/m³, bound {bound}, gap {gap} %",
@@ -132,6 +139,7 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
         out_of_reach: None,
         bound_km_per_m3: Some(317.1),
         gap_to_bound_pct: Some(gap),
+        floor_km_per_m3: None,
         seeds: Vec::new(),
     };
     let short = |rs: &[PointResult]| -> Vec<String> {
@@ -162,11 +170,13 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
         .findings
         .iter()
         .any(|f| f.contains("than the least any strategy could")));
-    assert_eq!(sections.rows[1].last(), Some(&Some(7.5)));
+    let row = &sections.rows[1];
+    assert_eq!(row[row.len() - 2], Some(7.5));
     // A point with a bound whose search found nothing is not taken for a design that
     // cannot finish.
     let unsolved = PointResult {
         gap_to_bound_pct: None,
+        floor_km_per_m3: None,
         bound_km_per_m3: Some(315.26),
         ..point("a 16:1", 0.0)
     };
@@ -176,6 +186,7 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
             PointResult {
                 bound_km_per_m3: None,
                 gap_to_bound_pct: None,
+                floor_km_per_m3: None,
                 ..point("a 3:1", 0.0)
             },
             unsolved,
@@ -211,9 +222,11 @@ fn breakdown_traction_and_regen_findings() {
         assert!(!table.findings.is_empty(), "{}", s.name());
         if s == Study::from_name("regen").unwrap() {
             // The DP leaves regeneration out, so the regenerating point has no bound to
-            // be measured against (the cells are empty, not a made-up gap).
-            let bound = table.rows[1].split_off(table.columns.len() - 2);
-            assert_eq!(bound, [None, None]);
+            // be measured against (the cells are empty, not a made-up gap); the proven
+            // floor holds with regeneration, and is there.
+            let bound = table.rows[1].split_off(table.columns.len() - 3);
+            assert_eq!(bound[..2], [None, None]);
+            assert!(bound[2].is_some_and(|f| f > 0.0), "{bound:?}");
         }
         assert!(
             table.rows.iter().flatten().all(|x| x.is_some()),
@@ -668,11 +681,19 @@ fn seeds_share_one_bound_and_the_table_is_the_same_however_the_jobs_ran() {
         assert!(table.points[r].strategy.is_some());
     }
     assert!(json(&table).contains("\"seeds\":[{\"seed\":1"));
-    // The bound and gap stay the last two columns.
+    // The bound, the gap and the floor stay the last three columns.
     let n = table.columns.len();
     assert_eq!(
-        &table.columns[n - 2..],
-        ["bound_km_per_m3", "gap_to_bound_pct"]
+        &table.columns[n - 3..],
+        ["bound_km_per_m3", "gap_to_bound_pct", "floor_km_per_m3"]
+    );
+    assert!(
+        table
+            .findings
+            .iter()
+            .any(|f| f.contains("of the most its proven floor allows")),
+        "{:?}",
+        table.findings
     );
     assert!(
         table.findings.iter().any(|f| f.starts_with(

@@ -260,6 +260,13 @@ fn the_bound_report_words_the_gap() {
         "{}",
         r.text
     );
+    // The proven floor beside the estimate, below it, in words.
+    assert!(r.floor.energy_j > 0.0 && r.floor.energy_j < r.hydrogen_j);
+    assert!(
+        r.text.contains("No valid lap can use less than ") && r.text.contains("a proven floor"),
+        "{}",
+        r.text
+    );
     let worse =
         studio::bound_report(s.design(), s.track(), None, Some(r.hydrogen_j * 1.05)).unwrap();
     let g = worse.gap.as_ref().unwrap();

@@ -187,6 +187,17 @@ impl Simulator {
         self.c.v_max
     }
 
+    /// Effective mass while the motor drives (M + J_w/r² + the motor side's inertia through
+    /// the gear), kg.
+    pub(crate) fn drive_mass_kg(&self) -> f64 {
+        self.c.m_drive
+    }
+
+    /// Motor speed per unit road speed, N_t / r, rad per metre.
+    pub(crate) fn motor_rad_per_m(&self) -> f64 {
+        self.c.n_over_r
+    }
+
     /// The powertrain settings.
     pub fn powertrain(&self) -> &PowertrainSpec {
         &self.pt

@@ -51,6 +51,8 @@ pub struct BoundReport {
     pub gap: Option<Gap>,
     /// One line for the page: the bound and the gap in words.
     pub text: String,
+    /// The proven floor beside the estimate: the least any valid lap can use.
+    pub floor: bound::Floor,
 }
 
 /// A design with an optimiser's result applied: its strategy, and its motor and overall
@@ -120,6 +122,8 @@ pub fn bound_report_of(
     if let Some(g) = &gap {
         text.push_str(&format!(" The optimiser's best uses {}.", g.text));
     }
+    text.push(' ');
+    text.push_str(&bound::floor_text(&b.floor, &d.environment.hydrogen));
     BoundReport {
         hydrogen_j: b.hydrogen_j,
         km_per_m3: b.km_per_m3,
@@ -127,6 +131,7 @@ pub fn bound_report_of(
         lap_time_s: b.result.lap_time_s,
         gap,
         text,
+        floor: b.floor.clone(),
     }
 }
 

@@ -63,6 +63,10 @@ pub struct PointResult {
     /// How much more hydrogen the best strategy found uses than that bound, %: how far
     /// the search ended from the least any strategy could use.
     pub gap_to_bound_pct: Option<f64>,
+    /// The point's proven floor as a score, km/m³: the best any valid lap can score there
+    /// (docs/model.md#the-proven-floor).
+    #[serde(default)]
+    pub floor_km_per_m3: Option<f64>,
     /// Each seed's search, in seed order (empty for a result made by hand).
     pub seeds: Vec<SeedResult>,
 }
@@ -267,9 +271,14 @@ pub fn point_results(
     let gap_to_bound_pct = bound
         .zip(best.as_ref())
         .map(|(h, b)| crate::optimize::bound::gap(b.result.scored_energy_j, h, false).gap_pct);
+    let floor_km_per_m3 = match &best {
+        Some(b) => Some(point_floor(point, track, b)?),
+        None => None,
+    };
     Ok(PointResult {
         label: point.label.clone(),
         params: point.params.clone(),
+        floor_km_per_m3,
         best,
         evaluations: searches.iter().map(|s| s.evaluations).sum(),
         out_of_reach,
@@ -284,6 +293,15 @@ pub fn point_results(
         gap_to_bound_pct,
         seeds,
     })
+}
+
+/// The proven floor of a point's design with its best's motor and gear ratio, as a score
+/// (km/m³, or km/kWh for a battery car): what no valid lap there can beat.
+fn point_floor(point: &Point, track: &Track, best: &Best) -> Result<f64, Error> {
+    let mut sim = crate::Simulator::new(&point.design, track)?;
+    let motor = crate::motor::find(&best.motor).ok();
+    sim.set_powertrain(motor.as_ref(), Some(best.gear_ratio))?;
+    Ok(crate::optimize::bound::floor(&sim).score)
 }
 
 /// Run points by index on this thread, each from one seed (the command line and the

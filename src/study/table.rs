@@ -194,10 +194,15 @@ impl Study {
         // Each point's bound and how far its search ended from it, after the study's own
         // columns (one row per point in every study that reaches here).
         if by_point {
-            columns.extend(["bound_km_per_m3".into(), "gap_to_bound_pct".into()]);
+            columns.extend([
+                "bound_km_per_m3".into(),
+                "gap_to_bound_pct".into(),
+                "floor_km_per_m3".into(),
+            ]);
             for (row, r) in rows.iter_mut().zip(results) {
-                row.extend([r.bound_km_per_m3, r.gap_to_bound_pct]);
+                row.extend([r.bound_km_per_m3, r.gap_to_bound_pct, r.floor_km_per_m3]);
             }
+            findings.extend(floor_findings(results));
             if self.def().search_short {
                 findings.extend(search_short(results));
             }
@@ -247,6 +252,7 @@ impl Study {
                 out_of_reach: r.out_of_reach.clone(),
                 bound_km_per_m3: r.bound_km_per_m3,
                 gap_to_bound_pct: r.gap_to_bound_pct,
+                floor_km_per_m3: r.floor_km_per_m3,
                 seeds: Vec::new(),
             })
             .collect();
@@ -319,6 +325,31 @@ fn seed_findings(results: &[PointResult], seeds: usize) -> Vec<String> {
     vec![format!(
         "each point is {each}; their hydrogen differs by up to {:.2} % ({}) and by {median:.2} % at the median point: a difference smaller than a point's spread is the search's, not the design's",
         widest.3, widest.0.label
+    )]
+}
+
+/// The proven floors in one finding: how far the points' best sit below the most any lap
+/// could score there, and — which would be a fault in the model — any point above it.
+fn floor_findings(results: &[PointResult]) -> Vec<String> {
+    let pairs: Vec<(&PointResult, f64, f64)> = results
+        .iter()
+        .filter_map(|r| Some((r, r.best.as_ref()?.result.km_per_m3, r.floor_km_per_m3?)))
+        .filter(|(_, s, f)| *s > 0.0 && *f > 0.0)
+        .collect();
+    if pairs.is_empty() {
+        return Vec::new();
+    }
+    if let Some((r, s, f)) = pairs.iter().find(|(_, s, f)| s > f) {
+        return vec![format!(
+            "{} scores {s:.1} km/m³, above its proven floor's {f:.1}: the floor is proven for the model, so this is a fault in the studio; please report it with the design",
+            r.label
+        )];
+    }
+    let share: Vec<f64> = pairs.iter().map(|(_, s, f)| 100.0 * s / f).collect();
+    let lo = share.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = share.iter().cloned().fold(0.0, f64::max);
+    vec![format!(
+        "every point's best scores {lo:.0}–{hi:.0} % of the most its proven floor allows (floor_km_per_m3: no valid lap there can score more): the floor always holds but is loose, so judge the search by the DP estimate"
     )]
 }
 

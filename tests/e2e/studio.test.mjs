@@ -217,11 +217,13 @@ test('a study runs in the worker from the page and its table can be saved', asyn
   // Each point's bound came back from the pool worker that searched it, with the gap of
   // its best to it: never below the bound beyond its discretisation.
   const [head, ...lines] = readFileSync(await dl.path(), 'utf8').trim().split('\n');
-  assert.ok(head.endsWith(',bound_km_per_m3,gap_to_bound_pct'), head);
+  assert.ok(head.endsWith(',bound_km_per_m3,gap_to_bound_pct,floor_km_per_m3'), head);
   assert.equal(lines.length, 6);
   for (const line of lines) {
     const cells = line.split(',');
-    const [km, bound, gap] = [cells[3], cells.at(-2), cells.at(-1)].map(Number);
+    const [km, bound, gap, floor] = [cells[3], cells.at(-3), cells.at(-2), cells.at(-1)].map(Number);
+    // The proven floor: no point scores above it.
+    assert.ok(floor > km && floor > bound, line);
     assert.ok(bound > 0 && gap > -0.1 && Math.abs(100 * (bound / km - 1) - gap) < 0.05 * Math.max(Math.abs(gap), 0.1), line);
   }
   // The bound and the gap are reported after an optimisation.

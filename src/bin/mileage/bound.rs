@@ -58,6 +58,11 @@ pub fn run(a: Args) -> Result<(), String> {
         "discretisation error (change on the finer grid): {:.3} %",
         r.discretisation_error_pct
     );
+    let f = &r.coarse.floor;
+    println!(
+        "proven floor: {:.0} J → {:.1} {} (wheel {:.0} J: rolling and grade {:.0} J, aero {:.0} J; copper {:.0} J; motor {:.0} J; source efficiency {:.3})",
+        f.energy_j, f.score, f.score_unit, f.wheel_j, f.rolling_grade_j, f.aero_j, f.copper_j, f.motor_j, f.source_efficiency
+    );
     println!("{}", r.text);
     Ok(())
 }

@@ -152,6 +152,7 @@ pub fn run(a: Args) -> Result<(), String> {
                 "lap_time_s": b.result.lap_time_s,
                 "speed_step_mps": b.settings.speed_step_mps,
                 "current_step_a": b.settings.current_step_a,
+                "floor": b.floor,
             })),
             "gap_to_bound_pct": gap.as_ref().map(|g| g.gap_pct),
             "gap_to_bound": gap.as_ref().map(|g| g.text.clone()),
@@ -179,9 +180,10 @@ pub fn run(a: Args) -> Result<(), String> {
             &d.environment.hydrogen,
         );
         println!(
-            "bound: {} The GA's best uses {}.",
+            "bound: {} The GA's best uses {}. {}",
             bound::bound_text(&amount, b.score, b.score_unit, b.exact, None),
-            g.text
+            g.text,
+            bound::floor_text(&b.floor, &d.environment.hydrogen)
         );
     }
     print_summary(&d, &tr, &best.result);

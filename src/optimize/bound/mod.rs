@@ -37,6 +37,8 @@
 //!   and its wrappers).
 //! - `cache`: [`StepCache`], the step physics kept between the kernel's passes.
 //! - `step`: the kernel's one step (`evaluate`), the lap's own physics.
+//! - `floor`: the proven floor ([`floor()`], [`floor_at`]), a closed-form lower bound on
+//!   every valid lap's energy, reported beside the DP's estimate.
 //! - `lambda`: the search on the time multiplier λ.
 //! - `project`: the DP's controls as a strategy of sections, and projected onto a given
 //!   number of them (the GA's seeds).
@@ -45,6 +47,7 @@ mod cache;
 mod dp;
 #[cfg(test)]
 mod fixtures;
+mod floor;
 mod lambda;
 mod objective;
 mod project;
@@ -52,6 +55,7 @@ mod step;
 
 pub use cache::StepCache;
 pub(crate) use dp::{solve_fixed, solve_run_budgets, Control, DpSolution};
+pub use floor::{floor, floor_at, Floor, FloorBasis};
 pub(crate) use objective::Objective;
 pub(crate) use project::{controls_to_strategy, project, project_with};
 
@@ -149,6 +153,8 @@ pub struct Bound {
     pub score_unit: &'static str,
     /// The grid used.
     pub settings: BoundSettings,
+    /// The proven floor beside the estimate ([`floor()`]): what no valid lap can go below.
+    pub floor: Floor,
 }
 
 /// How far a strategy's hydrogen is from a bound.
@@ -228,6 +234,16 @@ pub fn bound_text(
             "The DP estimates the least a strategy within its controls can use at about {amount} per lap ({score:.1} {unit}); regeneration and mid-lap stops are outside them, so this design can do better still. {caveat}{within}"
         )
     }
+}
+
+/// The proven floor in words, to follow the DP's estimate: "No valid lap can use less than
+/// X (Y at most): a proven floor …".
+pub fn floor_text(f: &Floor, h2: &crate::hydrogen::HydrogenSettings) -> String {
+    let amount = energy_words(f.energy_j, f.score_unit == "km/kWh", h2);
+    format!(
+        "No valid lap can use less than {amount} ({:.1} {} at most): a proven floor, the lap's resistances at the best efficiency of every part, which always holds but is loose.",
+        f.score, f.score_unit
+    )
 }
 
 /// The bound, and the same on a grid twice as fine.
@@ -478,6 +494,7 @@ fn solve_in(
             kinetic_credit_j_per_j: flying.then_some(best_credit),
             ..*s
         },
+        floor: floor(sim),
     })
 }
 
@@ -567,7 +584,11 @@ pub fn solve_with_refinement(
         hydrogen_j,
         km_per_m3,
         discretisation_error_pct: err,
-        text: bound_text(&amount, lower.score, lower.score_unit, exact, Some(err)),
+        text: format!(
+            "{} {}",
+            bound_text(&amount, lower.score, lower.score_unit, exact, Some(err)),
+            floor_text(&coarse.floor, sim.hydrogen_settings())
+        ),
         coarse,
         fine,
     })
