@@ -13,15 +13,13 @@ use mileage_studio::sim::Violation;
 use mileage_studio::{Design, Section, Simulator, Strategy, Track};
 
 /// A lap's time counts against the envelope if it keeps to the limits the envelope
-/// assumes: no current-limit or speed-limit violation, no stall.
+/// assumes: no speed-limit violation, no stall (current held at the motor's limit is the
+/// envelope's own assumption).
 fn within_the_envelopes_limits(v: &[Violation]) -> bool {
     !v.iter().any(|v| {
         matches!(
             v,
-            Violation::CurrentLimit { .. }
-                | Violation::SpeedLimit { .. }
-                | Violation::Stall { .. }
-                | Violation::CannotStart { .. }
+            Violation::SpeedLimit { .. } | Violation::Stall { .. } | Violation::CannotStart { .. }
         )
     })
 }

@@ -277,3 +277,48 @@ fn braking_harder_than_the_tyres_grip_is_a_violation() {
         early.violations
     );
 }
+
+/// The controller holds the current at the motor's limit when a section asks for more:
+/// the lap stays valid and the held stretch is reported with what was asked and what was
+/// delivered (docs/model.md#current-held-at-the-motors-limit), and a lap asking exactly
+/// the delivered current drives the same.
+#[test]
+fn current_asked_above_the_motors_limit_is_held_there_and_the_lap_stays_valid() {
+    use mileage_studio::track::{Track, DEFAULT_TRACK};
+    let d = design();
+    let t = Track::builtin(DEFAULT_TRACK).unwrap();
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    let peak = sim.motor().i_peak;
+    let lap = |sim: &mut Simulator, a: f64| {
+        let s = Strategy {
+            sections: vec![
+                motor(0.0, 200.0, a),
+                motor(900.0, 300.0, 25.0),
+                Section::Brake {
+                    start_m: t.length_m - 40.0,
+                },
+            ],
+        };
+        sim.simulate(&s, false)
+    };
+    let asked = lap(&mut sim, peak + 40.0);
+    assert!(!asked.current_held.is_empty());
+    let h = asked.current_held[0];
+    assert_eq!(h.from_m, 0.0);
+    assert!(
+        h.requested_a == peak + 40.0 && h.delivered_a <= peak + 1e-9,
+        "{h:?}"
+    );
+    assert!(h.to_m <= 200.0 + 1.0);
+    assert!(h.to_string().contains("held at the motor's limit"), "{h}");
+    let at_peak = lap(&mut sim, peak);
+    assert_eq!(asked.feasible, at_peak.feasible, "{:?}", asked.violations);
+    assert_eq!(asked.violations, at_peak.violations);
+    assert_eq!(asked.lap_time_s, at_peak.lap_time_s);
+    assert_eq!(asked.scored_energy_j, at_peak.scored_energy_j);
+    let json = serde_json::to_value(&asked).unwrap();
+    let held = &json["current_held"][0];
+    for key in ["from_m", "to_m", "requested_a", "delivered_a"] {
+        assert!(held[key].is_number(), "{key}: {held}");
+    }
+}

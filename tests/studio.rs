@@ -891,3 +891,48 @@ fn a_workbook_picked_in_the_page_imports_and_its_summary_says_what_was_read() {
         "{text}"
     );
 }
+
+/// A section asking more than the motor's limit: the page lists the held stretch as a note
+/// (not a violation), with its place, and the strategy table says what was delivered.
+#[test]
+fn current_held_at_the_limit_is_a_note_and_the_section_says_what_it_got() {
+    // A low bus voltage lowers the motor's limit below its peak current as it gathers
+    // speed, so a section at the peak current is held there.
+    let mut d: serde_json::Value = serde_json::from_str(DEFAULT_DESIGN_JSON).unwrap();
+    d["powertrain"]["bus_voltage_v"] = serde_json::json!(12.0);
+    let mut s = Studio::new(&d.to_string()).unwrap();
+    let mut strategy = s.design().strategy.clone();
+    let peak = 90.0; // the default motor's peak current, A
+    if let mileage_studio::strategy::Section::Motor { current_a, .. } = &mut strategy.sections[0] {
+        *current_a = peak;
+    }
+    s.set_strategy(strategy).unwrap();
+    s.simulate();
+    let v = s.violations();
+    let held: Vec<_> = v.iter().filter(|v| v.held).collect();
+    assert!(!held.is_empty(), "{v:?}");
+    assert!(
+        held[0]
+            .text
+            .contains(" A asked for, held at the motor's limit of "),
+        "{}",
+        held[0].text
+    );
+    assert!(held[0].at_m.is_some());
+    assert!(v.iter().all(|v| v.held || !v.text.contains("A asked for")));
+    let views = s.section_views();
+    let d = views[0]
+        .delivered
+        .as_deref()
+        .expect("the first section was held");
+    assert!(
+        d.starts_with("held at ") && d.contains(" A from ") && d.contains("the motor's limit"),
+        "{d}"
+    );
+    // Only motoring sections can be held.
+    for (k, sec) in s.design().strategy.sections.iter().enumerate() {
+        if !matches!(sec, mileage_studio::strategy::Section::Motor { .. }) {
+            assert!(views[k].delivered.is_none(), "section {k}: {:?}", views[k]);
+        }
+    }
+}

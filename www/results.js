@@ -35,7 +35,8 @@ export function run() {
   }));
   $('violations').replaceChildren(...studio.violations().map((v) => {
     const li = document.createElement('li');
-    li.className = 'error';
+    // Current held at the motor's limit is reported, not a fault: the lap stays valid.
+    li.className = v.held ? 'held' : 'error';
     const b = document.createElement('button');
     b.textContent = v.text + (v.at_m !== null ? ' (show on the map)' : '');
     if (v.at_m !== null) b.addEventListener('click', () => markAt(v.at_m));

@@ -47,6 +47,13 @@ export function drawSections() {
     if (s.kind === 'motor') {
       tr.cells[2].append(cell(k, 'length_m', s.length_m, 'length, m', '1'));
       tr.cells[3].append(cell(k, 'current_a', s.current_a, 'current, A', '0.5'));
+      // The current the motor delivered where it held this section at its limit.
+      const held = view.sections[k]?.delivered;
+      if (held) {
+        const note = document.createElement('div');
+        note.className = 'held'; note.textContent = held;
+        tr.cells[3].append(note);
+      }
       tr.cells[4].append(cell(k, 'current_end_a', s.current_end_a, 'end current, A', '0.5'));
     } else {
       tr.cells[2].textContent = '→ stop';

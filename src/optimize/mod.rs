@@ -19,7 +19,7 @@
 //! - **Repair** keeps every individual inside the lap and the sections in order without
 //!   overlap (sort by start, push starts past the previous end, shrink what no longer
 //!   fits), and writes the repaired genes back (Lamarckian repair).
-//! - **Penalties** for what repair cannot fix — lap time, speed, traction, current limit,
+//! - **Penalties** for what repair cannot fix — lap time, speed, traction,
 //!   stall, missed stop, fuel-cell power — are graded in joules of hydrogen, so the search
 //!   can walk from infeasible to feasible. Only feasible individuals can become the
 //!   reported best, which is re-simulated without penalties; if none is found, the

@@ -1,5 +1,5 @@
 //! The graded penalties: what repair cannot fix (lap time, speed, traction, braking grip,
-//! current limit, stall, missed stop, fuel-cell power, supercapacitor end charge) costs joules of
+//! stall, missed stop, fuel-cell power, supercapacitor end charge) costs joules of
 //! hydrogen-equivalent in proportion to how far it is from being met, so the search can
 //! walk from infeasible to feasible.
 
@@ -30,12 +30,6 @@ pub fn penalty_j(r: &LapResult) -> f64 {
                 braking_n,
                 available_n,
             } => 2.0e3 + 50.0 * (braking_n - available_n) * (1.0 + to_m - from_m),
-            Violation::CurrentLimit {
-                from_m,
-                to_m,
-                requested_a,
-                available_a,
-            } => 1.0e3 + 20.0 * (requested_a - available_a) * (1.0 + (to_m - from_m) / 10.0),
             Violation::Stall { .. } | Violation::CannotStart { .. } => {
                 1.0e5 + 200.0 * (r.lap_length_m - r.distance_m)
             }

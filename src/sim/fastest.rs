@@ -1,5 +1,5 @@
 //! The least lap time any valid lap can take (docs/model.md#the-fastest-lap-there-can-be):
-//! a speed envelope that no lap without a current-limit or speed-limit violation can leave,
+//! a speed envelope that no lap (the current held at the motor's limit) without a speed-limit violation can leave,
 //! and the time of driving it. A design whose envelope lap is slower than the lap-time
 //! limit has no feasible strategy at all, and a search need not look for one.
 
@@ -12,7 +12,7 @@ const FIRST_CELL_MPS: f64 = 1e-3;
 /// The least time a valid lap can take, from [`Simulator::fastest_lap`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FastestLap {
-    /// No lap without a current-limit or speed-limit violation, a stall or a start that
+    /// No lap (the current held at the motor's limit) without a speed-limit violation, a stall or a start that
     /// cannot be made, is faster than this, s (infinite if none can finish).
     pub lap_time_s: f64,
     /// Where the envelope first falls to rest if no lap can finish (a climb no current
@@ -45,7 +45,7 @@ impl Simulator {
     /// The lap's step is `v²_{i+1} = v²_i + 2 a Δx` with `a` taken at the step's start.
     /// At node `i` and speed `v` no control accelerates more than `a_max(i, v)`: the
     /// motor at the most current it may draw there (`Motor::current_limit_a`, the peak
-    /// current or what the bus voltage allows; more is a current-limit violation), or
+    /// current or what the bus voltage allows; more is held to it), or
     /// coasting. Over any speed interval `[v_l, v_h]`, `a_max` is at most its value with
     /// the motor's current at `v_l` (that limit and the torque fall with speed) and the
     /// resistances at their least (rolling and grade, which do not depend on speed, aero

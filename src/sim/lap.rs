@@ -4,7 +4,9 @@
 //! manager), close the ledger, and report (scores, sizing, traction, sections, trace).
 
 use super::controls::StepControl;
-use super::result::{BatteryReport, LapResult, LapStart, SectionReport, TractionReport};
+use super::result::{
+    BatteryReport, CurrentHeld, LapResult, LapStart, SectionReport, TractionReport,
+};
 use super::step::{Step, StepEnd};
 use super::trace::{Trace, TraceColumn};
 use super::violation::{Span, Violation};
@@ -73,6 +75,8 @@ struct Driven {
     v_start: f64,
     /// A battery design's flows and pack.
     battery: Option<(Flows, BatteryReport)>,
+    /// Where the current was held at the motor's limit.
+    held: Vec<CurrentHeld>,
 }
 
 impl Simulator {
@@ -204,7 +208,8 @@ impl Simulator {
             Span::default(),
             Span::default(),
         );
-        let mut cur_req = 0.0f64;
+        // Where the current is held at the motor's limit (reported, not a violation).
+        let mut held: Vec<CurrentHeld> = Vec::new();
         // Mid-lap stops as node indices, in order; `next_stop` points at the next one.
         let stop_nodes = self.mid_lap_stop_nodes();
         let mut next_stop = 0usize;
@@ -228,15 +233,21 @@ impl Simulator {
             if let StepControl::Motor(i_cmd) = control {
                 if let Some(lim) = st.limited_to_a {
                     sp_cur.hit(x, i_cmd, lim);
-                    cur_req = i_cmd;
                 } else if let Some(s) = sp_cur.close() {
-                    violations.push(Violation::CurrentLimit {
+                    held.push(CurrentHeld {
                         from_m: s.from,
                         to_m: s.to + ds,
-                        requested_a: cur_req,
-                        available_a: s.b,
+                        requested_a: s.a,
+                        delivered_a: s.b,
                     });
                 }
+            } else if let Some(s) = sp_cur.close() {
+                held.push(CurrentHeld {
+                    from_m: s.from,
+                    to_m: s.to + ds,
+                    requested_a: s.a,
+                    delivered_a: s.b,
+                });
             }
             match st.end {
                 StepEnd::Reached => {}
@@ -426,11 +437,11 @@ impl Simulator {
             });
         }
         if let Some(s) = sp_cur.close() {
-            violations.push(Violation::CurrentLimit {
+            held.push(CurrentHeld {
                 from_m: s.from,
                 to_m: s.to + ds,
-                requested_a: cur_req,
-                available_a: s.b,
+                requested_a: s.a,
+                delivered_a: s.b,
             });
         }
         if let Some(s) = sp_bcur.close() {
@@ -500,6 +511,7 @@ impl Simulator {
             traction: tr,
             v_start,
             battery,
+            held,
         }
     }
 
@@ -584,6 +596,7 @@ impl Simulator {
             traction,
             v_start,
             battery,
+            held,
         } = driven;
         if let Some(b) = self.battery.as_ref() {
             let ev = &self.event_limits;
@@ -675,6 +688,7 @@ impl Simulator {
             lap_time_limit_s: c.t_max,
             feasible: violations.is_empty(),
             violations,
+            current_held: held,
             hydrogen_kg: scores.hydrogen_kg,
             hydrogen_m3: scores.hydrogen_m3,
             hydrogen_per_run_kg: scores.hydrogen_kg * c.laps as f64,

@@ -34,7 +34,7 @@ pub use fastest::{FastestLap, Stall};
 pub use flying::FLYING_ITERATIONS;
 pub use lap::StepRecord;
 pub use ledger::EnergyLedger;
-pub use result::{BatteryReport, LapResult, LapStart, SectionReport, TractionReport};
+pub use result::{BatteryReport, CurrentHeld, LapResult, LapStart, SectionReport, TractionReport};
 pub use step::{MotorSteps, Resistances, Step, StepEnd};
 pub use trace::{Trace, TraceColumn, TRACE_COLUMNS};
 pub use violation::Violation;
@@ -166,7 +166,7 @@ impl Simulator {
 
     /// The most motoring current the motor takes at road speed `v` (m/s), A: its peak
     /// current, or less where the bus voltage limits it; a step asking for more is held
-    /// to it (a current-limit violation).
+    /// to it (reported, not a violation).
     pub fn current_limit_at_a(&self, v: f64) -> f64 {
         self.motor
             .current_limit_a(self.c.n_over_r * v, self.c.u_bus)

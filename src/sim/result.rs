@@ -46,6 +46,32 @@ pub struct SectionReport {
     pub time_start_s: Option<f64>,
 }
 
+/// A stretch where the motor's controller held the current at the motor's limit
+/// `I_max(ω)` (its peak current, or less where the bus voltage limits it) because the
+/// strategy asked for more: the motor's answer, not a fault — the lap stays valid
+/// (docs/model.md#current-held-at-the-motors-limit).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CurrentHeld {
+    /// From, m.
+    pub from_m: f64,
+    /// To, m.
+    pub to_m: f64,
+    /// The most current asked for there, A.
+    pub requested_a: f64,
+    /// The least current delivered there, A.
+    pub delivered_a: f64,
+}
+
+impl std::fmt::Display for CurrentHeld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{:.0}–{:.0} m: {:.1} A asked for, held at the motor's limit of {:.1} A (the lap stays valid)",
+            self.from_m, self.to_m, self.requested_a, self.delivered_a
+        )
+    }
+}
+
 /// Where a lap starts: its speed at the lap line and a battery design's pack.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LapStart {
@@ -103,6 +129,8 @@ pub struct LapResult {
     pub feasible: bool,
     /// Every constraint broken, with where.
     pub violations: Vec<Violation>,
+    /// Where the current was held at the motor's limit (not a violation).
+    pub current_held: Vec<CurrentHeld>,
     /// Hydrogen per lap, kg.
     pub hydrogen_kg: f64,
     /// Hydrogen per lap at the reference state, m³.

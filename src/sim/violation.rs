@@ -50,18 +50,6 @@ pub enum Violation {
         /// What the tyres can give there, `μ·W·cos θ`, N.
         available_n: f64,
     },
-    /// The section asks for more current than the motor's current or voltage limit allows
-    /// (the controller delivers the limit instead).
-    CurrentLimit {
-        /// From, m.
-        from_m: f64,
-        /// To, m.
-        to_m: f64,
-        /// Current asked for, A.
-        requested_a: f64,
-        /// Smallest current available there, A.
-        available_a: f64,
-    },
     /// The car comes to rest before the end of the lap (not at a stop).
     Stall {
         /// Where it stops, m.
@@ -146,7 +134,6 @@ impl fmt::Display for Violation {
             Violation::SpeedLimit { from_m, to_m, max_kmh, limit_kmh } => write!(f, "{from_m:.0}–{to_m:.0} m: {max_kmh:.1} km/h over the {limit_kmh:.1} km/h limit"),
             Violation::Traction { from_m, to_m, tractive_n, available_n } => write!(f, "{from_m:.0}–{to_m:.0} m: tractive force {tractive_n:.0} N over the {available_n:.0} N traction available"),
             Violation::Braking { from_m, to_m, braking_n, available_n } => write!(f, "{from_m:.0}–{to_m:.0} m: braking force {braking_n:.0} N over the {available_n:.0} N the tyres can give (start braking earlier)"),
-            Violation::CurrentLimit { from_m, to_m, requested_a, available_a } => write!(f, "{from_m:.0}–{to_m:.0} m: {requested_a:.1} A asked for, only {available_a:.1} A available (current/voltage limit)"),
             Violation::Stall { at_m } => write!(f, "the car stalls at {at_m:.1} m"),
             Violation::CannotStart { at_m } => write!(f, "the car is at rest at {at_m:.1} m with no motoring section to start it"),
             Violation::MissedStop { at_m, speed_kmh } => write!(f, "the stop at {at_m:.1} m is passed at {speed_kmh:.1} km/h (needs a braking section ending there)"),

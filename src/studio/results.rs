@@ -49,6 +49,8 @@ pub struct ViolationView {
     pub text: String,
     /// Where it happens (or starts), m, when it has a place.
     pub at_m: Option<f64>,
+    /// A stretch of current held at the motor's limit: reported, not a violation.
+    pub held: bool,
 }
 
 /// `v` with `decimals` decimals, never a negative zero (`-0.3` with none reads `0`, not
@@ -67,7 +69,6 @@ pub fn violation_at_m(v: &Violation) -> Option<f64> {
         Violation::SpeedLimit { from_m, .. }
         | Violation::Traction { from_m, .. }
         | Violation::Braking { from_m, .. }
-        | Violation::CurrentLimit { from_m, .. }
         | Violation::BatteryCurrent { from_m, .. }
         | Violation::BatteryVoltage { from_m, .. } => Some(from_m),
         Violation::Stall { at_m }
@@ -343,19 +344,25 @@ impl Studio {
         Ok(self.trace()?.to_csv())
     }
 
-    /// Each violated constraint of the last lap, in words, with its place.
+    /// Each violated constraint of the last lap, in words, with its place; then each
+    /// stretch where the current was held at the motor's limit (`held`: not a violation,
+    /// the lap stays valid).
     pub fn violations(&self) -> Vec<ViolationView> {
         self.derived
             .last
             .as_ref()
             .map(|r| {
-                r.violations
-                    .iter()
-                    .map(|v| ViolationView {
-                        text: v.to_string(),
-                        at_m: violation_at_m(v),
-                    })
-                    .collect()
+                let broken = r.violations.iter().map(|v| ViolationView {
+                    text: v.to_string(),
+                    at_m: violation_at_m(v),
+                    held: false,
+                });
+                let held = r.current_held.iter().map(|h| ViolationView {
+                    text: h.to_string(),
+                    at_m: Some(h.from_m),
+                    held: true,
+                });
+                broken.chain(held).collect()
             })
             .unwrap_or_default()
     }

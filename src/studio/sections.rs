@@ -64,6 +64,9 @@ pub struct SectionView {
     pub end_node: usize,
     /// The label drawn on the strip (`2: 25→10 A`, `4: brake`).
     pub label: String,
+    /// Where the last lap held this section's current at the motor's limit, the current
+    /// delivered in words (`held at 43.2 A from 560 m`); none where it got what it asked.
+    pub delivered: Option<String>,
 }
 
 impl Studio {
@@ -265,6 +268,22 @@ impl Studio {
                     ),
                     Section::Brake { .. } => ("brake", format!("{}: brake", k + 1)),
                 };
+                let delivered = self.derived.last.as_ref().and_then(|r| {
+                    let inside: Vec<_> = r
+                        .current_held
+                        .iter()
+                        .filter(|h| h.from_m < end_m && h.to_m > start_m)
+                        .collect();
+                    let first = inside.first()?;
+                    let least = inside
+                        .iter()
+                        .map(|h| h.delivered_a)
+                        .fold(f64::INFINITY, f64::min);
+                    Some(format!(
+                        "held at {least:.1} A from {:.0} m (the motor's limit)",
+                        first.from_m.max(start_m)
+                    ))
+                });
                 SectionView {
                     kind,
                     start_m,
@@ -272,6 +291,7 @@ impl Studio {
                     start_node: self.derived.track.node_at(start_m),
                     end_node: self.derived.track.node_at(end_m),
                     label,
+                    delivered,
                 }
             })
             .collect()

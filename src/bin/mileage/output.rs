@@ -27,6 +27,9 @@ pub fn print_summary(d: &Design, track: &Track, r: &LapResult) {
     for v in &r.violations {
         println!("  ✗ {v}");
     }
+    for h in &r.current_held {
+        println!("held     {h}");
+    }
     if r.lap_start_kmh > 0.0 || r.lap_end_kmh > 0.0 {
         println!(
             "line     crossed at {:.1} km/h, left at {:.1} km/h (flying lap)",

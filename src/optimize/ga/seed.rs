@@ -307,18 +307,15 @@ mod tests {
     }
 
     /// The seeds' scale search goes up for a lap that more current could cure (late, or
-    /// stopping short) and down for one over a limit (here the current the motor's
-    /// voltage allows, and the speed limit).
+    /// stopping short) and down for one over a limit (here the speed limit, with the
+    /// current held at what the motor's voltage allows).
     #[test]
     fn more_current_cures_a_late_lap_not_one_over_a_limit() {
         let slow = lap(2.0);
         assert!(!slow.feasible);
         assert!(too_little(&slow), "{:?}", slow.violations);
         let fast = lap(60.0);
-        assert!(fast
-            .violations
-            .iter()
-            .any(|v| matches!(v, crate::sim::Violation::CurrentLimit { .. })));
+        assert!(!fast.current_held.is_empty());
         assert!(!too_little(&fast), "{:?}", fast.violations);
     }
 }
