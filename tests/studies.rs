@@ -24,6 +24,13 @@ fn every_study_has_points_and_a_name() {
     for name in STUDY_NAMES {
         let s = Study::from_name(name).unwrap();
         assert_eq!(s.name(), *name);
+        // The cells study varies a battery pack: the seed's hydrogen car has none.
+        if *name == "cells" {
+            assert!(s.points(&d, &quick()).is_empty());
+            let e = s.applies_to(&d).unwrap_err().to_string();
+            assert!(e.contains("has no battery pack"), "{e}");
+            continue;
+        }
         assert!(!s.points(&d, &quick()).is_empty(), "{name}");
     }
     assert!(Study::from_name("colour")
@@ -141,6 +148,7 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
         gap_to_bound_pct: Some(gap),
         floor_km_per_m3: None,
         seeds: Vec::new(),
+        battery: false,
     };
     let short = |rs: &[PointResult]| -> Vec<String> {
         Study::from_name("gear")
@@ -390,6 +398,21 @@ fn every_study_kind_has_findings_from_its_rows_and_infeasible_points_are_named()
             ],
             labels(&["hydrogen → fuel-cell loss", "hydrogen → fuel-cell output"]),
             "the fuel cell loses 52.0 % of the hydrogen's energy",
+        ),
+        (
+            Study::from_name("cells").unwrap(),
+            cols(&["gear_ratio", "cells_series", "energy_wh", "km_per_kwh"]),
+            vec![
+                vec![Some(8.0), Some(12.0), Some(2.4), Some(550.0)],
+                vec![Some(10.0), Some(12.0), Some(2.3), Some(570.0)],
+                vec![Some(8.0), Some(6.0), None, None],
+            ],
+            labels(&[
+                "12 cells in series 8:1",
+                "12 cells in series 10:1",
+                "6 cells in series 8:1",
+            ]),
+            "best: 12 cells in series 10:1 with 570.0 km/kWh",
         ),
     ];
     assert_eq!(cases.len(), STUDY_NAMES.len(), "one case per study");

@@ -914,7 +914,7 @@ fn current_held_at_the_limit_is_a_note_and_the_section_says_what_it_got() {
     assert!(
         held[0]
             .text
-            .contains(" A asked for, held at the motor's limit of "),
+            .contains(" A asked for, held at the motor's limit (as low as "),
         "{}",
         held[0].text
     );
@@ -926,7 +926,7 @@ fn current_held_at_the_limit_is_a_note_and_the_section_says_what_it_got() {
         .as_deref()
         .expect("the first section was held");
     assert!(
-        d.starts_with("held at ") && d.contains(" A from ") && d.contains("the motor's limit"),
+        d.starts_with("held at the motor's limit from ") && d.contains(" m (as low as "),
         "{d}"
     );
     // Only motoring sections can be held.

@@ -318,6 +318,7 @@ fn a_study_point_without_a_valid_lap_says_so() {
         gap_to_bound_pct: None,
         floor_km_per_m3: None,
         seeds: Vec::new(),
+        battery: false,
     };
     let v = mileage_studio::studio::trust::point_verdict(&p);
     assert!(!v.valid);

@@ -78,8 +78,21 @@ impl From<&crate::study::Table> for TableView {
 }
 
 impl TableView {
+    /// A column by the name a study's chart gives it: its hydrogen name, or a battery
+    /// table's name for the same figure (crate::study::basis).
     fn col(&self, name: &str) -> Option<usize> {
-        self.columns.iter().position(|c| c == name)
+        let at = |n: &str| self.columns.iter().position(|c| c == n);
+        at(name).or_else(|| crate::study::basis::battery_alias(name).and_then(|b| at(&b)))
+    }
+
+    /// A chart's title or axis label in the table's words: a battery table's in Wh and
+    /// km/kWh.
+    fn words(&self, text: &str) -> String {
+        if crate::study::basis::is_battery_table(&self.columns) {
+            crate::study::basis::battery_words(text)
+        } else {
+            text.to_string()
+        }
     }
 
     /// (x, y) of the rows where both columns have values.

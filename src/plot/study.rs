@@ -432,8 +432,8 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                 };
                 bars(
                     root,
-                    title,
-                    y_label,
+                    &t.words(title),
+                    &t.words(y_label),
                     &bar_items(t, &items)?,
                     zero.as_deref(),
                 )
@@ -449,7 +449,7 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                         Some((a.to_string(), b.to_string(), r.get(j).copied().flatten()?))
                     })
                     .collect();
-                sankey(root, title, &links)
+                sankey(root, &t.words(title), &links)
             }
         },
         Err(_) => {
@@ -569,9 +569,9 @@ fn line_chart<DB: DrawingBackend>(
     };
     lines(
         root,
-        spec.title,
-        spec.x_label,
-        spec.y_label,
+        &t.words(spec.title),
+        &t.words(spec.x_label),
+        &t.words(spec.y_label),
         &series,
         &marks,
         whole,

@@ -66,7 +66,7 @@ impl std::fmt::Display for CurrentHeld {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{:.0}–{:.0} m: {:.1} A asked for, held at the motor's limit of {:.1} A (the lap stays valid)",
+            "{:.0}–{:.0} m: up to {:.1} A asked for, held at the motor's limit (as low as {:.1} A there; the lap stays valid)",
             self.from_m, self.to_m, self.requested_a, self.delivered_a
         )
     }

@@ -65,7 +65,7 @@ pub struct SectionView {
     /// The label drawn on the strip (`2: 25→10 A`, `4: brake`).
     pub label: String,
     /// Where the last lap held this section's current at the motor's limit, the current
-    /// delivered in words (`held at 43.2 A from 560 m`); none where it got what it asked.
+    /// delivered in words (`held at the motor's limit from 560 m (as low as 43.2 A)`); none where it got what it asked.
     pub delivered: Option<String>,
 }
 
@@ -280,7 +280,7 @@ impl Studio {
                         .map(|h| h.delivered_a)
                         .fold(f64::INFINITY, f64::min);
                     Some(format!(
-                        "held at {least:.1} A from {:.0} m (the motor's limit)",
+                        "held at the motor's limit from {:.0} m (as low as {least:.1} A)",
                         first.from_m.max(start_m)
                     ))
                 });

@@ -46,9 +46,16 @@ fn table(results: &[PointResult]) -> Body {
     let mut labels = Vec::new();
     let mut findings = Vec::new();
     let e = &l.energy_j;
+    // The share is of what the source gave: the hydrogen, or a battery car's pack (the
+    // joulemeter's energy and the pack's own loss before it).
+    let source = if e.joulemeter > 0.0 {
+        e.joulemeter + e.battery_loss
+    } else {
+        e.hydrogen
+    };
     for (from, to, j) in sankey_links(e) {
         labels.push(format!("{from} → {to}"));
-        rows.push(vec![Some(j), Some(100.0 * j / e.hydrogen)]);
+        rows.push(vec![Some(j), Some(100.0 * j / source)]);
     }
     let road = [
         ("aero", e.aero),

@@ -1,5 +1,5 @@
 //! Gear: every catalogue motor × the overall gear ratios 3:1…16:1 (or the range asked
-//! for) × both configurations, the score of each re-optimised (the seed's Figures 4.3 and
+//! for) × both configurations (a battery car: its own), the score of each re-optimised (the seed's Figures 4.3 and
 //! 4.4); the findings give each curve's best against its next ratio and the search's
 //! spread, and name curves that lie on top of each other.
 
@@ -76,8 +76,15 @@ fn points(base: &Design, ga: &GaSettings, range: Option<[f64; 2]>) -> Vec<super:
     let ratios = SWEEP.values(range.unwrap_or(SWEEP.default));
     let mut v = Vec::new();
     // Every catalogue motor a gear ratio means something for (an in-wheel motor has none).
+    // A hydrogen car both its configurations; a battery car its own (its bus is its pack).
+    let battery = base.powertrain.configuration == Configuration::BatteryElectric;
+    let configurations: &[Configuration] = if battery {
+        &[Configuration::BatteryElectric]
+    } else {
+        &[Configuration::FuelCellActive, Configuration::ParallelHybrid]
+    };
     for m in crate::motor::catalogue().into_iter().filter(|m| !m.in_wheel) {
-        for cfg in [Configuration::FuelCellActive, Configuration::ParallelHybrid] {
+        for &cfg in configurations {
             for &ratio in &ratios {
                 let mut d = base.clone();
                 d.motor = Component::Catalogue(m.id.clone());
@@ -90,11 +97,13 @@ fn points(base: &Design, ga: &GaSettings, range: Option<[f64; 2]>) -> Vec<super:
                         .unwrap_or(0.873),
                     d.transmission.inertia_kgm2,
                 );
-                d.powertrain.bus_voltage_v = m.rated_voltage_v;
-                let cfg_code = if cfg == Configuration::FuelCellActive {
-                    0.0
-                } else {
+                if !battery {
+                    d.powertrain.bus_voltage_v = m.rated_voltage_v;
+                }
+                let cfg_code = if cfg == Configuration::ParallelHybrid {
                     1.0
+                } else {
+                    0.0
                 };
                 v.push(point(
                     format!(
@@ -161,7 +170,10 @@ fn ratio_of<'a>(t: &'a Rows, i: usize) -> &'a str {
     t.label(i).rsplit_once(' ').map_or("", |(_, r)| r)
 }
 
-fn findings(t: &Rows) -> Vec<String> {
+/// The gear study's findings, which the cells study shares (its curves are its packs):
+/// each curve's best ratio against its next, the best curve against the next, and curves
+/// that lie on top of each other.
+pub(super) fn findings(t: &Rows) -> Vec<String> {
     let mut out = Vec::new();
     let km = t.col("km_per_m3");
     // Each curve's best ratio and the next best, the best curve first.

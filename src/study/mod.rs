@@ -16,6 +16,7 @@
 //! findings and its chart. **A new study is one new file and one line in the list of
 //! `studies!` below.**
 
+pub mod basis;
 mod choice;
 mod point;
 mod robust;
@@ -60,6 +61,7 @@ studies! {
     supercap,
     traction,
     time_limit,
+    cells,
 }
 
 const STUDY_COUNT: usize = STUDIES.len();
@@ -268,9 +270,11 @@ pub struct Rows<'a> {
 }
 
 impl Rows<'_> {
-    /// The index of a column.
+    /// The index of a column, by its hydrogen name also in a battery table (which names
+    /// it as [`basis::battery_column`] does).
     pub fn col(&self, name: &str) -> Option<usize> {
-        self.columns.iter().position(|c| c == name)
+        let at = |n: &str| self.columns.iter().position(|c| c == n);
+        at(name).or_else(|| basis::battery_alias(name).and_then(|b| at(&b)))
     }
 
     /// The value of row `r` in column `c`, when both exist and it has one.
@@ -443,23 +447,18 @@ impl Study {
     }
 
     /// Whether the study applies to the design, and why not in words: the supercapacitor
-    /// sizing has no supercapacitor to size on a battery car, and the studies' tables
-    /// report hydrogen, so a battery-electric design is refused rather than shown zeros.
+    /// sizing has no supercapacitor to size on a battery car. Every other study runs for
+    /// every powertrain, a battery car's in Wh at the joulemeter and km/kWh ([`basis`]).
     pub fn applies_to(self, base: &Design) -> Result<(), DesignError> {
-        if base.powertrain.configuration != Configuration::BatteryElectric {
-            return Ok(());
-        }
-        let message = if self.0.name == "supercap" {
-            "The supercapacitor sizing study does not apply to a battery-electric car: it has no supercapacitor".to_string()
-        } else {
-            format!(
-                "The {} study reports hydrogen and km/m³; for a battery-electric design it is not ready yet (the lap, the optimiser and the bound are)",
-                self.0.name
-            )
+        let battery = base.powertrain.configuration == Configuration::BatteryElectric;
+        let message = match self.0.name {
+            "supercap" if battery => "The supercapacitor sizing study does not apply to a battery-electric car: it has no supercapacitor",
+            "cells" if !battery || base.battery.is_none() => "The cells study varies a battery-electric car's cells in series: this design has no battery pack",
+            _ => return Ok(()),
         };
         Err(DesignError::Field {
             field: "study".into(),
-            message,
+            message: message.into(),
         })
     }
 
@@ -504,14 +503,15 @@ pub(crate) fn g(r: &PointResult, f: impl Fn(&LapResult) -> f64) -> Option<f64> {
     lap(r).map(f)
 }
 
-/// A point's hydrogen per lap, g.
+/// A point's scored energy per lap: hydrogen in g, or a battery car's joulemeter energy
+/// in Wh ([`basis`]).
 pub(crate) fn h2(r: &PointResult) -> Option<f64> {
-    g(r, |l| l.hydrogen_kg * 1e3)
+    g(r, basis::energy_per_lap)
 }
 
-/// A point's score, km/m³.
+/// A point's score: km/m³, or km/kWh for a battery car ([`basis`]).
 pub(crate) fn km(r: &PointResult) -> Option<f64> {
-    g(r, |l| l.km_per_m3)
+    g(r, basis::score)
 }
 
 /// A number to three significant figures or so, for findings.

@@ -33,9 +33,9 @@ pub struct SeedResult {
     /// strategy.
     #[serde(skip)]
     pub best: Option<Best>,
-    /// Its best's hydrogen per lap, g.
+    /// Its best's hydrogen per lap, g (a battery car: its joulemeter's energy, Wh).
     pub hydrogen_g: Option<f64>,
-    /// Its best's score, km/m³.
+    /// Its best's score, km/m³ (a battery car: km/kWh).
     pub km_per_m3: Option<f64>,
 }
 
@@ -46,7 +46,7 @@ pub struct PointResult {
     pub label: String,
     /// Swept parameters.
     pub params: Vec<(&'static str, f64)>,
-    /// The optimum: the best of its seeds' (least hydrogen), with its trace; None if no
+    /// The optimum: the best of its seeds' (least scored energy: hydrogen, or the joulemeter's), with its trace; None if no
     /// seed's GA found a feasible strategy.
     pub best: Option<Best>,
     /// GA evaluations used, over every seed.
@@ -69,6 +69,11 @@ pub struct PointResult {
     pub floor_km_per_m3: Option<f64>,
     /// Each seed's search, in seed order (empty for a result made by hand).
     pub seeds: Vec<SeedResult>,
+    /// Whether the point's design is battery-electric: its figures are then the
+    /// joulemeter's (Wh, km/kWh) under the hydrogen names, and its table renames them
+    /// ([`super::basis`]).
+    #[serde(default)]
+    pub battery: bool,
 }
 
 /// What every search of a point starts from, worked out once per point (the bound does
@@ -205,7 +210,7 @@ pub fn point_result(
 
 /// A point's result from its seeds' searches, in seed order (seed `k` the `k`-th): each
 /// seed's best genes re-simulated on a new evaluator of the point's design, the best of
-/// them (least hydrogen; the first of equals) kept with its trace as the point's optimum,
+/// them (least scored energy; the first of equals) kept with its trace as the point's optimum,
 /// its gap to the bound, and every seed's figures.
 pub fn point_results(
     point: &Point,
@@ -213,6 +218,8 @@ pub fn point_results(
     searches: &[PointSearch],
 ) -> Result<PointResult, Error> {
     let found = searches.iter().any(|s| s.genes.is_some());
+    let battery =
+        point.design.powertrain.configuration == crate::powertrain::Configuration::BatteryElectric;
     let out_of_reach = if !found && fixed_powertrain(point) {
         let sim = crate::Simulator::new(&point.design, track)?;
         sim.cannot_meet_time_limit().map(|f| {
@@ -242,11 +249,11 @@ pub fn point_results(
             }
             None => None,
         };
-        let h = b.as_ref().map(|b| b.result.energy_j.hydrogen);
+        let h = b.as_ref().map(|b| b.result.scored_energy_j);
         if let (Some(h), Some(b)) = (h, &b) {
             if best
                 .as_ref()
-                .is_none_or(|(_, x)| h < x.result.energy_j.hydrogen)
+                .is_none_or(|(_, x)| h < x.result.scored_energy_j)
             {
                 best = Some((k, b.clone()));
             }
@@ -258,8 +265,10 @@ pub fn point_results(
         seeds.push(SeedResult {
             seed: seed_settings(&point.ga, k).seed,
             evaluations: s.evaluations,
-            hydrogen_g: light.as_ref().map(|b| b.result.hydrogen_kg * 1e3),
-            km_per_m3: light.as_ref().map(|b| b.result.km_per_m3),
+            hydrogen_g: light
+                .as_ref()
+                .map(|b| super::basis::energy_per_lap(&b.result)),
+            km_per_m3: light.as_ref().map(|b| super::basis::score(&b.result)),
             best: light,
         });
     }
@@ -283,15 +292,20 @@ pub fn point_results(
         evaluations: searches.iter().map(|s| s.evaluations).sum(),
         out_of_reach,
         bound_km_per_m3: bound.map(|h| {
-            point
-                .design
-                .environment
-                .hydrogen
-                .scores(track.length_m, h)
-                .km_per_m3
+            if battery {
+                super::basis::km_per_kwh(track.length_m, h)
+            } else {
+                point
+                    .design
+                    .environment
+                    .hydrogen
+                    .scores(track.length_m, h)
+                    .km_per_m3
+            }
         }),
         gap_to_bound_pct,
         seeds,
+        battery,
     })
 }
 

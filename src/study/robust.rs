@@ -98,6 +98,9 @@ pub struct Robustness {
     pub candidates: Vec<String>,
     /// Each row: as designed, then each variation, in words (`vehicle mass −20 %`).
     pub variations: Vec<String>,
+    /// The score's column unit in the CSV: `km_per_m3`, or `km_per_kwh` for a battery car
+    /// (whose scores the fields named for km/m³ then hold).
+    pub unit: &'static str,
     /// Each candidate's score under each variation, km/m³: `[variation][candidate]`
     /// (None: no feasible strategy, or not run).
     pub km_per_m3: Vec<Vec<Option<f64>>>,
@@ -131,8 +134,11 @@ impl Robustness {
                 (f - 1.0).abs() * 100.0
             )
         }));
-        let score =
-            |r: Option<&PointResult>| r.and_then(|r| r.best.as_ref()).map(|b| b.result.km_per_m3);
+        let score = |r: Option<&PointResult>| {
+            r.and_then(|r| r.best.as_ref())
+                .map(|b| super::basis::score(&b.result))
+        };
+        let battery = results.iter().flatten().any(|r| r.battery);
         let spread = |r: Option<&PointResult>| {
             let k: Vec<f64> = r?.seeds.iter().filter_map(|s| s.km_per_m3).collect();
             (k.len() > 1).then(|| {
@@ -252,10 +258,17 @@ impl Robustness {
                 }
             }
         }
+        let (header, findings) = if battery {
+            let words = |v: Vec<String>| v.iter().map(|s| super::basis::battery_words(s)).collect();
+            (words(header), words(findings))
+        } else {
+            (header, findings)
+        };
         Robustness {
             study,
             candidates,
             variations,
+            unit: if battery { "km_per_kwh" } else { "km_per_m3" },
             km_per_m3: km,
             spread_km_per_m3: spreads,
             best,
@@ -271,7 +284,7 @@ impl Robustness {
         let mut s = String::from("variation");
         for c in &self.candidates {
             s.push(',');
-            s.push_str(&quote(&format!("{c} km_per_m3")));
+            s.push_str(&quote(&format!("{c} {}", self.unit)));
         }
         s.push('\n');
         for (v, row) in self.km_per_m3.iter().enumerate() {

@@ -417,7 +417,7 @@ impl StudyRun {
             let mut ranked: Vec<(usize, f64)> = results
                 .iter()
                 .zip(&indices)
-                .filter_map(|(r, &i)| r.best.as_ref().map(|b| (i, b.result.km_per_m3)))
+                .filter_map(|(r, &i)| r.best.as_ref().map(|b| (i, super::basis::score(&b.result))))
                 .collect();
             ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
             t.best_points = ranked.iter().take(3).map(|x| x.0).collect();
@@ -442,7 +442,7 @@ impl StudyRun {
         };
         let mut best: Vec<(String, usize, f64)> = Vec::new();
         for (i, r) in results.iter().enumerate() {
-            let Some(v) = r.best.as_ref().map(|b| b.result.km_per_m3) else {
+            let Some(v) = r.best.as_ref().map(|b| super::basis::score(&b.result)) else {
                 continue;
             };
             let k = key(&r.label);

@@ -2,9 +2,15 @@
 //! coefficient, each point re-optimised, as the % change in hydrogen from the baseline
 //! (the seed's Figures 4.8–4.12), beside the same change in the points' bounds.
 //!
+//! A battery-electric car's points vary its mass by ±10 and ±20 %, its rolling
+//! resistance, its cells' internal resistance (half, 1.5 and twice its own) and its motor
+//! controller's efficiency in place of the DC-DC and supercapacitor efficiencies, and the
+//! changes are in the energy at its joulemeter.
+//!
 //! `parameter_code` is 1 mass (kg), 2 rolling resistance, 3 DC-DC efficiency, 4
-//! supercapacitor efficiency, 5 drag coefficient; `parameter_value` is in that
-//! parameter's unit (the row label names it).
+//! supercapacitor efficiency, 5 drag coefficient, 6 cell internal resistance (Ω), 7
+//! controller efficiency; `parameter_value` is in that parameter's unit (the row label
+//! names it).
 
 use super::spread::Versus;
 use super::{h2, km, num, point, BarItems, Body, PlotSpec, PointResult, Rows, StudyDef};
@@ -43,22 +49,48 @@ fn points(base: &Design, ga: &GaSettings, _: Option<[f64; 2]>) -> Vec<super::Poi
             v.push(point(param_label(name, x), d, ga.clone(), vec![(name, x)]));
         }
     };
-    add("vehicle_mass_kg", &[70.0, 85.0, 115.0, 135.0], &|d, x| {
-        d.vehicle.vehicle_mass_kg = x
-    });
-    add("rolling_resistance", &[0.0015, 0.003, 0.004], &|d, x| {
-        d.tyres.rolling_resistance = x
-    });
-    add("dcdc_efficiency", &[0.84, 0.87, 0.93, 0.96], &|d, x| {
-        d.powertrain.dcdc_efficiency = x
-    });
-    add("supercap_efficiency", &[0.80, 0.90, 0.98], &|d, x| {
-        d.powertrain.supercap_efficiency = x
-    });
+    if let Some(b) = &base.battery {
+        // A battery car: its mass ±10 and ±20 %, then the pack's and the controller's
+        // losses, where a fuel-cell car has its DC-DC and supercapacitor.
+        let m = base.vehicle.vehicle_mass_kg;
+        let masses: Vec<f64> = [0.8, 0.9, 1.1, 1.2].iter().map(|f| round3(m * f)).collect();
+        add("vehicle_mass_kg", &masses, &|d, x| d.vehicle.vehicle_mass_kg = x);
+        add("rolling_resistance", &[0.0015, 0.003, 0.004], &|d, x| {
+            d.tyres.rolling_resistance = x
+        });
+        let r = b.cell.internal_resistance_ohm;
+        let rs: Vec<f64> = [0.5, 1.5, 2.0].iter().map(|f| round3(r * f * 1e3) / 1e3).collect();
+        add("cell_resistance_ohm", &rs, &|d, x| {
+            if let Some(b) = d.battery.as_mut() {
+                b.cell.internal_resistance_ohm = x
+            }
+        });
+        add("controller_efficiency", &[0.90, 0.94, 0.99], &|d, x| {
+            d.powertrain.controller_efficiency = x
+        });
+    } else {
+        add("vehicle_mass_kg", &[70.0, 85.0, 115.0, 135.0], &|d, x| {
+            d.vehicle.vehicle_mass_kg = x
+        });
+        add("rolling_resistance", &[0.0015, 0.003, 0.004], &|d, x| {
+            d.tyres.rolling_resistance = x
+        });
+        add("dcdc_efficiency", &[0.84, 0.87, 0.93, 0.96], &|d, x| {
+            d.powertrain.dcdc_efficiency = x
+        });
+        add("supercap_efficiency", &[0.80, 0.90, 0.98], &|d, x| {
+            d.powertrain.supercap_efficiency = x
+        });
+    }
     add("drag_coefficient", &[0.14, 0.22, 0.26, 0.30], &|d, x| {
         d.vehicle.drag_coefficient = x
     });
     v
+}
+
+/// A value to three decimals (a mass scaled from the design's, in kg; a resistance in mΩ).
+fn round3(x: f64) -> f64 {
+    (x * 1e3).round() / 1e3
 }
 
 /// A sensitivity point's label in words and the units people use
@@ -71,6 +103,8 @@ pub fn param_label(name: &str, value: f64) -> String {
         "dcdc_efficiency" => format!("DC-DC efficiency {}", pct(value)),
         "supercap_efficiency" => format!("supercapacitor efficiency {}", pct(value)),
         "drag_coefficient" => format!("drag coefficient {value}"),
+        "cell_resistance_ohm" => format!("cell resistance {} mΩ", round3(value * 1e3)),
+        "controller_efficiency" => format!("controller efficiency {}", pct(value)),
         other => format!("{} {value}", other.replace('_', " ")),
     }
 }
@@ -83,6 +117,8 @@ fn param_code(name: &str) -> f64 {
         "dcdc_efficiency" => 3.0,
         "supercap_efficiency" => 4.0,
         "drag_coefficient" => 5.0,
+        "cell_resistance_ohm" => 6.0,
+        "controller_efficiency" => 7.0,
         _ => 0.0,
     }
 }

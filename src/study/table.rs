@@ -5,6 +5,7 @@
 //! where the search fell short, the points out of reach and the points with no feasible
 //! strategy. As CSV for export.
 
+use super::basis::{battery_column, battery_words};
 use super::spread::{fig, max_column, min_column};
 use super::{
     BarItems, CurrentMark, Extension, PlotSpec, PointResult, Rows, Study, SEARCH_SHORT_PCT,
@@ -64,9 +65,10 @@ pub struct SeedValue {
     pub seed: u64,
     /// GA laps it took.
     pub evaluations: u64,
-    /// Its best's hydrogen per lap, g (None: no feasible strategy).
+    /// Its best's hydrogen per lap, g (None: no feasible strategy; a battery car: its
+    /// joulemeter's energy, Wh).
     pub hydrogen_g: Option<f64>,
-    /// Its best's score, km/m³.
+    /// Its best's score, km/m³ (a battery car: km/kWh).
     pub km_per_m3: Option<f64>,
 }
 
@@ -123,6 +125,17 @@ impl Study {
     /// Assemble point results into the table, `indices` saying which point of the study
     /// each result is.
     pub(crate) fn table_of(self, results: &[PointResult], indices: &[usize]) -> Table {
+        let mut t = self.table_in_hydrogen_names(results, indices);
+        if results.iter().any(|r| r.battery) {
+            t.columns = t.columns.iter().map(|c| battery_column(c)).collect();
+            t.findings = t.findings.iter().map(|f| battery_words(f)).collect();
+        }
+        t
+    }
+
+    /// [`Study::table_of`] with every column and finding named for hydrogen (a battery
+    /// car's figures, Wh and km/kWh, under those names until `table_of` renames them).
+    fn table_in_hydrogen_names(self, results: &[PointResult], indices: &[usize]) -> Table {
         let body = (self.def().table)(results);
         let seeds = results.iter().map(|r| r.seeds.len()).max().unwrap_or(0);
         let mut findings = body.findings;
@@ -202,6 +215,12 @@ impl Study {
             for (row, r) in rows.iter_mut().zip(results) {
                 row.extend([r.bound_km_per_m3, r.gap_to_bound_pct, r.floor_km_per_m3]);
             }
+            findings.extend(above_estimate(&Rows {
+                columns: &columns,
+                rows: &rows,
+                labels: &labels,
+                seeds,
+            }));
             findings.extend(floor_findings(results));
             if self.def().search_short {
                 findings.extend(search_short(results));
@@ -254,6 +273,7 @@ impl Study {
                 gap_to_bound_pct: r.gap_to_bound_pct,
                 floor_km_per_m3: r.floor_km_per_m3,
                 seeds: Vec::new(),
+                battery: r.battery,
             })
             .collect();
         let mut out: Vec<Vec<Option<(f64, f64)>>> = vec![vec![None; results.len()]; wanted.len()];
@@ -333,7 +353,13 @@ fn seed_findings(results: &[PointResult], seeds: usize) -> Vec<String> {
 fn floor_findings(results: &[PointResult]) -> Vec<String> {
     let pairs: Vec<(&PointResult, f64, f64)> = results
         .iter()
-        .filter_map(|r| Some((r, r.best.as_ref()?.result.km_per_m3, r.floor_km_per_m3?)))
+        .filter_map(|r| {
+            Some((
+                r,
+                super::basis::score(&r.best.as_ref()?.result),
+                r.floor_km_per_m3?,
+            ))
+        })
         .filter(|(_, s, f)| *s > 0.0 && *f > 0.0)
         .collect();
     if pairs.is_empty() {
@@ -351,6 +377,23 @@ fn floor_findings(results: &[PointResult]) -> Vec<String> {
     vec![format!(
         "every point's best scores {lo:.0}–{hi:.0} % of the most its proven floor allows (floor_km_per_m3: no valid lap there can score more): the floor always holds but is loose, so judge the search by the DP estimate"
     )]
+}
+
+/// Points above the DP's figure, in one finding: it is the optimum on its grid, an
+/// estimate, and a continuous strategy can beat it
+/// (docs/model.md#the-dp-bound-is-an-estimate). None for rows without the gap column.
+fn above_estimate(t: &Rows) -> Option<String> {
+    let gap = t.col("gap_to_bound_pct");
+    let above: Vec<(usize, f64)> = (0..t.rows.len())
+        .filter_map(|i| t.at(i, gap).filter(|g| *g < 0.0).map(|g| (i, -g)))
+        .collect();
+    let &(worst, by) = above.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
+    Some(format!(
+        "{} of {} points score above their DP estimate, {} by the most ({by:.2} %): the estimate is the optimum on the DP's grid, not a proven bound",
+        above.len(),
+        t.rows.len(),
+        t.label(worst)
+    ))
 }
 
 /// The findings on points where the search, not the design, sets the figure: those whose
@@ -401,7 +444,7 @@ pub fn row_findings(
     rows: &[Vec<Option<f64>>],
     labels: &[String],
 ) -> Vec<String> {
-    findings_for(
+    let f = findings_for(
         study,
         &Rows {
             columns,
@@ -409,7 +452,12 @@ pub fn row_findings(
             labels,
             seeds: 0,
         },
-    )
+    );
+    if super::basis::is_battery_table(columns) {
+        f.iter().map(|x| battery_words(x)).collect()
+    } else {
+        f
+    }
 }
 
 /// [`row_findings`] of rows that know their seeds.
@@ -438,20 +486,7 @@ fn findings_for(study: Study, t: &Rows) -> Vec<String> {
             }
         ));
     }
-    // Points above the DP's figure: it is the optimum on its grid, an estimate, and a
-    // continuous strategy can beat it (docs/model.md#the-dp-bound-is-an-estimate).
-    let gap = t.col("gap_to_bound_pct");
-    let above: Vec<(usize, f64)> = (0..t.rows.len())
-        .filter_map(|i| t.at(i, gap).filter(|g| *g < 0.0).map(|g| (i, -g)))
-        .collect();
-    if let Some(&(worst, by)) = above.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
-        out.push(format!(
-            "{} of {} points score above their DP estimate, {} by the most ({by:.2} %): the estimate is the optimum on the DP's grid, not a proven bound",
-            above.len(),
-            t.rows.len(),
-            t.label(worst)
-        ));
-    }
+    out.extend(above_estimate(t));
     if out.is_empty() {
         out.push(if t.rows.is_empty() {
             "no point has been run".to_string()
