@@ -10,26 +10,32 @@
 //! [`Table`]: the best, the seeds' range and the findings that respect it
 //! ([`spread`](self)), the design's own value, the edge of the swept range, the three best
 //! points for the robustness check ([`robust`](self)) and what "Use this point" writes
-//! ([`choose_point`]). A subset of points can be run by index.
+//! ([`choose_point`]). A subset of points can be run by index, and a study split over
+//! machines: each runs one [`Shard`] of the points and writes a [`ShardFile`], and
+//! [`merge()`] makes the whole run's table from them.
 //!
 //! Each study is one file here holding its [`StudyDef`]: its points, its table, its
 //! findings and its chart. **A new study is one new file and one line in the list of
 //! `studies!` below.**
 
 mod choice;
+mod merge;
 mod point;
 mod robust;
 mod run;
+mod shard;
 mod spread;
 mod table;
 
 pub use choice::{choose_point, Chosen};
+pub use merge::merge;
 pub use point::{
     point_result, point_results, prepare_point, run_point, run_points, search_point, search_seed,
     Point, PointResult, PointSearch, PointStart, SeedResult, SEARCH_SHORT_PCT,
 };
 pub use robust::{Robustness, VARIATIONS};
 pub use run::{run_job, Answer, Job, StudyRun};
+pub use shard::{Shard, ShardFile, ShardPoint, ShardSeed, SHARD_FORMAT, SHARD_VERSION};
 pub use spread::{coincide, coincide_words, Versus, COINCIDE_PCT, WITHIN_SPREAD};
 pub use table::{row_findings, PointSeeds, SeedValue, Table};
 

@@ -191,6 +191,21 @@ impl StudyRun {
         &self.options
     }
 
+    /// The base design the points are made from.
+    pub fn base(&self) -> &Design {
+        &self.base
+    }
+
+    /// The GA settings the points are made with.
+    pub fn ga(&self) -> &GaSettings {
+        &self.ga
+    }
+
+    /// The points to run, in order.
+    pub fn order(&self) -> &[usize] {
+        &self.order
+    }
+
     /// Points to run.
     pub fn len(&self) -> usize {
         self.order.len()
@@ -257,6 +272,17 @@ impl StudyRun {
     /// What point `i`'s preparation found, once in.
     pub fn start(&self, i: usize) -> Option<&PointStart> {
         self.starts.get(i).and_then(Option::as_ref)
+    }
+
+    /// Point `i`'s searches, in seed order, once every seed is in (what a shard of the run
+    /// writes down for the merge: [`super::ShardFile`]).
+    pub fn searches(&self, i: usize) -> Option<Vec<PointSearch>> {
+        self.searches.get(i)?.iter().cloned().collect()
+    }
+
+    /// Point `i`'s result, once every seed is in.
+    pub fn result(&self, i: usize) -> Option<&PointResult> {
+        self.results.get(i).and_then(Option::as_ref)
     }
 
     /// Run a job here, on this thread.
