@@ -11,9 +11,11 @@
 //!   [--population P] [--threads K] [--json] [--out best.json]`
 //! - `mileage bound --design D [--track T] [--json]`
 //! - `mileage study NAME --design D [--threads K] [--csv out.csv] [--json] [--points 0,3]`
+//! - `mileage study NAME … --shard K/N --out part-K.json` (one shard of the points, for a
+//!   cluster) and `mileage study merge PARTS… [--out table.csv] [--json]`
 //!
 //! One module per command (`simulate`, `track`, `log`, `calibrate`, `motor`, `optimize`,
-//! `bound`, `study`),
+//! `bound`, `study`, and `shard` for a study's shards and their merge),
 //! each with its arguments and its `run`; `pool` shares a generation's laps out over
 //! threads; `args` holds the arguments several commands
 //! share, `io` reading files and tracks, `output` the readable lap summary. The commands
@@ -41,6 +43,8 @@ mod optimize;
 mod output;
 #[cfg(not(target_arch = "wasm32"))]
 mod pool;
+#[cfg(not(target_arch = "wasm32"))]
+mod shard;
 #[cfg(not(target_arch = "wasm32"))]
 mod simulate;
 #[cfg(not(target_arch = "wasm32"))]

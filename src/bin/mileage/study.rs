@@ -2,19 +2,24 @@
 //! `--seeds` random seeds (`study::StudyRun`: a point's bound, then each seed's search,
 //! as jobs), the jobs spread over `--threads` (the core spawns no threads), and the
 //! core's table printed as CSV or JSON with its findings; `--robust` then checks its three
-//! best points with mass, rolling resistance and drag area ±20 %.
+//! best points with mass, rolling resistance and drag area ±20 %. With `--shard K/N` it
+//! runs one shard of the points and writes its file, which `mileage study merge` (in
+//! `shard.rs`) puts together with the others'.
 
 use crate::args::{Common, GaArgs};
-use crate::io::{load_design, print_json, write};
-use mileage_studio::study::{self, Study, StudyOptions, StudyRun};
+use crate::io::{load_design_source, print_json, write};
+use mileage_studio::study::{self, Shard, Study, StudyOptions, StudyRun, Table};
 use std::path::PathBuf;
 use std::sync::{Condvar, Mutex};
 
 #[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct Args {
+    #[command(subcommand)]
+    command: Option<crate::shard::Command>,
     /// The study to run.
-    #[arg(value_parser = clap::builder::PossibleValuesParser::new(study::STUDY_NAMES))]
-    name: String,
+    #[arg(required = true, value_parser = clap::builder::PossibleValuesParser::new(study::STUDY_NAMES))]
+    name: Option<String>,
     #[command(flatten)]
     common: Common,
     #[command(flatten)]
@@ -33,6 +38,13 @@ pub struct Args {
     /// Only these points (0-based indices, comma-separated).
     #[arg(long, value_delimiter = ',')]
     points: Option<Vec<usize>>,
+    /// Run only shard K of N (K counted from 0: points K, K+N, K+2N, …) and write what it
+    /// found to --out, for `mileage study merge` to put together with the other shards'.
+    #[arg(long, value_name = "K/N", requires = "out", conflicts_with_all = ["points", "robust", "csv", "json"])]
+    shard: Option<String>,
+    /// The shard's file (JSON), with --shard.
+    #[arg(long, value_name = "FILE", requires = "shard")]
+    out: Option<PathBuf>,
     /// Then check the three best points: each re-run with mass, rolling resistance and
     /// drag area each 20 % lower and higher, and say whether the best one moves.
     #[arg(long)]
@@ -43,6 +55,18 @@ pub struct Args {
     /// Print the table as JSON (with `--robust`: `{table, robustness}`).
     #[arg(long)]
     json: bool,
+}
+
+/// A table as the command prints it: its CSV, then its findings and any wider range to
+/// sweep.
+pub fn print_table(table: &Table) {
+    print!("{}", table.to_csv());
+    for f in &table.findings {
+        println!("• {f}");
+    }
+    if let Some(e) = &table.extension {
+        println!("• {}: --range {},{}", e.text, e.range[0], e.range[1]);
+    }
 }
 
 /// Run every job of `run` on `threads` threads, a progress bar counting its points.
@@ -102,8 +126,16 @@ fn run_on_threads(run: &mut StudyRun, threads: usize) -> Result<(), String> {
 /// Run the study's jobs on `--threads` threads, then print its table (and the
 /// robustness check).
 pub fn run(a: Args) -> Result<(), String> {
-    let kind = Study::from_name(&a.name).map_err(|e| e.to_string())?;
-    let (d, tr) = load_design(&a.common)?;
+    if let Some(c) = a.command {
+        return crate::shard::run(c);
+    }
+    let name = a.name.as_deref().unwrap_or_default();
+    let kind = Study::from_name(name).map_err(|e| e.to_string())?;
+    let shard = match &a.shard {
+        Some(s) => Some(Shard::parse(s).map_err(|e| format!("--shard: {}", e.user_message()))?),
+        None => None,
+    };
+    let (d, tr, source) = load_design_source(&a.common)?;
     let ga = a.ga.settings();
     let options = StudyOptions {
         seeds: a.seeds,
@@ -128,10 +160,17 @@ pub fn run(a: Args) -> Result<(), String> {
         }
         run.only(p).map_err(|e| e.to_string())?;
     }
+    if let Some(s) = shard {
+        run.only(&s.points(run.points().len()))
+            .map_err(|e| e.to_string())?;
+    }
     let k = crate::pool::thread_count(a.threads);
     let started = std::time::Instant::now();
     run_on_threads(&mut run, k)?;
     let elapsed = started.elapsed().as_secs_f64();
+    if let (Some(s), Some(out)) = (shard, &a.out) {
+        return crate::shard::write_shard(&run, s, &source, out, elapsed, k);
+    }
     let table = run.table();
     if let Some(p) = &a.csv {
         write(p, &table.to_csv())?;
@@ -173,13 +212,7 @@ pub fn run(a: Args) -> Result<(), String> {
         run.len(),
         a.seeds
     );
-    print!("{}", table.to_csv());
-    for f in &table.findings {
-        println!("• {f}");
-    }
-    if let Some(e) = &table.extension {
-        println!("• {}: --range {},{}", e.text, e.range[0], e.range[1]);
-    }
+    print_table(&table);
     if let Some(r) = robustness {
         println!("\nIs the choice robust? (each point re-optimised)");
         print!("{}", r.to_csv());
