@@ -936,3 +936,69 @@ fn current_held_at_the_limit_is_a_note_and_the_section_says_what_it_got() {
         }
     }
 }
+
+/// The whole attempt in the page's words: a row per lap, lap 1 from rest, the later laps
+/// from where the one before ended, totals that add up, the score over the attempt.
+#[test]
+fn the_attempt_view_has_a_row_per_lap_and_totals_in_words() {
+    let json = mileage_studio::designs::BUILTIN_DESIGNS
+        .iter()
+        .find(|(id, _)| *id == "battery_prototype")
+        .unwrap()
+        .1;
+    let mut s = Studio::new(json).unwrap();
+    let v = s.attempt_view();
+    let laps = s.design().event.laps as usize;
+    assert_eq!(v.rows.len(), laps);
+    assert!(v.rows[0].speeds.starts_with("0.0 → "), "{:?}", v.rows[0]);
+    assert!(!v.rows[1].speeds.starts_with("0.0 → "), "{:?}", v.rows[1]);
+    assert!(v
+        .rows
+        .iter()
+        .all(|r| r.energy.ends_with(" Wh") && r.charge.ends_with(" %")));
+    assert!(v.valid, "{:?}", v.reasons);
+    assert!(
+        v.total.starts_with(&format!("{laps} laps in ")),
+        "{}",
+        v.total
+    );
+    assert!(v.total.ends_with("km/kWh over the attempt"), "{}", v.total);
+    assert!(
+        v.strategies.contains("first-lap strategy"),
+        "{}",
+        v.strategies
+    );
+    // The rows' times add up to the total.
+    let sum: f64 = v
+        .rows
+        .iter()
+        .map(|r| r.time.trim_end_matches(" s").parse::<f64>().unwrap())
+        .sum();
+    let total: f64 = v
+        .total
+        .split(" laps in ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (sum - total).abs() < 0.1 * laps as f64,
+        "{sum} against {total}"
+    );
+    // A hydrogen car's attempt in grams of hydrogen, every lap from rest.
+    let mut h = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let v = h.attempt_view();
+    assert!(v
+        .rows
+        .iter()
+        .all(|r| r.energy.ends_with(" g") && r.charge.is_empty()));
+    assert!(
+        v.rows.iter().all(|r| r.speeds.starts_with("0.0 → ")),
+        "{:?}",
+        v.rows
+    );
+    assert!(v.total.ends_with("km/m³ over the attempt"), "{}", v.total);
+}

@@ -18,6 +18,7 @@ import { showHistory } from './history.js';
 import './offline.js';
 import { showTrackNotes, showBaseline } from './trust.js';
 import './glossary.js';
+import './attempt.js';
 import { send, on } from './jobs.js';
 import { MSG, warm } from './protocol.js';
 

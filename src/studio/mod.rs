@@ -17,6 +17,7 @@
 //!
 //! Every edit either succeeds or returns the core's error and leaves the studio as it was.
 
+pub mod attempt;
 pub mod choice;
 pub mod compare;
 pub mod editor;
@@ -33,6 +34,7 @@ pub mod trust;
 
 pub use crate::track::rules::TrackRules;
 pub use crate::track::TrackSource;
+pub use attempt::{AttemptRow, AttemptView};
 pub use choice::{OptimiserSetup, StudyRunInfo};
 pub use compare::{compare_at_optimum, ComparedSide, OptimumComparison};
 pub use editor::{ComponentView, FieldGroup};

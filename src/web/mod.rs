@@ -7,6 +7,7 @@
 //! long traces as typed arrays. Nothing here panics on input a page can send: a failed
 //! edit leaves the previous state in place.
 
+mod attempt;
 mod canvas;
 mod optimize;
 mod studio;

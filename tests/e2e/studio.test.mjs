@@ -389,3 +389,30 @@ test('a shipped battery design scores in km/kWh with its pack fields, and the po
   assert.deepEqual(errors, []);
   await ctx.close();
 });
+
+test('the whole attempt: a row per lap from the grid, the totals against the attempt limit, updated after an edit', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  await page.selectOption('#design-builtin', 'battery_prototype');
+  await page.waitForFunction(() => /km\/kWh/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
+  await page.click('#attempt-panel summary');
+  // 11 laps in 35 minutes: a header and 11 rows.
+  await page.waitForFunction(() => document.querySelectorAll('#attempt-table tr').length === 12);
+  const rows = await page.$$eval('#attempt-table tr', (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
+  assert.equal(rows[1][0], '1');
+  assert.match(rows[1][3], /^0\.0 → /, 'lap 1 starts from rest on the grid');
+  assert.match(rows[2][3], /^2\d\.\d → /, 'lap 2 starts at the speed lap 1 ended');
+  assert.match(rows[1][2], / Wh$/);
+  assert.match(rows[11][4], / %$/, 'the charge carried to the last lap');
+  const total = await page.textContent('#attempt-total');
+  assert.match(total, /^11 laps in \d+\.\d s of the attempt's 2100\.0 s/);
+  assert.match(total, /km\/kWh over the attempt$/);
+  assert.equal(await page.getAttribute('#attempt-total', 'data-valid'), 'true');
+  assert.match(await page.textContent('#attempt-strategies'), /first-lap strategy/);
+  // A heavier car: the open panel runs the attempt again.
+  await page.fill('#f-vehicle-vehicle_mass_kg', '60');
+  await page.dispatchEvent('#f-vehicle-vehicle_mass_kg', 'change');
+  await page.waitForFunction((t) => document.getElementById('attempt-total').textContent !== t, total);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
