@@ -1002,3 +1002,47 @@ fn the_attempt_view_has_a_row_per_lap_and_totals_in_words() {
     );
     assert!(v.total.ends_with("km/m³ over the attempt"), "{}", v.total);
 }
+
+/// A log of a circuit with no track file: "Make a track from this log" loads a track made from it (about its 657 m) and matches the log
+/// onto it within 3 m; Undo takes the track back.
+#[test]
+fn a_track_is_made_from_a_log_of_a_circuit_without_a_track_file() {
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/tracks/synthetic_lap_log.csv"),
+    )
+    .unwrap();
+    let mut s = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let before = s.track().length_m;
+    // Imported on the default lap first (which has no map to match it by), as a user would.
+    let _ = s.set_log_text("synthetic_lap_log.csv", &text);
+    let words = s
+        .make_track_from_log("synthetic_lap_log.csv", &text, &Default::default())
+        .unwrap();
+    assert!(words.contains("median"), "{words}");
+    let len = s.track().length_m;
+    assert!((len - 657.1).abs() < 0.01 * 657.1, "{len} m");
+    assert!(s.has_log());
+    let m = s.matched_log().unwrap().unwrap();
+    assert!(
+        m.report.median_offset_m.is_some_and(|o| o < 3.0),
+        "{:?}",
+        m.report.median_offset_m
+    );
+    // The strategy followed the new track: a lap is simulated on it.
+    let r = s.simulate();
+    assert!(r.lap_length_m > 600.0 && r.lap_length_m < 700.0);
+    // A log without positions cannot make a track; nothing changes.
+    let no_gps = "time (s),speed (km/h)\n0,10\n1,12\n2,14\n";
+    assert!(s
+        .make_track_from_log("no_gps.csv", no_gps, &Default::default())
+        .is_err());
+    assert!((s.track().length_m - len).abs() < 1e-9);
+    // Undo takes the made track back.
+    assert!(s.undo());
+    assert!(
+        (s.track().length_m - before).abs() < 1e-9,
+        "{}",
+        s.track().length_m
+    );
+}

@@ -2,7 +2,7 @@
 // unit, a wheel circumference), the core's match report, the logged speed drawn with the
 // simulated one on the traces (results.js) and where they differ most on the map
 // (map.js), and the coast-down calibration with its chart (drawn by the core) and "Use
-// these values" for the design. The core holds the log: it stays through design changes,
+// these values" for the design; "Make a track from this log" for a circuit with no track file. The core holds the log: it stays through design changes,
 // is matched again when the track changes and is saved with the page's state (state.js).
 import { $, studio, changed, onChange, messageOf, acceptFiles } from './state.js';
 
@@ -10,8 +10,13 @@ const OPTION_FIELDS = ['log-speed-unit', 'log-wheel', 'log-ticks'];
 const options = () => OPTION_FIELDS.map((id) => $(id).value);
 // A file the core refused (a speed without a unit, say): changing the options reads it again.
 let refused = null;
+// The last file chosen, matched or not: "Make a track from this log" makes the track from it
+// (a log of a circuit no track file exists for is refused as not on this track).
+let chosen = null;
 
 function importText(name, text) {
+  chosen = { name, text };
+  $('log-make-track').disabled = false;
   try {
     studio.setLog(name, text, ...options());
     $('log-error').textContent = '';
@@ -24,6 +29,19 @@ function importText(name, text) {
   changed({ log: true });
 }
 acceptFiles('log-file', ['log-panel', 'traces'], async (file) => importText(file.name, await file.text()));
+$('log-make-track').addEventListener('click', () => {
+  if (!chosen) return;
+  try {
+    $('log-track-made').textContent = studio.makeTrackFromLog(chosen.name, chosen.text, ...options());
+    $('log-error').textContent = '';
+    refused = null;
+  } catch (err) {
+    $('log-track-made').textContent = '';
+    $('log-error').textContent = `${chosen.name}: no track can be made from it: ${messageOf(err)} (the track is kept)`;
+    return;
+  }
+  changed({ track: true, log: true, design: true });
+});
 $('log-clear').addEventListener('click', () => { studio.clearLog(); refused = null; $('log-error').textContent = ''; changed({ log: true }); });
 for (const id of OPTION_FIELDS) {
   $(id).addEventListener('change', () => {

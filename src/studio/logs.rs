@@ -71,6 +71,46 @@ impl Studio {
         }
     }
 
+    /// Make a track from a logged lap and load both (the page's "Make a track from this
+    /// log"): the log read with `opts`, one lap of its positions made into a closed track
+    /// ([`crate::track::from_log::track_from_log`]: the lap from its lap numbers or its line
+    /// crossings, the most complete one), loaded as an imported track named after the log
+    /// (the strategy and rules follow it, one edit to undo), then the log matched onto it.
+    /// Returns what was made, in words (the track's report, then the match's). On error
+    /// (no position in the log, too few samples, no lap) nothing changes.
+    pub fn make_track_from_log(
+        &mut self,
+        name: &str,
+        text: &str,
+        opts: &ReadOptions,
+    ) -> Result<String, crate::error::Error> {
+        use crate::track::from_log::{report_text, track_from_log, FromLogOptions};
+        let log = Log::from_text_with(name, text, opts)?;
+        let stem = name.rsplit_once('.').map_or(name, |(s, _)| s);
+        let made = track_from_log(
+            stem,
+            &log.lap_points(),
+            Some(text),
+            &FromLogOptions::default(),
+        )?;
+        let file = format!("{stem}.csv");
+        self.set_track_source(crate::track::TrackSource::from_bytes(
+            &file,
+            made.text.as_bytes(),
+        ))?;
+        let mut words = report_text(&made.report);
+        match self.set_log_text_with(name, text, opts) {
+            Ok(r) => {
+                words.push('\n');
+                words.push_str(&match_report_text(r));
+            }
+            Err(e) => words.push_str(&format!(
+                "\nthe log does not match the track made from it: {e}"
+            )),
+        }
+        Ok(words)
+    }
+
     /// Read the loaded log again with other options (a speed unit chosen, a circumference
     /// given); on error the log stays as it was. Without a log, nothing to do.
     pub fn set_log_options(&mut self, opts: &ReadOptions) -> Result<(), LogError> {

@@ -9,6 +9,7 @@
 
 mod attempt;
 mod canvas;
+mod from_log;
 mod optimize;
 mod studio;
 mod study;

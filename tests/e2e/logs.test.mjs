@@ -98,3 +98,24 @@ test('a correlated coast-down answers with the road load; one coefficient can be
   assert.deepEqual(errors, []);
   await ctx.close();
 });
+
+test('a log of a circuit with no track file makes the track, the log matches it, and the track survives a reload', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  assert.equal(await page.isDisabled('#log-make-track'), true);
+  await page.setInputFiles('#log-file', join(root, 'tests', 'data', 'tracks', 'synthetic_lap_log.csv'));
+  await page.waitForFunction(() => !document.getElementById('log-make-track').disabled);
+  await page.click('#log-make-track');
+  await page.waitForFunction(() => document.getElementById('log-track-made').textContent !== '');
+  assert.equal(await text(page, 'log-error'), '');
+  assert.match(await text(page, 'log-track-made'), /median/);
+  assert.match(await text(page, 'log-report'), /median/);
+  // The made track is the one in use: the track summary names it and its length.
+  const summary = await page.evaluate(() => window.studioBench && document.getElementById('track-summary').textContent);
+  assert.match(summary, /synthetic_lap_log/);
+  await page.reload();
+  await page.waitForFunction(() => window.studioReady === true, null, { timeout: 30000 });
+  assert.match(await text(page, 'track-summary'), /synthetic_lap_log/);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
