@@ -87,6 +87,7 @@ pub mod log;
 pub mod math;
 pub mod motor;
 pub mod optimize;
+pub mod plan;
 pub mod plot;
 pub mod powertrain;
 pub mod selfcheck;

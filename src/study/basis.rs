@@ -3,7 +3,7 @@
 //! (docs/model.md#studies-of-a-battery-electric-car).
 //!
 //! Every study computes its columns under the hydrogen names (`hydrogen_g`, `km_per_m3`, …)
-//! from [`energy_per_lap`] and [`score`], which give the scored figures of either
+//! from `energy_per_lap` and `score`, which give the scored figures of either
 //! powertrain. A battery-electric study's table is renamed on its way out: its columns
 //! ([`battery_column`]), its chart's labels and its findings' words ([`battery_words`]),
 //! so that no battery table says hydrogen, grams or km/m³.
@@ -110,7 +110,7 @@ const WORDS: [(&str, &str); 16] = [
 ];
 
 /// A finding or a chart's label written for hydrogen, in a battery car's words and
-/// units: the hydrogen phrases replaced ([`WORDS`]) and the unit `g` (a word of its own
+/// units: the hydrogen phrases replaced (`WORDS`) and the unit `g` (a word of its own
 /// after a number or a range) made `Wh`.
 pub fn battery_words(text: &str) -> String {
     let mut s = text.to_string();

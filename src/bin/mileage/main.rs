@@ -42,6 +42,8 @@ mod optimize;
 #[cfg(not(target_arch = "wasm32"))]
 mod output;
 #[cfg(not(target_arch = "wasm32"))]
+mod plan;
+#[cfg(not(target_arch = "wasm32"))]
 mod pool;
 #[cfg(not(target_arch = "wasm32"))]
 mod shard;
@@ -89,6 +91,9 @@ enum Command {
     Bound(bound::Args),
     /// Run a design study; every point re-optimised.
     Study(study::Args),
+    /// The driver plan: each action at its place, with a landmark and the expected speed
+    /// and time there.
+    Plan(plan::Args),
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -103,6 +108,7 @@ fn main() -> std::process::ExitCode {
         Command::Optimize(a) => optimize::run(a),
         Command::Bound(a) => bound::run(a),
         Command::Study(a) => study::run(a),
+        Command::Plan(a) => plan::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

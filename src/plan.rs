@@ -1,0 +1,274 @@
+//! The driver plan (docs/model.md#the-driver-plan): a strategy turned into what a driver does
+//! and where — *motor on at 34 A*, *ramp to 22 A*, *coast*, *brake for the stop* — each at
+//! its distance from the lap line, beside the nearest landmark the track knows (the lap
+//! line, a stop, a corner with its number and direction, else the 100 m board), with the
+//! speed and the elapsed time the simulated lap has there, so that the driver can check
+//! the plan against the dashboard. A design whose laps are flying gets two plans: the first
+//! lap from rest on the grid (its first-lap strategy, else its strategy) and the repeated
+//! flying lap; a design whose every lap starts at rest gets one.
+
+use crate::design::Design;
+use crate::error::Error;
+use crate::sim::{LapResult, LapStart, Simulator};
+use crate::strategy::{Section, Strategy};
+use crate::track::{Corner, Track};
+use serde::Serialize;
+
+/// One thing the driver does.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Action {
+    /// Where, m from the lap line.
+    pub position_m: f64,
+    /// What: `motor on`, `coast` or `brake`.
+    pub kind: &'static str,
+    /// The current to set, A (motor on; at the section's start when it ramps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub current_a: Option<f64>,
+    /// The current to ramp to by the section's end, A (a ramping section).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub current_end_a: Option<f64>,
+    /// The nearest landmark, in words (`12 m before corner 2 (left)`).
+    pub landmark: String,
+    /// The simulated lap's speed there, km/h.
+    pub expected_speed_kmh: f64,
+    /// The simulated lap's time there, s from the lap line.
+    pub expected_time_s: f64,
+    /// The action in words, as printed.
+    pub text: String,
+}
+
+/// The plan for one lap.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LapPlan {
+    /// Which lap: `every lap`, `lap 1 (from the grid)` or `laps 2 to N (flying)`.
+    pub lap: String,
+    /// The actions in lap order.
+    pub actions: Vec<Action>,
+    /// The simulated lap's time, s.
+    pub lap_time_s: f64,
+    /// Its speed at the lap line at the start, km/h.
+    pub start_kmh: f64,
+    /// Whether the simulated lap is valid (a flying design's laps: every rule but the
+    /// per-lap time limit, which the attempt's total replaces).
+    pub feasible: bool,
+}
+
+/// The driver plan of a design on a track.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DriverPlan {
+    /// The design, by its description's first clause.
+    pub design: String,
+    /// The track's name.
+    pub track: String,
+    /// One plan per kind of lap.
+    pub laps: Vec<LapPlan>,
+}
+
+/// The driver plan of `design` on `track` with the design's strategies.
+pub fn plan(design: &Design, track: &Track) -> Result<DriverPlan, Error> {
+    let mut sim = Simulator::new(design, track)?;
+    let corners = track.summary().corners;
+    let stops = design.event.stops_m.clone();
+    // A flying design's laps are judged as the attempt judges them: against its total
+    // time, not the per-lap limit.
+    let attempt_lap = sim.flying_laps();
+    let lap = |s: &Strategy, label: String, r: LapResult| {
+        lap_plan(s, &r, &corners, &stops, track.length_m, label, attempt_lap)
+    };
+    let repeated = &design.strategy;
+    sim.check_strategy(repeated)?;
+    let mut laps = Vec::new();
+    if sim.flying_laps() {
+        let first = design.first_lap_strategy.as_ref().unwrap_or(repeated);
+        sim.check_strategy(first)?;
+        let r1 = sim.simulate_from(first, true, LapStart::default());
+        laps.push(lap(first, "lap 1 (from rest on the grid)".into(), r1)?);
+        let n = design.event.laps.max(2);
+        let r = sim.simulate(repeated, true);
+        laps.push(lap(repeated, format!("laps 2 to {n} (flying)"), r)?);
+    } else {
+        let r = sim.simulate(repeated, true);
+        laps.push(lap(repeated, "every lap (from rest)".into(), r)?);
+    }
+    // The description's first clause names the design.
+    let name = design
+        .description
+        .split([':', '.'])
+        .next()
+        .unwrap_or_default()
+        .trim()
+        .to_string();
+    Ok(DriverPlan {
+        design: name,
+        track: track.name.clone(),
+        laps,
+    })
+}
+
+/// The actions of one lap from its strategy and its simulated lap (with its trace).
+fn lap_plan(
+    s: &Strategy,
+    r: &LapResult,
+    corners: &[Corner],
+    stops: &[f64],
+    length_m: f64,
+    lap: String,
+    attempt_lap: bool,
+) -> Result<LapPlan, Error> {
+    let trace = r.trace.as_ref().ok_or_else(|| {
+        Error::Design(crate::error::DesignError::Field {
+            field: "plan".into(),
+            message: "the lap was simulated without its trace".into(),
+        })
+    })?;
+    let (x, t, v) = (
+        trace.column("position_m").unwrap_or_default(),
+        trace.column("time_s").unwrap_or_default(),
+        trace.column("speed_kmh").unwrap_or_default(),
+    );
+    // The simulated lap at a place: its node there (the lap is on a 1 m grid; a place past
+    // where the car stopped reads the last node).
+    let at = |p: f64| -> (f64, f64) {
+        let i = x
+            .partition_point(|&xi| xi < p - 1e-9)
+            .min(x.len().saturating_sub(1));
+        (
+            v.get(i).copied().unwrap_or(0.0),
+            t.get(i).copied().unwrap_or(0.0),
+        )
+    };
+    let mut sections: Vec<&Section> = s.sections.iter().collect();
+    sections.sort_by(|a, b| a.start_m().total_cmp(&b.start_m()));
+    let mut actions = Vec::new();
+    let mut push = |p: f64, kind: &'static str, a: Option<f64>, b: Option<f64>| {
+        let (speed, time) = at(p);
+        let landmark = landmark(p, corners, stops, length_m);
+        let what = match (kind, a, b) {
+            ("motor on", Some(a), Some(b)) => format!("motor on at {a:.1} A, ramp to {b:.1} A"),
+            ("motor on", Some(a), None) => format!("motor on at {a:.1} A"),
+            ("brake", ..) => "brake for the stop".to_string(),
+            _ => "coast (motor off)".to_string(),
+        };
+        actions.push(Action {
+            position_m: p,
+            kind,
+            current_a: a,
+            current_end_a: b,
+            text: format!(
+                "{p:>6.0} m  {what:<34} {landmark}; expect {speed:.1} km/h at {time:.1} s"
+            ),
+            landmark,
+            expected_speed_kmh: speed,
+            expected_time_s: time,
+        });
+    };
+    for (k, sec) in sections.iter().enumerate() {
+        match sec {
+            Section::Motor {
+                start_m,
+                length_m: len,
+                current_a,
+                current_end_a,
+            } => {
+                push(*start_m, "motor on", Some(*current_a), *current_end_a);
+                let end = start_m + len;
+                // Coast from the section's end unless the next section starts there.
+                let next = sections.get(k + 1).map(|n| n.start_m());
+                if end < length_m - 5.0 && next.is_none_or(|n| n > end + 0.5) {
+                    push(end, "coast", None, None);
+                }
+            }
+            Section::Brake { start_m } => push(*start_m, "brake", None, None),
+        }
+    }
+    Ok(LapPlan {
+        lap,
+        actions,
+        lap_time_s: r.lap_time_s,
+        start_kmh: r.lap_start_kmh,
+        feasible: if attempt_lap {
+            r.completed
+                && r.violations
+                    .iter()
+                    .all(|v| matches!(v, crate::sim::Violation::LapTime { .. }))
+        } else {
+            r.feasible
+        },
+    })
+}
+
+/// The nearest landmark to `p` in words: the lap line or a stop within 30 m, a corner
+/// (before it, in it or after it within 60 m), else the 100 m board before it.
+pub(crate) fn landmark(p: f64, corners: &[Corner], stops: &[f64], length_m: f64) -> String {
+    let near_line = p.min(length_m - p);
+    if near_line <= 30.0 {
+        return if p < 15.0 || length_m - p < 15.0 {
+            "at the lap line".to_string()
+        } else if p < length_m / 2.0 {
+            format!("{near_line:.0} m after the lap line")
+        } else {
+            format!("{near_line:.0} m before the lap line")
+        };
+    }
+    if let Some(s) = stops
+        .iter()
+        .filter(|s| **s > 0.0)
+        .find(|s| (p - **s).abs() <= 30.0)
+    {
+        let d = p - s;
+        return if d.abs() < 2.0 {
+            "at the stop".to_string()
+        } else if d < 0.0 {
+            format!("{:.0} m before the stop", -d)
+        } else {
+            format!("{d:.0} m after the stop")
+        };
+    }
+    let name =
+        |k: usize, c: &Corner| format!("corner {} ({}, R {:.0} m)", k + 1, c.hand, c.min_radius_m);
+    for (k, c) in corners.iter().enumerate() {
+        if p >= c.start_m && p <= c.end_m {
+            return format!("in {}", name(k, c));
+        }
+    }
+    let before = corners
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.start_m > p && c.start_m - p <= 60.0)
+        .min_by(|a, b| a.1.start_m.total_cmp(&b.1.start_m));
+    if let Some((k, c)) = before {
+        return format!("{:.0} m before {}", c.start_m - p, name(k, c));
+    }
+    let after = corners
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.end_m < p && p - c.end_m <= 60.0)
+        .max_by(|a, b| a.1.end_m.total_cmp(&b.1.end_m));
+    if let Some((k, c)) = after {
+        return format!("{:.0} m after {}", p - c.end_m, name(k, c));
+    }
+    let board = (p / 100.0).floor() * 100.0;
+    format!("{:.0} m past the {board:.0} m board", p - board)
+}
+
+/// The plan as printed: a block per lap, an action per line.
+pub fn plan_text(p: &DriverPlan) -> String {
+    let mut s = format!("driver plan: {} on {}\n", p.design, p.track);
+    for l in &p.laps {
+        s.push_str(&format!(
+            "\n{} — {:.1} s, from {:.1} km/h at the lap line{}\n",
+            l.lap,
+            l.lap_time_s,
+            l.start_kmh,
+            if l.feasible {
+                ""
+            } else {
+                " (this lap is not valid as simulated: check it in the studio)"
+            }
+        ));
+        for (k, a) in l.actions.iter().enumerate() {
+            s.push_str(&format!("{:>3}. {}\n", k + 1, a.text));
+        }
+    }
+    s
+}
