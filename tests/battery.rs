@@ -196,16 +196,23 @@ fn a_study_that_does_not_apply_to_a_battery_car_says_so() {
         .points_in(&d, &GaSettings::default(), None)
         .unwrap_err();
     assert!(e.to_string().contains("has no supercapacitor"), "{e}");
-    let e = Study::from_name("gear")
+    // The gear study runs for it (in km/kWh, tests/battery_studies.rs); the cells study is
+    // a battery car's alone.
+    assert!(!Study::from_name("gear")
         .unwrap()
         .points_in(&d, &GaSettings::default(), None)
-        .unwrap_err();
-    assert!(e.to_string().contains("not ready"), "{e}");
-    // A hydrogen design still runs them.
+        .unwrap()
+        .is_empty());
+    // A hydrogen design still runs the supercapacitor sizing, and not the cells study.
     let (h, _) = shipped("hydrogen_prototype");
     assert!(!Study::from_name("supercap")
         .unwrap()
         .points_in(&h, &GaSettings::default(), None)
         .unwrap()
         .is_empty());
+    let e = Study::from_name("cells")
+        .unwrap()
+        .points_in(&h, &GaSettings::default(), None)
+        .unwrap_err();
+    assert!(e.to_string().contains("has no battery pack"), "{e}");
 }

@@ -2,7 +2,8 @@
 
 use crate::args::Common;
 use crate::io::load_design;
-use mileage_studio::plan::{plan, plan_text};
+use mileage_studio::plan::{plan, plan_html, plan_text};
+use std::path::PathBuf;
 
 /// Arguments of `mileage plan`.
 #[derive(clap::Args)]
@@ -14,12 +15,20 @@ pub struct Args {
     /// instead of the readable plan.
     #[arg(long)]
     json: bool,
+    /// Also write the plan as a page to print (one A4 landscape sheet per lap plan) and to
+    /// read on a phone mounted on the dashboard.
+    #[arg(long)]
+    out: Option<PathBuf>,
 }
 
 /// Print the plan.
 pub fn run(a: Args) -> Result<(), String> {
     let (d, t) = load_design(&a.common)?;
     let p = plan(&d, &t).map_err(|e| e.to_string())?;
+    if let Some(out) = &a.out {
+        std::fs::write(out, plan_html(&p))
+            .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
+    }
     if a.json {
         println!(
             "{}",

@@ -7,6 +7,10 @@
 //! lap from rest on the grid (its first-lap strategy, else its strategy) and the repeated
 //! flying lap; a design whose every lap starts at rest gets one.
 
+mod html;
+
+pub use html::plan_html;
+
 use crate::design::Design;
 use crate::error::Error;
 use crate::sim::{LapResult, LapStart, Simulator};
@@ -202,7 +206,7 @@ fn lap_plan(
 pub(crate) fn landmark(p: f64, corners: &[Corner], stops: &[f64], length_m: f64) -> String {
     let near_line = p.min(length_m - p);
     if near_line <= 30.0 {
-        return if p < 15.0 || length_m - p < 15.0 {
+        return if near_line < 2.0 {
             "at the lap line".to_string()
         } else if p < length_m / 2.0 {
             format!("{near_line:.0} m after the lap line")

@@ -1,0 +1,82 @@
+//! The driver plan as a page to print and mount (`mileage plan --out plan.html`): one A4
+//! landscape sheet per lap plan, large type, an action per row with its place, landmark and
+//! the speed and time to expect there; on a narrow screen (a phone on the dashboard) the
+//! same rows as cards. Self-contained: no script, no external file.
+
+use super::DriverPlan;
+
+/// Escape text for HTML.
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The style: A4 landscape pages, a lap plan per page, cards below 600 px.
+const STYLE: &str = "\
+@page { size: A4 landscape; margin: 12mm; }
+body { font-family: system-ui, sans-serif; margin: 0; color: #000; }
+section.lap { page-break-after: always; break-after: page; padding: 4mm; }
+section.lap:last-of-type { page-break-after: auto; break-after: auto; }
+h1 { font-size: 16pt; margin: 0 0 2mm; }
+h2 { font-size: 14pt; margin: 0 0 3mm; }
+table { border-collapse: collapse; width: 100%; font-size: 15pt; }
+th, td { border-bottom: 1px solid #888; padding: 1.5mm 3mm; text-align: left; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+td.what { font-weight: 700; }
+p.note { font-size: 10pt; color: #333; }
+@media (max-width: 600px) {
+  table, thead, tbody, tr, td { display: block; width: auto; }
+  thead { display: none; }
+  tr { border: 2px solid #000; border-radius: 6px; margin: 0 0 8px; padding: 6px; }
+  td { border: 0; padding: 2px 4px; font-size: 18px; }
+  td.num { text-align: left; }
+}
+";
+
+/// The plan as one HTML page.
+pub fn plan_html(p: &DriverPlan) -> String {
+    let mut s = String::from("<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
+    s.push_str(&format!(
+        "<title>Driver plan: {} on {}</title>\n<style>\n{STYLE}</style></head><body>\n",
+        esc(&p.design),
+        esc(&p.track)
+    ));
+    for l in &p.laps {
+        s.push_str("<section class=\"lap\">\n");
+        s.push_str(&format!(
+            "<h1>{} on {}</h1>\n<h2>{}: {:.1} s, from {:.1} km/h at the lap line</h2>\n",
+            esc(&p.design),
+            esc(&p.track),
+            esc(&l.lap),
+            l.lap_time_s,
+            l.start_kmh
+        ));
+        s.push_str("<table><thead><tr><th>#</th><th>at</th><th>do</th><th>where</th><th>expect</th><th>by</th></tr></thead><tbody>\n");
+        for (k, a) in l.actions.iter().enumerate() {
+            let what = match (a.kind, a.current_a, a.current_end_a) {
+                ("motor on", Some(i), Some(j)) => format!("motor on {i:.1} A → {j:.1} A"),
+                ("motor on", Some(i), None) => format!("motor on {i:.1} A"),
+                ("brake", ..) => "brake for the stop".to_string(),
+                _ => "coast".to_string(),
+            };
+            s.push_str(&format!(
+                "<tr><td class=\"num\">{}</td><td class=\"num\">{:.0} m</td><td class=\"what\">{}</td><td>{}</td><td class=\"num\">{:.1} km/h</td><td class=\"num\">{:.1} s</td></tr>\n",
+                k + 1,
+                a.position_m,
+                esc(&what),
+                esc(&a.landmark),
+                a.expected_speed_kmh,
+                a.expected_time_s
+            ));
+        }
+        s.push_str("</tbody></table>\n");
+        if !l.feasible {
+            s.push_str("<p class=\"note\">This lap is not valid as simulated: check it in the studio before driving it.</p>\n");
+        }
+        s.push_str("<p class=\"note\">Made by Mileage Studio from the design's strategy; speeds and times are the simulated lap's at each place.</p>\n</section>\n");
+    }
+    s.push_str("</body></html>\n");
+    s
+}
