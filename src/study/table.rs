@@ -374,8 +374,18 @@ fn floor_findings(results: &[PointResult]) -> Vec<String> {
     let share: Vec<f64> = pairs.iter().map(|(_, s, f)| 100.0 * s / f).collect();
     let lo = share.iter().cloned().fold(f64::INFINITY, f64::min);
     let hi = share.iter().cloned().fold(0.0, f64::max);
+    let range = if hi.round() == lo.round() {
+        format!("{lo:.0} %")
+    } else {
+        format!("{lo:.0}–{hi:.0} %")
+    };
+    let each = if pairs.len() == 1 {
+        "the best scores"
+    } else {
+        "every point's best scores"
+    };
     vec![format!(
-        "every point's best scores {lo:.0}–{hi:.0} % of the most its proven floor allows (floor_km_per_m3: no valid lap there can score more): the floor always holds but is loose, so judge the search by the DP estimate"
+        "{each} {range} of the most its proven floor allows (the floor column: no valid lap there can score more): the floor always holds but is loose, so judge the search by the DP estimate"
     )]
 }
 

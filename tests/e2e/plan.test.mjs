@@ -11,7 +11,9 @@ import { join } from 'node:path';
 import { setup, root } from './harness.mjs';
 
 const browserOf = setup();
-const bin = join(root, 'target', 'release', 'mileage');
+// The native command line as the test command builds it (debug), or a release build.
+const built = ['debug', 'release'].map((p) => join(root, 'target', p, 'mileage')).filter(existsSync);
+const bin = built[0] ?? join(root, 'target', 'debug', 'mileage');
 
 function planFile(design) {
   const out = join(mkdtempSync(join(tmpdir(), 'plan-')), 'plan.html');
@@ -23,7 +25,8 @@ function planFile(design) {
 
 const pages = (pdf) => (pdf.toString('latin1').match(/\/Type\s*\/Page(?![s\w])/g) || []).length;
 
-test('the driver plan prints one A4 landscape sheet per lap plan and reads on a phone', { skip: !existsSync(bin) && 'the native build is not there' }, async () => {
+test('the driver plan prints one A4 landscape sheet per lap plan and reads on a phone', async () => {
+  assert.ok(existsSync(bin), `${bin}: build the command line first (cargo build)`);
   for (const [design, laps] of [[null, 1], ['battery_prototype.json', 2]]) {
     const ctx = await browserOf().newContext();
     const page = await ctx.newPage();
