@@ -230,24 +230,9 @@ impl Simulator {
                 _ => self.step(i, v, vv, control),
             };
             sink.record(i, v, vv, control, &st);
-            if let StepControl::Motor(i_cmd) = control {
-                if let Some(lim) = st.limited_to_a {
-                    sp_cur.hit(x, i_cmd, lim);
-                } else if let Some(s) = sp_cur.close() {
-                    held.push(CurrentHeld {
-                        from_m: s.from,
-                        to_m: s.to + ds,
-                        requested_a: s.a,
-                        delivered_a: s.b,
-                    });
-                }
-            } else if let Some(s) = sp_cur.close() {
-                held.push(CurrentHeld {
-                    from_m: s.from,
-                    to_m: s.to + ds,
-                    requested_a: s.a,
-                    delivered_a: s.b,
-                });
+            match (control, st.limited_to_a) {
+                (StepControl::Motor(i_cmd), Some(lim)) => sp_cur.hit(x, i_cmd, lim),
+                _ => held.extend(sp_cur.close().map(|s| held_of(s, ds))),
             }
             match st.end {
                 StepEnd::Reached => {}
@@ -436,14 +421,7 @@ impl Simulator {
                 available_n: s.b,
             });
         }
-        if let Some(s) = sp_cur.close() {
-            held.push(CurrentHeld {
-                from_m: s.from,
-                to_m: s.to + ds,
-                requested_a: s.a,
-                delivered_a: s.b,
-            });
-        }
+        held.extend(sp_cur.close().map(|s| held_of(s, ds)));
         if let Some(s) = sp_bcur.close() {
             violations.push(Violation::BatteryCurrent {
                 from_m: s.from,
@@ -786,4 +764,15 @@ fn account(
     led.compensation += st.compensation_n * ds;
     led.grade += r.grade_n * ds;
     led.mechanical_braking += st.brake_n * ds;
+}
+
+/// A stretch of current held at the motor's limit from its span (the most asked for, the
+/// least delivered), to the end of its last step.
+fn held_of(s: Span, ds: f64) -> CurrentHeld {
+    CurrentHeld {
+        from_m: s.from,
+        to_m: s.to + ds,
+        requested_a: s.a,
+        delivered_a: s.b,
+    }
 }
