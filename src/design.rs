@@ -315,6 +315,11 @@ pub struct Design {
     /// the laps after it (none: every lap drives `strategy`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub first_lap_strategy: Option<Strategy>,
+    /// An attempt's last lap, when it is driven differently from the laps before it (its
+    /// speed over the finish is worth nothing, so it may ease off earlier); none: it drives
+    /// `strategy`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub last_lap_strategy: Option<Strategy>,
     /// Where values come from, by field path (`vehicle.vehicle_mass_kg` → `seed Table
     /// 4.1`); fields not listed have no recorded source. The page marks a field it edits
     /// as `edited`.

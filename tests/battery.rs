@@ -97,7 +97,7 @@ fn an_attempts_laps_add_up_to_its_totals() {
         let (d, t) = shipped(id);
         let mut sim = Simulator::new(&d, &t).unwrap();
         let first = d.first_lap_strategy.clone().unwrap_or(d.strategy.clone());
-        let a = sim.attempt(&first, &d.strategy);
+        let a = sim.attempt(&first, &d.strategy, d.last_lap_strategy.as_ref());
         if a.laps.len() < d.event.laps as usize {
             // A lap that does not finish ends the attempt, which is then not valid.
             assert!(!a.feasible && !a.reasons.is_empty(), "{id}");

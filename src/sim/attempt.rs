@@ -3,7 +3,7 @@
 //! ended (its speed and a battery's charge), under the attempt's total time limit.
 
 use super::result::LapStart;
-use super::{LapResult, Simulator};
+use super::{LapResult, Simulator, Violation};
 use crate::strategy::Strategy;
 use serde::Serialize;
 
@@ -52,23 +52,138 @@ pub struct AttemptResult {
 }
 
 impl Simulator {
-    /// Run the attempt: lap 1 with `first` from rest, laps 2 to the event's count with
-    /// `repeated`, each from the speed (flying laps) and the pack the lap before left.
-    /// A hybrid's supercapacitor is balanced within each lap (each lap ends at least as
-    /// charged as it started), which is stricter than balancing it over the attempt.
-    pub fn attempt(&mut self, first: &Strategy, repeated: &Strategy) -> AttemptResult {
+    /// The attempt's laps as the simulator ran them: lap 1 with `first` from rest, the last
+    /// with `last` (if given and the attempt has more than one lap), the others with
+    /// `repeated`, each from the speed (flying laps) and the pack the lap before left; it
+    /// stops after a lap that does not finish. Lap `traced` (1-based) keeps its trace.
+    pub fn attempt_laps(
+        &mut self,
+        first: &Strategy,
+        repeated: &Strategy,
+        last: Option<&Strategy>,
+        traced: Option<u32>,
+    ) -> Vec<LapResult> {
         let laps = self.c.laps.max(1);
         let mut out = Vec::with_capacity(laps as usize);
         let mut start = LapStart::default();
+        for k in 1..=laps {
+            let strategy = match (k, last) {
+                (1, _) => first,
+                (k, Some(l)) if k == laps => l,
+                _ => repeated,
+            };
+            let r = self.simulate_from(strategy, traced == Some(k), start);
+            start = LapStart {
+                speed_mps: if self.c.flying {
+                    r.lap_end_kmh / 3.6
+                } else {
+                    0.0
+                },
+                pack: r.battery.map(|b| b.pack_end),
+            };
+            let completed = r.completed;
+            out.push(r);
+            if !completed {
+                break;
+            }
+        }
+        out
+    }
+
+    /// The attempt's target, s: its time limit less the design's lap-time margin on every
+    /// lap (docs/model.md#lap-time-margin), what the attempt's optimiser and bound aim at.
+    pub fn attempt_target_s(&self) -> f64 {
+        self.c.t_attempt - f64::from(self.c.laps.max(1)) * self.c.t_margin
+    }
+
+    /// Laps in the attempt (the event's count, at least 1).
+    pub fn attempt_lap_count(&self) -> u32 {
+        self.c.laps.max(1)
+    }
+
+    /// The attempt's time limit, s.
+    pub fn attempt_limit_s(&self) -> f64 {
+        self.c.t_attempt
+    }
+
+    /// The attempt summarised as one lap for the GA ([`crate::optimize::Evaluator`] planning
+    /// one of its laps): its scored energy, time and distance are the attempt's; its
+    /// violations every lap's but the per-lap time limit, plus one [`Violation::LapTime`]
+    /// when the total is over `limit_s`; it is complete when every lap is. Its trace, its
+    /// lap-line speeds and its other figures are lap `shown`'s (1-based; with its trace
+    /// when `trace`).
+    pub fn attempt_as_lap(
+        &mut self,
+        strategies: (&Strategy, &Strategy, Option<&Strategy>),
+        limit_s: f64,
+        shown: u32,
+        trace: bool,
+    ) -> LapResult {
+        let (first, repeated, last) = strategies;
+        let planned = self.attempt_lap_count();
+        let shown = shown.clamp(1, planned);
+        let laps = self.attempt_laps(first, repeated, last, trace.then_some(shown));
+        let ran = laps.len();
+        let mut total = (0.0, 0.0, 0.0);
+        let mut completed = ran == planned as usize;
+        let mut violations = Vec::new();
+        for l in &laps {
+            total.0 += l.scored_energy_j;
+            total.1 += l.lap_time_s;
+            total.2 += l.distance_m;
+            completed &= l.completed;
+            violations.extend(
+                l.violations
+                    .iter()
+                    .filter(|v| !matches!(v, Violation::LapTime { .. }))
+                    .cloned(),
+            );
+        }
+        let k = (shown as usize).min(ran) - 1;
+        let mut r = laps
+            .into_iter()
+            .nth(k)
+            .expect("an attempt runs its first lap");
+        r.lap_length_m *= f64::from(planned);
+        (r.scored_energy_j, r.lap_time_s, r.distance_m) = total;
+        r.completed = completed;
+        r.lap_time_limit_s = limit_s;
+        if completed && total.1 > limit_s {
+            violations.push(Violation::LapTime {
+                time_s: total.1,
+                limit_s,
+            });
+        }
+        r.violations = violations;
+        r.feasible = r.completed && r.violations.is_empty();
+        (r.score, r.score_unit) = self.score(r.distance_m, r.scored_energy_j);
+        r
+    }
+
+    /// Run the attempt: lap 1 with `first` from rest, the last lap with `last` when given,
+    /// the others with `repeated`, each from the speed (flying laps) and the pack the lap
+    /// before left. A hybrid's supercapacitor is balanced within each lap (each lap ends at
+    /// least as charged as it started), which is stricter than balancing it over the
+    /// attempt.
+    pub fn attempt(
+        &mut self,
+        first: &Strategy,
+        repeated: &Strategy,
+        last: Option<&Strategy>,
+    ) -> AttemptResult {
+        let mut out = Vec::new();
         let (mut time, mut energy, mut distance) = (0.0, 0.0, 0.0);
         let mut reasons = Vec::new();
-        for k in 1..=laps {
-            let strategy = if k == 1 { first } else { repeated };
-            let r = self.simulate_from(strategy, false, start);
+        for (i, r) in self
+            .attempt_laps(first, repeated, last, None)
+            .iter()
+            .enumerate()
+        {
+            let k = i as u32 + 1;
             let violations: Vec<String> = r
                 .violations
                 .iter()
-                .filter(|v| !matches!(v, super::Violation::LapTime { .. }))
+                .filter(|v| !matches!(v, Violation::LapTime { .. }))
                 .map(|v| v.to_string())
                 .collect();
             if !r.completed {
@@ -79,18 +194,7 @@ impl Simulator {
             time += r.lap_time_s;
             energy += r.scored_energy_j;
             distance += r.distance_m;
-            out.push(lap_of(k, &r, violations));
-            start = LapStart {
-                speed_mps: if self.c.flying {
-                    r.lap_end_kmh / 3.6
-                } else {
-                    0.0
-                },
-                pack: r.battery.map(|b| b.pack_end),
-            };
-            if !r.completed {
-                break;
-            }
+            out.push(lap_of(k, r, violations));
         }
         let limit = self.c.t_attempt;
         if time > limit + 1e-9 {

@@ -46,9 +46,12 @@ impl Studio {
     pub fn attempt_view(&mut self) -> AttemptView {
         let d = &self.doc.design;
         let first = d.first_lap_strategy.clone();
-        let strategies = match &first {
-            Some(_) => "lap 1 with the design's first-lap strategy, the others with its strategy",
-            None => {
+        let last = d.last_lap_strategy.clone();
+        let strategies = match (&first, &last) {
+            (Some(_), Some(_)) => "lap 1 with the design's first-lap strategy, the last lap with its last-lap strategy, the others with its strategy",
+            (Some(_), None) => "lap 1 with the design's first-lap strategy, the others with its strategy",
+            (None, Some(_)) => "the last lap with the design's last-lap strategy, the others with its strategy",
+            (None, None) => {
                 "every lap with the design's strategy (it has no first-lap strategy of its own)"
             }
         };
@@ -57,7 +60,7 @@ impl Studio {
         let battery = d.battery.is_some()
             && d.powertrain.configuration == crate::powertrain::Configuration::BatteryElectric;
         let h2 = d.environment.hydrogen;
-        let a = self.derived.sim.attempt(&first, &repeated);
+        let a = self.derived.sim.attempt(&first, &repeated, last.as_ref());
         view(&a, battery, &h2, strategies)
     }
 }

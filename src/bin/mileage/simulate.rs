@@ -75,7 +75,7 @@ pub fn run(a: Args) -> Result<(), String> {
         };
         sim.check_strategy(&first)
             .map_err(|e| format!("first-lap strategy: {e}"))?;
-        Some(sim.attempt(&first, &strat))
+        Some(sim.attempt(&first, &strat, d.last_lap_strategy.as_ref()))
     } else {
         None
     };
