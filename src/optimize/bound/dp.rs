@@ -42,6 +42,10 @@ pub(crate) struct DpSolution {
     pub start_mps: f64,
     /// Speed at the lap line at the end, m/s.
     pub end_mps: f64,
+    /// A flying lap's solution from rest on the same table (the attempt's first lap: from
+    /// the grid, ending at the lap line at any speed with its kinetic energy credited);
+    /// none for laps from rest and for a pass limited in runs.
+    pub from_rest: Option<Box<DpSolution>>,
 }
 
 /// Solve the DP for one multiplier λ (J/s), the hybrid's steps priced at the price where
@@ -85,7 +89,22 @@ pub(crate) fn solve_many_cached(
     s: &BoundSettings,
     lambdas: &[f64],
     objective: &Objective,
+    cache: Option<&mut StepCache>,
+) -> Vec<DpSolution> {
+    solve_many_ending(sim, s, lambdas, objective, cache, None)
+}
+
+/// [`solve_many_cached`] for flying laps whose end is credited at `end_credit` J per J of
+/// kinetic energy instead of the settings' credit (the start is still charged at it):
+/// with `Some(0.0)`, the attempt's last lap, whose speed over the line is worth nothing
+/// (docs/model.md#a-bound-on-the-attempt). Unlimited in runs.
+pub(crate) fn solve_many_ending(
+    sim: &Simulator,
+    s: &BoundSettings,
+    lambdas: &[f64],
+    objective: &Objective,
     mut cache: Option<&mut StepCache>,
+    end_credit: Option<f64>,
 ) -> Vec<DpSolution> {
     const L: usize = LAMBDAS_PER_PASS;
     if s.max_runs.is_some() {
@@ -95,18 +114,26 @@ pub(crate) fn solve_many_cached(
         return lambdas
             .iter()
             .flat_map(|&l| {
-                solve_lanes::<1, true>(sim, s, [l], objective, cache.as_deref_mut(), &[])
+                solve_lanes::<1, true>(sim, s, [l], objective, cache.as_deref_mut(), &[], None)
             })
             .collect();
     }
     if lambdas.len() == 1 {
-        return solve_lanes::<1, false>(sim, s, [lambdas[0]], objective, cache, &[]);
+        return solve_lanes::<1, false>(sim, s, [lambdas[0]], objective, cache, &[], end_credit);
     }
     let mut out = Vec::with_capacity(lambdas.len());
     for chunk in lambdas.chunks(L) {
         // A short chunk repeats its last multiplier in the spare lanes.
         let lanes: [f64; L] = std::array::from_fn(|l| chunk[l.min(chunk.len() - 1)]);
-        let sols = solve_lanes::<L, false>(sim, s, lanes, objective, cache.as_deref_mut(), &[]);
+        let sols = solve_lanes::<L, false>(
+            sim,
+            s,
+            lanes,
+            objective,
+            cache.as_deref_mut(),
+            &[],
+            end_credit,
+        );
         out.extend(sols.into_iter().take(chunk.len()));
     }
     out
@@ -132,7 +159,7 @@ pub(crate) fn solve_run_budgets(
     if budgets.is_empty() {
         return Vec::new();
     }
-    solve_lanes::<1, true>(sim, &s, [lambda], objective, cache, budgets)
+    solve_lanes::<1, true>(sim, &s, [lambda], objective, cache, budgets, None)
 }
 
 /// [`solve_many`] for `NL` multipliers, one per lane: the cost-to-go of one state for
@@ -151,6 +178,7 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     objective: &Objective,
     cache: Option<&mut StepCache>,
     budgets: &[usize],
+    end_credit: Option<f64>,
 ) -> Vec<DpSolution> {
     let track = sim.track();
     let n = track.steps();
@@ -220,8 +248,9 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     let kinetic = |j: usize| 0.5 * m_coast * (j as f64 * dv) * (j as f64 * dv);
     for sub in 0..ns {
         if flying {
+            let end = end_credit.unwrap_or(credit);
             for j in 0..nv {
-                table[n * row + j * ns + sub] = [-credit * kinetic(j); NL];
+                table[n * row + j * ns + sub] = [-end * kinetic(j); NL];
             }
         } else {
             table[n * row + sub] = [0.0; NL];
@@ -512,12 +541,13 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
         vec![start_sub]
     };
     let mut out = Vec::with_capacity(starts.len() * NL);
-    for (start_sub, l) in starts.iter().flat_map(|&st| (0..NL).map(move |l| (st, l))) {
+    // One forward pass: from rest (`from_rest`, or any lap not flying), or a flying lap
+    // from the start speed where the table, with the start's kinetic energy charged at the
+    // same credit, is least.
+    let mut forward = |start_sub: usize, l: usize, from_rest: bool| -> DpSolution {
         let lambda = lambdas[l];
         let mut controls = Vec::with_capacity(n);
-        // From rest; a flying lap from the start speed where the table, with the start's
-        // kinetic energy charged at the same credit, is least.
-        let (value_j, v0) = if flying {
+        let (value_j, v0) = if flying && !from_rest {
             (0..nv)
                 .map(|j| {
                     (
@@ -570,7 +600,7 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
                 complete = true;
             }
         }
-        out.push(DpSolution {
+        DpSolution {
             lambda_j_per_s: lambda,
             objective_j: objective,
             lap_time_s: if complete { time } else { INF },
@@ -579,7 +609,16 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
             value_j,
             start_mps: v0,
             end_mps: if complete { v } else { 0.0 },
-        });
+            from_rest: None,
+        }
+    };
+    for (start_sub, l) in starts.iter().flat_map(|&st| (0..NL).map(move |l| (st, l))) {
+        let mut sol = forward(start_sub, l, false);
+        // A flying lap also from rest: the attempt's first lap (docs/model.md#a-bound-on-the-attempt).
+        if flying && !LIMITED {
+            sol.from_rest = Some(Box::new(forward(start_sub, l, true)));
+        }
+        out.push(sol);
     }
     out
 }
@@ -608,191 +647,5 @@ fn interp_pair(a: f64, b: f64, t: f64) -> f64 {
         (true, _) => a,
         (false, true) => b,
         (false, false) => f64::INFINITY,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::super::fixtures::{design, engaged_runs, flat_oval, random_strategy, silesia};
-    use super::super::objective::Objective;
-    use super::super::{solve, solve_with_refinement, BoundSettings};
-    use super::{solve_many, solve_priced, solve_run_budgets};
-    use crate::optimize::{GaSettings, Optimizer};
-    use crate::powertrain::Configuration;
-    use crate::Simulator;
-    use rand_xoshiro::rand_core::SeedableRng;
-    use rand_xoshiro::Xoshiro256PlusPlus;
-
-    /// The λ search prices several multipliers in one backward pass; each lane's solution
-    /// is the one a pass of its multiplier alone gives, bit for bit (value, lap time and
-    /// every control), including a short chunk (its spare lanes repeat the last multiplier).
-    #[test]
-    fn multipliers_solved_together_match_each_alone() {
-        for cfg in [Configuration::FuelCellActive, Configuration::ParallelHybrid] {
-            let mut d = design();
-            d.powertrain.configuration = cfg;
-            let t = flat_oval(1200, 40.0);
-            let sim = Simulator::new(&d, &t).unwrap();
-            let s = BoundSettings {
-                speed_step_mps: 0.2,
-                current_step_a: 10.0,
-                ..Default::default()
-            };
-            let objective = Objective::of(&sim, 2.0);
-            let lambdas: Vec<f64> = (0..11).map(|k| 40.0 * k as f64).collect();
-            let together = solve_many(&sim, &s, &lambdas, &objective);
-            assert_eq!(together.len(), lambdas.len());
-            for (sol, &lambda) in together.iter().zip(&lambdas) {
-                let alone = solve_priced(&sim, &s, lambda, &objective);
-                assert_eq!(sol.lambda_j_per_s, lambda);
-                assert_eq!(
-                    sol.value_j.to_bits(),
-                    alone.value_j.to_bits(),
-                    "{cfg:?} λ={lambda}"
-                );
-                assert_eq!(sol.lap_time_s.to_bits(), alone.lap_time_s.to_bits());
-                assert_eq!(sol.controls, alone.controls);
-            }
-            // The multipliers differ, and so do their laps: a larger λ never laps slower.
-            assert!(together[10].lap_time_s < together[1].lap_time_s);
-        }
-    }
-
-    /// The DP limited to three runs, followed from the start with three, two and one run
-    /// allowed, gives what a DP limited to each of those gives alone, bit for bit (the GA's
-    /// seeds from m and m − 1 runs share one table this way).
-    #[test]
-    fn one_limited_table_serves_every_smaller_run_budget() {
-        for cfg in [Configuration::FuelCellActive, Configuration::ParallelHybrid] {
-            let mut d = design();
-            d.powertrain.configuration = cfg;
-            let t = flat_oval(1200, 40.0);
-            let sim = Simulator::new(&d, &t).unwrap();
-            let s = |runs| BoundSettings {
-                speed_step_mps: 0.2,
-                current_step_a: 10.0,
-                max_runs: Some(runs),
-                ..Default::default()
-            };
-            let objective = Objective::of(&sim, 2.2);
-            let lambda = 150.0;
-            let shared = solve_run_budgets(&sim, &s(3), lambda, &objective, None, &[3, 2, 1]);
-            assert_eq!(shared.len(), 3);
-            for (sol, runs) in shared.iter().zip([3, 2, 1]) {
-                let alone = solve_priced(&sim, &s(runs), lambda, &objective);
-                assert!(alone.complete, "{cfg:?} {runs} runs");
-                assert_eq!(
-                    sol.value_j.to_bits(),
-                    alone.value_j.to_bits(),
-                    "{cfg:?} {runs} runs"
-                );
-                assert_eq!(sol.lap_time_s.to_bits(), alone.lap_time_s.to_bits());
-                assert_eq!(sol.controls, alone.controls, "{cfg:?} {runs} runs");
-            }
-            // Fewer runs allowed never cost less.
-            assert!(shared[2].value_j > shared[0].value_j, "{cfg:?}");
-        }
-    }
-
-    /// The bound on laps that engage the motor at most twice (docs/model.md#a-bound-per-number-of-sections):
-    /// at any one multiplier its value rises as the budget falls, its bound is above the
-    /// unlimited one, and no lap with at most two runs — random ones of two motoring sections,
-    /// the GA's best of two, and the limited DP's own strategy — uses less beyond its stated
-    /// discretisation error. On Silesia, both configurations.
-    #[test]
-    fn no_lap_with_that_many_runs_beats_the_bound_on_runs() {
-        let t = silesia();
-        for cfg in [Configuration::FuelCellActive, Configuration::ParallelHybrid] {
-            let mut d = design();
-            d.powertrain.configuration = cfg;
-            d.event.lap_time_limit_s = 193.0;
-            let mut sim = Simulator::new(&d, &t).unwrap();
-            let coarse = BoundSettings {
-                speed_step_mps: 0.2,
-                current_step_a: 10.0,
-                ..Default::default()
-            };
-            let free = solve(&mut sim, &coarse).unwrap();
-            // One multiplier: fewer runs allowed, a higher value.
-            let objective = Objective::of(&sim, free.store_price.unwrap_or(0.0));
-            let value = |runs: Option<usize>| {
-                let s = BoundSettings {
-                    max_runs: runs,
-                    ..coarse
-                };
-                solve_many(&sim, &s, &[free.lambda_j_per_s], &objective)[0].value_j
-            };
-            let values: Vec<f64> = [Some(1), Some(2), Some(4), None].map(value).to_vec();
-            assert!(
-                values.windows(2).all(|w| w[0] >= w[1]),
-                "{cfg:?}: {values:?}"
-            );
-            assert!(
-                values[0] > values[3],
-                "{cfg:?}: one run costs more than many"
-            );
-            let limited_s = BoundSettings {
-                max_runs: Some(2),
-                ..coarse
-            };
-            let b = solve_with_refinement(&mut sim, &limited_s).unwrap();
-            assert!(b.exact, "{cfg:?}: {}", b.text);
-            assert!(
-                b.hydrogen_j >= free.hydrogen_j * (1.0 - 1e-3),
-                "{cfg:?}: two runs {} J, unlimited {} J",
-                b.hydrogen_j,
-                free.hydrogen_j
-            );
-            let floor = b.hydrogen_j * (1.0 - b.discretisation_error_pct / 100.0);
-            let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
-            let mut checked = 0;
-            for _ in 0..80 {
-                let mut s = random_strategy(&mut rng, t.length_m);
-                // Two motoring sections and the brake.
-                let brake = s.sections.pop().unwrap();
-                s.sections.truncate(2);
-                s.sections.push(brake);
-                let lap = sim.simulate(&s, false);
-                if !lap.feasible || engaged_runs(&mut sim, &s) > 2 {
-                    continue;
-                }
-                checked += 1;
-                assert!(
-                    lap.energy_j.hydrogen >= floor,
-                    "{cfg:?}: a lap of two runs uses {} J, under the bound {} J",
-                    lap.energy_j.hydrogen,
-                    b.hydrogen_j
-                );
-            }
-            let ga = GaSettings {
-                sections: 3,
-                population: 40,
-                generations: 40,
-                polish_evaluations: 300,
-                ..Default::default()
-            };
-            let mut o = Optimizer::new(&d, &t, ga).unwrap();
-            o.seed_from_bound(&free);
-            o.step(usize::MAX);
-            let best = o.best().expect("the GA finds a feasible strategy");
-            assert_eq!(engaged_runs(&mut sim, &best.strategy), 2, "{cfg:?}");
-            assert!(
-                best.result.energy_j.hydrogen >= floor,
-                "{cfg:?}: the GA's best of two runs uses {} J, under the bound {} J",
-                best.result.energy_j.hydrogen,
-                b.hydrogen_j
-            );
-            for own in [&b.coarse, &b.fine] {
-                assert!(engaged_runs(&mut sim, &own.strategy) <= 2, "{cfg:?}");
-                assert!(own.result.energy_j.hydrogen >= floor, "{cfg:?}");
-            }
-            eprintln!(
-                "{cfg:?}: unlimited {:.0} J, two runs {:.0} J (±{:.3} %), GA {:.0} J, {checked} random laps of two runs",
-                free.hydrogen_j,
-                b.hydrogen_j,
-                b.discretisation_error_pct,
-                best.result.energy_j.hydrogen
-            );
-        }
     }
 }

@@ -35,6 +35,8 @@
 //! - `dp`: the kernel — the backward pass over (position, speed) for one or several
 //!   multipliers, limited to runs of motoring or not, and its forward pass (`solve_many`
 //!   and its wrappers).
+//! - `attempt`: the estimate over the whole attempt ([`solve_attempt`], [`AttemptBound`]):
+//!   lap 1 from rest and the repeated laps under one total time.
 //! - `cache`: [`StepCache`], the step physics kept between the kernel's passes.
 //! - `step`: the kernel's one step (`evaluate`), the lap's own physics.
 //! - `floor`: the proven floor ([`floor()`], [`floor_at`]), a closed-form lower bound on
@@ -43,8 +45,11 @@
 //! - `project`: the DP's controls as a strategy of sections, and projected onto a given
 //!   number of them (the GA's seeds).
 
+mod attempt;
 mod cache;
 mod dp;
+#[cfg(test)]
+mod dp_tests;
 #[cfg(test)]
 mod fixtures;
 mod floor;
@@ -53,6 +58,7 @@ mod objective;
 mod project;
 mod step;
 
+pub use attempt::{solve_attempt, AttemptBound};
 pub use cache::StepCache;
 pub(crate) use dp::{solve_fixed, solve_run_budgets, Control, DpSolution};
 pub use floor::{floor, floor_at, Floor, FloorBasis};
