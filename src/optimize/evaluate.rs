@@ -66,6 +66,29 @@ pub struct Evaluator {
     /// The (motor index, ratio) the simulator is set to, so it is reconfigured only when
     /// an individual's powertrain genes differ from the last one's.
     configured: (Option<usize>, f64),
+    /// Planning one lap of the attempt ([`Evaluator::for_attempt_lap`]).
+    attempt: Option<AttemptRole>,
+}
+
+/// Which lap of the attempt a search plans (docs/model.md#planning-the-attempt).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AttemptLapKind {
+    /// Lap 1, from rest on the grid.
+    First,
+    /// The last lap, whose speed over the finish is worth nothing.
+    Last,
+}
+
+/// A search planning one lap of the attempt: which one, the strategies of the others, and
+/// the attempt's target, s.
+#[derive(Debug, Clone)]
+struct AttemptRole {
+    lap: AttemptLapKind,
+    first: crate::Strategy,
+    repeated: crate::Strategy,
+    last: Option<crate::Strategy>,
+    target_s: f64,
 }
 
 impl Evaluator {
@@ -104,7 +127,33 @@ impl Evaluator {
             base_ratio,
             base_motor,
             configured: (None, base_ratio),
+            attempt: None,
         })
+    }
+
+    /// This evaluator planning one lap of the attempt (docs/model.md#planning-the-attempt):
+    /// an individual is that lap (`lap`: the first, from rest, or the last) and is judged
+    /// on the whole attempt — `first` on lap 1 (unless the individual drives it), `last`
+    /// on the last lap (unless it drives it; none: `repeated`), `repeated` on the others —
+    /// against the attempt's target (its limit less the margin on every lap): the outcome's
+    /// energy is the attempt's, its violations every lap's, and the per-lap time limit
+    /// gives way to the attempt's total ([`Simulator::attempt_as_lap`]).
+    pub fn for_attempt_lap(
+        mut self,
+        lap: AttemptLapKind,
+        first: crate::Strategy,
+        repeated: crate::Strategy,
+        last: Option<crate::Strategy>,
+    ) -> Evaluator {
+        let target_s = self.sim.attempt_target_s();
+        self.attempt = Some(AttemptRole {
+            lap,
+            first,
+            repeated,
+            last,
+            target_s,
+        });
+        self
     }
 
     /// Repaired genes as the GA reports its best: the strategy, gear ratio and motor they
@@ -112,7 +161,16 @@ impl Evaluator {
     /// laps are judged at the target below it).
     pub fn best(&mut self, g: &[f64]) -> Best {
         self.sim.judge_at_target(false);
+        // An attempt's lap is reported against the attempt's limit.
+        let limit = self.sim.attempt_limit_s();
+        let target = self
+            .attempt
+            .as_mut()
+            .map(|a| std::mem::replace(&mut a.target_s, limit));
         let result = self.simulate(g, true);
+        if let (Some(a), Some(t)) = (self.attempt.as_mut(), target) {
+            a.target_s = t;
+        }
         self.sim.judge_at_target(true);
         let d = self.genome.decode(g);
         Best {
@@ -142,7 +200,20 @@ impl Evaluator {
             let _ = self.sim.set_powertrain(spec, Some(wanted.1));
             self.configured = wanted;
         }
-        self.sim.simulate(&s, trace)
+        match &self.attempt {
+            Some(a) => {
+                let (strategies, shown) = match a.lap {
+                    AttemptLapKind::First => ((&s, &a.repeated, a.last.as_ref()), 1),
+                    AttemptLapKind::Last => (
+                        (&a.first, &a.repeated, Some(&s)),
+                        self.sim.attempt_lap_count(),
+                    ),
+                };
+                self.sim
+                    .attempt_as_lap(strategies, a.target_s, shown, trace)
+            }
+            None => self.sim.simulate(&s, trace),
+        }
     }
 
     /// The outcome of repaired genes.

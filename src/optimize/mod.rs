@@ -49,9 +49,12 @@
 //!   the seeds (the DP bound's among them), `ga/polish.rs` the final polish.
 //! - `result`: [`Progress`] and [`Best`] (with [`Best::apply_to`] a design).
 //! - `rng`: the seeded stream and its draws.
+//! - [`attempt`]: planning the whole attempt, the first lap and the repeated one under one
+//!   total time ([`attempt::plan_attempt`]).
 //! - [`bound`]: the DP bound (its folder: the entry points in `mod.rs`, the kernel in
 //!   `dp.rs`, the multiplier search in `lambda.rs`, the projection in `project.rs`).
 
+pub mod attempt;
 pub mod bound;
 mod evaluate;
 mod ga;
@@ -61,7 +64,7 @@ mod result;
 mod rng;
 mod settings;
 
-pub use evaluate::{Evaluate, Evaluator, Outcome};
+pub use evaluate::{AttemptLapKind, Evaluate, Evaluator, Outcome};
 pub use ga::{BoundSeeds, Optimizer};
 pub use genome::{Genome, Layout};
 pub use penalty::penalty_j;

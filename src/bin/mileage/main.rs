@@ -40,6 +40,8 @@ mod motor;
 #[cfg(not(target_arch = "wasm32"))]
 mod optimize;
 #[cfg(not(target_arch = "wasm32"))]
+mod optimize_attempt;
+#[cfg(not(target_arch = "wasm32"))]
 mod output;
 #[cfg(not(target_arch = "wasm32"))]
 mod plan;

@@ -38,6 +38,11 @@ pub struct Args {
     /// for any count.
     #[arg(long)]
     threads: Option<usize>,
+    /// Plan the whole attempt: the repeated lap under its share of the attempt's time,
+    /// then the first lap from rest judged on the whole attempt it starts (the design's
+    /// gear and motor kept); `--out` writes both strategies.
+    #[arg(long, conflicts_with_all = ["search_gear", "search_motor"])]
+    attempt: bool,
 }
 
 /// The gear-ratio gene `--search-gear` searches: 3:1 to 16:1 in steps of 0.05.
@@ -56,6 +61,17 @@ pub fn run(a: Args) -> Result<(), String> {
     }
     if a.search_motor {
         settings.motors = motor::catalogue().into_iter().map(|m| m.id).collect();
+    }
+    if a.attempt {
+        return crate::optimize_attempt::run(
+            d,
+            &tr,
+            &settings,
+            !a.no_bound,
+            crate::pool::thread_count(a.threads),
+            a.json,
+            a.out.as_deref(),
+        );
     }
     let total = settings.generations;
     let population = settings.population;

@@ -15,7 +15,7 @@ mod seed;
 
 pub use seed::BoundSeeds;
 
-use super::evaluate::{Evaluate, Evaluator, Outcome};
+use super::evaluate::{AttemptLapKind, Evaluate, Evaluator, Outcome};
 use super::genome::Genome;
 use super::result::{Best, Progress};
 use super::rng::Rng;
@@ -113,6 +113,42 @@ impl Optimizer {
         settings: GaSettings,
     ) -> Result<Optimizer, Error> {
         let eval = Evaluator::for_design(design, track, &settings)?;
+        Ok(Optimizer::with_evaluator(design, settings, eval))
+    }
+
+    /// An optimiser of one lap of the attempt (docs/model.md#planning-the-attempt): each
+    /// individual is that lap (the first, from rest, or the last), judged on the whole
+    /// attempt with the other laps' strategies fixed — `first` on lap 1, `repeated` on the
+    /// laps between, `last` on the last (none: `repeated`) — under the attempt's target
+    /// ([`Evaluator::for_attempt_lap`]). The strategy the design keeps for that lap
+    /// (`first_lap_strategy`, `last_lap_strategy`, else `strategy`) seeds one individual.
+    pub fn for_attempt_lap(
+        design: &crate::Design,
+        track: &crate::Track,
+        settings: GaSettings,
+        lap: AttemptLapKind,
+        first: crate::Strategy,
+        repeated: crate::Strategy,
+        last: Option<crate::Strategy>,
+    ) -> Result<Optimizer, Error> {
+        let eval = Evaluator::for_design(design, track, &settings)?
+            .for_attempt_lap(lap, first, repeated, last);
+        let mut d = design.clone();
+        let own = match lap {
+            AttemptLapKind::First => &design.first_lap_strategy,
+            AttemptLapKind::Last => &design.last_lap_strategy,
+        };
+        if let Some(s) = own {
+            d.strategy = s.clone();
+        }
+        let laps = f64::from(eval.simulator().attempt_lap_count());
+        let mut o = Optimizer::with_evaluator(&d, settings, eval);
+        o.lap_m *= laps;
+        Ok(o)
+    }
+
+    /// The optimiser on an evaluator, its population seeded and evaluated.
+    fn with_evaluator(design: &crate::Design, settings: GaSettings, eval: Evaluator) -> Optimizer {
         let lap_m = eval.simulator().track().length_m;
         let genome = eval.genome().clone();
         let rng = Rng::new(settings.seed);
@@ -134,7 +170,7 @@ impl Optimizer {
             seeded_from_bound: false,
         };
         o.init_population();
-        Ok(o)
+        o
     }
 
     /// Seed the population ([`Genome::random`]), plus one individual from the design's

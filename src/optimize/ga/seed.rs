@@ -229,6 +229,24 @@ impl Optimizer {
         n
     }
 
+    /// Seed the search of one lap of the attempt ([`Optimizer::for_attempt_lap`]) from the
+    /// DP's estimate over the attempt: `strategies` (its lap of that kind projected onto the
+    /// sections, the repeated lap), each with its currents scaled to put the attempt on its target, and time priced
+    /// at the attempt's multiplier `lambda` (J/s) in the polish, as a search seeded from a
+    /// lap's bound is. Returns how many were seeded.
+    pub fn seed_from_attempt_bound(
+        &mut self,
+        strategies: &[crate::Strategy],
+        lambda: f64,
+    ) -> usize {
+        if lambda.is_finite() && lambda > 0.0 {
+            self.lambda_j_per_s = Some(lambda);
+        }
+        let n = self.seed_on_limit(strategies);
+        self.seeded_from_bound = n > 0;
+        n
+    }
+
     /// [`Optimizer::seed`], each strategy's currents first scaled by the factor (within
     /// 0.8–1.25, twelve halvings) that puts its lap on the time limit: the least that
     /// meets it, or the same strategy if none in the range does.
