@@ -44,7 +44,8 @@ pub struct Action {
 /// The plan for one lap.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LapPlan {
-    /// Which lap: `every lap`, `lap 1 (from the grid)` or `laps 2 to N (flying)`.
+    /// Which lap: `every lap`, `lap 1 (from the grid)`, `laps 2 to N (flying)` or, with a
+    /// last-lap strategy, `lap N, the last (to the finish)`.
     pub lap: String,
     /// The actions in lap order.
     pub actions: Vec<Action>,
@@ -89,7 +90,29 @@ pub fn plan(design: &Design, track: &Track) -> Result<DriverPlan, Error> {
         laps.push(lap(first, "lap 1 (from rest on the grid)".into(), r1)?);
         let n = design.event.laps.max(2);
         let r = sim.simulate(repeated, true);
-        laps.push(lap(repeated, format!("laps 2 to {n} (flying)"), r)?);
+        match &design.last_lap_strategy {
+            // The last lap as the attempt drives it: from the speed and the pack the laps
+            // before it leave.
+            Some(last) => {
+                sim.check_strategy(last)?;
+                if n > 2 {
+                    let between = format!("laps 2 to {} (flying)", n - 1);
+                    laps.push(lap(repeated, between, r)?);
+                }
+                let rl = sim
+                    .attempt_laps(first, repeated, Some(last), Some(n))
+                    .pop()
+                    .filter(|l| l.trace.is_some())
+                    .ok_or_else(|| {
+                        Error::Design(crate::error::DesignError::Field {
+                            field: "last_lap_strategy".into(),
+                            message: "the attempt does not reach its last lap: an earlier lap does not finish".into(),
+                        })
+                    })?;
+                laps.push(lap(last, format!("lap {n}, the last (to the finish)"), rl)?);
+            }
+            None => laps.push(lap(repeated, format!("laps 2 to {n} (flying)"), r)?),
+        }
     } else {
         let r = sim.simulate(repeated, true);
         laps.push(lap(repeated, "every lap (from rest)".into(), r)?);
