@@ -29,6 +29,8 @@
 //!   supercap, traction, time-limit), each point re-optimised.
 //! - [`design`]: the versioned design file (JSON, `"schema": 3`, older schemas migrated) and its validation.
 //! - [`designs`]: the shipped designs (the seed's car, battery-electric Urban Concept and Prototype, hydrogen Prototype) and switching a design's powertrain.
+//! - [`robustness`]: how sure a plan is when a person drives it: a Monte Carlo over the
+//!   attempt with the driver's and the car's tolerances.
 //! - [`plot`]: the charts (studies, Sankey diagram, efficiency map), drawn with plotters.
 //! - [`fields`]: the editor's view of a design: grouped fields in user units with provenance.
 //! - [`labels`]: the fields' names, units and editor groups, and ranges said in words.
@@ -90,6 +92,7 @@ pub mod optimize;
 pub mod plan;
 pub mod plot;
 pub mod powertrain;
+pub mod robustness;
 pub mod selfcheck;
 pub mod share;
 pub mod sim;

@@ -61,7 +61,7 @@ mod ga;
 pub mod genome;
 mod penalty;
 mod result;
-mod rng;
+pub(crate) mod rng;
 mod settings;
 
 pub use evaluate::{AttemptLapKind, Evaluate, Evaluator, Outcome};

@@ -64,14 +64,24 @@ impl Simulator {
         traced: Option<u32>,
     ) -> Vec<LapResult> {
         let laps = self.c.laps.max(1);
-        let mut out = Vec::with_capacity(laps as usize);
-        let mut start = LapStart::default();
-        for k in 1..=laps {
-            let strategy = match (k, last) {
+        let plan: Vec<&Strategy> = (1..=laps)
+            .map(|k| match (k, last) {
                 (1, _) => first,
                 (k, Some(l)) if k == laps => l,
                 _ => repeated,
-            };
+            })
+            .collect();
+        self.laps_of(&plan, traced)
+    }
+
+    /// The laps of an attempt driven with `strategies`, one per lap in order (as many laps
+    /// as given), each from the speed (flying laps) and the pack the lap before left; it
+    /// stops after a lap that does not finish. Lap `traced` (1-based) keeps its trace.
+    pub fn laps_of(&mut self, strategies: &[&Strategy], traced: Option<u32>) -> Vec<LapResult> {
+        let mut out = Vec::with_capacity(strategies.len());
+        let mut start = LapStart::default();
+        for (i, strategy) in strategies.iter().enumerate() {
+            let k = i as u32 + 1;
             let r = self.simulate_from(strategy, traced == Some(k), start);
             start = LapStart {
                 speed_mps: if self.c.flying {
@@ -171,14 +181,17 @@ impl Simulator {
         repeated: &Strategy,
         last: Option<&Strategy>,
     ) -> AttemptResult {
+        let laps = self.attempt_laps(first, repeated, last, None);
+        self.attempt_result(&laps, 0.0)
+    }
+
+    /// The attempt as the rules judge it from its laps as run ([`Simulator::laps_of`]), its
+    /// clock started `delay_s` late (a late start on the grid counts against the limit).
+    pub fn attempt_result(&self, laps: &[LapResult], delay_s: f64) -> AttemptResult {
         let mut out = Vec::new();
-        let (mut time, mut energy, mut distance) = (0.0, 0.0, 0.0);
+        let (mut time, mut energy, mut distance) = (delay_s, 0.0, 0.0);
         let mut reasons = Vec::new();
-        for (i, r) in self
-            .attempt_laps(first, repeated, last, None)
-            .iter()
-            .enumerate()
-        {
+        for (i, r) in laps.iter().enumerate() {
             let k = i as u32 + 1;
             let violations: Vec<String> = r
                 .violations

@@ -48,6 +48,8 @@ mod plan;
 #[cfg(not(target_arch = "wasm32"))]
 mod pool;
 #[cfg(not(target_arch = "wasm32"))]
+mod robustness;
+#[cfg(not(target_arch = "wasm32"))]
 mod shard;
 #[cfg(not(target_arch = "wasm32"))]
 mod simulate;
@@ -96,6 +98,9 @@ enum Command {
     /// The driver plan: each action at its place, with a landmark and the expected speed
     /// and time there.
     Plan(plan::Args),
+    /// How sure the plan is when a person drives it: a Monte Carlo over the attempt with
+    /// the driver's and the car's tolerances.
+    Robustness(robustness::Args),
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -111,6 +116,7 @@ fn main() -> std::process::ExitCode {
         Command::Bound(a) => bound::run(a),
         Command::Study(a) => study::run(a),
         Command::Plan(a) => plan::run(a),
+        Command::Robustness(a) => robustness::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

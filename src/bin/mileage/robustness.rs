@@ -1,0 +1,144 @@
+//! `mileage robustness`: how sure the design's plan is when a person drives it
+//! (docs/model.md#driven-by-a-person) — a Monte Carlo over the attempt with the tolerances
+//! given, from a fixed seed.
+
+use crate::args::Common;
+use crate::io::{load_design, print_json};
+use mileage_studio::robustness::{robustness, Robustness, RobustnessSettings, Tolerances};
+
+/// Arguments of `mileage robustness`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    common: Common,
+    /// Attempts drawn.
+    #[arg(long, default_value_t = 500)]
+    samples: usize,
+    /// Random seed (the same seed gives the same samples).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Where the driver switches the motor on or off, ± m.
+    #[arg(long, default_value_t = Tolerances::default().switch_m)]
+    switch_m: f64,
+    /// The current the driver holds, ± A.
+    #[arg(long, default_value_t = Tolerances::default().current_a)]
+    current_a: f64,
+    /// A late start on the grid, up to this many seconds.
+    #[arg(long, default_value_t = Tolerances::default().start_delay_s)]
+    start_delay_s: f64,
+    /// The car's mass on the day, ± kg.
+    #[arg(long, default_value_t = Tolerances::default().mass_kg)]
+    mass_kg: f64,
+    /// Every tolerance zero (every sample is then the plan itself: a check).
+    #[arg(long)]
+    no_tolerance: bool,
+    /// Print one JSON object (`p_time_limit_missed`, its `p_time_limit_missed_ci95`,
+    /// `score_quantiles`, `time_quantiles`, `samples`, `finding`).
+    #[arg(long)]
+    json: bool,
+}
+
+/// Draw the attempts and print what they say.
+pub fn run(a: Args) -> Result<(), String> {
+    let (d, t) = load_design(&a.common)?;
+    let tolerances = if a.no_tolerance {
+        Tolerances::none()
+    } else {
+        Tolerances {
+            switch_m: a.switch_m,
+            current_a: a.current_a,
+            start_delay_s: a.start_delay_s,
+            mass_kg: a.mass_kg,
+        }
+    };
+    let s = RobustnessSettings {
+        samples: a.samples,
+        seed: a.seed,
+        tolerances,
+    };
+    let r = robustness(&d, &t, &s).map_err(|e| e.to_string())?;
+    if a.json {
+        return print_json(&r);
+    }
+    print_report(&r);
+    Ok(())
+}
+
+fn print_report(r: &Robustness) {
+    let t = r.settings.tolerances;
+    println!(
+        "{} attempts drawn (seed {}): switch points ± {} m, currents ± {} A, a late start up to {} s, mass ± {} kg",
+        r.samples.len(),
+        r.settings.seed,
+        t.switch_m,
+        t.current_a,
+        t.start_delay_s,
+        t.mass_kg
+    );
+    println!(
+        "as planned: {:.1} s of {:.1} s, {:.1} {}",
+        r.nominal.time_s, r.time_limit_s, r.nominal.score, r.score_unit
+    );
+    let q = |v: &[f64; 5], digits: usize| {
+        v.iter()
+            .map(|x| format!("{x:.digits$}"))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    println!(
+        "score {} {} (5 / 25 / 50 / 75 / 95 %)",
+        q(&r.score_quantiles, 1),
+        r.score_unit
+    );
+    println!(
+        "time  {} s (5 / 25 / 50 / 75 / 95 %)",
+        q(&r.time_quantiles, 1)
+    );
+    println!(
+        "over the time limit: {:.1} % (95 % confidence {:.1}–{:.1} %); a lap not finished: {:.1} %; any breach: {:.1} %",
+        100.0 * r.p_time_limit_missed,
+        100.0 * r.p_time_limit_missed_ci95.0,
+        100.0 * r.p_time_limit_missed_ci95.1,
+        100.0 * r.p_not_finished,
+        100.0 * r.p_invalid
+    );
+    print_histogram(r);
+    println!("{}", r.finding);
+}
+
+/// The attempt times as a text histogram, the limit marked.
+fn print_histogram(r: &Robustness) {
+    let times: Vec<f64> = r.samples.iter().map(|s| s.time_s).collect();
+    let (lo, hi) = times
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+        return;
+    }
+    const BINS: usize = 12;
+    let w = (hi - lo) / BINS as f64;
+    let mut counts = [0usize; BINS];
+    for x in &times {
+        counts[(((x - lo) / w) as usize).min(BINS - 1)] += 1;
+    }
+    let most = counts.iter().copied().max().unwrap_or(1).max(1);
+    println!("attempt time");
+    for (k, c) in counts.iter().enumerate() {
+        let from = lo + k as f64 * w;
+        let note = if from >= r.time_limit_s {
+            "  over the limit"
+        } else if from + w > r.time_limit_s {
+            "  the limit falls in this bar"
+        } else {
+            ""
+        };
+        println!(
+            "  {:>7.1}–{:<7.1} s {:<40} {c}{note}",
+            from,
+            from + w,
+            "#".repeat(c * 40 / most),
+        );
+    }
+}
