@@ -139,3 +139,12 @@ fn plan_json_has_the_actions_keys() {
         assert!(!a[key].is_null(), "{key}: {a}");
     }
 }
+
+/// The studio's `www/plan.css` is the plan's own style, so the sheet the page shows and
+/// prints is the one `mileage plan --out` writes.
+#[test]
+fn the_pages_plan_stylesheet_is_the_plans_style() {
+    let css = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/www/plan.css"))
+        .expect("www/plan.css");
+    assert_eq!(css, mileage_studio::plan::PLAN_STYLE);
+}

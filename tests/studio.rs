@@ -1046,3 +1046,26 @@ fn a_track_is_made_from_a_log_of_a_circuit_without_a_track_file() {
         s.track().length_m
     );
 }
+
+/// The driver plan the page shows: the design's plan, its style linked from the page's
+/// `plan.css` (the page refuses inline styles), a sheet per kind of lap; a strategy that
+/// cannot run gives its reason in words instead.
+#[test]
+fn the_driver_plan_the_page_shows_links_its_style_and_has_a_sheet_per_lap_kind() {
+    let json = mileage_studio::designs::BUILTIN_DESIGNS
+        .iter()
+        .find(|(id, _)| *id == "battery_prototype")
+        .unwrap()
+        .1;
+    let s = Studio::new(json).unwrap();
+    let html = s.driver_plan_html().unwrap();
+    assert!(html.contains("<link rel=\"stylesheet\" href=\"plan.css\">"));
+    assert!(!html.contains("<style"));
+    assert!(html.contains("lap 1 (from rest on the grid)"));
+    assert!(html.contains("(flying)"));
+    assert_eq!(html.matches("<section class=\"lap\">").count(), 2);
+    let h = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
+    let html = h.driver_plan_html().unwrap();
+    assert_eq!(html.matches("<section class=\"lap\">").count(), 1);
+    assert!(html.contains("every lap (from rest)"));
+}

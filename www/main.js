@@ -19,6 +19,7 @@ import './offline.js';
 import { showTrackNotes, showBaseline } from './trust.js';
 import './glossary.js';
 import './attempt.js';
+import './plan.js';
 import { send, on } from './jobs.js';
 import { MSG, warm } from './protocol.js';
 

@@ -13,8 +13,10 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The style: A4 landscape pages, a lap plan per page, cards below 600 px.
-const STYLE: &str = "\
+/// The style: A4 landscape pages, a lap plan per page, cards below 600 px. The studio
+/// serves the same text as `www/plan.css` (a test holds the two equal), which its plan links
+/// to: the page's content-security policy refuses inline styles.
+pub const PLAN_STYLE: &str = "\
 @page { size: A4 landscape; margin: 12mm; }
 body { font-family: system-ui, sans-serif; margin: 0; color: #000; }
 section.lap { page-break-after: always; break-after: page; padding: 4mm; }
@@ -35,11 +37,24 @@ p.note { font-size: 10pt; color: #333; }
 }
 ";
 
-/// The plan as one HTML page.
+/// The plan as one self-contained HTML page (its style inline).
 pub fn plan_html(p: &DriverPlan) -> String {
+    page(p, &format!("<style>\n{PLAN_STYLE}</style>"))
+}
+
+/// The plan as an HTML page whose style is the stylesheet at `href` (holding
+/// [`PLAN_STYLE`]): the studio's, under a policy that refuses inline styles.
+pub fn plan_html_linked(p: &DriverPlan, href: &str) -> String {
+    page(
+        p,
+        &format!("<link rel=\"stylesheet\" href=\"{}\">", esc(href)),
+    )
+}
+
+fn page(p: &DriverPlan, style: &str) -> String {
     let mut s = String::from("<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
     s.push_str(&format!(
-        "<title>Driver plan: {} on {}</title>\n<style>\n{STYLE}</style></head><body>\n",
+        "<title>Driver plan: {} on {}</title>\n{style}</head><body>\n",
         esc(&p.design),
         esc(&p.track)
     ));

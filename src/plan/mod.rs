@@ -9,7 +9,7 @@
 
 mod html;
 
-pub use html::plan_html;
+pub use html::{plan_html, plan_html_linked, PLAN_STYLE};
 
 use crate::design::Design;
 use crate::error::Error;

@@ -13,7 +13,8 @@
 //! [`optimiser`] (results, bound report, progress, apply), [`compare`] (a baseline and
 //! the design compared at their optima), [`choice`] (a study's point used in the design,
 //! the optimiser's sections), [`logs`] (logged laps and calibration; [`saved_log`] the
-//! log as saved) and [`link`] (what a share link did).
+//! log as saved), [`attempt`] (the whole attempt), [`plan`] (the driver plan to print)
+//! and [`link`] (what a share link did).
 //!
 //! Every edit either succeeds or returns the core's error and leaves the studio as it was.
 
@@ -26,6 +27,7 @@ pub mod link;
 pub mod logs;
 pub mod map;
 pub mod optimiser;
+pub mod plan;
 pub mod results;
 pub mod saved_log;
 pub mod sections;

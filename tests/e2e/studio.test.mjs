@@ -416,3 +416,29 @@ test('the whole attempt: a row per lap from the grid, the totals against the att
   assert.deepEqual(errors, []);
   await ctx.close();
 });
+
+test('the driver plan: the sheet in a frame, styled by plan.css under the page\'s policy, updated after an edit', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  await page.selectOption('#design-builtin', 'battery_prototype');
+  await page.waitForFunction(() => /km\/kWh/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
+  await page.click('#plan-panel summary');
+  await page.waitForFunction(() => !document.getElementById('plan-frame').hidden);
+  const frame = page.frameLocator('#plan-frame');
+  await frame.locator('section.lap').first().waitFor();
+  assert.equal(await frame.locator('section.lap').count(), 2, 'lap 1 and the flying laps');
+  assert.match(await frame.locator('h2').first().textContent(), /^lap 1 \(from rest on the grid\)/);
+  // The sheet's style applied (A4 sheets, 15 pt table): the linked plan.css, not refused.
+  const size = await frame.locator('table').first().evaluate((t) => getComputedStyle(t).fontSize);
+  assert.equal(size, '20px', '15 pt');
+  assert.equal(await page.isDisabled('#plan-print'), false);
+  const before = await frame.locator('body').innerHTML();
+  await page.fill('#f-vehicle-vehicle_mass_kg', '60');
+  await page.dispatchEvent('#f-vehicle-vehicle_mass_kg', 'change');
+  await page.waitForFunction(async (b) => {
+    const d = document.getElementById('plan-frame').contentDocument;
+    return d && d.body && d.body.innerHTML !== b && d.querySelector('section.lap');
+  }, before);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
