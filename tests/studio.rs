@@ -1069,3 +1069,34 @@ fn the_driver_plan_the_page_shows_links_its_style_and_has_a_sheet_per_lap_kind()
     assert_eq!(html.matches("<section class=\"lap\">").count(), 1);
     assert!(html.contains("every lap (from rest)"));
 }
+
+/// A planned attempt used in the page: its three strategies go into the design as one edit
+/// that Undo takes back; a plan that cannot be read is refused in words and changes nothing.
+#[test]
+fn a_planned_attempt_is_used_as_one_edit_and_undone() {
+    let json = mileage_studio::designs::BUILTIN_DESIGNS
+        .iter()
+        .find(|(id, _)| *id == "battery_prototype")
+        .unwrap()
+        .1;
+    let mut s = Studio::new(json).unwrap();
+    let before = s.design().clone();
+    let mut last = before.strategy.clone();
+    if let Some(mileage_studio::Section::Motor { current_a, .. }) = last.sections.first_mut() {
+        *current_a += 1.0;
+    }
+    let plan = mileage_studio::studio::attempt::AttemptStrategies {
+        first_lap_strategy: before.first_lap_strategy.clone().unwrap(),
+        strategy: before.strategy.clone(),
+        last_lap_strategy: Some(last.clone()),
+    };
+    s.apply_attempt_plan(&serde_json::to_string(&plan).unwrap())
+        .unwrap();
+    assert_eq!(s.design().last_lap_strategy.as_ref(), Some(&last));
+    assert!(s.attempt_view().strategies.contains("last-lap strategy"));
+    assert!(s.undo());
+    assert_eq!(s.design().last_lap_strategy, None);
+    let e = s.apply_attempt_plan("{}").unwrap_err().to_string();
+    assert!(e.contains("plan the attempt again"), "{e}");
+    assert_eq!(s.design().last_lap_strategy, None);
+}

@@ -2,7 +2,9 @@
 // from where the one before ended, under the attempt's time limit. Drawn when the panel is
 // opened and after every change while it is open (not while a drag is live); every word
 // and number is the core's (Studio.attemptView).
-import { $, studio, onChange } from './state.js';
+import { $, studio, onChange, view, changed } from './state.js';
+import { send, on } from './jobs.js';
+import { MSG, planAttempt, messageOf } from './protocol.js';
 
 /** Run the attempt and show its laps, totals and verdict. */
 export function showAttempt() {
@@ -30,3 +32,38 @@ export function showAttempt() {
 
 $('attempt-panel').addEventListener('toggle', () => { if ($('attempt-panel').open) showAttempt(); });
 onChange((what) => { if ($('attempt-panel').open && !what.live) showAttempt(); });
+
+// Planning the attempt (the core's planner in the optimiser's worker): the summary in the
+// core's words, and "Use this plan" while the design is the one it was planned for.
+let planned = null;
+$('attempt-plan').addEventListener('click', () => {
+  planned = null;
+  $('attempt-plan').disabled = true;
+  $('attempt-plan-use').hidden = true;
+  $('attempt-plan-text').className = 'muted';
+  $('attempt-plan-text').textContent = 'Planning the attempt: the repeated lap, then the first and the last lap on the whole attempt…';
+  send(planAttempt(studio.designJson(), view.track, studio.optimiserSettings()));
+});
+on(MSG.ATTEMPT_PLANNED, (m) => {
+  $('attempt-plan').disabled = false;
+  planned = m;
+  $('attempt-plan-text').className = m.plan.feasible ? '' : 'error';
+  $('attempt-plan-text').textContent = m.plan.summary;
+  $('attempt-plan-use').hidden = !(m.plan.feasible && m.design === studio.designJson());
+});
+on(MSG.ATTEMPT_PLAN_ERROR, (m) => {
+  $('attempt-plan').disabled = false;
+  $('attempt-plan-text').className = 'error';
+  $('attempt-plan-text').textContent = m.message;
+});
+$('attempt-plan-use').addEventListener('click', () => {
+  if (!planned || planned.design !== studio.designJson()) { $('attempt-plan-use').hidden = true; return; }
+  try {
+    studio.applyAttemptPlan(planned.plan.strategies);
+  } catch (e) { $('attempt-plan-text').className = 'error'; $('attempt-plan-text').textContent = messageOf(e); return; }
+  planned = null;
+  $('attempt-plan-use').hidden = true;
+  changed({ design: true });
+});
+// A plan made for another design than the one now in the page cannot be used.
+onChange(() => { if (planned && planned.design !== studio.designJson()) $('attempt-plan-use').hidden = true; });

@@ -8,6 +8,7 @@ export const MSG = Object.freeze({
   CANCEL: 'cancel', // stop the optimiser between generations (the best so far is kept) or the study (the points done are kept)
   STUDY: 'study', // run a study
   WARM: 'warm', // start the pool and run every worker's warm-up (after the page's first draw)
+  PLAN_ATTEMPT: 'plan-attempt', // plan the whole attempt (the repeated lap, then the first and the last on the whole attempt)
   // worker → page
   PROGRESS: 'progress', // one generation done
   BEST_TRACES: 'best-traces', // the best strategy improved: its live traces
@@ -18,6 +19,8 @@ export const MSG = Object.freeze({
   STUDY_DONE: 'study-done', // the study finished
   STUDY_ERROR: 'study-error', // the study failed
   WARMED: 'warmed', // every worker has run its warm-up
+  ATTEMPT_PLANNED: 'attempt-planned', // the attempt's plan: its strategies and the core's summary
+  ATTEMPT_PLAN_ERROR: 'attempt-plan-error', // planning the attempt failed
 });
 
 // A track is passed as the core's track source: { name, text } (text empty: built-in).
@@ -30,6 +33,13 @@ export const warm = (workers = 1) => ({ type: MSG.WARM, workers });
 export const cancel = () => ({ type: MSG.CANCEL });
 /** Page → worker: run study `name` for `design` on `track` with GA `settings` and study `options` (`{seeds, range, robust}`), its jobs (each point's bound, each seed's search) shared over `workers` pool workers. */
 export const study = (name, design, track, settings = {}, options = {}, workers = 1) => ({ type: MSG.STUDY, name, design, track, settings, options, workers });
+
+/** Page → worker: plan the attempt of `design` (JSON) on `track` with GA `settings`. */
+export const planAttempt = (design, track, settings = {}) => ({ type: MSG.PLAN_ATTEMPT, design, track, settings });
+/** Worker → page: the attempt's plan (`planAttempt` of the core: `{strategies, summary, feasible}`) for `design`. */
+export const attemptPlanned = (plan, design) => ({ type: MSG.ATTEMPT_PLANNED, plan, design });
+/** Worker → page: planning the attempt failed with `message`. */
+export const attemptPlanError = (message) => ({ type: MSG.ATTEMPT_PLAN_ERROR, message });
 
 /** Worker → page: every worker has run its warm-up. */
 export const warmed = () => ({ type: MSG.WARMED });

@@ -4,7 +4,7 @@
 // time to whichever worker is free.
 // Answers are put together in order, so the result is the same for any number of workers.
 // The messages with the page are those of protocol.js.
-import init, { OptimizerHandle, StudyHandle, warmUp } from './pkg/mileage_studio.js';
+import init, { OptimizerHandle, StudyHandle, warmUp, planAttempt } from './pkg/mileage_studio.js';
 import * as msg from './protocol.js';
 
 const ready = init();
@@ -152,4 +152,14 @@ onmessage = async (e) => {
   if (m.type === msg.MSG.STUDY) await runStudy(m);
   else if (m.type === msg.MSG.RUN) await runOptimiser(m);
   else if (m.type === msg.MSG.WARM) { await warmAll(m.workers); postMessage(msg.warmed()); }
+  else if (m.type === msg.MSG.PLAN_ATTEMPT) {
+    // One call on this worker (three searches, each lap of the first and last judged on the
+    // whole attempt): the page stays free while it runs.
+    try {
+      const plan = planAttempt(m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
+      postMessage(msg.attemptPlanned(plan, m.design));
+    } catch (err) {
+      postMessage(msg.attemptPlanError(msg.messageOf(err)));
+    }
+  }
 };

@@ -217,6 +217,33 @@ fn no_plan(what: &str, o: &Optimizer) -> Error {
 }
 
 impl AttemptPlan {
+    /// The plan in words for the page: the attempt it drives against its limit, its score,
+    /// and its energy against the DP's estimate (said to be an estimate).
+    pub fn summary(&self, h2: &crate::hydrogen::HydrogenSettings) -> String {
+        let a = &self.attempt;
+        let mut s = format!(
+            "Planned: {} laps in {:.1} s of the attempt's {:.1} s (aimed at {:.1} s, the margin kept on every lap), {:.1} {} over the attempt{}.",
+            a.laps.len(),
+            a.total_time_s,
+            a.time_limit_s,
+            self.target_s,
+            a.score,
+            a.score_unit,
+            if a.feasible { "" } else { "; not valid" }
+        );
+        if let (Some(b), Some(g)) = (&self.bound, &self.gap) {
+            let amount = bound::energy_words(b.energy_j, b.score_unit == "km/kWh", h2);
+            s.push_str(&format!(
+                " The DP estimates the least any attempt can use at about {amount} ({:.1} {} at best); the plan uses {}. The estimate is the optimum on the DP's grid, not a proven bound.",
+                b.score, b.score_unit, g.text
+            ));
+        }
+        if self.last_lap_strategy.is_some() {
+            s.push_str(" The plan has its own first and last laps.");
+        }
+        s
+    }
+
     /// Write the plan into a design: its `strategy`, `first_lap_strategy` and
     /// `last_lap_strategy`.
     pub fn apply_to(&self, design: &mut crate::Design) {

@@ -118,3 +118,48 @@ pub(crate) fn view(
         strategies: strategies.to_string(),
     }
 }
+
+/// The strategies of a planned attempt, as the page hands them back to use
+/// ([`Studio::apply_attempt_plan`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AttemptStrategies {
+    /// Lap 1's.
+    pub first_lap_strategy: crate::Strategy,
+    /// The repeated laps'.
+    pub strategy: crate::Strategy,
+    /// The last lap's, if it has its own.
+    #[serde(default)]
+    pub last_lap_strategy: Option<crate::Strategy>,
+}
+
+impl Studio {
+    /// Use a planned attempt's strategies in the design (one edit, undone by Undo); on
+    /// error (a plan that does not fit the track any more) nothing changes.
+    pub fn apply_attempt_plan(&mut self, strategies_json: &str) -> Result<(), crate::Error> {
+        let p: AttemptStrategies = serde_json::from_str(strategies_json).map_err(|e| {
+            crate::error::DesignError::Invalid {
+                field: "planned attempt".into(),
+                message: format!("the plan cannot be read ({e}); plan the attempt again"),
+            }
+        })?;
+        for s in [
+            Some(&p.first_lap_strategy),
+            Some(&p.strategy),
+            p.last_lap_strategy.as_ref(),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            self.derived.sim.check_strategy(s)?;
+        }
+        let before = self.snapshot();
+        let mut d = self.doc.design.clone();
+        d.strategy = p.strategy;
+        d.first_lap_strategy = Some(p.first_lap_strategy);
+        d.last_lap_strategy = p.last_lap_strategy;
+        self.set_design(d)?;
+        self.record(before, "use the planned attempt");
+        Ok(())
+    }
+}

@@ -4,6 +4,38 @@
 use super::{to_js, Studio};
 use wasm_bindgen::prelude::*;
 
+/// Plan the whole attempt of a design on a track with GA settings (JSON) and the DP's
+/// estimate over it, on this thread (the optimiser's worker calls it): `{strategies (JSON
+/// for `Studio.applyAttemptPlan`), summary, attempt}`, every word and number the core's.
+#[wasm_bindgen(js_name = planAttempt)]
+pub fn plan_attempt(
+    design_json: &str,
+    track_name: &str,
+    track_text: &str,
+    settings_json: &str,
+) -> Result<JsValue, JsError> {
+    let (design, track, s) =
+        super::optimize::inputs(design_json, track_name, track_text, settings_json)?;
+    let plan = crate::optimize::attempt::plan_attempt(
+        &design,
+        &track,
+        &s,
+        Some(&crate::optimize::bound::BoundSettings::default()),
+        &mut crate::optimize::attempt::run_here,
+    )
+    .map_err(super::err)?;
+    let strategies = crate::studio::attempt::AttemptStrategies {
+        first_lap_strategy: plan.first_lap_strategy.clone(),
+        strategy: plan.strategy.clone(),
+        last_lap_strategy: plan.last_lap_strategy.clone(),
+    };
+    to_js(&serde_json::json!({
+        "strategies": serde_json::to_string(&strategies).map_err(super::err)?,
+        "summary": plan.summary(&design.environment.hydrogen),
+        "feasible": plan.attempt.feasible,
+    }))
+}
+
 /// Exported to JavaScript.
 #[wasm_bindgen]
 impl Studio {
@@ -12,6 +44,15 @@ impl Studio {
     #[wasm_bindgen(js_name = attemptView)]
     pub fn attempt_view(&mut self) -> Result<JsValue, JsError> {
         to_js(&self.0.attempt_view())
+    }
+
+    /// Use a planned attempt's strategies (`planAttempt`'s `strategies`) in the design: one
+    /// edit, undone by Undo.
+    #[wasm_bindgen(js_name = applyAttemptPlan)]
+    pub fn apply_attempt_plan(&mut self, strategies_json: &str) -> Result<(), JsError> {
+        self.0
+            .apply_attempt_plan(strategies_json)
+            .map_err(super::err)
     }
 
     /// The driver plan as a self-contained page (HTML), or an error in words.

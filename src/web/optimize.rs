@@ -145,7 +145,7 @@ impl OptimizerHandle {
 
 /// The design, the track (a built-in name, or a file's text) and the GA settings (JSON)
 /// the optimiser and its pool's evaluators are built from.
-fn inputs(
+pub(super) fn inputs(
     design_json: &str,
     track_name: &str,
     track_text: &str,

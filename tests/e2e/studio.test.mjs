@@ -442,3 +442,26 @@ test('the driver plan: the sheet in a frame, styled by plan.css under the page\'
   assert.deepEqual(errors, []);
   await ctx.close();
 });
+
+test('planning the attempt in the page: the core\'s summary against its estimate, then "Use this plan" gives the design its own first and last laps', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  await page.selectOption('#design-builtin', 'battery_prototype');
+  await page.waitForFunction(() => /km\/kWh/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
+  await page.click('#attempt-panel summary');
+  await page.waitForFunction(() => document.querySelectorAll('#attempt-table tr').length === 12);
+  await page.click('#attempt-plan');
+  assert.equal(await page.isDisabled('#attempt-plan'), true, 'one plan at a time');
+  await page.waitForFunction(() => /^Planned: /.test(document.getElementById('attempt-plan-text').textContent), null, { timeout: 240000 });
+  const text = await page.textContent('#attempt-plan-text');
+  assert.match(text, /^Planned: 11 laps in \d+\.\d s of the attempt's 2100\.0 s/);
+  assert.match(text, /not a proven bound/);
+  assert.match(text, /own first and last laps/);
+  assert.equal(await page.isVisible('#attempt-plan-use'), true);
+  await page.click('#attempt-plan-use');
+  await page.waitForFunction(() => /last-lap strategy/.test(document.getElementById('attempt-strategies').textContent));
+  assert.equal(await page.getAttribute('#attempt-total', 'data-valid'), 'true');
+  assert.equal(await page.isVisible('#attempt-plan-use'), false);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
