@@ -51,11 +51,14 @@
 //! - `rng`: the seeded stream and its draws.
 //! - [`attempt`]: planning the whole attempt, the first lap and the repeated one under one
 //!   total time ([`attempt::plan_attempt`]).
+//! - [`drivable`]: the best made drivable (switch points on landmarks, a few constant
+//!   currents, no section too short) and what that costs.
 //! - [`bound`]: the DP bound (its folder: the entry points in `mod.rs`, the kernel in
 //!   `dp.rs`, the multiplier search in `lambda.rs`, the projection in `project.rs`).
 
 pub mod attempt;
 pub mod bound;
+pub mod drivable;
 mod evaluate;
 mod ga;
 pub mod genome;

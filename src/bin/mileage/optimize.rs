@@ -8,6 +8,7 @@ use crate::io::{load_design, print_json, write};
 use crate::output::print_summary;
 use mileage_studio::motor;
 use mileage_studio::optimize::bound::{self, BoundSettings};
+use mileage_studio::optimize::drivable::{make_drivable, Drivability, DrivablePlan};
 use mileage_studio::optimize::{GearGene, Optimizer};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -43,6 +44,20 @@ pub struct Args {
     /// gear and motor kept); `--out` writes both strategies.
     #[arg(long, conflicts_with_all = ["search_gear", "search_motor"])]
     attempt: bool,
+    /// Also make the best drivable: switch points on landmarks, a few constant currents,
+    /// no section too short, its currents scaled to meet the time again; prints what that
+    /// costs, and `--out` writes the drivable strategy.
+    #[arg(long, conflicts_with = "attempt")]
+    drivable: bool,
+    /// With `--drivable`: at most this many different currents.
+    #[arg(long, default_value_t = Drivability::default().levels, requires = "drivable")]
+    drivable_levels: usize,
+    /// With `--drivable`: a switch point moves to a landmark within this many metres.
+    #[arg(long, default_value_t = Drivability::default().snap_m, requires = "drivable")]
+    drivable_snap_m: f64,
+    /// With `--drivable`: no motoring section shorter than this, m.
+    #[arg(long, default_value_t = Drivability::default().min_section_m, requires = "drivable")]
+    drivable_min_section_m: f64,
 }
 
 /// The gear-ratio gene `--search-gear` searches: 3:1 to 16:1 in steps of 0.05.
@@ -139,8 +154,22 @@ pub fn run(a: Args) -> Result<(), String> {
         .as_ref()
         .map(|b| bound::gap(best.result.scored_energy_j, b.energy_j, b.approximate));
     best.apply_to(&mut d);
+    let drivable = if a.drivable {
+        let dr = Drivability {
+            levels: a.drivable_levels,
+            snap_m: a.drivable_snap_m,
+            min_section_m: a.drivable_min_section_m,
+        };
+        Some(make_drivable(&d, &tr, &best.strategy, &dr).map_err(|e| e.to_string())?)
+    } else {
+        None
+    };
     if let Some(p) = &a.out {
-        write(p, &d.to_json())?;
+        let mut out = d.clone();
+        if let Some(dp) = &drivable {
+            out.strategy = dp.strategy.clone();
+        }
+        write(p, &out.to_json())?;
     }
     if a.json {
         return print_json(&serde_json::json!({
@@ -172,6 +201,8 @@ pub fn run(a: Args) -> Result<(), String> {
             })),
             "gap_to_bound_pct": gap.as_ref().map(|g| g.gap_pct),
             "gap_to_bound": gap.as_ref().map(|g| g.text.clone()),
+            "drivable": drivable,
+            "drivability_cost_pct": drivable.as_ref().map(|p| p.drivability_cost_pct),
         }));
     }
     println!(
@@ -203,5 +234,41 @@ pub fn run(a: Args) -> Result<(), String> {
         );
     }
     print_summary(&d, &tr, &best.result);
+    if let Some(p) = &drivable {
+        print_drivable(p, a.drivable_levels);
+    }
     Ok(())
+}
+
+/// The drivable version: its cost, where its switch points went, its sections.
+fn print_drivable(p: &DrivablePlan, levels: usize) {
+    println!(
+        "drivable (at most {levels} currents, switch points on landmarks): {:.1} {} in {:.1} s, {:+.2} % energy against the free best (currents scaled by {:.3} to meet the time)",
+        p.result.score,
+        p.result.score_unit,
+        p.result.lap_time_s,
+        p.drivability_cost_pct,
+        p.current_scale
+    );
+    for s in &p.snapped {
+        println!("  moved {s}");
+    }
+    for (k, s) in p.strategy.sections.iter().enumerate() {
+        match *s {
+            mileage_studio::Section::Motor {
+                start_m,
+                length_m,
+                current_a,
+                ..
+            } => println!(
+                "  {} motor {:>5.0}–{:<5.0} m at {current_a:.2} A",
+                k + 1,
+                start_m,
+                start_m + length_m
+            ),
+            mileage_studio::Section::Brake { start_m } => {
+                println!("  {} brake from {start_m:.0} m to the stop", k + 1)
+            }
+        }
+    }
 }
