@@ -5,6 +5,7 @@
 //! confidence interval.
 
 use crate::error::{DesignError, Error};
+use crate::log::matching::percentile;
 use crate::optimize::rng::Rng;
 use crate::sim::Simulator;
 use crate::strategy::{Section, Strategy};
@@ -244,7 +245,7 @@ pub fn robustness(
     let not_finished = samples.iter().filter(|s| !s.finished).count() as f64 / m;
     let quantiles = |mut v: Vec<f64>| -> [f64; 5] {
         v.sort_by(f64::total_cmp);
-        QUANTILES.map(|q| quantile(&v, q))
+        QUANTILES.map(|q| percentile(&v, 100.0 * q).unwrap_or(f64::NAN))
     };
     let score_quantiles = quantiles(samples.iter().map(|s| s.score).collect());
     let time_quantiles = quantiles(samples.iter().map(|s| s.time_s).collect());
@@ -326,17 +327,6 @@ fn perturbed(
         }
     }
     Strategy { sections: out }
-}
-
-/// The `q` quantile of sorted values (linear between order statistics).
-fn quantile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let x = q * (sorted.len() - 1) as f64;
-    let (i, f) = (x.floor() as usize, x - x.floor());
-    let j = (i + 1).min(sorted.len() - 1);
-    sorted[i] + f * (sorted[j] - sorted[i])
 }
 
 /// The Wilson score interval at 95 % for `k` successes in `n` trials.

@@ -253,22 +253,5 @@ fn print_drivable(p: &DrivablePlan, levels: usize) {
     for s in &p.snapped {
         println!("  moved {s}");
     }
-    for (k, s) in p.strategy.sections.iter().enumerate() {
-        match *s {
-            mileage_studio::Section::Motor {
-                start_m,
-                length_m,
-                current_a,
-                ..
-            } => println!(
-                "  {} motor {:>5.0}–{:<5.0} m at {current_a:.2} A",
-                k + 1,
-                start_m,
-                start_m + length_m
-            ),
-            mileage_studio::Section::Brake { start_m } => {
-                println!("  {} brake from {start_m:.0} m to the stop", k + 1)
-            }
-        }
-    }
+    crate::output::print_sections(&p.strategy);
 }

@@ -82,35 +82,11 @@ fn print_plan(plan: &AttemptPlan, d: &Design, elapsed: f64, threads: usize) {
     }
     print_attempt(&plan.attempt);
     println!("first lap");
-    print_sections(&plan.first_lap_strategy);
+    crate::output::print_sections(&plan.first_lap_strategy);
     println!("repeated laps");
-    print_sections(&plan.strategy);
+    crate::output::print_sections(&plan.strategy);
     if let Some(last) = &plan.last_lap_strategy {
         println!("last lap");
-        print_sections(last);
-    }
-}
-
-fn print_sections(s: &mileage_studio::Strategy) {
-    use mileage_studio::strategy::Section;
-    for (k, sec) in s.sections.iter().enumerate() {
-        match *sec {
-            Section::Motor {
-                start_m,
-                length_m,
-                current_a,
-                current_end_a,
-            } => println!(
-                "  {} motor  {:>5.0}–{:<5.0} m  {:.1}→{:.1} A",
-                k + 1,
-                start_m,
-                start_m + length_m,
-                current_a,
-                current_end_a.unwrap_or(current_a)
-            ),
-            Section::Brake { start_m } => {
-                println!("  {} brake  from {start_m:.0} m to the stop", k + 1)
-            }
-        }
+        crate::output::print_sections(last);
     }
 }

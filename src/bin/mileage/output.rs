@@ -171,3 +171,30 @@ pub fn print_attempt(a: &AttemptResult) {
         println!("  ✗ {r}");
     }
 }
+
+/// A strategy's sections, one line each (a ramp as "I→J A", a constant current as "I A").
+pub fn print_sections(s: &mileage_studio::Strategy) {
+    use mileage_studio::strategy::Section;
+    for (k, sec) in s.sections.iter().enumerate() {
+        match *sec {
+            Section::Motor {
+                start_m,
+                length_m,
+                current_a,
+                current_end_a,
+            } => println!(
+                "  {} motor  {:>5.0}–{:<5.0} m  {}",
+                k + 1,
+                start_m,
+                start_m + length_m,
+                match current_end_a {
+                    Some(j) => format!("{current_a:.1}→{j:.1} A"),
+                    None => format!("{current_a:.2} A"),
+                }
+            ),
+            Section::Brake { start_m } => {
+                println!("  {} brake  from {start_m:.0} m to the stop", k + 1)
+            }
+        }
+    }
+}
