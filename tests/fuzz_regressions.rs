@@ -192,3 +192,81 @@ fn track_from_log_too_long_is_refused_not_out_of_memory() {
         Ok(made) => assert!(made.track.length_m <= 1.0e5, "{}", made.track.length_m),
     }
 }
+
+/// `log_csv` (integer overflow): a car's own 1 Hz log placed by its wheel ticks, with one
+/// tick count garbled to 8.9 × 10¹⁰³. Read as a running count it rolled the car 10¹⁰⁴ m
+/// in a second, and the lap number made from that distance overflowed when the match
+/// report counted it from 1. Now the reader refuses the line, naming it and the column.
+#[test]
+fn log_csv_garbled_tick_count_is_refused_with_its_line() {
+    use mileage_studio::log::{csv, LogError, ReadOptions, SpeedUnit};
+    let mut text = String::from("Time,State,Ticks,Speed,Volts,Amps\n");
+    let ticks = [0, 0, 0, 1, 1, 2, 3, 3, 4, 5, 7, 8, 9, 11, 12, 14, 15];
+    for (k, t) in ticks.iter().enumerate() {
+        text.push_str(&format!("{}.0,DRIVE,{t},{}.0,23.25,25.0\n", 812 + k, k));
+    }
+    let garbled_line = ticks.len() + 2;
+    text.push_str(&format!(
+        "829.0,DRIVE,{}17,11.5,23.25,25.0\n",
+        "8".repeat(102)
+    ));
+    for (k, t) in [19, 21, 23, 25, 28, 30, 32, 35].iter().enumerate() {
+        text.push_str(&format!("{}.0,DRIVE,{t},12.0,23.25,25.0\n", 830 + k));
+    }
+    let opts = ReadOptions {
+        speed_unit: Some(SpeedUnit::Kmh),
+        wheel_circumference_m: Some(1.73),
+        ticks_per_revolution: 1.0,
+    };
+    match csv::read_with("fuzz", &text, &opts) {
+        Err(e @ LogError::OutOfRange { .. }) => {
+            let LogError::OutOfRange {
+                line, ref column, ..
+            } = e
+            else {
+                unreachable!()
+            };
+            assert_eq!(line, garbled_line, "{e}");
+            assert_eq!(column, "Ticks", "{e}");
+            assert!(e.to_string().contains("glitch"), "{e}");
+        }
+        other => panic!("expected the garbled line refused, got {other:?}"),
+    }
+    // The same log without the garbled line reads, and matches with small lap numbers.
+    let clean: String = text
+        .lines()
+        .enumerate()
+        .filter(|(k, _)| k + 1 != garbled_line)
+        .map(|(_, l)| format!("{l}\n"))
+        .collect();
+    let log = csv::read_with("fuzz", &clean, &opts).unwrap();
+    let track = Track::builtin("synthetic-london-2016").unwrap();
+    let frame = mileage_studio::log::GeoFrame::for_track(&track);
+    let m = mileage_studio::log::match_log(&log, &track, &frame, &Default::default()).unwrap();
+    assert!(m.report.laps.iter().all(|l| l.lap < 10));
+    let _ = mileage_studio::log::match_report_text(&m.report);
+}
+
+/// The same overflow reached through time: a position-less log whose clock jumps by
+/// 10³⁰⁰ s integrates its speed to a distance no lap number holds: the reader takes it
+/// (a long pause is no error), the match refuses it with the line.
+#[test]
+fn log_whose_distance_runs_to_infinity_is_refused_by_the_match() {
+    use mileage_studio::log::{csv, match_log, GeoFrame, ReadOptions, SpeedUnit};
+    let mut text = String::from("time_s,speed_kmh\n");
+    for k in 0..20 {
+        text.push_str(&format!("{k},20\n"));
+    }
+    text.push_str("1e300,20\n1.0000000001e300,20\n");
+    let opts = ReadOptions {
+        speed_unit: Some(SpeedUnit::Kmh),
+        ..Default::default()
+    };
+    let log = csv::read_with("fuzz", &text, &opts).unwrap();
+    let track = Track::builtin("synthetic-london-2016").unwrap();
+    let frame = GeoFrame::for_track(&track);
+    match match_log(&log, &track, &frame, &Default::default()) {
+        Err(e) => assert!(e.to_string().contains("distance along the lap"), "{e}"),
+        Ok(m) => panic!("matched {} laps", m.report.laps.len()),
+    }
+}

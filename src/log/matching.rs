@@ -205,6 +205,9 @@ pub struct MatchReport {
     pub frame: Option<GeoFrame>,
 }
 
+/// The farthest a matched sample may be from where the log starts, m (10 000 km).
+pub const MAX_LOG_DISTANCE_M: f64 = 1.0e7;
+
 /// A log placed on a track.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatchedLog {
@@ -493,6 +496,23 @@ pub fn match_log(
     for p in &mut placed {
         p.1 -= lap0 * line.length;
         p.2 -= lap0 * line.length;
+    }
+    // No log goes farther than this from where it starts (an attempt is about 16 km, a
+    // long test day a few hundred): beyond, a distance or time column has a glitch, and
+    // the lap numbers would not fit.
+    if let Some(&(k, s, ..)) = placed
+        .iter()
+        .find(|p| p.1.is_nan() || p.1 > MAX_LOG_DISTANCE_M)
+    {
+        return Err(LogError::OutOfRange {
+            line: log.samples[k].line,
+            column: "distance along the lap".into(),
+            value: s,
+            valid: format!(
+                "at most {:.0} km from where the log starts: check that line's distance, time or wheel ticks",
+                MAX_LOG_DISTANCE_M / 1000.0
+            ),
+        });
     }
     // Time: logged, or rebuilt by the trapezoid on 1/v.
     let logged_time = placed

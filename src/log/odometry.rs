@@ -75,6 +75,46 @@ fn tick_increments(ticks: &[Option<f64>]) -> (Vec<f64>, bool) {
     (out, running)
 }
 
+/// The fastest any car rolls between two samples, m/s (360 km/h): a tick count that
+/// rises faster is a glitch in the file, not a distance.
+const MAX_ROLL_MPS: f64 = 100.0;
+/// The farthest a sample may be rolled from the one before when the log has no time, m.
+const MAX_ROLL_PER_SAMPLE_M: f64 = 1000.0;
+
+/// Refuse a tick increment that would roll the car faster than [`MAX_ROLL_MPS`] over its
+/// sample interval (or farther than [`MAX_ROLL_PER_SAMPLE_M`] where the log has no time),
+/// naming the line and the column.
+fn check_tick_jumps(log: &Log, inc: &[f64], m: f64, column: &str) -> Result<(), LogError> {
+    for (k, (s, &i)) in log.samples.iter().zip(inc).enumerate().skip(1) {
+        let dt = match (s.time_s, log.samples[k - 1].time_s) {
+            (Some(t), Some(p)) => Some((t - p).max(0.0)),
+            _ => None,
+        };
+        let most_m = dt.map_or(MAX_ROLL_PER_SAMPLE_M, |dt| {
+            (MAX_ROLL_MPS * dt).max(m) // one tick always passes
+        });
+        if (i * m).is_nan() || i * m > most_m {
+            let ticks = s.ticks.unwrap_or(i);
+            return Err(LogError::OutOfRange {
+                line: s.line,
+                column: column.into(),
+                value: ticks,
+                valid: format!(
+                    "a count that rises by at most {:.0} tick(s) from the line before ({:.0} m{}); this one rolls {:.3e} m: a glitch in the file, fix or delete the line",
+                    (most_m / m).floor(),
+                    most_m,
+                    match dt {
+                        Some(dt) => format!(" in its {dt} s at 360 km/h"),
+                        None => " in one sample".into(),
+                    },
+                    i * m
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The speed integrated over time (trapezoid), m, from the first sample; `None` when a
 /// sample has no time.
 fn distance_from_speed(samples: &[LogSample]) -> Option<Vec<f64>> {
@@ -116,6 +156,7 @@ pub(crate) fn place(
     let by_ticks = match (opts.metres_per_tick(), has_ticks) {
         (Some(m), true) => {
             let (inc, running) = tick_increments(&ticks);
+            check_tick_jumps(log, &inc, m, ticks_column.unwrap_or("ticks"))?;
             let mut acc = 0.0;
             let d: Vec<f64> = inc
                 .iter()
