@@ -160,7 +160,8 @@ pub enum Road {
     Wet,
 }
 
-/// Air, gravity, road and the hydrogen constants (the seed: 15 °C, 1 atm, no wind, dry).
+/// Air, gravity, road, wind and the hydrogen constants (the seed: 15 °C, 1 atm, no wind,
+/// dry).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Environment {
@@ -170,6 +171,8 @@ pub struct Environment {
     pub gravity_m_s2: f64,
     /// Road surface for the traction constraint.
     pub road: Road,
+    /// The wind on the day (calm by default; docs/model.md#wind).
+    pub wind: Wind,
     /// Hydrogen constants for the score.
     pub hydrogen: HydrogenSettings,
 }
@@ -180,8 +183,40 @@ impl Default for Environment {
             air_density_kg_m3: 1.225,
             gravity_m_s2: crate::STANDARD_GRAVITY_M_S2,
             road: Road::Dry,
+            wind: Wind::default(),
             hydrogen: HydrogenSettings::default(),
         }
+    }
+}
+
+/// The wind as a forecast gives it: a mean speed and the compass direction it blows
+/// **from** (docs/model.md#wind). The lap takes the mean's component along the track at
+/// every step; the gusts are for the robustness study's draws, not the lap.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Wind {
+    /// Mean wind speed, m/s (0: calm).
+    pub speed_m_s: f64,
+    /// Where the wind blows from, degrees clockwise from north (270: a west wind).
+    pub from_deg: f64,
+    /// Gusts above the mean, m/s: how far the wind of an attempt may stray from the mean
+    /// (`mileage robustness` draws within it); the lap itself runs in the mean.
+    pub gust_m_s: f64,
+}
+
+impl Wind {
+    /// No wind at all.
+    pub fn is_calm(&self) -> bool {
+        self.speed_m_s == 0.0
+    }
+
+    /// The wind's component along a heading (degrees clockwise from north, the way the car
+    /// is going), m/s: positive for a tail wind, negative for a head wind.
+    pub fn along_mps(&self, heading_east: f64, heading_north: f64) -> f64 {
+        // The wind blows towards `from + 180°`: its velocity is −speed·(sin from, cos from)
+        // in (east, north).
+        let f = self.from_deg.to_radians();
+        -self.speed_m_s * (heading_east * crate::math::sin(f) + heading_north * crate::math::cos(f))
     }
 }
 
@@ -525,6 +560,10 @@ impl Design {
         let e = &self.environment;
         r("environment.air_density_kg_m3", e.air_density_kg_m3).within(0.0, 5.0, false, "kg/m³")?;
         r("environment.gravity_m_s2", e.gravity_m_s2).within(0.0, 30.0, true, "m/s²")?;
+        // A storm is 25 m/s; no event runs in one.
+        r("environment.wind.speed_m_s", e.wind.speed_m_s).within(0.0, 30.0, false, "m/s")?;
+        r("environment.wind.from_deg", e.wind.from_deg).within(0.0, 360.0, false, "°")?;
+        r("environment.wind.gust_m_s", e.wind.gust_m_s).within(0.0, 30.0, false, "m/s")?;
         let h = &e.hydrogen;
         r(
             "environment.hydrogen.lower_heating_value_j_per_kg",

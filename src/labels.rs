@@ -14,6 +14,8 @@ const UNITS: &[(&str, &str, &str, f64)] = &[
     ("_fraction", "", "%", 100.0),
     ("_kg_m3", "kg/m³", "kg/m³", 1.0),
     ("_m_s2", "m/s²", "m/s²", 1.0),
+    ("_m_s", "m/s", "m/s", 1.0),
+    ("_deg", "°", "°", 1.0),
     (
         "_rad_s",
         "rad/s",
@@ -43,6 +45,9 @@ const UNITS: &[(&str, &str, &str, f64)] = &[
 /// Labels people use, for the file names that read badly once their unit is cut off.
 const LABELS: &[(&str, &str)] = &[
     ("dcdc_efficiency", "DC-DC efficiency"),
+    ("speed_m_s", "wind speed"),
+    ("from_deg", "wind from (degrees clockwise from north)"),
+    ("gust_m_s", "wind gusts above the mean"),
     ("supercap_efficiency", "supercapacitor efficiency"),
     ("supercap_max_voltage_v", "supercapacitor maximum voltage"),
     ("supercap_usable_fraction", "supercapacitor usable fraction"),

@@ -27,6 +27,12 @@ pub struct Tolerances {
     pub start_delay_s: f64,
     /// The car's mass on the day (driver, ballast, fuel), ± kg, drawn once an attempt.
     pub mass_kg: f64,
+    /// The wind on the day, ± m/s around the design's mean speed, drawn once an attempt
+    /// (never below calm), from the design's direction — or, in a calm design, a speed
+    /// from 0 to this from a direction drawn uniformly; 0 by default (a gust figure is a good value: the
+    /// command line takes the design's `gust_m_s` when it is not given). Needs a track
+    /// with map coordinates when above 0 (docs/model.md#wind).
+    pub wind_m_s: f64,
 }
 
 impl Default for Tolerances {
@@ -36,6 +42,7 @@ impl Default for Tolerances {
             current_a: 0.5,
             start_delay_s: 3.0,
             mass_kg: 2.0,
+            wind_m_s: 0.0,
         }
     }
 }
@@ -48,6 +55,7 @@ impl Tolerances {
             current_a: 0.0,
             start_delay_s: 0.0,
             mass_kg: 0.0,
+            wind_m_s: 0.0,
         }
     }
 
@@ -57,6 +65,7 @@ impl Tolerances {
             ("the current tolerance", self.current_a, 50.0, "A"),
             ("the start-delay tolerance", self.start_delay_s, 120.0, "s"),
             ("the mass tolerance", self.mass_kg, 100.0, "kg"),
+            ("the wind tolerance", self.wind_m_s, 30.0, "m/s"),
         ] {
             if !(v.is_finite() && (0.0..=max).contains(&v)) {
                 return Err(DesignError::Invalid {
@@ -203,6 +212,7 @@ pub fn robustness(
     let mut rng = Rng::new(settings.seed);
     let mut samples = Vec::with_capacity(settings.samples);
     let mass0 = design.vehicle.vehicle_mass_kg;
+    let wind0 = design.environment.wind;
     let draw = |rng: &mut Rng, half: f64| {
         if half > 0.0 {
             half * (2.0 * rng.uniform() - 1.0)
@@ -227,10 +237,26 @@ pub fn robustness(
                 perturbed(s, from_rest, lap_m, &tol, &mut |h| draw(&mut rng, h))
             })
             .collect();
+        // The day's wind, drawn only when it has a tolerance (the other draws stay as
+        // they were without it).
+        let wind = (tol.wind_m_s > 0.0).then(|| {
+            let mut w = wind0;
+            if wind0.is_calm() {
+                // A calm forecast: any wind up to the tolerance, from anywhere.
+                w.speed_m_s = tol.wind_m_s * rng.uniform();
+                w.from_deg = 360.0 * rng.uniform();
+            } else {
+                w.speed_m_s = (wind0.speed_m_s + draw(&mut rng, tol.wind_m_s)).max(0.0);
+            }
+            w
+        });
         let refs: Vec<&Strategy> = laps.iter().collect();
-        let sample = if dm != 0.0 {
+        let sample = if dm != 0.0 || wind.is_some() {
             let mut d = design.clone();
             d.vehicle.vehicle_mass_kg = (mass0 + dm).max(1.0);
+            if let Some(w) = wind {
+                d.environment.wind = w;
+            }
             let mut s = Simulator::new(&d, track)?;
             run(&mut s, &refs, delay)
         } else {

@@ -70,6 +70,7 @@ fn a_tight_limit_is_missed_and_a_generous_one_is_not() {
         current_a: 0.2,
         start_delay_s: 3.0,
         mass_kg: 2.0,
+        wind_m_s: 0.0,
     };
     d.event.attempt_time_limit_s = Some(plan_time + 0.5);
     let tight = robustness(&d, &t, &settings(40, tol)).unwrap();

@@ -49,7 +49,7 @@ impl Simulator {
     /// coasting. Over any speed interval `[v_l, v_h]`, `a_max` is at most its value with
     /// the motor's current at `v_l` (that limit and the torque fall with speed) and the
     /// resistances at their least (rolling and grade, which do not depend on speed, aero
-    /// at `v_l`, and the least cornering drag over the interval,
+    /// at `v_l` — in wind too, `(v − w)|v − w|` rises with `v` —, and the least cornering drag over the interval,
     /// [`crate::cornering::CorneringMap::least_drag_n`]), so
     /// `v_h² + 2 Δx a_max(v_l)` bounds `v²_{i+1}` from any `v` in it. With `U_0 = 0`,
     /// `U²_{i+1}` is the largest such bound over cells covering `[0, U_i]`, capped at the
@@ -67,7 +67,7 @@ impl Simulator {
         // (the motor's limit taken at `lo`).
         let a_max = |i: usize, lo: f64, hi: f64| -> f64 {
             let res = self.static_resistance_n(i)
-                + self.aero_n(lo)
+                + self.aero_at_n(i, lo)
                 + self.cmap.least_drag_n(lo, hi, kappa[i]);
             let coast = -res * c.inv_m_coast;
             let w = c.n_over_r * lo;

@@ -109,6 +109,9 @@ pub struct Simulator {
     stops_m: Vec<f64>,
     sin_t: Vec<f64>,
     cos_t: Vec<f64>,
+    /// The wind's component along each step, m/s (positive: a tail wind); empty in calm
+    /// air, so a calm lap is today's lap bit for bit.
+    wind_along: Vec<f64>,
     ctl: Vec<StepControl>,
     e_m: Vec<f64>,
     dt: Vec<f64>,
@@ -172,9 +175,33 @@ impl Simulator {
             .current_limit_a(self.c.n_over_r * v, self.c.u_bus)
     }
 
-    /// Aero drag at speed `v`, N.
+    /// Aero drag at speed `v` in still air, N.
     pub(crate) fn aero_n(&self, v: f64) -> f64 {
         self.c.rho_cda_half * v * v
+    }
+
+    /// Aero drag on step `i` at road speed `v` in the day's wind, N:
+    /// `½ρC_DA·(v − w)|v − w|` with `w` the wind along the step (negative, a push, when a
+    /// tail wind outruns the car); [`Self::aero_n`] in calm air.
+    #[inline]
+    pub(crate) fn aero_at_n(&self, i: usize, v: f64) -> f64 {
+        match self.wind_along.get(i) {
+            Some(&w) => {
+                let u = v - w;
+                self.c.rho_cda_half * u * u.abs()
+            }
+            None => self.aero_n(v),
+        }
+    }
+
+    /// The wind's component along step `i`, m/s (positive: a tail wind; 0 in calm air).
+    pub fn wind_along_mps(&self, i: usize) -> f64 {
+        self.wind_along.get(i).copied().unwrap_or(0.0)
+    }
+
+    /// Whether the day has wind (the lap then takes it step by step).
+    pub fn windy(&self) -> bool {
+        !self.wind_along.is_empty()
     }
 
     /// Effective mass while coasting (M + J_w/r²), kg.
@@ -338,7 +365,9 @@ impl Simulator {
             flying: design.event.flying_laps,
         };
         let n = track.steps();
+        let wind_along = wind_along_track(&env.wind, track)?;
         Ok(Simulator {
+            wind_along,
             sin_t: track
                 .grade_rad
                 .iter()
@@ -448,4 +477,38 @@ impl Simulator {
     pub fn check_strategy(&self, s: &Strategy) -> Result<(), StrategyError> {
         s.validate(self.track.length_m, &self.stops_m, self.motor.i_peak)
     }
+}
+
+/// The wind's component along each step of `track`, m/s (positive: a tail wind), from the
+/// step's heading on the map; empty in calm air. A track whose plan is a shape only (not
+/// oriented on the ground) cannot take a wind from a compass direction: refused, never
+/// ignored.
+fn wind_along_track(wind: &crate::design::Wind, track: &Track) -> Result<Vec<f64>, Error> {
+    if wind.is_calm() {
+        return Ok(Vec::new());
+    }
+    if !track.plan_oriented {
+        return Err(crate::error::DesignError::Invalid {
+            field: "environment.wind".into(),
+            message: format!(
+                "the track “{}” gives only its shape (a segment table or a file of curvatures), not which way it points on the ground, so a wind from a compass direction cannot be applied to it: set the wind speed to 0, or use a track file with map coordinates (latitude and longitude, UTM, or east and north)",
+                track.name
+            ),
+        }
+        .into());
+    }
+    let n = track.steps();
+    let mut out = Vec::with_capacity(n);
+    let mut last = 0.0;
+    for i in 0..n {
+        let de = track.east_m[i + 1] - track.east_m[i];
+        let dn = track.north_m[i + 1] - track.north_m[i];
+        let len = (de * de + dn * dn).sqrt();
+        // Two nodes at one place (never on a resampled lap): keep the last heading's wind.
+        if len > 1e-9 {
+            last = wind.along_mps(de / len, dn / len);
+        }
+        out.push(last);
+    }
+    Ok(out)
 }

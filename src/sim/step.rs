@@ -112,7 +112,13 @@ impl Simulator {
     pub fn resistances(&self, i: usize, v: f64, vv: f64) -> Resistances {
         let c = &self.c;
         Resistances {
-            aero_n: c.rho_cda_half * vv,
+            aero_n: match self.wind_along.get(i) {
+                Some(&w) => {
+                    let u = v - w;
+                    c.rho_cda_half * u * u.abs()
+                }
+                None => c.rho_cda_half * vv,
+            },
             rolling_n: c.fr * c.weight * self.cos_t[i],
             grade_n: c.weight * self.sin_t[i],
             cornering_n: self.cmap.drag_n(v, self.track.curvature_per_m[i]),

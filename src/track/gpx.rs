@@ -243,6 +243,7 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
         rows,
         plan: Plan::Coordinates(c),
         origin_lon_lat: Some([lon0, lat0]),
+        plan_oriented: true,
         ends_at_start: false,
         exact_plan: false,
         columns,

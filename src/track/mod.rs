@@ -186,6 +186,10 @@ pub struct RawTrack {
     pub plan: Plan,
     /// Geographic origin (longitude, latitude in degrees) of the east/north frame, if known.
     pub origin_lon_lat: Option<[f64; 2]>,
+    /// Whether the plan's axes are east and north on the ground (map coordinates); not for
+    /// a shape integrated from curvature alone (segment tables), which points wherever
+    /// its first step was laid.
+    pub plan_oriented: bool,
     /// Whether the samples already end at the start point (the last sample is the lap line
     /// again). If not, the closing gap is added as a last straight step.
     pub ends_at_start: bool,
@@ -291,6 +295,11 @@ pub struct Track {
     pub north_m: Vec<f64>,
     /// Geographic origin of the plan frame (longitude, latitude, degrees), when known.
     pub origin_lon_lat: Option<[f64; 2]>,
+    /// Whether the plan's axes point east and north: the file gave map coordinates
+    /// (latitude and longitude, UTM, east and north). A shape integrated from curvature
+    /// alone (a segment table) points wherever its first step was put, so a wind from a
+    /// compass direction cannot be applied to it.
+    pub plan_oriented: bool,
     /// Mandatory stop positions, m (the lap line, 0, by default).
     pub stops_m: Vec<f64>,
     /// Plan gap the file had between its end and start, m.
@@ -315,6 +324,7 @@ impl Track {
             mut rows,
             plan,
             origin_lon_lat,
+            plan_oriented,
             ends_at_start,
             exact_plan,
             columns,
@@ -458,6 +468,7 @@ impl Track {
             east_m: east,
             north_m: north,
             origin_lon_lat,
+            plan_oriented,
             stops_m: vec![0.0],
             closure_gap_m,
             corners: Vec::new(),

@@ -14,6 +14,10 @@ const EXPECTED: &str = "distance_m,elevation_m,curvature_per_m[,east_m,north_m]"
 /// The comment that gives the geographic origin (longitude, latitude in degrees) of the
 /// plan's first node.
 pub const ORIGIN_COMMENT: &str = "# origin_lon_lat_deg:";
+/// The comment line that says the east and north columns are a shape only (integrated
+/// from a segment table's curvature), not oriented on the ground: a track read with it
+/// takes no wind from a compass direction.
+pub const SHAPE_ONLY_COMMENT: &str = "# shape only: east and north are not oriented on the ground";
 
 /// How a comment line that is a note for the summary begins (a track made from a log says
 /// how it was made in them).
@@ -118,6 +122,7 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
             piecewise_constant: false,
         },
         origin_lon_lat,
+        plan_oriented: has_coords && !text.lines().any(|l| l.trim() == SHAPE_ONLY_COMMENT),
         ends_at_start: true,
         exact_plan: true,
         columns,
@@ -126,13 +131,18 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
 }
 
 /// Write a track as the native CSV (every node, with coordinates; the origin comment when
-/// the track has a geographic origin and its first node is at the plan's origin).
+/// the track has a geographic origin and its first node is at the plan's origin, the
+/// shape-only comment when its plan is not oriented on the ground).
 pub fn write(track: &Track) -> String {
     let mut s = String::new();
     if let Some([lon, lat]) = track.origin_lon_lat {
         if track.east_m.first() == Some(&0.0) && track.north_m.first() == Some(&0.0) {
             let _ = writeln!(s, "{ORIGIN_COMMENT} {lon}, {lat}");
         }
+    }
+    if !track.plan_oriented {
+        s.push_str(SHAPE_ONLY_COMMENT);
+        s.push('\n');
     }
     s.push_str("distance_m,elevation_m,curvature_per_m,east_m,north_m\n");
     for i in 0..=track.steps() {

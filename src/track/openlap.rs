@@ -333,6 +333,7 @@ pub(crate) fn build(
             piecewise_constant: true,
         },
         origin_lon_lat: None,
+        plan_oriented: false,
         ends_at_start: true,
         exact_plan: true,
         columns,

@@ -207,6 +207,7 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
             piecewise_constant: true,
         },
         origin_lon_lat: None,
+        plan_oriented: false,
         ends_at_start: true,
         exact_plan: true,
         columns,

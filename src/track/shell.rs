@@ -67,6 +67,7 @@ pub fn read(name: &str, text: &str) -> Result<RawTrack, TrackError> {
         rows,
         plan: Plan::Coordinates(c),
         origin_lon_lat: origin,
+        plan_oriented: true,
         ends_at_start: true,
         exact_plan: false,
         columns,

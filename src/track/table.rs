@@ -451,6 +451,7 @@ pub(crate) fn from_table(name: &str, table: &Table) -> Result<RawTrack, TrackErr
         rows: keep_rows,
         plan: Plan::Coordinates(keep_plan),
         origin_lon_lat: origin,
+        plan_oriented: true,
         ends_at_start,
         exact_plan: false,
         columns: cols.uses,

@@ -29,6 +29,10 @@ pub struct Args {
     /// The car's mass on the day, ± kg.
     #[arg(long, default_value_t = Tolerances::default().mass_kg)]
     mass_kg: f64,
+    /// The wind on the day, ± m/s around the design's mean (default: the design's gusts;
+    /// needs a track with map coordinates).
+    #[arg(long)]
+    wind_m_s: Option<f64>,
     /// Every tolerance zero (every sample is then the plan itself: a check).
     #[arg(long)]
     no_tolerance: bool,
@@ -49,6 +53,7 @@ pub fn run(a: Args) -> Result<(), String> {
             current_a: a.current_a,
             start_delay_s: a.start_delay_s,
             mass_kg: a.mass_kg,
+            wind_m_s: a.wind_m_s.unwrap_or(d.environment.wind.gust_m_s),
         }
     };
     let s = RobustnessSettings {
@@ -67,13 +72,14 @@ pub fn run(a: Args) -> Result<(), String> {
 fn print_report(r: &Robustness) {
     let t = r.settings.tolerances;
     println!(
-        "{} attempts drawn (seed {}): switch points ± {} m, currents ± {} A, a late start up to {} s, mass ± {} kg",
+        "{} attempts drawn (seed {}): switch points ± {} m, currents ± {} A, a late start up to {} s, mass ± {} kg, wind ± {} m/s",
         r.samples.len(),
         r.settings.seed,
         t.switch_m,
         t.current_a,
         t.start_delay_s,
-        t.mass_kg
+        t.mass_kg,
+        t.wind_m_s
     );
     println!(
         "as planned: {:.1} s of {:.1} s, {:.1} {}",

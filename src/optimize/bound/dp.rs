@@ -288,12 +288,24 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
     // v²/(2d) — and takes exactly 2d/v — only if that deceleration beats every
     // resistance still ahead; rolling + grade ahead, plus aero and cornering at today's
     // (the highest) speed, bound them from above, so the test is sufficient.
+    // In wind, the aero drag ahead is at most its value in the strongest head wind (the
+    // least along-track wind) still ahead.
     let mut static_ahead = vec![f64::NEG_INFINITY; n + 1];
     let mut kappa_ahead = vec![0.0f64; n + 1];
+    let mut wind_ahead = vec![f64::INFINITY; n + 1];
     for i in (0..n).rev() {
         static_ahead[i] = static_ahead[i + 1].max(sim.static_resistance_n(i));
         kappa_ahead[i] = kappa_ahead[i + 1].max(track.curvature_per_m[i].abs());
+        wind_ahead[i] = wind_ahead[i + 1].min(sim.wind_along_mps(i));
     }
+    let aero_ahead = |i: usize, v: f64| -> f64 {
+        if sim.windy() {
+            let u = v - wind_ahead[i];
+            sim.aero_n(1.0) * u * u.abs()
+        } else {
+            sim.aero_n(v)
+        }
+    };
     let cmap = sim.cornering_map();
     // Braking to the stop from node `i` at `v`, if allowed: (its time, its objective).
     // The lap's first braking step needs `M·v²/(2d)` less the resistances there from the
@@ -310,7 +322,7 @@ fn solve_lanes<const NL: usize, const LIMITED: bool>(
         if decel_force - here > sim.braking_grip_n(i) {
             return None;
         }
-        let worst_ahead = static_ahead[i] + sim.aero_n(v) + cmap.drag_n(v, kappa_ahead[i]);
+        let worst_ahead = static_ahead[i] + aero_ahead(i, v) + cmap.drag_n(v, kappa_ahead[i]);
         (decel_force - worst_ahead >= 0.0).then(|| {
             // Braking draws no motor energy; the hybrid may still charge meanwhile.
             let t_brake = 2.0 * remaining / v;

@@ -125,15 +125,34 @@ pub fn floor_at(sim: &Simulator, basis: FloorBasis) -> Floor {
     // one step's drag coefficient (½ m_c v² ≥ c_a v² Δs); it does by orders of magnitude.
     let moving = arrival.iter().filter(|a| !**a).count() as f64 * ds;
     let t = basis.time_s.max(1e-9);
-    let aero = if 0.5 * m_c >= c_a * ds {
-        (1.0 - eps)
+    let aero = if sim.windy() {
+        // In wind, each step's drag `c_a (v − w)|v − w|` is at least its value at rest,
+        // `−c_a w|w|` (a push in a tail wind): credited like the static resistances.
+        arrival
+            .iter()
+            .enumerate()
+            .map(|(i, &arr)| {
+                let w = sim.wind_along_mps(i);
+                let least = -c_a * w * w.abs();
+                let credit = if arr {
+                    least.min(0.0)
+                } else if least >= 0.0 {
+                    (1.0 - eps) * least
+                } else {
+                    least
+                };
+                credit * ds
+            })
+            .sum::<f64>()
+    } else if 0.5 * m_c >= c_a * ds {
+        ((1.0 - eps)
             * c_a
             * ds
-            * (moving * moving * moving / (t * t) / ds - basis.kinetic_change_m2_s2)
+            * (moving * moving * moving / (t * t) / ds - basis.kinetic_change_m2_s2))
+            .max(0.0)
     } else {
         0.0
-    }
-    .max(0.0);
+    };
     let kinetic = m_c * basis.kinetic_change_m2_s2;
     let wheel = (rolling_grade + aero + kinetic).max(0.0);
     let motor = sim.motor();
