@@ -149,6 +149,7 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
         floor_km_per_m3: None,
         seeds: Vec::new(),
         battery: false,
+        own: None,
     };
     let short = |rs: &[PointResult]| -> Vec<String> {
         Study::from_name("gear")
@@ -414,11 +415,41 @@ fn every_study_kind_has_findings_from_its_rows_and_infeasible_points_are_named()
             ]),
             "best: 12 cells in series 10:1 with 570.0 km/kWh",
         ),
+        (
+            Study::from_name("wind").unwrap(),
+            cols(&[
+                "wind_m_s",
+                "from_deg",
+                "hydrogen_g",
+                "km_per_m3",
+                "lap_time_s",
+                "calm_plan_hydrogen_g",
+                "calm_plan_km_per_m3",
+                "calm_plan_lap_time_s",
+                "calm_plan_meets_limit",
+            ]),
+            vec![
+                vec![Some(0.0), Some(0.0), Some(0.8), Some(240.0), Some(320.0), Some(0.8), Some(240.0), Some(320.0), Some(1.0)],
+                vec![Some(3.0), Some(90.0), Some(0.9), Some(216.0), Some(322.0), Some(0.95), Some(200.0), Some(330.0), Some(0.0)],
+                vec![Some(3.0), Some(270.0), Some(0.82), Some(235.2), Some(321.0), Some(0.83), Some(232.8), Some(318.0), Some(1.0)],
+                vec![Some(6.0), Some(0.0), Some(0.96), Some(200.0), Some(322.0), Some(1.0), Some(190.0), Some(335.0), Some(0.0)],
+            ],
+            labels(&["calm", "3 m/s from 90°", "3 m/s from 270°", "6 m/s from 0°"]),
+            "the calm plan kept as it is misses the lap-time limit in a 3 m/s wind from 1 of 2 directions (90°): on such a day, re-plan; where it meets it, it scores -3.0 % against calm at worst (from 270°)",
+        ),
     ];
     assert_eq!(cases.len(), STUDY_NAMES.len(), "one case per study");
     for (s, c, r, l, want) in &cases {
         let f = row_findings(*s, c, r, l);
         assert!(f.iter().any(|x| x == want), "{}: {f:?}", s.name());
+        if s.name() == "wind" {
+            for want in [
+                "in a 3 m/s wind, re-optimised for the day, the score is -10.0 % against calm at worst (from 90°) and -2.0 % at best (from 270°)",
+                "the calm plan kept as it is misses the lap-time limit in a 6 m/s wind from every direction swept: on such a day, re-plan",
+            ] {
+                assert!(f.iter().any(|x| x.starts_with(want)), "{want}: {f:?}");
+            }
+        }
         for x in &f {
             assert!(
                 !x.contains('_') && !x.contains("Hybrid"),

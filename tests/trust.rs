@@ -319,6 +319,7 @@ fn a_study_point_without_a_valid_lap_says_so() {
         floor_km_per_m3: None,
         seeds: Vec::new(),
         battery: false,
+        own: None,
     };
     let v = mileage_studio::studio::trust::point_verdict(&p);
     assert!(!v.valid);

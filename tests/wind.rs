@@ -342,3 +342,104 @@ fn the_page_edits_the_wind_in_words_and_refuses_it_where_it_cannot_apply() {
     s.undo();
     assert_eq!(s.design().environment.wind.speed_m_s, 0.0);
 }
+
+/// GA settings small enough for a test of the wind study's machinery.
+fn tiny_ga() -> mileage_studio::optimize::GaSettings {
+    mileage_studio::optimize::GaSettings {
+        population: 12,
+        generations: 4,
+        polish_evaluations: 20,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn the_wind_study_keeps_the_calm_plan_beside_the_replanned_one_and_draws_a_polar_chart() {
+    use mileage_studio::plot::{study_svg, TableView};
+    use mileage_studio::study::{run_points, Study};
+    let d = builtin_design("battery_prototype").unwrap();
+    let track = Track::builtin(&d.track).unwrap();
+    let s = Study::from_name("wind").unwrap();
+    let pts = s.points(&d, &tiny_ga());
+    assert_eq!(pts.len(), 17);
+    // Only every other direction, to keep the test short: calm, then 3 m/s from N, E, S, W.
+    let idx = [0, 1, 3, 5, 7];
+    let res = run_points(&pts, &idx, &track).unwrap();
+    let table = s.table(&res);
+    let c = |n: &str| {
+        table
+            .columns
+            .iter()
+            .position(|x| x == n)
+            .unwrap_or_else(|| panic!("{n}: {:?}", table.columns))
+    };
+    // A battery table: no hydrogen names.
+    assert!(
+        table.columns.iter().all(|n| !n.contains("hydrogen")),
+        "{:?}",
+        table.columns
+    );
+    let (cs, cd) = (c("wind_m_s"), c("from_deg"));
+    let (ck, ct, cm) = (
+        c("calm_plan_km_per_kwh"),
+        c("calm_plan_lap_time_s"),
+        c("calm_plan_meets_limit"),
+    );
+    assert_eq!(table.rows[0][cs], Some(0.0));
+    for row in &table.rows {
+        // The kept plan is the design's own strategy in that wind, simulated directly.
+        let w = windy(d.clone(), row[cs].unwrap(), row[cd].unwrap());
+        let mut sim = Simulator::new(&w, &track).unwrap();
+        let lap = sim.simulate(&d.strategy, false);
+        assert_eq!(row[ck], Some(lap.score), "{row:?}");
+        assert_eq!(row[ct], Some(lap.lap_time_s), "{row:?}");
+        let valid = lap.completed && lap.violations.is_empty();
+        assert_eq!(row[cm], Some(if valid { 1.0 } else { 0.0 }), "{row:?}");
+    }
+    assert!(
+        table
+            .findings
+            .iter()
+            .any(|f| f.contains("re-optimised for the day")),
+        "{:?}",
+        table.findings
+    );
+    assert!(
+        table
+            .findings
+            .iter()
+            .any(|f| f.contains("the calm plan kept as it is")),
+        "{:?}",
+        table.findings
+    );
+    let svg = study_svg(&TableView::from(&table), 640, 480).unwrap();
+    for text in [
+        "calm (100 %)",
+        "3 m/s, re-optimised",
+        "3 m/s, calm plan kept",
+        "\nN\n",
+        "\nE\n",
+    ] {
+        assert!(svg.contains(text), "{text} not in the chart");
+    }
+    // On a shape-only track the windy points are refused in words.
+    let seed = builtin_design("seed_urban_concept").unwrap();
+    let london = Track::builtin(&seed.track).unwrap();
+    let pts = s.points(&seed, &tiny_ga());
+    let e = run_points(&pts, &[1], &london).unwrap_err().to_string();
+    assert!(e.contains("cannot be applied"), "{e}");
+    // And a run of the whole study there is refused before any point is searched.
+    let options = mileage_studio::study::StudyOptions {
+        seeds: 1,
+        range: None,
+        robust: Vec::new(),
+    };
+    let e = match mileage_studio::study::StudyRun::new(s, &seed, &london, &tiny_ga(), options) {
+        Ok(_) => panic!("a wind study on a shape-only track ran"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        e.contains("needs a track that says which way it points"),
+        "{e}"
+    );
+}

@@ -6,8 +6,8 @@
 //!
 //! - [`study()`]: one chart per study: score against gear ratio per motor and
 //!   configuration; hydrogen and power cycles against the number of sections; sensitivity
-//!   bars; hydrogen against the lap-time limit; the breakdown as a Sankey diagram; bars
-//!   for the rest.
+//!   bars; hydrogen against the lap-time limit; the breakdown as a Sankey diagram; the
+//!   wind study as a polar chart (`polar.rs`); bars for the rest.
 //! - [`sankey()`]: energy from hydrogen to the road, every loss a band of its width.
 //! - [`efficiency_map`]: motor efficiency over speed and torque with operating points.
 //! - [`traces_with_baseline`]: the live traces of a lap (speed, power, stored energy).
@@ -22,6 +22,7 @@
 mod coast;
 mod efficiency;
 mod error;
+mod polar;
 mod sankey;
 mod study;
 mod traces;

@@ -451,6 +451,7 @@ pub fn study<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, t: &TableView) -
                     .collect();
                 sankey(root, &t.words(title), &links)
             }
+            PlotSpec::Polar(p) => super::polar::polar(root, t, &p),
         },
         Err(_) => {
             // A study this build does not chart: its first column, in that column's unit.

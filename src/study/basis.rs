@@ -12,13 +12,15 @@ use crate::sim::LapResult;
 
 /// The hydrogen names of the studies' columns and the battery car's names for the same
 /// figures.
-const COLUMNS: [(&str, &str); 6] = [
+const COLUMNS: [(&str, &str); 8] = [
     ("hydrogen_g", "energy_wh"),
     ("km_per_m3", "km_per_kwh"),
     ("bound_km_per_m3", "bound_km_per_kwh"),
     ("floor_km_per_m3", "floor_km_per_kwh"),
     ("hydrogen_change_pct", "energy_change_pct"),
     ("share_of_hydrogen_pct", "share_of_battery_pct"),
+    ("calm_plan_hydrogen_g", "calm_plan_energy_wh"),
+    ("calm_plan_km_per_m3", "calm_plan_km_per_kwh"),
 ];
 
 /// The energy a lap's score counts, per lap: hydrogen in g (fuel cell), or the

@@ -32,7 +32,7 @@ pub use choice::{choose_point, Chosen};
 pub use merge::merge;
 pub use point::{
     point_result, point_results, prepare_point, run_point, run_points, search_point, search_seed,
-    Point, PointResult, PointSearch, PointStart, SeedResult, SEARCH_SHORT_PCT,
+    OwnLap, Point, PointResult, PointSearch, PointStart, SeedResult, SEARCH_SHORT_PCT,
 };
 pub use robust::{Robustness, VARIATIONS};
 pub use run::{run_job, Answer, Job, StudyRun};
@@ -68,6 +68,7 @@ studies! {
     traction,
     time_limit,
     cells,
+    wind,
 }
 
 const STUDY_COUNT: usize = STUDIES.len();
@@ -325,6 +326,29 @@ pub enum PlotSpec {
         /// The column of each link's energy.
         column: &'static str,
     },
+    /// A polar chart of the score against a direction, one closed line per speed
+    /// (the wind study).
+    Polar(PolarSpec),
+}
+
+/// A polar chart: each row's score as a share of the calm row's, at the direction it
+/// names, one closed line per speed for the re-optimised score and one for the kept
+/// plan's.
+#[derive(Debug, Clone, Copy)]
+pub struct PolarSpec {
+    /// The chart's title.
+    pub title: &'static str,
+    /// The column of the speed (0 in the calm row, the reference).
+    pub speed: &'static str,
+    /// The column of the direction, degrees clockwise from north.
+    pub direction: &'static str,
+    /// The column of the re-optimised score.
+    pub optimised: &'static str,
+    /// The column of the kept plan's score.
+    pub kept: &'static str,
+    /// The column that says whether the kept plan meets the rules (1) or not (0): a
+    /// point where it does not is drawn as a cross.
+    pub kept_valid: &'static str,
 }
 
 /// One chart of lines: a column against another, as one line or one per group of rows.

@@ -69,11 +69,29 @@ pub struct PointResult {
     pub floor_km_per_m3: Option<f64>,
     /// Each seed's search, in seed order (empty for a result made by hand).
     pub seeds: Vec<SeedResult>,
+    /// The point's design's own strategy, kept as it is and simulated at the point (the
+    /// wind study's calm plan on a windy day); none where it cannot run there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub own: Option<OwnLap>,
     /// Whether the point's design is battery-electric: its figures are then the
     /// joulemeter's (Wh, km/kWh) under the hydrogen names, and its table renames them
     /// ([`super::basis`]).
     #[serde(default)]
     pub battery: bool,
+}
+
+/// A point's design's own strategy simulated at the point: its figures in the study's
+/// units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OwnLap {
+    /// Scored energy per lap: hydrogen in g, or a battery car's joulemeter energy in Wh.
+    pub energy_per_lap: f64,
+    /// Score: km/m³, or km/kWh for a battery car.
+    pub score: f64,
+    /// Lap time, s.
+    pub lap_time_s: f64,
+    /// Whether the lap completes within every rule (the lap-time limit among them).
+    pub valid: bool,
 }
 
 /// What every search of a point starts from, worked out once per point (the bound does
@@ -284,6 +302,7 @@ pub fn point_results(
         Some(b) => Some(point_floor(point, track, b)?),
         None => None,
     };
+    let own = own_lap(point, track)?;
     Ok(PointResult {
         label: point.label.clone(),
         params: point.params.clone(),
@@ -305,8 +324,25 @@ pub fn point_results(
         }),
         gap_to_bound_pct,
         seeds,
+        own,
         battery,
     })
+}
+
+/// The point's design's own strategy at the point, judged at the lap-time limit; none
+/// when the strategy does not fit the track (written for another lap).
+fn own_lap(point: &Point, track: &Track) -> Result<Option<OwnLap>, Error> {
+    let mut sim = crate::Simulator::new(&point.design, track)?;
+    if sim.check_strategy(&point.design.strategy).is_err() {
+        return Ok(None);
+    }
+    let r = sim.simulate(&point.design.strategy, false);
+    Ok(Some(OwnLap {
+        energy_per_lap: super::basis::energy_per_lap(&r),
+        score: super::basis::score(&r),
+        lap_time_s: r.lap_time_s,
+        valid: r.completed && r.violations.is_empty(),
+    }))
 }
 
 /// The proven floor of a point's design with its best's motor and gear ratio, as a score

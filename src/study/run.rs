@@ -133,6 +133,16 @@ impl StudyRun {
             Some(s) => Some(s.check(options.range)?),
             None => None,
         };
+        if kind.name() == "wind" && !track.plan_oriented {
+            return Err(DesignError::Field {
+                field: "study".into(),
+                message: format!(
+                    "The wind study needs a track that says which way it points on the ground, and “{}” gives only its shape (a segment table or a file of curvatures): choose a track with map coordinates (latitude and longitude, UTM, or east and north)",
+                    track.name
+                ),
+            }
+            .into());
+        }
         let study_points = kind.points_in(base, ga, options.range)?;
         let (points, candidates) = if options.robust.is_empty() {
             (study_points, Vec::new())

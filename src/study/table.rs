@@ -111,6 +111,7 @@ pub(crate) fn plotted(spec: PlotSpec) -> Vec<&'static str> {
             BarItems::FirstRow(list) => list.iter().map(|(_, c)| *c).collect(),
         },
         PlotSpec::Sankey { .. } => Vec::new(),
+        PlotSpec::Polar(p) => vec![p.optimised, p.kept],
     }
 }
 
@@ -273,6 +274,7 @@ impl Study {
                 gap_to_bound_pct: r.gap_to_bound_pct,
                 floor_km_per_m3: r.floor_km_per_m3,
                 seeds: Vec::new(),
+                own: r.own,
                 battery: r.battery,
             })
             .collect();
