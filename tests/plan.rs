@@ -138,6 +138,51 @@ fn plan_json_has_the_actions_keys() {
     ] {
         assert!(!a[key].is_null(), "{key}: {a}");
     }
+    // The ahead-or-behind table, a checkpoint's re-plans under `cases`.
+    let c = &v["checkpoints"][0];
+    for key in [
+        "position_m",
+        "landmark",
+        "expected_time_s",
+        "expected_speed_kmh",
+    ] {
+        assert!(!c[key].is_null(), "{key}: {c}");
+    }
+    let case = &c["cases"][0];
+    for key in [
+        "behind_s",
+        "possible",
+        "strategy",
+        "energy_change_pct",
+        "change",
+    ] {
+        assert!(!case[key].is_null(), "{key}: {case}");
+    }
+    // Without --drivable the plan is the design's own strategy: no cost to report.
+    assert!(v["drivability_cost_pct"].is_null());
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mileage"))
+        .args([
+            "plan",
+            "--json",
+            "--drivable",
+            "--checkpoints",
+            "none",
+            "--design",
+        ])
+        .arg(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("assets/designs/battery_prototype.json"),
+        )
+        .output()
+        .expect("mileage runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["drivability_cost_pct"].as_f64().is_some(), "{v}");
+    assert!(v["checkpoints"].as_array().unwrap().is_empty());
 }
 
 /// The studio's `www/plan.css` is the plan's own style, so the sheet the page shows and

@@ -28,6 +28,8 @@ th, td { border-bottom: 1px solid #888; padding: 1.5mm 3mm; text-align: left; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 td.what { font-weight: 700; }
 p.note { font-size: 10pt; color: #333; }
+table.checks { font-size: 12pt; }
+table.checks td { vertical-align: top; }
 @media (max-width: 600px) {
   table, thead, tbody, tr, td { display: block; width: auto; }
   thead { display: none; }
@@ -91,6 +93,40 @@ fn page(p: &DriverPlan, style: &str) -> String {
             s.push_str("<p class=\"note\">This lap is not valid as simulated: check it in the studio before driving it.</p>\n");
         }
         s.push_str("<p class=\"note\">Made by Mileage Studio from the design's strategy; speeds and times are the simulated lap's at each place.</p>\n</section>\n");
+    }
+    if !p.checkpoints.is_empty() {
+        s.push_str(&format!(
+            "<section class=\"checkpoints\">\n<h1>Ahead or behind: {} on {}</h1>\n<h2>At a checkpoint off the plan's time, the rest of the lap re-planned to finish when the plan does</h2>\n",
+            esc(&p.design),
+            esc(&p.track)
+        ));
+        s.push_str("<table class=\"checks\"><thead><tr><th>checkpoint</th><th>plan</th><th>off by</th><th>do</th><th>energy</th></tr></thead><tbody>\n");
+        for c in &p.checkpoints {
+            for (k, r) in c.cases.iter().enumerate() {
+                let head = if k == 0 {
+                    format!(
+                        "<td>{:.0} m, {}</td><td class=\"num\">{:.1} s, {:.1} km/h</td>",
+                        c.position_m,
+                        esc(&c.landmark),
+                        c.expected_time_s,
+                        c.expected_speed_kmh
+                    )
+                } else {
+                    "<td></td><td></td>".to_string()
+                };
+                let energy = if r.possible {
+                    format!("{:+.1} %", r.energy_change_pct)
+                } else {
+                    "—".to_string()
+                };
+                s.push_str(&format!(
+                    "<tr>{head}<td class=\"num\">{}</td><td class=\"what\">{}</td><td class=\"num\">{energy}</td></tr>\n",
+                    esc(&super::offset_words(r.behind_s)),
+                    esc(&r.change)
+                ));
+            }
+        }
+        s.push_str("</tbody></table>\n<p class=\"note\">Energy against the plan's lap. The re-plans keep what is driven before the checkpoint and search the rest again.</p>\n</section>\n");
     }
     s.push_str("</body></html>\n");
     s

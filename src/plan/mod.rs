@@ -8,8 +8,10 @@
 //! flying lap; a design whose every lap starts at rest gets one.
 
 mod html;
+pub mod recover;
 
 pub use html::{plan_html, plan_html_linked, PLAN_STYLE};
+pub use recover::{Checkpoint, Recovery};
 
 use crate::design::Design;
 use crate::error::Error;
@@ -67,6 +69,43 @@ pub struct DriverPlan {
     pub track: String,
     /// One plan per kind of lap.
     pub laps: Vec<LapPlan>,
+    /// Ahead or behind: the repeated lap re-planned from its checkpoints for a car some
+    /// seconds off the plan there ([`with_checkpoints`]; empty until asked for).
+    pub checkpoints: Vec<Checkpoint>,
+    /// What following the drivable version of the strategy costs against the free
+    /// optimum, % of its energy (when the plan is of the drivable version).
+    pub drivability_cost_pct: Option<f64>,
+}
+
+/// `p` with the ahead-or-behind table of the design's repeated lap: a re-plan of the rest
+/// of the lap from each checkpoint at `positions` (m) for each offset in `offsets_s` (s
+/// behind; negative: ahead), see [`recover`].
+pub fn with_checkpoints(
+    mut p: DriverPlan,
+    design: &Design,
+    track: &Track,
+    positions: &[f64],
+    offsets_s: &[f64],
+) -> Result<DriverPlan, Error> {
+    let mut sim = Simulator::new(design, track)?;
+    let s = &design.strategy;
+    sim.check_strategy(s)?;
+    let start = if sim.flying_laps() {
+        LapStart {
+            speed_mps: sim.flying_start(s),
+            pack: None,
+        }
+    } else {
+        LapStart::default()
+    };
+    let result = sim.simulate_from(s, true, start);
+    let lap = recover::PlannedLap {
+        strategy: s,
+        start,
+        result: &result,
+    };
+    p.checkpoints = recover::checkpoints(design, track, &lap, positions, offsets_s)?;
+    Ok(p)
 }
 
 /// The driver plan of `design` on `track` with the design's strategies.
@@ -129,6 +168,8 @@ pub fn plan(design: &Design, track: &Track) -> Result<DriverPlan, Error> {
         design: name,
         track: track.name.clone(),
         laps,
+        checkpoints: Vec::new(),
+        drivability_cost_pct: None,
     })
 }
 
@@ -297,5 +338,38 @@ pub fn plan_text(p: &DriverPlan) -> String {
             s.push_str(&format!("{:>3}. {}\n", k + 1, a.text));
         }
     }
+    if let Some(c) = p.drivability_cost_pct {
+        s.push_str(&format!(
+            "\nthis is the drivable version of the strategy: following it costs {c:+.2} % energy against the free optimum\n"
+        ));
+    }
+    if !p.checkpoints.is_empty() {
+        s.push_str("\nahead or behind at a checkpoint (the rest of the lap re-planned to finish when the plan does):\n");
+        for c in &p.checkpoints {
+            s.push_str(&format!(
+                "\n{:.0} m, {}: the plan passes at {:.1} s and {:.1} km/h\n",
+                c.position_m, c.landmark, c.expected_time_s, c.expected_speed_kmh
+            ));
+            for r in &c.cases {
+                s.push_str(&format!("  {}: {}", offset_words(r.behind_s), r.change));
+                if r.possible {
+                    s.push_str(&format!(" (energy {:+.1} %)", r.energy_change_pct));
+                }
+                s.push('\n');
+                for d in &r.details {
+                    s.push_str(&format!("      {d}\n"));
+                }
+            }
+        }
+    }
     s
+}
+
+/// "5 s behind", "5 s ahead".
+pub fn offset_words(behind_s: f64) -> String {
+    if behind_s >= 0.0 {
+        format!("{behind_s:.0} s behind")
+    } else {
+        format!("{:.0} s ahead", -behind_s)
+    }
 }

@@ -1,7 +1,7 @@
 // The driver plan's page (`mileage plan --out plan.html`) in Chromium: printed to PDF it
 // fills one A4 landscape sheet per lap plan (one for a car whose laps start at rest, two for
-// a flying Prototype: the grid's lap and the flying lap), and on a phone's width its rows
-// become cards that need no sideways scrolling.
+// a flying Prototype: the grid's lap and the flying lap) and one more for the ahead-or-behind
+// table, and on a phone's width its rows become cards that need no sideways scrolling.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -33,8 +33,10 @@ test('the driver plan prints one A4 landscape sheet per lap plan and reads on a 
     await page.goto(`file://${planFile(design)}`);
     assert.equal(await page.locator('section.lap').count(), laps);
     assert.ok(await page.locator('td.what').count() >= 4, 'the actions are rows');
+    assert.equal(await page.locator('section.checkpoints').count(), 1, 'the ahead-or-behind table');
+    assert.ok(await page.locator('table.checks tbody tr').count() >= 9, 'three checkpoints, three cases each');
     const pdf = await page.pdf({ preferCSSPageSize: true, printBackground: false });
-    assert.equal(pages(pdf), laps, `${design ?? 'the default design'}: one sheet per lap plan`);
+    assert.equal(pages(pdf), laps + 1, `${design ?? 'the default design'}: one sheet per lap plan and one for the table`);
     // A phone on the dashboard: 390 px wide, no sideways scroll.
     await page.setViewportSize({ width: 390, height: 800 });
     const wide = await page.evaluate(() => document.documentElement.scrollWidth);

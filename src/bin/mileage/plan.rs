@@ -2,7 +2,9 @@
 
 use crate::args::Common;
 use crate::io::load_design;
-use mileage_studio::plan::{plan, plan_html, plan_text};
+use mileage_studio::optimize::drivable::{make_drivable, Drivability};
+use mileage_studio::plan::recover::{default_positions, DEFAULT_OFFSETS_S};
+use mileage_studio::plan::{plan, plan_html, plan_text, with_checkpoints};
 use std::path::PathBuf;
 
 /// Arguments of `mileage plan`.
@@ -11,20 +13,81 @@ pub struct Args {
     #[command(flatten)]
     common: Common,
     /// Print one JSON object (`laps`, each with its `actions`: `position_m`, `kind`,
-    /// `current_a`, `current_end_a`, `landmark`, `expected_speed_kmh`, `expected_time_s`)
-    /// instead of the readable plan.
+    /// `current_a`, `current_end_a`, `landmark`, `expected_speed_kmh`, `expected_time_s`;
+    /// `checkpoints`, each with its re-plans in `cases`; `drivability_cost_pct`) instead of
+    /// the readable plan.
     #[arg(long)]
     json: bool,
     /// Also write the plan as a page to print (one A4 landscape sheet per lap plan) and to
     /// read on a phone mounted on the dashboard.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Ahead or behind: the checkpoints (m from the lap line, comma-separated) from which
+    /// the rest of the repeated lap is re-planned for a car off the plan's time; `auto`: a
+    /// quarter, half and three quarters of the way round; `none`: no table.
+    #[arg(long, default_value = "auto")]
+    checkpoints: String,
+    /// The seconds behind the plan at each checkpoint (negative: ahead), comma-separated.
+    #[arg(long, default_value = "-5,5,10", allow_hyphen_values = true)]
+    behind_s: String,
+    /// Plan the drivable version of the design's strategy (switch points on landmarks, a
+    /// few constant currents, no section too short) and say what following it costs.
+    #[arg(long)]
+    drivable: bool,
+    /// With `--drivable`: at most this many different currents.
+    #[arg(long, default_value_t = Drivability::default().levels, requires = "drivable")]
+    drivable_levels: usize,
+    /// With `--drivable`: a switch point moves to a landmark within this many metres.
+    #[arg(long, default_value_t = Drivability::default().snap_m, requires = "drivable")]
+    drivable_snap_m: f64,
+    /// With `--drivable`: no motoring section shorter than this, m.
+    #[arg(long, default_value_t = Drivability::default().min_section_m, requires = "drivable")]
+    drivable_min_section_m: f64,
+}
+
+/// A comma-separated list of numbers, or the option's error in words.
+fn numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
+    text.split(',')
+        .map(|x| {
+            x.trim().parse::<f64>().map_err(|_| {
+                format!(
+                    "{what}: “{}” is not a number; give numbers separated by commas",
+                    x.trim()
+                )
+            })
+        })
+        .collect()
 }
 
 /// Print the plan.
 pub fn run(a: Args) -> Result<(), String> {
-    let (d, t) = load_design(&a.common)?;
-    let p = plan(&d, &t).map_err(|e| e.to_string())?;
+    let (mut d, t) = load_design(&a.common)?;
+    let mut cost = None;
+    if a.drivable {
+        let dr = Drivability {
+            levels: a.drivable_levels,
+            snap_m: a.drivable_snap_m,
+            min_section_m: a.drivable_min_section_m,
+        };
+        let dp = make_drivable(&d, &t, &d.strategy, &dr).map_err(|e| e.to_string())?;
+        d.strategy = dp.strategy;
+        cost = Some(dp.drivability_cost_pct);
+    }
+    let mut p = plan(&d, &t).map_err(|e| e.to_string())?;
+    p.drivability_cost_pct = cost;
+    let positions = match a.checkpoints.trim() {
+        "none" => Vec::new(),
+        "auto" => default_positions(t.length_m),
+        list => numbers("--checkpoints", list)?,
+    };
+    if !positions.is_empty() {
+        let offsets = if a.behind_s.trim().is_empty() {
+            DEFAULT_OFFSETS_S.to_vec()
+        } else {
+            numbers("--behind-s", &a.behind_s)?
+        };
+        p = with_checkpoints(p, &d, &t, &positions, &offsets).map_err(|e| e.to_string())?;
+    }
     if let Some(out) = &a.out {
         std::fs::write(out, plan_html(&p))
             .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
