@@ -7,9 +7,11 @@
 //! lap from rest on the grid (its first-lap strategy, else its strategy) and the repeated
 //! flying lap; a design whose every lap starts at rest gets one.
 
+pub mod debrief;
 mod html;
 pub mod recover;
 
+pub use debrief::{debrief, Debrief};
 pub use html::{plan_html, plan_html_linked, PLAN_STYLE};
 pub use recover::{Checkpoint, Recovery};
 
@@ -360,6 +362,61 @@ pub fn plan_text(p: &DriverPlan) -> String {
                     s.push_str(&format!("      {d}\n"));
                 }
             }
+        }
+    }
+    s
+}
+
+/// The debrief as printed: a line per lap in words, then its figures.
+pub fn debrief_text(d: &Debrief) -> String {
+    let mut s = format!(
+        "\nwhat the driver did ({}, the motor counted on above {:.2} A):\n",
+        d.log, d.on_threshold_a
+    );
+    for l in &d.laps {
+        s.push_str(&format!(
+            "\n{} (against {}; the log places a switch to within {:.0} m)\n",
+            l.words,
+            l.plan_lap,
+            l.resolution_m.max(5.0)
+        ));
+        for w in &l.switches {
+            let got = match (w.logged_m, w.late_m) {
+                (Some(x), Some(d)) => format!("at {x:.0} m ({d:+.0} m)"),
+                _ => "not found within 100 m".to_string(),
+            };
+            s.push_str(&format!(
+                "  {:<9} plan {:>5.0} m, {}: {got}\n",
+                w.kind, w.plan_m, w.landmark
+            ));
+        }
+        for h in &l.held {
+            let got = h
+                .logged_current_a
+                .map_or("no current logged".to_string(), |c| {
+                    format!("{c:.1} A held")
+                });
+            s.push_str(&format!(
+                "  {:>5.0}–{:.0} m: plan {:.1} A, {got}\n",
+                h.start_m, h.end_m, h.plan_current_a
+            ));
+        }
+        for g in &l.gaps {
+            let got = match (g.logged_time_s, g.behind_s, g.logged_speed_kmh) {
+                (Some(t), Some(b), Some(v)) => format!("{t:.1} s ({b:+.1} s), {v:.1} km/h"),
+                _ => "not covered by the log".to_string(),
+            };
+            s.push_str(&format!(
+                "  at {:.0} m: plan {:.1} s, {:.1} km/h; logged {got}\n",
+                g.position_m, g.plan_time_s, g.plan_speed_kmh
+            ));
+        }
+        if let Some(e) = l.logged_energy_j {
+            s.push_str(&format!(
+                "  motor energy logged: {:.0} J ({:.3} Wh)\n",
+                e,
+                e / 3600.0
+            ));
         }
     }
     s

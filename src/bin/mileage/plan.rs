@@ -1,10 +1,10 @@
 //! `mileage plan`: the driver plan of a design on a track (docs/model.md#the-driver-plan).
 
-use crate::args::Common;
-use crate::io::load_design;
+use crate::args::{Common, LogArgs};
+use crate::io::{load_design_source, load_log};
 use mileage_studio::optimize::drivable::{make_drivable, Drivability};
 use mileage_studio::plan::recover::{default_positions, DEFAULT_OFFSETS_S};
-use mileage_studio::plan::{plan, plan_html, plan_text, with_checkpoints};
+use mileage_studio::plan::{debrief, debrief_text, plan, plan_html, plan_text, with_checkpoints};
 use std::path::PathBuf;
 
 /// Arguments of `mileage plan`.
@@ -43,6 +43,12 @@ pub struct Args {
     /// With `--drivable`: no motoring section shorter than this, m.
     #[arg(long, default_value_t = Drivability::default().min_section_m, requires = "drivable")]
     drivable_min_section_m: f64,
+    /// What the driver did: a logged attempt (with the motor current) read against the
+    /// plan, lap by lap (`--json`: `debrief`).
+    #[arg(long, value_name = "LOG")]
+    log: Option<PathBuf>,
+    #[command(flatten)]
+    read: LogArgs,
 }
 
 /// A comma-separated list of numbers, or the option's error in words.
@@ -61,7 +67,7 @@ fn numbers(what: &str, text: &str) -> Result<Vec<f64>, String> {
 
 /// Print the plan.
 pub fn run(a: Args) -> Result<(), String> {
-    let (mut d, t) = load_design(&a.common)?;
+    let (mut d, t, source) = load_design_source(&a.common)?;
     let mut cost = None;
     if a.drivable {
         let dr = Drivability {
@@ -92,13 +98,27 @@ pub fn run(a: Args) -> Result<(), String> {
         std::fs::write(out, plan_html(&p))
             .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
     }
+    let after = match &a.log {
+        Some(path) => {
+            let (_, m) = load_log(path, &t, &source, &a.read.read_options()?)?;
+            Some(debrief(&d, &t, &m).map_err(|e| format!("{}: {e}", path.display()))?)
+        }
+        None => None,
+    };
     if a.json {
+        let mut v = serde_json::to_value(&p).map_err(|e| e.to_string())?;
+        if let Some(db) = &after {
+            v["debrief"] = serde_json::to_value(db).map_err(|e| e.to_string())?;
+        }
         println!(
             "{}",
-            serde_json::to_string_pretty(&p).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
         );
     } else {
         print!("{}", plan_text(&p));
+        if let Some(db) = &after {
+            print!("{}", debrief_text(db));
+        }
     }
     Ok(())
 }
