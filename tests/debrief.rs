@@ -196,3 +196,27 @@ fn a_log_without_the_motor_current_is_refused_in_words() {
     let e = debrief(&d, &t, &m).unwrap_err().to_string();
     assert!(e.contains("no motor current"), "{e}");
 }
+
+/// The page's plan sheet ends with what the driver did once a log is loaded, says why when
+/// the log cannot say, and adds the ahead-or-behind sheet when asked for.
+#[test]
+fn the_pages_plan_reads_the_loaded_log_and_adds_ahead_or_behind_when_asked() {
+    use mileage_studio::studio::Studio;
+    let mut s = Studio::new(mileage_studio::design::DEFAULT_DESIGN_JSON).unwrap();
+    let html = s.driver_plan_html(false).unwrap();
+    assert!(!html.contains("What the driver did"));
+    assert!(!html.contains("section class=\"checkpoints\""));
+    let d = s.design().clone();
+    let t = Track::builtin(&d.track).unwrap();
+    s.set_log_text("driver.csv", &driver_log(&d, &t, &d.strategy, true))
+        .unwrap();
+    let html = s.driver_plan_html(true).unwrap();
+    assert!(html.contains("What the driver did: driver.csv"), "{html}");
+    assert!(html.contains("lap 1: driven as planned"), "{html}");
+    assert!(html.contains("section class=\"checkpoints\""));
+    s.set_log_text("speed-only.csv", &driver_log(&d, &t, &d.strategy, false))
+        .unwrap();
+    let html = s.driver_plan_html(false).unwrap();
+    assert!(html.contains("cannot be read against the plan"), "{html}");
+    assert!(html.contains("no motor current"), "{html}");
+}

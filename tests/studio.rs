@@ -1058,14 +1058,14 @@ fn the_driver_plan_the_page_shows_links_its_style_and_has_a_sheet_per_lap_kind()
         .unwrap()
         .1;
     let s = Studio::new(json).unwrap();
-    let html = s.driver_plan_html().unwrap();
+    let html = s.driver_plan_html(false).unwrap();
     assert!(html.contains("<link rel=\"stylesheet\" href=\"plan.css\">"));
     assert!(!html.contains("<style"));
     assert!(html.contains("lap 1 (from rest on the grid)"));
     assert!(html.contains("(flying)"));
     assert_eq!(html.matches("<section class=\"lap\">").count(), 2);
     let h = Studio::new(DEFAULT_DESIGN_JSON).unwrap();
-    let html = h.driver_plan_html().unwrap();
+    let html = h.driver_plan_html(false).unwrap();
     assert_eq!(html.matches("<section class=\"lap\">").count(), 1);
     assert!(html.contains("every lap (from rest)"));
 }

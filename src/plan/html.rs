@@ -128,6 +128,58 @@ fn page(p: &DriverPlan, style: &str) -> String {
         }
         s.push_str("</tbody></table>\n<p class=\"note\">Energy against the plan's lap. The re-plans keep what is driven before the checkpoint and search the rest again.</p>\n</section>\n");
     }
+    if let Some(e) = &p.debrief_error {
+        s.push_str(&format!(
+            "<section class=\"debrief\">\n<h1>What the driver did</h1>\n<p>{}</p>\n</section>\n",
+            esc(e)
+        ));
+    }
+    if let Some(d) = &p.debrief {
+        s.push_str(&format!(
+            "<section class=\"debrief\">\n<h1>What the driver did: {}</h1>\n",
+            esc(&d.log)
+        ));
+        for l in &d.laps {
+            s.push_str(&format!("<h2>{}</h2>\n", esc(&l.words)));
+            s.push_str("<table class=\"checks\"><thead><tr><th>plan</th><th>where</th><th>logged</th></tr></thead><tbody>\n");
+            for w in &l.switches {
+                let got = match (w.logged_m, w.late_m) {
+                    (Some(x), Some(dm)) => format!("{x:.0} m ({dm:+.0} m)"),
+                    _ => "not found".to_string(),
+                };
+                s.push_str(&format!(
+                    "<tr><td class=\"what\">{} at {:.0} m</td><td>{}</td><td class=\"num\">{got}</td></tr>\n",
+                    esc(w.kind),
+                    w.plan_m,
+                    esc(&w.landmark)
+                ));
+            }
+            for h in &l.held {
+                let got = h
+                    .logged_current_a
+                    .map_or("none".to_string(), |c| format!("{c:.1} A"));
+                s.push_str(&format!(
+                    "<tr><td class=\"what\">{:.1} A</td><td>{:.0}–{:.0} m</td><td class=\"num\">{got}</td></tr>\n",
+                    h.plan_current_a, h.start_m, h.end_m
+                ));
+            }
+            for g in &l.gaps {
+                let got = match (g.behind_s, g.logged_speed_kmh) {
+                    (Some(b), Some(v)) => format!("{b:+.1} s, {v:.1} km/h"),
+                    _ => "not covered".to_string(),
+                };
+                s.push_str(&format!(
+                    "<tr><td class=\"what\">{:.1} s, {:.1} km/h</td><td>{:.0} m, {}</td><td class=\"num\">{got}</td></tr>\n",
+                    g.plan_time_s,
+                    g.plan_speed_kmh,
+                    g.position_m,
+                    esc(&g.landmark)
+                ));
+            }
+            s.push_str("</tbody></table>\n");
+        }
+        s.push_str("</section>\n");
+    }
     s.push_str("</body></html>\n");
     s
 }

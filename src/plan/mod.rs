@@ -77,6 +77,12 @@ pub struct DriverPlan {
     /// What following the drivable version of the strategy costs against the free
     /// optimum, % of its energy (when the plan is of the drivable version).
     pub drivability_cost_pct: Option<f64>,
+    /// What the driver did: a logged attempt read against the plan ([`debrief()`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub debrief: Option<Debrief>,
+    /// Why a loaded log could not be read against the plan, in words.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub debrief_error: Option<String>,
 }
 
 /// `p` with the ahead-or-behind table of the design's repeated lap: a re-plan of the rest
@@ -172,6 +178,8 @@ pub fn plan(design: &Design, track: &Track) -> Result<DriverPlan, Error> {
         laps,
         checkpoints: Vec::new(),
         drivability_cost_pct: None,
+        debrief: None,
+        debrief_error: None,
     })
 }
 

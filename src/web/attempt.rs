@@ -55,9 +55,10 @@ impl Studio {
             .map_err(super::err)
     }
 
-    /// The driver plan as a self-contained page (HTML), or an error in words.
+    /// The driver plan as a page (HTML), with the ahead-or-behind sheet when asked for and
+    /// what the driver did when a log is loaded, or an error in words.
     #[wasm_bindgen(js_name = driverPlanHtml)]
-    pub fn driver_plan_html(&self) -> Result<String, JsError> {
-        self.0.driver_plan_html().map_err(super::err)
+    pub fn driver_plan_html(&self, ahead_behind: bool) -> Result<String, JsError> {
+        self.0.driver_plan_html(ahead_behind).map_err(super::err)
     }
 }

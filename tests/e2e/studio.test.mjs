@@ -439,6 +439,11 @@ test('the driver plan: the sheet in a frame, styled by plan.css under the page\'
     const d = document.getElementById('plan-frame').contentDocument;
     return d && d.body && d.body.innerHTML !== b && d.querySelector('section.lap');
   }, before);
+  // Ahead or behind: the core's re-plans from three checkpoints on their own sheet.
+  assert.equal(await frame.locator('section.checkpoints').count(), 0);
+  await page.check('#plan-ahead');
+  await page.waitForFunction(() => document.getElementById('plan-frame').contentDocument?.querySelector('section.checkpoints'));
+  assert.ok(await frame.locator('table.checks tbody tr').count() >= 9, 'three checkpoints, three cases each');
   assert.deepEqual(errors, []);
   await ctx.close();
 });

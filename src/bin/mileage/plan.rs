@@ -94,29 +94,22 @@ pub fn run(a: Args) -> Result<(), String> {
         };
         p = with_checkpoints(p, &d, &t, &positions, &offsets).map_err(|e| e.to_string())?;
     }
+    if let Some(path) = &a.log {
+        let (_, m) = load_log(path, &t, &source, &a.read.read_options()?)?;
+        p.debrief = Some(debrief(&d, &t, &m).map_err(|e| format!("{}: {e}", path.display()))?);
+    }
     if let Some(out) = &a.out {
         std::fs::write(out, plan_html(&p))
             .map_err(|e| format!("cannot write {}: {e}", out.display()))?;
     }
-    let after = match &a.log {
-        Some(path) => {
-            let (_, m) = load_log(path, &t, &source, &a.read.read_options()?)?;
-            Some(debrief(&d, &t, &m).map_err(|e| format!("{}: {e}", path.display()))?)
-        }
-        None => None,
-    };
     if a.json {
-        let mut v = serde_json::to_value(&p).map_err(|e| e.to_string())?;
-        if let Some(db) = &after {
-            v["debrief"] = serde_json::to_value(db).map_err(|e| e.to_string())?;
-        }
         println!(
             "{}",
-            serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?
+            serde_json::to_string_pretty(&p).map_err(|e| e.to_string())?
         );
     } else {
         print!("{}", plan_text(&p));
-        if let Some(db) = &after {
+        if let Some(db) = &p.debrief {
             print!("{}", debrief_text(db));
         }
     }
