@@ -193,3 +193,37 @@ fn the_pages_plan_stylesheet_is_the_plans_style() {
         .expect("www/plan.css");
     assert_eq!(css, mileage_studio::plan::PLAN_STYLE);
 }
+
+/// Each lap's sheet carries the lap's map with every action numbered at its place, north
+/// marked only on a track with map coordinates.
+#[test]
+fn each_sheet_maps_the_lap_with_its_actions_numbered() {
+    use mileage_studio::plan::{map_svg, plan_html};
+    for (id, oriented) in [("seed_urban_concept", false), ("battery_prototype", true)] {
+        let d = builtin_design(id).unwrap();
+        let t = Track::builtin(&d.track).unwrap();
+        let p = plan(&d, &t).unwrap();
+        let html = plan_html(&p);
+        assert_eq!(
+            html.matches("<svg class=\"map\"").count(),
+            p.laps.len(),
+            "{id}"
+        );
+        for l in &p.laps {
+            let at: Vec<f64> = l.actions.iter().map(|a| a.position_m).collect();
+            let svg = map_svg(&p.outline, &at);
+            assert_eq!(svg.matches("<circle").count(), l.actions.len(), "{id}");
+            for k in 1..=l.actions.len() {
+                assert!(svg.contains(&format!(">{k}</text>")), "{id}: action {k}");
+            }
+            assert_eq!(svg.contains(">N</text>"), oriented, "{id}");
+            assert!(
+                !svg.contains("style="),
+                "the page's policy refuses style attributes"
+            );
+        }
+        // The outline runs round the lap: its ends meet at the lap line.
+        let (a, b) = (p.outline.at(0.0), p.outline.at(t.length_m));
+        assert!((a[0] - b[0]).hypot(a[1] - b[1]) < 5.0, "{id}: {a:?} {b:?}");
+    }
+}

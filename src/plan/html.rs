@@ -3,7 +3,7 @@
 //! the speed and time to expect there; on a narrow screen (a phone on the dashboard) the
 //! same rows as cards. Self-contained: no script, no external file.
 
-use super::DriverPlan;
+use super::{DriverPlan, Outline};
 
 /// Escape text for HTML.
 fn esc(s: &str) -> String {
@@ -21,6 +21,7 @@ pub const PLAN_STYLE: &str = "\
 body { font-family: system-ui, sans-serif; margin: 0; color: #000; }
 section.lap { page-break-after: always; break-after: page; padding: 4mm; }
 section.lap:last-of-type { page-break-after: auto; break-after: auto; }
+section.checkpoints, section.debrief { padding: 4mm; }
 h1 { font-size: 16pt; margin: 0 0 2mm; }
 h2 { font-size: 14pt; margin: 0 0 3mm; }
 table { border-collapse: collapse; width: 100%; font-size: 15pt; }
@@ -28,6 +29,9 @@ th, td { border-bottom: 1px solid #888; padding: 1.5mm 3mm; text-align: left; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 td.what { font-weight: 700; }
 p.note { font-size: 10pt; color: #333; }
+div.sheet { display: flex; gap: 4mm; align-items: flex-start; }
+div.sheet table { flex: 1 1 auto; }
+svg.map { flex: 0 0 62mm; width: 62mm; height: auto; }
 table.checks { font-size: 12pt; }
 table.checks td { vertical-align: top; }
 @media (max-width: 600px) {
@@ -36,6 +40,8 @@ table.checks td { vertical-align: top; }
   tr { border: 2px solid #000; border-radius: 6px; margin: 0 0 8px; padding: 6px; }
   td { border: 0; padding: 2px 4px; font-size: 18px; }
   td.num { text-align: left; }
+  div.sheet { display: block; }
+  svg.map { width: 100%; }
 }
 ";
 
@@ -51,6 +57,82 @@ pub fn plan_html_linked(p: &DriverPlan, href: &str) -> String {
         p,
         &format!("<link rel=\"stylesheet\" href=\"{}\">", esc(href)),
     )
+}
+
+/// The lap's map as SVG: the track's outline, the lap line, each action's number at its
+/// place (presentation attributes only: the page's policy refuses style attributes), and
+/// north when the track knows it.
+pub fn map_svg(o: &Outline, actions_m: &[f64]) -> String {
+    if o.points.len() < 2 {
+        return String::new();
+    }
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for [e, n] in &o.points {
+        x0 = x0.min(*e);
+        x1 = x1.max(*e);
+        y0 = y0.min(*n);
+        y1 = y1.max(*n);
+    }
+    let (w, h) = (200.0, 200.0);
+    let pad = 16.0;
+    let scale = ((w - 2.0 * pad) / (x1 - x0).max(1.0)).min((h - 2.0 * pad) / (y1 - y0).max(1.0));
+    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    let xy = |[e, n]: [f64; 2]| (w / 2.0 + (e - cx) * scale, h / 2.0 - (n - cy) * scale);
+    let mut s = format!(
+        "<svg class=\"map\" viewBox=\"0 0 {w} {h}\" role=\"img\" aria-label=\"The lap with the actions numbered\" xmlns=\"http://www.w3.org/2000/svg\">\n<polyline fill=\"none\" stroke=\"#000\" stroke-width=\"2.5\" stroke-linejoin=\"round\" points=\""
+    );
+    for (k, p) in o.points.iter().enumerate() {
+        let (x, y) = xy(*p);
+        if k > 0 {
+            s.push(' ');
+        }
+        s.push_str(&format!("{x:.1},{y:.1}"));
+    }
+    s.push_str("\"/>\n");
+    // The lap line: a bar across the track at its start.
+    let (a, b) = (xy(o.at(0.0)), xy(o.at(o.step_m)));
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len = (dx * dx + dy * dy).sqrt().max(1e-9);
+    let (nx, ny) = (-dy / len * 7.0, dx / len * 7.0);
+    s.push_str(&format!(
+        "<line x1=\"{:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"#000\" stroke-width=\"3\"/>\n",
+        a.0 - nx,
+        a.1 - ny,
+        a.0 + nx,
+        a.1 + ny
+    ));
+    let mut placed: Vec<(f64, f64)> = Vec::new();
+    for (k, p) in actions_m.iter().enumerate() {
+        // A number that would cover an earlier one moves off the track, square to it.
+        let (mut x, mut y) = xy(o.at(*p));
+        let (u, v) = (xy(o.at(*p - o.step_m)), xy(o.at(*p + o.step_m)));
+        let (dx, dy) = (v.0 - u.0, v.1 - u.1);
+        let len = (dx * dx + dy * dy).sqrt().max(1e-9);
+        let (nx, ny) = (-dy / len * 15.0, dx / len * 15.0);
+        for _ in 0..3 {
+            if placed.iter().all(|q| (q.0 - x).hypot(q.1 - y) >= 14.0) {
+                break;
+            }
+            x += nx;
+            y += ny;
+        }
+        placed.push((x, y));
+        s.push_str(&format!(
+            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"7\" fill=\"#fff\" stroke=\"#000\" stroke-width=\"1.5\"/><text x=\"{x:.1}\" y=\"{:.1}\" font-size=\"9\" font-weight=\"700\" text-anchor=\"middle\">{}</text>\n",
+            y + 3.2,
+            k + 1
+        ));
+    }
+    if o.oriented {
+        s.push_str("<text x=\"190\" y=\"14\" font-size=\"11\" text-anchor=\"middle\">N</text><line x1=\"190\" y1=\"30\" x2=\"190\" y2=\"17\" stroke=\"#000\" stroke-width=\"1.5\"/>\n");
+    }
+    s.push_str("</svg>\n");
+    s
 }
 
 fn page(p: &DriverPlan, style: &str) -> String {
@@ -70,7 +152,7 @@ fn page(p: &DriverPlan, style: &str) -> String {
             l.lap_time_s,
             l.start_kmh
         ));
-        s.push_str("<table><thead><tr><th>#</th><th>at</th><th>do</th><th>where</th><th>expect</th><th>by</th></tr></thead><tbody>\n");
+        s.push_str("<div class=\"sheet\">\n<table><thead><tr><th>#</th><th>at</th><th>do</th><th>where</th><th>expect</th><th>by</th></tr></thead><tbody>\n");
         for (k, a) in l.actions.iter().enumerate() {
             let what = match (a.kind, a.current_a, a.current_end_a) {
                 ("motor on", Some(i), Some(j)) => format!("motor on {i:.1} A → {j:.1} A"),
@@ -89,6 +171,9 @@ fn page(p: &DriverPlan, style: &str) -> String {
             ));
         }
         s.push_str("</tbody></table>\n");
+        let at: Vec<f64> = l.actions.iter().map(|a| a.position_m).collect();
+        s.push_str(&map_svg(&p.outline, &at));
+        s.push_str("</div>\n");
         if !l.feasible {
             s.push_str("<p class=\"note\">This lap is not valid as simulated: check it in the studio before driving it.</p>\n");
         }

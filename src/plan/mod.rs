@@ -12,7 +12,7 @@ mod html;
 pub mod recover;
 
 pub use debrief::{debrief, Debrief};
-pub use html::{plan_html, plan_html_linked, PLAN_STYLE};
+pub use html::{map_svg, plan_html, plan_html_linked, PLAN_STYLE};
 pub use recover::{Checkpoint, Recovery};
 
 use crate::design::Design;
@@ -83,6 +83,54 @@ pub struct DriverPlan {
     /// Why a loaded log could not be read against the plan, in words.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub debrief_error: Option<String>,
+    /// The track's outline for the sheet's map (not in the JSON).
+    #[serde(skip)]
+    pub outline: Outline,
+}
+
+/// The track's outline for a map: east and north at even steps along the lap.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Outline {
+    /// (east, north), m, every `step_m` from the lap line, the last at the lap's end.
+    pub points: Vec<[f64; 2]>,
+    /// The distance between points, m.
+    pub step_m: f64,
+    /// Whether north is up (a track with map coordinates; else only the shape is known).
+    pub oriented: bool,
+}
+
+impl Outline {
+    /// The outline of `track` in at most about 400 points.
+    pub fn of(track: &Track) -> Outline {
+        let n = track.steps();
+        let every = n.div_ceil(400).max(1);
+        let mut points: Vec<[f64; 2]> = (0..=n)
+            .step_by(every)
+            .map(|i| [track.east_m[i], track.north_m[i]])
+            .collect();
+        if n % every != 0 {
+            points.push([track.east_m[n], track.north_m[n]]);
+        }
+        Outline {
+            points,
+            step_m: every as f64 * track.step_m,
+            oriented: track.plan_oriented,
+        }
+    }
+
+    /// The place `p` m from the lap line on the outline.
+    pub fn at(&self, p: f64) -> [f64; 2] {
+        let k = self.points.len();
+        if k == 0 || self.step_m <= 0.0 {
+            return [0.0, 0.0];
+        }
+        let f = (p / self.step_m).max(0.0);
+        let i = (f.floor() as usize).min(k - 1);
+        let j = (i + 1).min(k - 1);
+        let t = (f - i as f64).clamp(0.0, 1.0);
+        let (a, b) = (self.points[i], self.points[j]);
+        [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+    }
 }
 
 /// `p` with the ahead-or-behind table of the design's repeated lap: a re-plan of the rest
@@ -180,6 +228,7 @@ pub fn plan(design: &Design, track: &Track) -> Result<DriverPlan, Error> {
         drivability_cost_pct: None,
         debrief: None,
         debrief_error: None,
+        outline: Outline::of(track),
     })
 }
 
