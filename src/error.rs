@@ -54,6 +54,18 @@ impl Error {
     }
 }
 
+impl DesignError {
+    /// A combination of values that is not valid, as the core's error: `field` (its
+    /// dotted path) and what is wrong and what would be valid, in words.
+    pub fn invalid(field: &str, message: impl Into<String>) -> Error {
+        DesignError::Invalid {
+            field: field.into(),
+            message: message.into(),
+        }
+        .into()
+    }
+}
+
 /// What is wrong with a track file or track data.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum TrackError {

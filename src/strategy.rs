@@ -37,6 +37,28 @@ pub enum Section {
 }
 
 impl Section {
+    /// `sections` with every motoring current (a ramp's both ends) scaled by `f`, every
+    /// coast kept.
+    pub fn scaled(sections: &[Section], f: f64) -> Vec<Section> {
+        sections
+            .iter()
+            .map(|s| match *s {
+                Section::Motor {
+                    start_m,
+                    length_m,
+                    current_a,
+                    current_end_a,
+                } => Section::Motor {
+                    start_m,
+                    length_m,
+                    current_a: current_a * f,
+                    current_end_a: current_end_a.map(|j| j * f),
+                },
+                b => b,
+            })
+            .collect()
+    }
+
     /// A motoring section at a constant current.
     pub fn motor(start_m: f64, length_m: f64, current_a: f64) -> Section {
         Section::Motor {

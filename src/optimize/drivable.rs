@@ -150,7 +150,7 @@ pub fn make_drivable(
     d: &Drivability,
 ) -> Result<DrivablePlan, Error> {
     if d.levels == 0 || d.levels > 10 {
-        return Err(invalid(
+        return Err(DesignError::invalid(
             "the number of current levels",
             format!("{}: give a whole number from 1 to 10", d.levels),
         ));
@@ -160,7 +160,7 @@ pub fn make_drivable(
         ("the shortest section", d.min_section_m),
     ] {
         if !(v.is_finite() && (0.0..=500.0).contains(&v)) {
-            return Err(invalid(
+            return Err(DesignError::invalid(
                 what,
                 format!("{v} m: give a distance from 0 to 500 m"),
             ));
@@ -234,19 +234,7 @@ pub fn make_drivable(
     }
     let mut base = Strategy { sections };
     let scaled = |base: &Strategy, f: f64| Strategy {
-        sections: base
-            .sections
-            .iter()
-            .map(|s| match *s {
-                Section::Motor {
-                    start_m,
-                    length_m,
-                    current_a,
-                    ..
-                } => Section::motor(start_m, length_m, current_a * f),
-                b => b,
-            })
-            .collect(),
+        sections: Section::scaled(&base.sections, f),
     };
     // The least factor whose lap finishes within the target: bisection between a late and
     // an in-time end (a stronger drive is faster); then, if the tyres cannot stop the car
@@ -260,7 +248,7 @@ pub fn make_drivable(
     for _ in 0..4 {
         let (mut lo, mut hi) = (0.5, 2.0);
         if !on_time(&mut sim, &scaled(&base, hi)) {
-            return Err(invalid(
+            return Err(DesignError::invalid(
                 "drivability",
                 format!(
                     "no drivable version of the strategy finishes within the lap's target of {:.1} s, even with every current twice as strong: allow more levels or a shorter least section",
@@ -306,7 +294,7 @@ pub fn make_drivable(
     let r = sim.simulate(&scaled(&base, f), false);
     if !r.feasible {
         let why: Vec<String> = r.violations.iter().map(|v| v.to_string()).collect();
-        return Err(invalid(
+        return Err(DesignError::invalid(
             "drivability",
             format!(
                 "the drivable version that meets the time breaks a rule ({}): allow more levels, a shorter least section or a smaller snap distance",
@@ -329,12 +317,4 @@ pub fn make_drivable(
         snapped,
         result,
     })
-}
-
-fn invalid(field: &str, message: String) -> Error {
-    DesignError::Invalid {
-        field: field.into(),
-        message,
-    }
-    .into()
 }

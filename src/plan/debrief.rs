@@ -10,6 +10,7 @@
 //! 0.05 A), with gaps under 10 m closed and stretches under 5 m dropped as noise.
 
 use super::landmark;
+use super::lap_at::LapAt;
 use super::recover::default_positions;
 use crate::design::Design;
 use crate::error::{DesignError, Error};
@@ -152,9 +153,9 @@ pub fn debrief(design: &Design, track: &Track, log: &MatchedLog) -> Result<Debri
     for lm in log.report.laps.iter().filter(|m| m.complete) {
         let o = log.overlay(lm.lap, &grid, &opts);
         let Some(current) = o.current_a.as_ref() else {
-            return Err(invalid(
+            return Err(DesignError::invalid(
                 "log",
-                "the log has no motor current, so where the driver switched cannot be read from it: log the motor current (a column named Current or Amps)".into(),
+                "the log has no motor current, so where the driver switched cannot be read from it: log the motor current (a column named Current or Amps)",
             ));
         };
         // The plan's lap: a flying design's lap from rest (the log's first lap, passing the
@@ -183,26 +184,8 @@ pub fn debrief(design: &Design, track: &Track, log: &MatchedLog) -> Result<Debri
             }
         };
         let planned = sim.simulate_from(&pl.strategy, true, pl.start);
-        let Some(trace) = planned.trace.as_ref() else {
-            return Err(invalid(
-                "plan",
-                "the lap was simulated without its trace".into(),
-            ));
-        };
-        let (px, pt, pv) = (
-            trace.column("position_m").unwrap_or_default(),
-            trace.column("time_s").unwrap_or_default(),
-            trace.column("speed_kmh").unwrap_or_default(),
-        );
-        let plan_at = |p: f64| {
-            let i = px
-                .partition_point(|&x| x < p - 1e-9)
-                .min(px.len().saturating_sub(1));
-            (
-                pt.get(i).copied().unwrap_or(0.0),
-                pv.get(i).copied().unwrap_or(0.0),
-            )
-        };
+        let lap_at = LapAt::of(&planned)?;
+        let plan_at = |p: f64| lap_at.at(p);
         let runs = on_runs(current, threshold);
         let stints = stints(&pl.strategy);
         let mut switches = Vec::new();
@@ -292,9 +275,9 @@ pub fn debrief(design: &Design, track: &Track, log: &MatchedLog) -> Result<Debri
         });
     }
     if laps.is_empty() {
-        return Err(invalid(
+        return Err(DesignError::invalid(
             "log",
-            "the log has no complete lap to read against the plan (a lap must cover 95 % of the track)".into(),
+            "the log has no complete lap to read against the plan (a lap must cover 95 % of the track)",
         ));
     }
     Ok(Debrief {
@@ -367,11 +350,8 @@ fn spacing(log: &MatchedLog, lap: usize) -> f64 {
         .filter(|w| w[0].speed_mps > 1.0 && w[1].speed_mps > 1.0)
         .map(|w| w[1].distance_m - w[0].distance_m)
         .collect();
-    if d.is_empty() {
-        return 0.0;
-    }
     d.sort_by(f64::total_cmp);
-    d[d.len() / 2]
+    crate::log::matching::percentile(&d, 50.0).unwrap_or(0.0)
 }
 
 /// The lap's motor energy from the log's power channel, J: the trapezoid rule over its
@@ -450,12 +430,4 @@ fn lap_words(
     } else {
         format!("lap {lap}: {}", parts.join(", "))
     }
-}
-
-fn invalid(field: &str, message: String) -> Error {
-    DesignError::Invalid {
-        field: field.into(),
-        message,
-    }
-    .into()
 }

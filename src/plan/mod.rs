@@ -9,6 +9,7 @@
 
 pub mod debrief;
 mod html;
+mod lap_at;
 pub mod recover;
 
 pub use debrief::{debrief, Debrief};
@@ -20,6 +21,7 @@ use crate::error::Error;
 use crate::sim::{LapResult, LapStart, Simulator};
 use crate::strategy::{Section, Strategy};
 use crate::track::{Corner, Track};
+use lap_at::LapAt;
 use serde::Serialize;
 
 /// One thing the driver does.
@@ -242,33 +244,12 @@ fn lap_plan(
     lap: String,
     attempt_lap: bool,
 ) -> Result<LapPlan, Error> {
-    let trace = r.trace.as_ref().ok_or_else(|| {
-        Error::Design(crate::error::DesignError::Field {
-            field: "plan".into(),
-            message: "the lap was simulated without its trace".into(),
-        })
-    })?;
-    let (x, t, v) = (
-        trace.column("position_m").unwrap_or_default(),
-        trace.column("time_s").unwrap_or_default(),
-        trace.column("speed_kmh").unwrap_or_default(),
-    );
-    // The simulated lap at a place: its node there (the lap is on a 1 m grid; a place past
-    // where the car stopped reads the last node).
-    let at = |p: f64| -> (f64, f64) {
-        let i = x
-            .partition_point(|&xi| xi < p - 1e-9)
-            .min(x.len().saturating_sub(1));
-        (
-            v.get(i).copied().unwrap_or(0.0),
-            t.get(i).copied().unwrap_or(0.0),
-        )
-    };
+    let lap_at = LapAt::of(r)?;
     let mut sections: Vec<&Section> = s.sections.iter().collect();
     sections.sort_by(|a, b| a.start_m().total_cmp(&b.start_m()));
     let mut actions = Vec::new();
     let mut push = |p: f64, kind: &'static str, a: Option<f64>, b: Option<f64>| {
-        let (speed, time) = at(p);
+        let (time, speed) = lap_at.at(p);
         let landmark = landmark(p, corners, stops, length_m);
         let what = match (kind, a, b) {
             ("motor on", Some(a), Some(b)) => format!("motor on at {a:.1} A, ramp to {b:.1} A"),

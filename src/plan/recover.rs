@@ -8,6 +8,7 @@
 //! A flying lap also keeps its speed at the lap line, so the next lap does not pay for it.
 
 use super::landmark;
+use super::lap_at::LapAt;
 use crate::design::Design;
 use crate::error::{DesignError, Error};
 use crate::sim::{LapResult, LapStart, Simulator, Violation};
@@ -100,7 +101,7 @@ pub fn checkpoints(
         .fold(l, f64::min);
     for &p in positions {
         if !(p.is_finite() && p > 0.0 && p < last_brake.min(l)) {
-            return Err(invalid(
+            return Err(DesignError::invalid(
                 "checkpoint",
                 format!(
                     "{p} m: a checkpoint lies on the lap after the lap line and before the braking for the stop, between 1 and {:.0} m",
@@ -111,30 +112,18 @@ pub fn checkpoints(
     }
     for &o in offsets_s {
         if !(o.is_finite() && o.abs() <= 60.0 && o != 0.0) {
-            return Err(invalid(
+            return Err(DesignError::invalid(
                 "seconds ahead or behind",
                 format!("{o} s: give seconds from -60 (ahead) to 60 (behind), not 0"),
             ));
         }
     }
-    let trace = lap.result.trace.as_ref().ok_or_else(|| {
-        invalid(
-            "plan",
-            "the lap was simulated without its trace".to_string(),
-        )
-    })?;
-    let (x, t, v) = (
-        trace.column("position_m").unwrap_or_default(),
-        trace.column("time_s").unwrap_or_default(),
-        trace.column("speed_kmh").unwrap_or_default(),
-    );
+    let lap_at = LapAt::of(lap.result)?;
     let corners = track.summary().corners;
     let stops = &design.event.stops_m;
     let mut out = Vec::new();
     for &p in positions {
-        let i = x
-            .partition_point(|&xi| xi < p - 1e-9)
-            .min(x.len().saturating_sub(1));
+        let (expected_time_s, expected_speed_kmh) = lap_at.at(p);
         let cases = offsets_s
             .iter()
             .map(|&o| recover(&mut sim, lap, p, o, &corners, stops, l))
@@ -142,8 +131,8 @@ pub fn checkpoints(
         out.push(Checkpoint {
             position_m: p,
             landmark: landmark(p, &corners, stops, l),
-            expected_time_s: t.get(i).copied().unwrap_or(0.0),
-            expected_speed_kmh: v.get(i).copied().unwrap_or(0.0),
+            expected_time_s,
+            expected_speed_kmh,
             cases,
         });
     }
@@ -195,26 +184,6 @@ fn join(done: &[Section], rest: &[Section]) -> Strategy {
     }
 }
 
-/// The rest's currents scaled by `f`.
-fn scaled(rest: &[Section], f: f64) -> Vec<Section> {
-    rest.iter()
-        .map(|s| match *s {
-            Section::Motor {
-                start_m,
-                length_m,
-                current_a,
-                current_end_a,
-            } => Section::Motor {
-                start_m,
-                length_m,
-                current_a: current_a * f,
-                current_end_a: current_end_a.map(|j| j * f),
-            },
-            b => b,
-        })
-        .collect()
-}
-
 /// What a re-plan's lap must do: finish (nothing broken but the time, which is judged
 /// here) by `target_s` and, flying, keep its speed at the lap line.
 struct Goal {
@@ -249,7 +218,7 @@ fn least_scale(
     ladder: &[f64],
     halvings: usize,
 ) -> Result<(f64, LapResult), Box<LapResult>> {
-    let mut run = |f: f64| sim.simulate_from(&join(done, &scaled(rest, f)), false, start);
+    let mut run = |f: f64| sim.simulate_from(&join(done, &Section::scaled(rest, f)), false, start);
     let mut last = None;
     for (k, &f) in ladder.iter().enumerate() {
         let r = run(f);
@@ -320,7 +289,7 @@ fn recover(
     // Scale first: the rest's shape kept, its currents together.
     let (mut best_rest, mut best) =
         match least_scale(sim, &done, &rest, lap.start, &goal, &LADDER, 24) {
-            Ok((f, r)) => (scaled(&rest, f), r),
+            Ok((f, r)) => (Section::scaled(&rest, f), r),
             Err(scaled_lap) => {
                 // Not by scaling: the motor on at its limit from the checkpoint to the
                 // brake point is the fastest the rest can be.
@@ -395,7 +364,7 @@ fn recover(
                         // Only late: the least push (up to 10 %) that brings it on time.
                         laps += 6;
                         match least_scale(sim, &done, &cand, lap.start, &goal, &[1.0, 1.1], 5) {
-                            Ok((f, r)) => (scaled(&cand, f), r),
+                            Ok((f, r)) => (Section::scaled(&cand, f), r),
                             Err(_) => continue,
                         }
                     } else {
@@ -578,12 +547,4 @@ fn words(
         }
     }
     (head, details)
-}
-
-fn invalid(field: &str, message: String) -> Error {
-    DesignError::Invalid {
-        field: field.into(),
-        message,
-    }
-    .into()
 }

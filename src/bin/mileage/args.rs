@@ -1,7 +1,8 @@
 //! Arguments several commands share: the design and track (`Common`), what a log file
-//! does not say (`LogArgs`) and the GA's (`GaArgs`), turned into the core's settings.
+//! does not say (`LogArgs`), the GA's (`GaArgs`) and a drivable plan's (`DrivableArgs`), turned into the core's settings.
 
 use mileage_studio::log::{ReadOptions, SpeedUnit};
+use mileage_studio::optimize::drivable::Drivability;
 use mileage_studio::optimize::GaSettings;
 use std::path::PathBuf;
 
@@ -86,6 +87,31 @@ impl GaArgs {
             ramps: !self.constant_current,
             stall_generations: self.stall_generations.unwrap_or(d.stall_generations),
             ..d
+        }
+    }
+}
+
+/// What a driver can follow, for a command's `--drivable` (which it declares itself).
+#[derive(clap::Args)]
+pub struct DrivableArgs {
+    /// With `--drivable`: at most this many different currents.
+    #[arg(long, default_value_t = Drivability::default().levels, requires = "drivable")]
+    pub drivable_levels: usize,
+    /// With `--drivable`: a switch point moves to a landmark within this many metres.
+    #[arg(long, default_value_t = Drivability::default().snap_m, requires = "drivable")]
+    pub drivable_snap_m: f64,
+    /// With `--drivable`: no motoring section shorter than this, m.
+    #[arg(long, default_value_t = Drivability::default().min_section_m, requires = "drivable")]
+    pub drivable_min_section_m: f64,
+}
+
+impl DrivableArgs {
+    /// The core's drivability option.
+    pub fn drivability(&self) -> Drivability {
+        Drivability {
+            levels: self.drivable_levels,
+            snap_m: self.drivable_snap_m,
+            min_section_m: self.drivable_min_section_m,
         }
     }
 }

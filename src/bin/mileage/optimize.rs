@@ -3,12 +3,12 @@
 //! far. Prints the best, its lap and its gap to the DP bound; `--out` writes the design
 //! with the best applied (`Best::apply_to`).
 
-use crate::args::{Common, GaArgs};
+use crate::args::{Common, DrivableArgs, GaArgs};
 use crate::io::{load_design, print_json, write};
 use crate::output::print_summary;
 use mileage_studio::motor;
 use mileage_studio::optimize::bound::{self, BoundSettings};
-use mileage_studio::optimize::drivable::{make_drivable, Drivability, DrivablePlan};
+use mileage_studio::optimize::drivable::{make_drivable, DrivablePlan};
 use mileage_studio::optimize::{GearGene, Optimizer};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -49,15 +49,8 @@ pub struct Args {
     /// costs, and `--out` writes the drivable strategy.
     #[arg(long, conflicts_with = "attempt")]
     drivable: bool,
-    /// With `--drivable`: at most this many different currents.
-    #[arg(long, default_value_t = Drivability::default().levels, requires = "drivable")]
-    drivable_levels: usize,
-    /// With `--drivable`: a switch point moves to a landmark within this many metres.
-    #[arg(long, default_value_t = Drivability::default().snap_m, requires = "drivable")]
-    drivable_snap_m: f64,
-    /// With `--drivable`: no motoring section shorter than this, m.
-    #[arg(long, default_value_t = Drivability::default().min_section_m, requires = "drivable")]
-    drivable_min_section_m: f64,
+    #[command(flatten)]
+    drivable_args: DrivableArgs,
 }
 
 /// The gear-ratio gene `--search-gear` searches: 3:1 to 16:1 in steps of 0.05.
@@ -155,11 +148,7 @@ pub fn run(a: Args) -> Result<(), String> {
         .map(|b| bound::gap(best.result.scored_energy_j, b.energy_j, b.approximate));
     best.apply_to(&mut d);
     let drivable = if a.drivable {
-        let dr = Drivability {
-            levels: a.drivable_levels,
-            snap_m: a.drivable_snap_m,
-            min_section_m: a.drivable_min_section_m,
-        };
+        let dr = a.drivable_args.drivability();
         Some(make_drivable(&d, &tr, &best.strategy, &dr).map_err(|e| e.to_string())?)
     } else {
         None
@@ -235,7 +224,7 @@ pub fn run(a: Args) -> Result<(), String> {
     }
     print_summary(&d, &tr, &best.result);
     if let Some(p) = &drivable {
-        print_drivable(p, a.drivable_levels);
+        print_drivable(p, a.drivable_args.drivable_levels);
     }
     Ok(())
 }

@@ -1,8 +1,8 @@
 //! `mileage plan`: the driver plan of a design on a track (docs/model.md#the-driver-plan).
 
-use crate::args::{Common, LogArgs};
+use crate::args::{Common, DrivableArgs, LogArgs};
 use crate::io::{load_design_source, load_log};
-use mileage_studio::optimize::drivable::{make_drivable, Drivability};
+use mileage_studio::optimize::drivable::make_drivable;
 use mileage_studio::plan::recover::{default_positions, DEFAULT_OFFSETS_S};
 use mileage_studio::plan::{debrief, debrief_text, plan, plan_html, plan_text, with_checkpoints};
 use std::path::PathBuf;
@@ -34,15 +34,8 @@ pub struct Args {
     /// few constant currents, no section too short) and say what following it costs.
     #[arg(long)]
     drivable: bool,
-    /// With `--drivable`: at most this many different currents.
-    #[arg(long, default_value_t = Drivability::default().levels, requires = "drivable")]
-    drivable_levels: usize,
-    /// With `--drivable`: a switch point moves to a landmark within this many metres.
-    #[arg(long, default_value_t = Drivability::default().snap_m, requires = "drivable")]
-    drivable_snap_m: f64,
-    /// With `--drivable`: no motoring section shorter than this, m.
-    #[arg(long, default_value_t = Drivability::default().min_section_m, requires = "drivable")]
-    drivable_min_section_m: f64,
+    #[command(flatten)]
+    drivable_args: DrivableArgs,
     /// What the driver did: a logged attempt (with the motor current) read against the
     /// plan, lap by lap (`--json`: `debrief`).
     #[arg(long, value_name = "LOG")]
@@ -70,11 +63,7 @@ pub fn run(a: Args) -> Result<(), String> {
     let (mut d, t, source) = load_design_source(&a.common)?;
     let mut cost = None;
     if a.drivable {
-        let dr = Drivability {
-            levels: a.drivable_levels,
-            snap_m: a.drivable_snap_m,
-            min_section_m: a.drivable_min_section_m,
-        };
+        let dr = a.drivable_args.drivability();
         let dp = make_drivable(&d, &t, &d.strategy, &dr).map_err(|e| e.to_string())?;
         d.strategy = dp.strategy;
         cost = Some(dp.drivability_cost_pct);
