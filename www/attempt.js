@@ -4,7 +4,7 @@
 // and number is the core's (Studio.attemptView).
 import { $, studio, onChange, view, changed } from './state.js';
 import { send, on } from './jobs.js';
-import { MSG, planAttempt, messageOf } from './protocol.js';
+import { MSG, planAttempt, cancelPlan, messageOf } from './protocol.js';
 
 /** Run the attempt and show its laps, totals and verdict. */
 export function showAttempt() {
@@ -33,26 +33,34 @@ export function showAttempt() {
 $('attempt-panel').addEventListener('toggle', () => { if ($('attempt-panel').open) showAttempt(); });
 onChange((what) => { if ($('attempt-panel').open && !what.live) showAttempt(); });
 
-// Planning the attempt (the core's planner in the optimiser's worker): the summary in the
-// core's words, and "Use this plan" while the design is the one it was planned for.
+// Planning the attempt (the core's planner on a worker of its own): the summary in the
+// core's words, and "Use this plan" while the design is the one it was planned for;
+// Cancel stops it and keeps the design as it is.
 let planned = null;
+const planning = (yes) => { $('attempt-plan').disabled = yes; $('attempt-plan-cancel').hidden = !yes; };
 $('attempt-plan').addEventListener('click', () => {
   planned = null;
-  $('attempt-plan').disabled = true;
+  planning(true);
   $('attempt-plan-use').hidden = true;
   $('attempt-plan-text').className = 'muted';
   $('attempt-plan-text').textContent = 'Planning the attempt: the repeated lap, then the first and the last lap on the whole attempt…';
   send(planAttempt(studio.designJson(), view.track, studio.optimiserSettings()));
 });
+$('attempt-plan-cancel').addEventListener('click', () => send(cancelPlan()));
+on(MSG.ATTEMPT_PLAN_CANCELLED, () => {
+  planning(false);
+  $('attempt-plan-text').className = 'muted';
+  $('attempt-plan-text').textContent = 'Planning cancelled: nothing was planned, and the design is as it was.';
+});
 on(MSG.ATTEMPT_PLANNED, (m) => {
-  $('attempt-plan').disabled = false;
+  planning(false);
   planned = m;
   $('attempt-plan-text').className = m.plan.feasible ? '' : 'error';
   $('attempt-plan-text').textContent = m.plan.summary;
   $('attempt-plan-use').hidden = !(m.plan.feasible && m.design === studio.designJson());
 });
 on(MSG.ATTEMPT_PLAN_ERROR, (m) => {
-  $('attempt-plan').disabled = false;
+  planning(false);
   $('attempt-plan-text').className = 'error';
   $('attempt-plan-text').textContent = m.message;
 });

@@ -9,6 +9,7 @@ export const MSG = Object.freeze({
   STUDY: 'study', // run a study
   WARM: 'warm', // start the pool and run every worker's warm-up (after the page's first draw)
   PLAN_ATTEMPT: 'plan-attempt', // plan the whole attempt (the repeated lap, then the first and the last on the whole attempt)
+  CANCEL_PLAN: 'cancel-plan', // stop planning the attempt (nothing is kept)
   // worker → page
   PROGRESS: 'progress', // one generation done
   BEST_TRACES: 'best-traces', // the best strategy improved: its live traces
@@ -21,6 +22,7 @@ export const MSG = Object.freeze({
   WARMED: 'warmed', // every worker has run its warm-up
   ATTEMPT_PLANNED: 'attempt-planned', // the attempt's plan: its strategies and the core's summary
   ATTEMPT_PLAN_ERROR: 'attempt-plan-error', // planning the attempt failed
+  ATTEMPT_PLAN_CANCELLED: 'attempt-plan-cancelled', // planning the attempt was stopped
 });
 
 // A track is passed as the core's track source: { name, text } (text empty: built-in).
@@ -40,6 +42,10 @@ export const planAttempt = (design, track, settings = {}) => ({ type: MSG.PLAN_A
 export const attemptPlanned = (plan, design) => ({ type: MSG.ATTEMPT_PLANNED, plan, design });
 /** Worker → page: planning the attempt failed with `message`. */
 export const attemptPlanError = (message) => ({ type: MSG.ATTEMPT_PLAN_ERROR, message });
+/** Page → worker: stop planning the attempt. */
+export const cancelPlan = () => ({ type: MSG.CANCEL_PLAN });
+/** Worker → page: planning the attempt was stopped before it ended (nothing was planned). */
+export const attemptPlanCancelled = () => ({ type: MSG.ATTEMPT_PLAN_CANCELLED });
 
 /** Worker → page: every worker has run its warm-up. */
 export const warmed = () => ({ type: MSG.WARMED });

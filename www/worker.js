@@ -4,7 +4,7 @@
 // time to whichever worker is free.
 // Answers are put together in order, so the result is the same for any number of workers.
 // The messages with the page are those of protocol.js.
-import init, { OptimizerHandle, StudyHandle, warmUp, planAttempt } from './pkg/mileage_studio.js';
+import init, { OptimizerHandle, StudyHandle, warmUp } from './pkg/mileage_studio.js';
 import * as msg from './protocol.js';
 
 const ready = init();
@@ -16,26 +16,28 @@ let stopStudy = null;
 // The pool: `workers` pool.js workers, each answering calls by id.
 let pool = [];
 let nextId = 0;
+// A pool.js worker answering calls by id.
+function spawn() {
+  const worker = new Worker(new URL('./pool.js', import.meta.url), { type: 'module' });
+  const pending = new Map();
+  worker.onmessage = (e) => {
+    const p = pending.get(e.data.id);
+    pending.delete(e.data.id);
+    if (p) (e.data.error ? p.reject(new Error(e.data.error)) : p.resolve(e.data));
+  };
+  worker.onerror = (e) => { for (const p of pending.values()) p.reject(new Error(e.message)); pending.clear(); };
+  const post = (m, transfer = []) => worker.postMessage(m, transfer);
+  const call = (m, transfer = []) => new Promise((resolve, reject) => {
+    const id = nextId++;
+    pending.set(id, { resolve, reject });
+    worker.postMessage({ ...m, id }, transfer);
+  });
+  return { worker, post, call, pending };
+}
 function poolOf(n) {
   n = Math.max(1, Math.min(16, n | 0 || 1));
   while (pool.length > n) pool.pop().worker.terminate();
-  while (pool.length < n) {
-    const worker = new Worker(new URL('./pool.js', import.meta.url), { type: 'module' });
-    const pending = new Map();
-    worker.onmessage = (e) => {
-      const p = pending.get(e.data.id);
-      pending.delete(e.data.id);
-      if (p) (e.data.error ? p.reject(new Error(e.data.error)) : p.resolve(e.data));
-    };
-    worker.onerror = (e) => { for (const p of pending.values()) p.reject(new Error(e.message)); pending.clear(); };
-    const post = (m, transfer = []) => worker.postMessage(m, transfer);
-    const call = (m, transfer = []) => new Promise((resolve, reject) => {
-      const id = nextId++;
-      pending.set(id, { resolve, reject });
-      worker.postMessage({ ...m, id }, transfer);
-    });
-    pool.push({ worker, post, call, pending });
-  }
+  while (pool.length < n) pool.push(spawn());
   return pool;
 }
 // A worker stopped mid-call (a cancelled study point) is replaced on the next run.
@@ -145,21 +147,36 @@ function warmAll(n) {
   return warmed;
 }
 
+// Planning the attempt: one long call into the core (three searches, the first and last
+// laps each judged on the whole attempt), on a worker of its own so that this worker and
+// the page stay free and the plan can be stopped: a stopped planner is ended and a new one
+// started for the next plan.
+let planner = null;
+let stopPlan = null;
+async function runPlan(m) {
+  planner ??= spawn();
+  const w = planner;
+  const stopped = new Promise((resolve) => { stopPlan = () => resolve(null); });
+  const answer = w.call({ type: 'plan', design: m.design, track: m.track, settings: m.settings })
+    .then((r) => ({ plan: r.plan }), (err) => ({ err }));
+  const outcome = await Promise.race([answer, stopped]);
+  stopPlan = null;
+  if (!outcome) {
+    w.worker.terminate();
+    for (const p of w.pending.values()) p.reject(new Error('cancelled'));
+    if (planner === w) planner = null;
+    postMessage(msg.attemptPlanCancelled());
+  } else if (outcome.err) postMessage(msg.attemptPlanError(msg.messageOf(outcome.err)));
+  else postMessage(msg.attemptPlanned(outcome.plan, m.design));
+}
+
 onmessage = async (e) => {
   const m = e.data;
   if (m.type === msg.MSG.CANCEL) { cancel = true; stopStudy?.(); return; }
+  if (m.type === msg.MSG.CANCEL_PLAN) { stopPlan?.(); return; }
   await ready;
   if (m.type === msg.MSG.STUDY) await runStudy(m);
   else if (m.type === msg.MSG.RUN) await runOptimiser(m);
   else if (m.type === msg.MSG.WARM) { await warmAll(m.workers); postMessage(msg.warmed()); }
-  else if (m.type === msg.MSG.PLAN_ATTEMPT) {
-    // One call on this worker (three searches, each lap of the first and last judged on the
-    // whole attempt): the page stays free while it runs.
-    try {
-      const plan = planAttempt(m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}));
-      postMessage(msg.attemptPlanned(plan, m.design));
-    } catch (err) {
-      postMessage(msg.attemptPlanError(msg.messageOf(err)));
-    }
-  }
+  else if (m.type === msg.MSG.PLAN_ATTEMPT) await runPlan(m);
 };

@@ -448,13 +448,23 @@ test('the driver plan: the sheet in a frame, styled by plan.css under the page\'
   await ctx.close();
 });
 
-test('planning the attempt in the page: the core\'s summary against its estimate, then "Use this plan" gives the design its own first and last laps', async () => {
+test('planning the attempt in the page: Cancel stops it, then the core\'s summary against its estimate, and "Use this plan" gives the design its own first and last laps', async () => {
   const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
   await page.selectOption('#design-builtin', 'battery_prototype');
   await page.waitForFunction(() => /km\/kWh/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
   await page.click('#attempt-panel summary');
   await page.waitForFunction(() => document.querySelectorAll('#attempt-table tr').length === 12);
+  // Cancel stops a plan under way and changes nothing; the next plan runs on a new planner.
+  const before = await page.evaluate(() => document.getElementById('attempt-strategies').textContent);
+  await page.click('#attempt-plan');
+  assert.equal(await page.isVisible('#attempt-plan-cancel'), true);
+  await page.click('#attempt-plan-cancel');
+  await page.waitForFunction(() => /^Planning cancelled/.test(document.getElementById('attempt-plan-text').textContent));
+  assert.equal(await page.isDisabled('#attempt-plan'), false);
+  assert.equal(await page.isVisible('#attempt-plan-cancel'), false);
+  assert.equal(await page.isVisible('#attempt-plan-use'), false);
+  assert.equal(await page.evaluate(() => document.getElementById('attempt-strategies').textContent), before);
   await page.click('#attempt-plan');
   assert.equal(await page.isDisabled('#attempt-plan'), true, 'one plan at a time');
   await page.waitForFunction(() => /^Planned: /.test(document.getElementById('attempt-plan-text').textContent), null, { timeout: 240000 });
