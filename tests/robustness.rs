@@ -126,3 +126,58 @@ fn bad_tolerances_are_refused_in_words() {
         .to_string();
     assert!(e.contains("samples"), "{e}");
 }
+
+#[test]
+fn the_page_form_is_read_in_words_and_its_report_adds_up() {
+    use mileage_studio::robustness::{histogram, RobustnessForm};
+    let (d, t) = shipped("battery_prototype");
+    let mut form = RobustnessForm::defaults();
+    form.samples = "40".into();
+    let s = form.settings(0.0).unwrap();
+    assert_eq!(s.samples, 40);
+    assert_eq!(s.tolerances, Tolerances::default());
+    // An empty wind takes the design's gusts.
+    assert_eq!(form.settings(2.5).unwrap().tolerances.wind_m_s, 2.5);
+    let r = robustness(&d, &t, &s).unwrap();
+    let v = r.view();
+    assert_eq!(v.finding, r.finding);
+    let total: usize = v.chart.time_bins.iter().map(|b| b.count).sum();
+    assert_eq!(total, 40, "every attempt in a bar");
+    let total: usize = v.chart.score_bins.iter().map(|b| b.count).sum();
+    assert_eq!(total, 40);
+    assert_eq!(v.chart.time_limit_s, r.time_limit_s);
+    assert!(v
+        .rows
+        .iter()
+        .any(|[w, f]| w == "over the time limit" && f.contains("95 % confidence")));
+    assert_eq!(
+        v.csv.lines().count(),
+        41,
+        "a header and one row per attempt"
+    );
+    let svg = mileage_studio::plot::robustness_svg(&v.chart, 640, 240).unwrap();
+    assert!(svg.contains("the time limit") && svg.contains("as planned"));
+    // Text that is not a number is refused naming the field, in words.
+    form.current_a = "abc".into();
+    let e = form.settings(0.0).unwrap_err().to_string();
+    assert!(
+        e.contains("current tolerance") && e.contains("“abc” is not a number"),
+        "{e}"
+    );
+    assert!(!e.contains("ParseFloat") && !e.contains("Err("), "{e}");
+    form.current_a = "0.5".into();
+    form.samples = "12.5".into();
+    let e = form.settings(0.0).unwrap_err().to_string();
+    assert!(
+        e.contains("number of samples") && e.contains("whole number"),
+        "{e}"
+    );
+    // The histogram's edges: equal values make one bar, none make none.
+    assert_eq!(histogram(&[3.0, 3.0], 12).len(), 1);
+    assert!(histogram(&[], 12).is_empty());
+    let h = histogram(&[0.0, 1.0, 2.0, 12.0], 12);
+    assert_eq!(h.len(), 12);
+    assert_eq!(h[0].count, 1);
+    assert_eq!(h[11].count, 1);
+    assert_eq!(h[11].to, 12.0);
+}

@@ -20,6 +20,7 @@ import { showTrackNotes, showBaseline } from './trust.js';
 import './glossary.js';
 import './attempt.js';
 import './plan.js';
+import './robustness.js';
 import { send, on } from './jobs.js';
 import { MSG, warm } from './protocol.js';
 

@@ -1,8 +1,9 @@
 // A pool worker: its own wasm instance simulates a share of a GA generation's laps
 // (EvaluatorHandle), runs study jobs (StudyHandle.runJob: a point's bound, or one seed's
-// search of it) or plans the attempt (planAttempt, on a worker kept for it) for the
+// search of it), plans the attempt (planAttempt) or draws the robustness check's attempts
+// (robustnessCheck), each of those two on a worker kept for it, for the
 // coordinating worker (worker.js), which puts the answers together in order.
-import init, { EvaluatorHandle, StudyHandle, warmUp, planAttempt } from './pkg/mileage_studio.js';
+import init, { EvaluatorHandle, StudyHandle, warmUp, planAttempt, robustnessCheck } from './pkg/mileage_studio.js';
 
 const ready = init();
 let evaluator = null, study = null, warm = null;
@@ -27,6 +28,8 @@ onmessage = async (e) => {
       study = new StudyHandle(m.name, m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}), JSON.stringify(m.options ?? {}));
     } else if (m.type === 'plan') {
       postMessage({ id: m.id, plan: planAttempt(m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {})) });
+    } else if (m.type === 'robustness') {
+      postMessage({ id: m.id, view: robustnessCheck(m.design, m.track.name, m.track.text, JSON.stringify(m.form ?? {})) });
     } else if (m.type === 'job') {
       const r = study.runJob(m.job, m.start ?? '');
       postMessage({ id: m.id, start: r.start ?? null, genes: r.genes ?? null, evaluations: r.evaluations ?? 0 }, r.genes ? [r.genes.buffer] : []);

@@ -10,6 +10,8 @@ export const MSG = Object.freeze({
   WARM: 'warm', // start the pool and run every worker's warm-up (after the page's first draw)
   PLAN_ATTEMPT: 'plan-attempt', // plan the whole attempt (the repeated lap, then the first and the last on the whole attempt)
   CANCEL_PLAN: 'cancel-plan', // stop planning the attempt (nothing is kept)
+  ROBUSTNESS: 'robustness', // draw the design's attempt with a driver's tolerances
+  CANCEL_ROBUSTNESS: 'cancel-robustness', // stop the robustness check (nothing is kept)
   // worker → page
   PROGRESS: 'progress', // one generation done
   BEST_TRACES: 'best-traces', // the best strategy improved: its live traces
@@ -23,6 +25,9 @@ export const MSG = Object.freeze({
   ATTEMPT_PLANNED: 'attempt-planned', // the attempt's plan: its strategies and the core's summary
   ATTEMPT_PLAN_ERROR: 'attempt-plan-error', // planning the attempt failed
   ATTEMPT_PLAN_CANCELLED: 'attempt-plan-cancelled', // planning the attempt was stopped
+  ROBUSTNESS_DONE: 'robustness-done', // the robustness check's report
+  ROBUSTNESS_ERROR: 'robustness-error', // the robustness check was refused or failed
+  ROBUSTNESS_CANCELLED: 'robustness-cancelled', // the robustness check was stopped
 });
 
 // A track is passed as the core's track source: { name, text } (text empty: built-in).
@@ -46,6 +51,17 @@ export const attemptPlanError = (message) => ({ type: MSG.ATTEMPT_PLAN_ERROR, me
 export const cancelPlan = () => ({ type: MSG.CANCEL_PLAN });
 /** Worker → page: planning the attempt was stopped before it ended (nothing was planned). */
 export const attemptPlanCancelled = () => ({ type: MSG.ATTEMPT_PLAN_CANCELLED });
+
+/** Page → worker: draw `design`'s attempt on `track` with the robustness form (`form`: the fields as typed). */
+export const robustness = (design, track, form) => ({ type: MSG.ROBUSTNESS, design, track, form });
+/** Page → worker: stop the robustness check. */
+export const cancelRobustness = () => ({ type: MSG.CANCEL_ROBUSTNESS });
+/** Worker → page: the check's report (`robustnessCheck` of the core: `{finding, rows, chart, csv}`) for `design`. */
+export const robustnessDone = (view, design) => ({ type: MSG.ROBUSTNESS_DONE, view, design });
+/** Worker → page: the check was refused (a field in words) or failed. */
+export const robustnessError = (message) => ({ type: MSG.ROBUSTNESS_ERROR, message });
+/** Worker → page: the check was stopped before it ended. */
+export const robustnessCancelled = () => ({ type: MSG.ROBUSTNESS_CANCELLED });
 
 /** Worker → page: every worker has run its warm-up. */
 export const warmed = () => ({ type: MSG.WARMED });

@@ -147,36 +147,41 @@ function warmAll(n) {
   return warmed;
 }
 
-// Planning the attempt: one long call into the core (three searches, the first and last
-// laps each judged on the whole attempt), on a worker of its own so that this worker and
-// the page stay free and the plan can be stopped: a stopped planner is ended and a new one
-// started for the next plan.
-let planner = null;
-let stopPlan = null;
-async function runPlan(m) {
-  planner ??= spawn();
-  const w = planner;
-  const stopped = new Promise((resolve) => { stopPlan = () => resolve(null); });
-  const answer = w.call({ type: 'plan', design: m.design, track: m.track, settings: m.settings })
-    .then((r) => ({ plan: r.plan }), (err) => ({ err }));
+// One long call into the core on a worker of its own, kept per kind: planning the attempt
+// (three searches, the first and last laps each judged on the whole attempt) and the
+// robustness check (hundreds of attempts drawn). This worker and the page stay free, and
+// the call can be stopped: a stopped worker is ended and a new one started next time.
+const solo = new Map();
+const stopSolo = new Map();
+async function runSolo(kind, call, answered, failed, cancelled) {
+  if (!solo.has(kind)) solo.set(kind, spawn());
+  const w = solo.get(kind);
+  const stopped = new Promise((resolve) => { stopSolo.set(kind, () => resolve(null)); });
+  const answer = w.call(call).then((r) => ({ r }), (err) => ({ err }));
   const outcome = await Promise.race([answer, stopped]);
-  stopPlan = null;
+  stopSolo.delete(kind);
   if (!outcome) {
     w.worker.terminate();
     for (const p of w.pending.values()) p.reject(new Error('cancelled'));
-    if (planner === w) planner = null;
-    postMessage(msg.attemptPlanCancelled());
-  } else if (outcome.err) postMessage(msg.attemptPlanError(msg.messageOf(outcome.err)));
-  else postMessage(msg.attemptPlanned(outcome.plan, m.design));
+    if (solo.get(kind) === w) solo.delete(kind);
+    postMessage(cancelled());
+  } else if (outcome.err) postMessage(failed(msg.messageOf(outcome.err)));
+  else postMessage(answered(outcome.r));
 }
+const runPlan = (m) => runSolo('plan', { type: 'plan', design: m.design, track: m.track, settings: m.settings },
+  (r) => msg.attemptPlanned(r.plan, m.design), msg.attemptPlanError, msg.attemptPlanCancelled);
+const runRobustness = (m) => runSolo('robustness', { type: 'robustness', design: m.design, track: m.track, form: m.form },
+  (r) => msg.robustnessDone(r.view, m.design), msg.robustnessError, msg.robustnessCancelled);
 
 onmessage = async (e) => {
   const m = e.data;
   if (m.type === msg.MSG.CANCEL) { cancel = true; stopStudy?.(); return; }
-  if (m.type === msg.MSG.CANCEL_PLAN) { stopPlan?.(); return; }
+  if (m.type === msg.MSG.CANCEL_PLAN) { stopSolo.get('plan')?.(); return; }
+  if (m.type === msg.MSG.CANCEL_ROBUSTNESS) { stopSolo.get('robustness')?.(); return; }
   await ready;
   if (m.type === msg.MSG.STUDY) await runStudy(m);
   else if (m.type === msg.MSG.RUN) await runOptimiser(m);
   else if (m.type === msg.MSG.WARM) { await warmAll(m.workers); postMessage(msg.warmed()); }
   else if (m.type === msg.MSG.PLAN_ATTEMPT) await runPlan(m);
+  else if (m.type === msg.MSG.ROBUSTNESS) await runRobustness(m);
 };

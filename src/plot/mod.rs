@@ -12,16 +12,18 @@
 //! - [`efficiency_map`]: motor efficiency over speed and torque with operating points.
 //! - [`traces_with_baseline`]: the live traces of a lap (speed, power, stored energy).
 //! - [`coast_fit`]: the coast-down fit over its coasting samples.
+//! - [`robustness_chart`]: how sure a plan is: the attempt's time and score, histograms.
 //!
 //! This file holds what the charts share (the palette, the font, padded ranges, legend
 //! strips, tick text, [`TableView`], the SVG document helper, a message drawn in place of
 //! a chart) and re-exports every chart; each family of charts has a file of its own:
-//! `study.rs`, `sankey.rs`, `efficiency.rs`, `traces.rs` and `coast.rs`, and `error.rs`
+//! `study.rs`, `sankey.rs`, `efficiency.rs`, `traces.rs`, `coast.rs` and `histogram.rs`, and `error.rs`
 //! holds [`PlotError`], what stops a chart from being drawn.
 
 mod coast;
 mod efficiency;
 mod error;
+mod histogram;
 mod polar;
 mod sankey;
 mod study;
@@ -30,6 +32,7 @@ mod traces;
 pub use coast::{coast_fit, coast_fit_svg};
 pub use efficiency::{efficiency_map, Layers};
 pub use error::{PlotError, PlotResult};
+pub use histogram::{robustness_chart, robustness_svg};
 pub use sankey::{
     band_overlaps, label_width_px, sankey, sankey_font_px, sankey_layout, sankey_svg, PxBox,
     SankeyLayout, SankeyNode,

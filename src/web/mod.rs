@@ -11,6 +11,7 @@ mod attempt;
 mod canvas;
 mod from_log;
 mod optimize;
+mod robustness;
 mod studio;
 mod study;
 mod trust;

@@ -448,6 +448,47 @@ test('the driver plan: the sheet in a frame, styled by plan.css under the page\'
   await ctx.close();
 });
 
+test('how sure the plan is: the attempt drawn with the driver\'s tolerances on a worker, the finding, table and histograms the core\'s; a field refused in words keeps its text across a reload; Cancel stops a long check', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  await page.selectOption('#design-builtin', 'battery_prototype');
+  await page.waitForFunction(() => /km\/kWh/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
+  await page.click('#robust-panel summary');
+  assert.equal(await page.inputValue('#robust-switch-m'), '10', 'the core\'s defaults');
+  assert.equal(await page.inputValue('#robust-wind-m-s'), '', 'the design\'s gusts');
+  await page.fill('#robust-samples', '60');
+  await page.click('#robust-run');
+  await page.waitForFunction(() => /would run out of time|ran out of time/.test(document.getElementById('robust-finding').textContent), null, { timeout: 120000 });
+  assert.match(await page.textContent('#robust-finding'), /in 9 attempts of 10 \(the plan as planned: \d+\.\d km\/kWh\)/);
+  assert.equal(await page.locator('#robust-table tr').count(), 7);
+  assert.match(await page.textContent('#robust-table'), /60 attempts \(seed 1\)/);
+  assert.equal(await page.isVisible('#robust-chart'), true);
+  assert.equal(await page.isVisible('#robust-csv'), true);
+  assert.equal(await page.isVisible('#robust-stale'), false);
+  // A field that is not a number: refused in words, naming it, and kept as typed.
+  await page.fill('#robust-current-a', 'lots');
+  await page.click('#robust-run');
+  await page.waitForFunction(() => document.getElementById('robust-finding').className === 'error');
+  const refusal = await page.textContent('#robust-finding');
+  assert.match(refusal, /current tolerance/);
+  assert.match(refusal, /is not a number/);
+  await page.reload();
+  await page.waitForFunction(() => window.studioReady === true);
+  await page.click('#robust-panel summary');
+  assert.equal(await page.inputValue('#robust-current-a'), 'lots');
+  assert.equal(await page.inputValue('#robust-samples'), '60');
+  // A long check stops on Cancel.
+  await page.fill('#robust-current-a', '0.5');
+  await page.fill('#robust-samples', '100000');
+  await page.click('#robust-run');
+  assert.equal(await page.isVisible('#robust-cancel'), true);
+  await page.click('#robust-cancel');
+  await page.waitForFunction(() => /^Cancelled/.test(document.getElementById('robust-finding').textContent));
+  assert.equal(await page.isDisabled('#robust-run'), false);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
+
 test('planning the attempt in the page: Cancel stops it, then the core\'s summary against its estimate, and "Use this plan" gives the design its own first and last laps', async () => {
   const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);

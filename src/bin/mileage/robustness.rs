@@ -112,39 +112,28 @@ fn print_report(r: &Robustness) {
     println!("{}", r.finding);
 }
 
-/// The attempt times as a text histogram, the limit marked.
+/// The attempt times as a text histogram (the core's bars), the limit marked.
 fn print_histogram(r: &Robustness) {
-    let times: Vec<f64> = r.samples.iter().map(|s| s.time_s).collect();
-    let (lo, hi) = times
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
-        });
-    if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+    let bins = r.chart().time_bins;
+    if bins.len() < 2 {
         return;
     }
-    const BINS: usize = 12;
-    let w = (hi - lo) / BINS as f64;
-    let mut counts = [0usize; BINS];
-    for x in &times {
-        counts[(((x - lo) / w) as usize).min(BINS - 1)] += 1;
-    }
-    let most = counts.iter().copied().max().unwrap_or(1).max(1);
+    let most = bins.iter().map(|b| b.count).max().unwrap_or(1).max(1);
     println!("attempt time");
-    for (k, c) in counts.iter().enumerate() {
-        let from = lo + k as f64 * w;
-        let note = if from >= r.time_limit_s {
+    for b in &bins {
+        let note = if b.from >= r.time_limit_s {
             "  over the limit"
-        } else if from + w > r.time_limit_s {
+        } else if b.to > r.time_limit_s {
             "  the limit falls in this bar"
         } else {
             ""
         };
         println!(
-            "  {:>7.1}–{:<7.1} s {:<40} {c}{note}",
-            from,
-            from + w,
-            "#".repeat(c * 40 / most),
+            "  {:>7.1}–{:<7.1} s {:<40} {}{note}",
+            b.from,
+            b.to,
+            "#".repeat(b.count * 40 / most),
+            b.count,
         );
     }
 }

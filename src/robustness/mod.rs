@@ -2,7 +2,7 @@
 //! Carlo over the design's attempt with the driver's and the car's tolerances — switch
 //! points, currents, a late start, the mass — from a fixed seed, giving the distribution of
 //! the score and of the attempt's time and the probability of running out of time, with its
-//! confidence interval.
+//! confidence interval. `view.rs`: the page's form, the report's rows, the histograms.
 
 use crate::error::{DesignError, Error};
 use crate::log::matching::percentile;
@@ -11,6 +11,9 @@ use crate::sim::Simulator;
 use crate::strategy::{Section, Strategy};
 use crate::{Design, Track};
 use serde::{Deserialize, Serialize};
+
+mod view;
+pub use view::{histogram, Bin, RobustnessChart, RobustnessForm, RobustnessView, BINS};
 
 /// The tolerances a sample is drawn within: each is the half-width of a uniform
 /// distribution around the plan (0: exactly as planned).
