@@ -2,7 +2,9 @@
 //! Carlo over the design's attempt with the driver's and the car's tolerances — switch
 //! points, currents, a late start, the mass — from a fixed seed, giving the distribution of
 //! the score and of the attempt's time and the probability of running out of time, with its
-//! confidence interval. `view.rs`: the page's form, the report's rows, the histograms.
+//! confidence interval. `plan.rs`: the robust plan (the least margin a lap for which the
+//! limit holds in a chosen share of the attempts); `view.rs`: the page's form, the report's
+//! rows, the histograms.
 
 use crate::error::{DesignError, Error};
 use crate::log::matching::percentile;
@@ -12,7 +14,9 @@ use crate::strategy::{Section, Strategy};
 use crate::{Design, Track};
 use serde::{Deserialize, Serialize};
 
+mod plan;
 mod view;
+pub use plan::{robust_plan, Candidate, RobustPlan, RESOLUTION_S};
 pub use view::{histogram, Bin, RobustnessChart, RobustnessForm, RobustnessView, BINS};
 
 /// The tolerances a sample is drawn within: each is the half-width of a uniform

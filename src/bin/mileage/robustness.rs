@@ -3,8 +3,13 @@
 //! given, from a fixed seed.
 
 use crate::args::Common;
-use crate::io::{load_design, print_json};
-use mileage_studio::robustness::{robustness, Robustness, RobustnessSettings, Tolerances};
+use crate::io::{load_design, print_json, write};
+use mileage_studio::optimize::{GaSettings, Optimizer};
+use mileage_studio::robustness::{
+    robust_plan, robustness, Robustness, RobustnessSettings, Tolerances,
+};
+use mileage_studio::{Design, Track};
+use std::path::{Path, PathBuf};
 
 /// Arguments of `mileage robustness`.
 #[derive(clap::Args)]
@@ -37,9 +42,22 @@ pub struct Args {
     #[arg(long)]
     no_tolerance: bool,
     /// Print one JSON object (`p_time_limit_missed`, its `p_time_limit_missed_ci95`,
-    /// `score_quantiles`, `time_quantiles`, `samples`, `finding`).
+    /// `score_quantiles`, `time_quantiles`, `samples`, `finding`; with `--robust-plan`,
+    /// the robust plan: `margin_s`, `margin_cost_pct`, `candidates`, `robustness`, …).
     #[arg(long)]
     json: bool,
+    /// The robust plan: plan the attempt (the GA's default settings) with the least margin
+    /// a lap for which the time limit holds in this share of the attempts drawn (0.5 to
+    /// 0.999; the same attempts for every margin tried), and say what the margin costs.
+    #[arg(long, value_name = "SHARE")]
+    robust_plan: Option<f64>,
+    /// With `--robust-plan`: write the design with the robust plan's margin and strategies.
+    #[arg(long, requires = "robust_plan")]
+    out: Option<PathBuf>,
+    /// With `--robust-plan`: threads simulating each generation (default: all cores); the
+    /// result is the same for any count.
+    #[arg(long, requires = "robust_plan")]
+    threads: Option<usize>,
 }
 
 /// Draw the attempts and print what they say.
@@ -61,11 +79,74 @@ pub fn run(a: Args) -> Result<(), String> {
         seed: a.seed,
         tolerances,
     };
+    if let Some(hold) = a.robust_plan {
+        return run_robust_plan(d, &t, &s, hold, a.threads, a.json, a.out.as_deref());
+    }
     let r = robustness(&d, &t, &s).map_err(|e| e.to_string())?;
     if a.json {
         return print_json(&r);
     }
     print_report(&r);
+    Ok(())
+}
+
+/// Find the robust plan, then print (and write) it.
+fn run_robust_plan(
+    mut d: Design,
+    t: &Track,
+    s: &RobustnessSettings,
+    hold: f64,
+    threads: Option<usize>,
+    json: bool,
+    out: Option<&Path>,
+) -> Result<(), String> {
+    let threads = crate::pool::thread_count(threads);
+    let mut drive = |o: &mut Optimizer| {
+        let mut pool = crate::pool::Threads::new(o.evaluator(), threads);
+        while !o.step_with(1, &mut pool).finished {}
+    };
+    let started = std::time::Instant::now();
+    let rp = robust_plan(&d, t, &GaSettings::default(), s, hold, &mut drive)
+        .map_err(|e| e.to_string())?;
+    let elapsed = started.elapsed().as_secs_f64();
+    if let Some(p) = out {
+        d.event.lap_time_margin_s = rp.margin_s;
+        rp.plan.apply_to(&mut d);
+        write(p, &d.to_json())?;
+    }
+    if json {
+        return print_json(&serde_json::json!({
+            "seconds": elapsed,
+            "threads": threads,
+            "robust_plan": rp,
+        }));
+    }
+    println!(
+        "margins tried ({} attempts drawn for each, seed {}; {elapsed:.1} s on {threads} thread{}):",
+        s.samples,
+        s.seed,
+        if threads == 1 { "" } else { "s" }
+    );
+    for c in &rp.candidates {
+        if c.unplannable {
+            println!(
+                "  {:>6.1} s a lap: cannot be planned (the car cannot lap faster)",
+                c.margin_s
+            );
+        } else {
+            println!(
+                "  {:>6.1} s a lap: planned {:.1} s, {:.1} {}, out of time in {:.1} % (95 % confidence {:.1}–{:.1} %)",
+                c.margin_s,
+                c.time_s,
+                c.score,
+                rp.robustness.score_unit,
+                100.0 * c.p_time_limit_missed,
+                100.0 * c.p_time_limit_missed_ci95.0,
+                100.0 * c.p_time_limit_missed_ci95.1
+            );
+        }
+    }
+    println!("{}", rp.finding);
     Ok(())
 }
 

@@ -1,0 +1,109 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! The robust plan (docs/model.md#a-robust-plan): the least margin a lap whose plan holds
+//! the time limit in the share asked of the attempts drawn, found on the same scenarios for
+//! every margin (the same seed gives the same plan), with what it costs; a plan that holds
+//! already keeps the design's margin; a share out of range is refused in words.
+
+use mileage_studio::designs::builtin_design;
+use mileage_studio::optimize::attempt::run_here;
+use mileage_studio::optimize::GaSettings;
+use mileage_studio::robustness::{robust_plan, robustness, RobustnessSettings, Tolerances};
+use mileage_studio::{Design, Track};
+
+fn shipped(id: &str) -> (Design, Track) {
+    let d = builtin_design(id).unwrap();
+    let t = Track::builtin(&d.track).unwrap();
+    (d, t)
+}
+
+/// A small search: enough to plan, small enough for CI.
+fn small() -> GaSettings {
+    GaSettings {
+        population: 24,
+        generations: 12,
+        polish_evaluations: 200,
+        ..GaSettings::default()
+    }
+}
+
+fn drawn(samples: usize) -> RobustnessSettings {
+    RobustnessSettings {
+        samples,
+        seed: 3,
+        tolerances: Tolerances::default(),
+    }
+}
+
+#[test]
+fn the_least_margin_that_holds_is_chosen_on_the_same_attempts_and_costs_energy() {
+    let (d, t) = shipped("battery_prototype");
+    let s = drawn(80);
+    let rp = robust_plan(&d, &t, &small(), &s, 0.9, &mut run_here).unwrap();
+    assert!(rp.met, "{}", rp.finding);
+    assert!(rp.robustness.p_time_limit_missed <= 0.1 + 1e-12);
+    assert!(
+        rp.base_p_time_limit_missed > 0.1,
+        "the shipped plan misses more often"
+    );
+    assert!(rp.margin_s > rp.base_margin_s);
+    // The chosen margin is the least of those tried that held; every smaller one failed.
+    let holding = rp
+        .candidates
+        .iter()
+        .filter(|c| !c.unplannable && c.p_time_limit_missed <= 0.1 + 1e-12);
+    let least = holding.map(|c| c.margin_s).fold(f64::INFINITY, f64::min);
+    assert_eq!(least, rp.margin_s);
+    assert!(rp
+        .candidates
+        .iter()
+        .filter(|c| c.margin_s < rp.margin_s)
+        .all(|c| c.p_time_limit_missed > 0.1));
+    // The chosen plan's Monte Carlo is the one reported, drawn again from the same seed.
+    let mut chosen = d.clone();
+    chosen.event.lap_time_margin_s = rp.margin_s;
+    rp.plan.apply_to(&mut chosen);
+    let again = robustness(&chosen, &t, &s).unwrap();
+    assert_eq!(again.p_time_limit_missed, rp.robustness.p_time_limit_missed);
+    // The margin costs energy, and the finding says how much.
+    assert!(rp.margin_cost_pct > 0.0, "{}", rp.margin_cost_pct);
+    assert!(
+        rp.finding
+            .contains(&format!("{:+.2} % energy", rp.margin_cost_pct)),
+        "{}",
+        rp.finding
+    );
+    // The same seed gives the same plan.
+    let twice = robust_plan(&d, &t, &small(), &s, 0.9, &mut run_here).unwrap();
+    assert_eq!(twice.margin_s, rp.margin_s);
+    assert_eq!(twice.candidates, rp.candidates);
+    assert_eq!(twice.plan.strategy, rp.plan.strategy);
+}
+
+#[test]
+fn a_plan_that_holds_already_keeps_the_design_margin() {
+    let (d, t) = shipped("seed_urban_concept");
+    let rp = robust_plan(&d, &t, &small(), &drawn(40), 0.95, &mut run_here).unwrap();
+    assert!(rp.met);
+    assert_eq!(rp.margin_s, d.event.lap_time_margin_s);
+    assert_eq!(rp.candidates.len(), 1);
+    assert_eq!(rp.margin_cost_pct, 0.0);
+    assert!(
+        rp.finding.contains("no more margin is needed"),
+        "{}",
+        rp.finding
+    );
+}
+
+#[test]
+fn a_share_out_of_range_is_refused_in_words() {
+    let (d, t) = shipped("seed_urban_concept");
+    for hold in [0.2, 1.0, f64::NAN] {
+        let e = robust_plan(&d, &t, &small(), &drawn(10), hold, &mut run_here)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("share of attempts on time") && e.contains("from 0.5 to 0.999"),
+            "{e}"
+        );
+    }
+}
