@@ -687,7 +687,10 @@ fn robustness_robust_plan_refuses_a_share_in_words_and_out_needs_it() {
     let o = mileage(&["robustness", "--robust-plan", "1.5", "--samples", "10"]);
     assert!(!o.status.success());
     let e = String::from_utf8_lossy(&o.stderr);
-    assert!(e.contains("share of attempts on time") && e.contains("from 0.5 to 0.999"), "{e}");
+    assert!(
+        e.contains("share of attempts on time") && e.contains("from 0.5 to 0.999"),
+        "{e}"
+    );
     let o = mileage(&["robustness", "--out", "x.json"]);
     assert!(!o.status.success(), "--out belongs to --robust-plan");
 }

@@ -188,6 +188,71 @@ fn the_plan_driven_exactly_reads_as_driven_as_planned() {
     }
 }
 
+/// A log with the voltage and the current but no power: the lap's energy is read from
+/// their product, as from the power column, and the log's notes say so.
+#[test]
+fn a_log_with_voltage_and_current_gives_the_energy_from_their_product() {
+    let d = builtin_design("seed_urban_concept").unwrap();
+    let t = Track::builtin(&d.track).unwrap();
+    let with_power = driver_log(&d, &t, &d.strategy, true);
+    let mut lines = with_power.lines();
+    lines.next();
+    let mut text =
+        String::from("Time (s),Distance (m),Speed (km/h),Current (A),Battery voltage (mV)\n");
+    for l in lines {
+        let c: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        let volts = if c[3].abs() > 1e-3 { c[4] / c[3] } else { 48.0 };
+        text.push_str(&format!(
+            "{},{},{},{},{:.1}\n",
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            1000.0 * volts
+        ));
+    }
+    let log = Log::from_text("driver.csv", &text).unwrap();
+    assert!(
+        log.notes
+            .iter()
+            .any(|n| n.contains("power taken as Battery voltage (mV) × Current (A)")),
+        "{:?}",
+        log.notes
+    );
+    let k = log.samples.len() / 2;
+    let s = log.samples[k];
+    let (i, u) = (s.current_a.unwrap(), s.voltage_v.unwrap());
+    assert!((s.power_w.unwrap() - u * i).abs() < 1e-9, "mV read as V");
+    let a = debrief(&d, &t, &matched(&t, &with_power)).unwrap();
+    let b = debrief(&d, &t, &matched(&t, &text)).unwrap();
+    assert_eq!(a.laps.len(), b.laps.len());
+    for (x, y) in a.laps.iter().zip(&b.laps) {
+        let (ex, ey) = (x.logged_energy_j.unwrap(), y.logged_energy_j.unwrap());
+        assert!(
+            (ey / ex - 1.0).abs() < 1e-3,
+            "lap {}: {ey} J from U·I, {ex} J from power",
+            x.lap
+        );
+    }
+    // With a power column beside the voltage, the power column is read.
+    let both = with_power.replacen("Power (W)\n", "Power (W),Voltage (V)\n", 1);
+    let both: String = both
+        .lines()
+        .enumerate()
+        .map(|(n, l)| {
+            if n == 0 {
+                format!("{l}\n")
+            } else {
+                format!("{l},1000\n")
+            }
+        })
+        .collect();
+    let log = Log::from_text("both.csv", &both).unwrap();
+    let s = log.samples[k];
+    assert!(s.power_w.unwrap() < 0.5 * 1000.0 * s.current_a.unwrap().abs().max(1.0));
+    assert!(!log.notes.iter().any(|n| n.contains("power taken as")));
+}
+
 #[test]
 fn a_log_without_the_motor_current_is_refused_in_words() {
     let d = builtin_design("seed_urban_concept").unwrap();

@@ -110,6 +110,19 @@ const NAMES: &[(Channel, &[&str])] = &[
         ],
     ),
     (
+        Channel::Voltage,
+        &[
+            "voltage",
+            "volts",
+            "battery_voltage",
+            "pack_voltage",
+            "bus_voltage",
+            "motor_voltage",
+            "joulemeter_voltage",
+            "terminal_voltage",
+        ],
+    ),
+    (
         Channel::Lap,
         &[
             "lap",
@@ -148,6 +161,7 @@ pub(crate) fn channel_words(channel: Channel) -> &'static str {
         Channel::Distance => "distance",
         Channel::Current => "current",
         Channel::Power => "power",
+        Channel::Voltage => "voltage",
         Channel::Consumption => "consumption",
         Channel::Lap => "lap number",
         Channel::Ticks => "wheel ticks",
@@ -184,6 +198,7 @@ fn units(channel: Channel) -> &'static [(&'static str, f64, &'static str)] {
         Channel::Distance => &[("m", 1.0, "m"), ("km", 1000.0, "km")],
         Channel::Current => &[("a", 1.0, "A"), ("ma", 1.0e-3, "mA")],
         Channel::Power => &[("w", 1.0, "W"), ("kw", 1000.0, "kW")],
+        Channel::Voltage => &[("v", 1.0, "V"), ("mv", 1.0e-3, "mV")],
         Channel::Latitude | Channel::Longitude => &[
             ("deg", 1.0, "deg"),
             ("°", 1.0, "deg"),
@@ -202,6 +217,7 @@ fn default_unit(channel: Channel) -> (f64, &'static str) {
         Channel::Distance => (1.0, "m"),
         Channel::Current => (1.0, "A"),
         Channel::Power => (1.0, "W"),
+        Channel::Voltage => (1.0, "V"),
         Channel::Latitude | Channel::Longitude => (1.0, "deg"),
         Channel::Consumption | Channel::Lap | Channel::Ticks => (1.0, ""),
     }

@@ -1,13 +1,15 @@
 //! A CSV log whose header names its columns: at least a speed, and a place: latitude and
 //! longitude, or a distance, or a time (or wheel ticks) to work the distance out from when
-//! the log has no position (`odometry`); optionally current, power, a consumption channel,
-//! a lap number and wheel ticks.
+//! the log has no position (`odometry`); optionally current, power, voltage (with a current
+//! and no power, the power is their product), a consumption channel, a lap number and wheel
+//! ticks.
 //! Recognised names (case and spacing do not matter): `lat`/`latitude`,
 //! `lng`/`lon`/`long`/`longitude`, `speed` with a unit (`speed_kmh`, `speed (km/h)`,
 //! `speed_mps`, `speed (m/s)`, `mph`, `kn`; a bare `speed` is refused unless the user
 //! chooses its unit, [`ReadOptions::speed_unit`]), `time`/`time_s`/`timestamp` (seconds,
 //! `ms`, or ISO-8601 text), `distance_m`/`distance`, `current_a`/`current`/`amps`,
-//! `power_w`/`power`/`watts`, `lap`/`lap_number`, `ticks`/`wheel_ticks`, and any column
+//! `power_w`/`power`/`watts`, `voltage_v`/`voltage`/`volts`/`battery_voltage`,
+//! `lap`/`lap_number`, `ticks`/`wheel_ticks`, and any column
 //! starting with `consumption` or `energy` (kept as logged). Other columns are ignored.
 //! Comma, semicolon or tab separated (from the header line).
 //!
@@ -187,6 +189,7 @@ pub fn read_with(name: &str, text: &str, opts: &ReadOptions) -> Result<Log, LogE
             Channel::Time,
             Channel::Current,
             Channel::Power,
+            Channel::Voltage,
             Channel::Consumption,
             Channel::Lap,
         ] {

@@ -128,6 +128,9 @@ pub enum Channel {
     /// Wheel ticks (a running count, or counts per sample), turned into distance with the
     /// wheel circumference given in [`ReadOptions`].
     Ticks,
+    /// Voltage where the current is measured (battery, bus or joulemeter; stored in V):
+    /// with a current and no power column, the power is their product.
+    Voltage,
 }
 
 /// One column of the file and how it was read.
@@ -161,8 +164,11 @@ pub struct LogSample {
     pub speed_mps: f64,
     /// Motor current, A.
     pub current_a: Option<f64>,
-    /// Motor power, W.
+    /// Motor power, W: the power column's, or else the product of the voltage and current
+    /// columns.
     pub power_w: Option<f64>,
+    /// Voltage, V.
+    pub voltage_v: Option<f64>,
     /// Consumption channel, in the file's unit.
     pub consumption: Option<f64>,
     /// Lap number as the logger counted it (a lap column, or the log's lap markers).
@@ -183,6 +189,7 @@ impl LogSample {
             speed_mps,
             current_a: None,
             power_w: None,
+            voltage_v: None,
             consumption: None,
             lap: None,
             ticks: None,
@@ -399,7 +406,7 @@ impl Log {
         let mut previous: Option<f64> = None;
         let mut max_v = 0.0f64;
         for s in &self.samples {
-            let fields: [(&str, Option<f64>); 9] = [
+            let fields: [(&str, Option<f64>); 10] = [
                 ("speed", Some(s.speed_mps)),
                 ("time", s.time_s),
                 ("latitude", s.lat_deg),
@@ -407,6 +414,7 @@ impl Log {
                 ("distance", s.distance_m),
                 ("current", s.current_a),
                 ("power", s.power_w),
+                ("voltage", s.voltage_v),
                 ("consumption", s.consumption),
                 ("wheel ticks", s.ticks),
             ];

@@ -41,8 +41,8 @@ impl LineIndex {
 }
 
 /// How many channels there are (the length of [`Values`]).
-pub(crate) const CHANNELS: usize = 10;
-const _: () = assert!(Channel::Ticks as usize + 1 == CHANNELS);
+pub(crate) const CHANNELS: usize = 11;
+const _: () = assert!(Channel::Voltage as usize + 1 == CHANNELS);
 
 /// One value per channel, indexed by [`slot`] (`None`: no value).
 pub(crate) type Values = [Option<f64>; CHANNELS];
@@ -119,7 +119,13 @@ pub(crate) fn sample(line: usize, speed_mps: f64, values: &Values) -> LogSample 
     s.lon_deg = values[slot(Channel::Longitude)];
     s.distance_m = values[slot(Channel::Distance)];
     s.current_a = values[slot(Channel::Current)];
-    s.power_w = values[slot(Channel::Power)];
+    s.voltage_v = values[slot(Channel::Voltage)];
+    // A log with a voltage and a current but no power: their product, the electrical power
+    // where both are measured (a joulemeter's `U·I`).
+    s.power_w = values[slot(Channel::Power)].or(match (s.current_a, s.voltage_v) {
+        (Some(i), Some(u)) => Some(u * i),
+        _ => None,
+    });
     s.consumption = values[slot(Channel::Consumption)];
     s.lap = values[slot(Channel::Lap)].map(|v| v as u32);
     s.ticks = values[slot(Channel::Ticks)];
@@ -177,6 +183,14 @@ pub(crate) fn finish(mut samples: Vec<LogSample>, p: Parts<'_>) -> Result<Log, L
         });
     }
     let mut notes = p.notes;
+    if p.map.get(Channel::Power).is_none() {
+        if let (Some(u), Some(i)) = (p.map.get(Channel::Voltage), p.map.get(Channel::Current)) {
+            notes.push(format!(
+                "power taken as {} × {} (the log has no power column)",
+                u.use_.column, i.use_.column
+            ));
+        }
+    }
     let mut markers = p.markers;
     markers::place_markers(&mut markers, &samples);
     let has_lap_column = p.map.get(Channel::Lap).is_some();

@@ -88,7 +88,8 @@ pub struct LapDebrief {
     /// The log's median distance between samples while moving, m: a switch is placed no
     /// closer than this, so a switch off by less is not called early or late.
     pub resolution_m: f64,
-    /// The lap's motor energy from the log's power channel, J (None without one).
+    /// The lap's motor energy from the log's power channel (or its voltage × current), J
+    /// (None without either).
     pub logged_energy_j: Option<f64>,
     /// The lap in words.
     pub words: String,
