@@ -170,6 +170,32 @@ fn a_perturbed_drive_is_read_back_within_5_m_and_half_an_ampere() {
         );
     }
     assert!(drove.lap_time_s > planned.lap_time_s - 60.0);
+    // For the map: the late switch where the log has it, the early one, the stronger
+    // current in its section, and nothing else.
+    for l in &db.laps {
+        let marks = l.marks();
+        assert_eq!(marks.len(), 3, "{marks:?}");
+        let on = marks
+            .iter()
+            .find(|m| m.label.starts_with("motor on"))
+            .unwrap();
+        assert_eq!(on.plan_m, 560.0);
+        assert!((on.position_m - 590.0).abs() <= 5.0, "{on:?}");
+        assert!(on.label.ends_with("m late"), "{on:?}");
+        let off = marks.iter().find(|m| m.label.starts_with("coast")).unwrap();
+        assert!(
+            (off.position_m - 1810.0).abs() <= 5.0 && off.label.ends_with("m early"),
+            "{off:?}"
+        );
+        let a = marks.iter().find(|m| m.label.ends_with("A more")).unwrap();
+        assert!(a.position_m > 1485.0 && a.position_m < 1830.0, "{a:?}");
+        assert!(
+            l.words
+                .contains(&a.label.replace(" more", " more than planned")),
+            "{} / {a:?}",
+            l.words
+        );
+    }
     let text = debrief_text(&db);
     assert!(text.contains("what the driver did"), "{text}");
 }
@@ -279,9 +305,25 @@ fn the_pages_plan_reads_the_loaded_log_and_adds_ahead_or_behind_when_asked() {
     assert!(html.contains("What the driver did: driver.csv"), "{html}");
     assert!(html.contains("lap 1: driven as planned"), "{html}");
     assert!(html.contains("section class=\"checkpoints\""));
+    // Beside the traces and on the map: the lap shown, in words, with nothing to mark.
+    let dm = s
+        .debrief_marks()
+        .expect("a log with the current is read against the plan");
+    assert!(
+        dm.words
+            .starts_with("What the driver did against the plan, lap "),
+        "{}",
+        dm.words
+    );
+    assert!(dm.words.contains("driven as planned"), "{}", dm.words);
+    assert!(dm.marks.is_empty(), "{:?}", dm.marks);
     s.set_log_text("speed-only.csv", &driver_log(&d, &t, &d.strategy, false))
         .unwrap();
     let html = s.driver_plan_html(false).unwrap();
     assert!(html.contains("cannot be read against the plan"), "{html}");
     assert!(html.contains("no motor current"), "{html}");
+    assert!(
+        s.debrief_marks().is_none(),
+        "the sheet says why; the map marks nothing"
+    );
 }

@@ -4,7 +4,8 @@
 // (map.js), and the coast-down calibration with its chart (drawn by the core) and "Use
 // these values" for the design; "Make a track from this log" for a circuit with no track file. The core holds the log: it stays through design changes,
 // is matched again when the track changes and is saved with the page's state (state.js).
-import { $, studio, changed, onChange, messageOf, acceptFiles } from './state.js';
+import { $, studio, view, changed, onChange, messageOf, acceptFiles } from './state.js';
+import { drawMap } from './map.js';
 
 const OPTION_FIELDS = ['log-speed-unit', 'log-wheel', 'log-ticks'];
 const options = () => OPTION_FIELDS.map((id) => $(id).value);
@@ -96,10 +97,19 @@ function showCalibration() {
   $('use-calibration').disabled = !text;
 }
 
-/** Show the log's report and its comparison with the last lap (after every lap). */
-export function showLog() {
+/** Show the log's report and its comparison with the last lap (after every lap), and what
+ *  the driver did against the plan (the core's debrief, marked on the map; not while a drag
+ *  is live). */
+export function showLog(what = {}) {
   $('log-report').textContent = studio.logText();
   $('log-diff').textContent = studio.logDifferenceText();
+  if (!what.live) {
+    const before = JSON.stringify(view.debrief ?? null);
+    try { view.debrief = studio.debriefMarks(); } catch { view.debrief = null; }
+    const d = view.debrief;
+    $('log-debrief').textContent = d ? `${d.words}${d.marks.length ? '; marked on the map' : ''}.` : '';
+    if (JSON.stringify(view.debrief ?? null) !== before) drawMap();
+  }
   $('log-clear').disabled = !studio.hasLog();
   $('calibrate').disabled = !studio.hasLog();
   showCalibration();
@@ -107,5 +117,5 @@ export function showLog() {
 
 onChange((what) => {
   if (what.track || what.log) { $('calibration-error').textContent = ''; usedNote = ''; }
-  showLog();
+  showLog(what);
 });

@@ -122,6 +122,17 @@ export function drawMap() {
     g.fillStyle = '#c62828'; g.font = '11px system-ui';
     g.fillText(diff.label, Math.max(2, Math.min(p + 8, mapSize.width - g.measureText(diff.label).width - 4)), q + 14);
   }
+  // What the driver did against the plan (the core's debrief): each switch or current that
+  // was off, a dot where the log has it, a ring where the plan has it.
+  g.font = '11px system-ui';
+  for (const mk of view.debrief?.marks ?? []) {
+    const node = (m) => Math.max(0, Math.min(n - 1, Math.round(m)));
+    const [p, q] = at(node(mk.position_m)), [r, s] = at(node(mk.plan_m));
+    g.strokeStyle = '#6a1b9a'; g.lineWidth = 2;
+    g.beginPath(); g.arc(r, s, 5, 0, 2 * Math.PI); g.stroke();
+    g.fillStyle = '#6a1b9a'; g.beginPath(); g.arc(p, q, 4, 0, 2 * Math.PI); g.fill();
+    g.fillText(mk.label, Math.max(2, Math.min(p + 7, mapSize.width - g.measureText(mk.label).width - 4)), q - 7);
+  }
   const [a, b] = at(0);
   g.fillStyle = '#000'; g.fillRect(a - 4, b - 4, 8, 8);
   g.fillText('lap line / stop', a + 6, b - 6);

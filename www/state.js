@@ -29,6 +29,8 @@ export const view = {
   track: { name: '', text: '' },
   /** The track summary. */
   summary: null,
+  /** What the driver did on the logged lap against the plan (`Studio.debriefMarks`), or null. */
+  debrief: null,
 };
 
 /** Refresh `view` from the core (the track too when `track`), and save unless told not to. */

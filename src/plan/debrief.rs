@@ -20,6 +20,12 @@ use crate::strategy::{Section, Strategy};
 use crate::track::Track;
 use serde::Serialize;
 
+/// A switch closer than this to the plan (or than the log's spacing, if coarser) is on the
+/// plan, m.
+pub const SWITCH_WITHIN_M: f64 = 5.0;
+/// A current closer than this to the plan's is as planned, A.
+pub const CURRENT_WITHIN_A: f64 = 0.5;
+
 /// Motor-on gaps shorter than this are closed, m.
 pub const GAP_M: usize = 10;
 /// Motor-on stretches shorter than this are noise, m.
@@ -263,7 +269,13 @@ pub fn debrief(design: &Design, track: &Track, log: &MatchedLog) -> Result<Debri
             .collect();
         let energy = lap_energy(log, lm.lap);
         let resolution = spacing(log, lm.lap);
-        let words = lap_words(lm.lap + 1, &switches, &held, &gaps, resolution.max(5.0));
+        let words = lap_words(
+            lm.lap + 1,
+            &switches,
+            &held,
+            &gaps,
+            resolution.max(SWITCH_WITHIN_M),
+        );
         laps.push(LapDebrief {
             lap: lm.lap + 1,
             plan_lap: pl.label.to_string(),
@@ -374,6 +386,52 @@ fn lap_energy(log: &MatchedLog, lap: usize) -> Option<f64> {
     )
 }
 
+/// One thing the driver did differently, at its place on the lap (for the map).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Mark {
+    /// Where it happened, m from the lap line (a switch: where the log switched).
+    pub position_m: f64,
+    /// Where the plan has it, m.
+    pub plan_m: f64,
+    /// In words: "motor on 29 m late", "3.0 A more".
+    pub label: String,
+}
+
+impl LapDebrief {
+    /// What the lap's words name, each at its place: every switch more than 5 m (or the
+    /// log's spacing) off the plan, every section's current more than 0.5 A off.
+    pub fn marks(&self) -> Vec<Mark> {
+        let within = self.resolution_m.max(SWITCH_WITHIN_M);
+        let mut out: Vec<Mark> = self
+            .switches
+            .iter()
+            .filter_map(|s| match (s.logged_m, s.late_m) {
+                (Some(at), Some(d)) if d.abs() > within => Some(Mark {
+                    position_m: at,
+                    plan_m: s.plan_m,
+                    label: format!(
+                        "{} {:.0} m {}",
+                        s.kind,
+                        d.abs(),
+                        if d > 0.0 { "late" } else { "early" }
+                    ),
+                }),
+                _ => None,
+            })
+            .collect();
+        out.extend(self.held.iter().filter_map(|h| {
+            let d = h.logged_current_a? - h.plan_current_a;
+            (d.abs() > CURRENT_WITHIN_A).then(|| Mark {
+                position_m: 0.5 * (h.start_m + h.end_m),
+                plan_m: h.start_m,
+                label: format!("{:.1} A {}", d.abs(), if d > 0.0 { "more" } else { "less" }),
+            })
+        }));
+        out.sort_by(|a, b| a.position_m.total_cmp(&b.position_m));
+        out
+    }
+}
+
 /// A lap in words: the switches more than `within_m` off (5 m, or the log's spacing if
 /// coarser), the currents more than 0.5 A off, the time at the last checkpoint.
 fn lap_words(
@@ -403,7 +461,7 @@ fn lap_words(
     for h in held {
         if let Some(c) = h.logged_current_a {
             let d = c - h.plan_current_a;
-            if d.abs() > 0.5 {
+            if d.abs() > CURRENT_WITHIN_A {
                 parts.push(format!(
                     "{:.1} A {} than planned from {:.0} m",
                     d.abs(),

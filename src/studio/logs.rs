@@ -12,6 +12,18 @@ use crate::log::{
     MatchReport, MatchedLog, Overlay, OverlayOptions, ReadOptions, SpeedDifference,
 };
 
+/// What the driver did on one logged lap, for the map and the traces
+/// ([`Studio::debrief_marks`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DebriefMarks {
+    /// The lap, counted from 1.
+    pub lap: usize,
+    /// The lap in words, with its number.
+    pub words: String,
+    /// Each thing the words name, at its place.
+    pub marks: Vec<crate::plan::debrief::Mark>,
+}
+
 /// A logged lap held by the studio (its text, name and options are in the document: see
 /// [`SavedLog`]): the parsed log, its match onto the current track (or why it does not
 /// match it), the last coast-down fit on it, and whether the browser could store it.
@@ -258,6 +270,28 @@ impl Studio {
         let lap = m.best_lap()?;
         let x = self.trace().ok()?.column("position_m")?;
         Some(m.overlay(lap, x, &OverlayOptions::default()))
+    }
+
+    /// What the driver did on the logged lap the traces show, against the plan
+    /// ([`crate::plan::debrief`]): the lap's words and each thing named at its place, for the
+    /// map. `None` without a matched log, or when it cannot be read against the plan (no
+    /// current: the plan sheet says why).
+    pub fn debrief_marks(&self) -> Option<DebriefMarks> {
+        let Some(Ok(m)) = self.matched_log() else {
+            return None;
+        };
+        let db = crate::plan::debrief(&self.doc.design, &self.derived.track, m).ok()?;
+        let shown = m.best_lap().map(|l| l + 1);
+        let l = db
+            .laps
+            .iter()
+            .find(|l| Some(l.lap) == shown)
+            .or_else(|| db.laps.first())?;
+        Some(DebriefMarks {
+            lap: l.lap,
+            words: format!("What the driver did against the plan, {}", l.words),
+            marks: l.marks(),
+        })
     }
 
     /// How the logged lap's speed compares with the last lap's (see [`speed_difference`]).

@@ -627,6 +627,16 @@ impl Studio {
         to_js(&self.0.log_difference())
     }
 
+    /// What the driver did on the logged lap shown, against the plan: `{lap, words, marks:
+    /// [{position_m, plan_m, label}]}`, or null (no log on this track, or none it can say).
+    #[wasm_bindgen(js_name = debriefMarks)]
+    pub fn debrief_marks(&self) -> Result<JsValue, JsError> {
+        match self.0.debrief_marks() {
+            Some(d) => to_js(&d),
+            None => Ok(JsValue::NULL),
+        }
+    }
+
     /// The comparison in words; empty when there is none.
     #[wasm_bindgen(js_name = logDifferenceText)]
     pub fn log_difference_text(&self) -> String {

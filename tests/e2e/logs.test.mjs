@@ -28,6 +28,8 @@ test('a log without a speed unit is read once one is chosen, and comes back afte
   assert.equal(await text(page, 'log-error'), '');
   assert.match(await text(page, 'log-report'), /placed by speed and time/);
   assert.match(await text(page, 'log-report'), /2 lap\(s\), 2 complete/);
+  // What the driver did against the plan, beside the traces (this log drove the plan).
+  assert.match(await text(page, 'log-debrief'), /^What the driver did against the plan, lap \d: driven as planned, .*\.$/);
   // The wheel places it by its ticks instead.
   await page.fill('#log-wheel', '1.7279');
   await page.dispatchEvent('#log-wheel', 'change');
