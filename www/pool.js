@@ -1,9 +1,10 @@
 // A pool worker: its own wasm instance simulates a share of a GA generation's laps
 // (EvaluatorHandle), runs study jobs (StudyHandle.runJob: a point's bound, or one seed's
 // search of it), plans the attempt (planAttempt) or draws the robustness check's attempts
-// (robustnessCheck), each of those two on a worker kept for it, for the
+// (robustnessCheck) or makes the driver plan's sheet with ahead or behind (Studio from the
+// page's saved state), each of those on a worker kept for it, for the
 // coordinating worker (worker.js), which puts the answers together in order.
-import init, { EvaluatorHandle, StudyHandle, warmUp, planAttempt, robustnessCheck } from './pkg/mileage_studio.js';
+import init, { EvaluatorHandle, StudyHandle, Studio, warmUp, planAttempt, robustnessCheck } from './pkg/mileage_studio.js';
 
 const ready = init();
 let evaluator = null, study = null, warm = null;
@@ -28,6 +29,10 @@ onmessage = async (e) => {
       study = new StudyHandle(m.name, m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}), JSON.stringify(m.options ?? {}));
     } else if (m.type === 'plan') {
       postMessage({ id: m.id, plan: planAttempt(m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {})) });
+    } else if (m.type === 'sheet') {
+      // The driver plan's sheet with ahead or behind, for the page's saved state.
+      const s = Studio.open('', m.state);
+      try { postMessage({ id: m.id, html: s.driverPlanHtml(true) }); } finally { s.free(); }
     } else if (m.type === 'robustness') {
       postMessage({ id: m.id, view: robustnessCheck(m.design, m.track.name, m.track.text, JSON.stringify(m.form ?? {})) });
     } else if (m.type === 'job') {

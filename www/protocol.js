@@ -12,6 +12,8 @@ export const MSG = Object.freeze({
   CANCEL_PLAN: 'cancel-plan', // stop planning the attempt (nothing is kept)
   ROBUSTNESS: 'robustness', // draw the design's attempt with a driver's tolerances
   CANCEL_ROBUSTNESS: 'cancel-robustness', // stop the robustness check (nothing is kept)
+  PLAN_SHEET: 'plan-sheet', // the driver plan's sheet with ahead or behind, for a saved state
+  CANCEL_PLAN_SHEET: 'cancel-plan-sheet', // stop making that sheet (a newer one is wanted)
   // worker → page
   PROGRESS: 'progress', // one generation done
   BEST_TRACES: 'best-traces', // the best strategy improved: its live traces
@@ -28,6 +30,9 @@ export const MSG = Object.freeze({
   ROBUSTNESS_DONE: 'robustness-done', // the robustness check's report
   ROBUSTNESS_ERROR: 'robustness-error', // the robustness check was refused or failed
   ROBUSTNESS_CANCELLED: 'robustness-cancelled', // the robustness check was stopped
+  PLAN_SHEET_DONE: 'plan-sheet-done', // the sheet (HTML) for the state it was asked for
+  PLAN_SHEET_ERROR: 'plan-sheet-error', // the sheet could not be made
+  PLAN_SHEET_CANCELLED: 'plan-sheet-cancelled', // making the sheet was stopped
 });
 
 // A track is passed as the core's track source: { name, text } (text empty: built-in).
@@ -62,6 +67,17 @@ export const robustnessDone = (view, design) => ({ type: MSG.ROBUSTNESS_DONE, vi
 export const robustnessError = (message) => ({ type: MSG.ROBUSTNESS_ERROR, message });
 /** Worker → page: the check was stopped before it ended. */
 export const robustnessCancelled = () => ({ type: MSG.ROBUSTNESS_CANCELLED });
+
+/** Page → worker: the driver plan's sheet with ahead or behind for the studio's `state` (`Studio.savedState()`: design, track and log). */
+export const planSheet = (state) => ({ type: MSG.PLAN_SHEET, state });
+/** Page → worker: stop making the sheet. */
+export const cancelPlanSheet = () => ({ type: MSG.CANCEL_PLAN_SHEET });
+/** Worker → page: the sheet's HTML for `state`. */
+export const planSheetDone = (html, state) => ({ type: MSG.PLAN_SHEET_DONE, html, state });
+/** Worker → page: the sheet could not be made (`message` in words). */
+export const planSheetError = (message, state) => ({ type: MSG.PLAN_SHEET_ERROR, message, state });
+/** Worker → page: making the sheet was stopped. */
+export const planSheetCancelled = () => ({ type: MSG.PLAN_SHEET_CANCELLED });
 
 /** Worker → page: every worker has run its warm-up. */
 export const warmed = () => ({ type: MSG.WARMED });

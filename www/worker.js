@@ -150,26 +150,38 @@ function warmAll(n) {
 // One long call into the core on a worker of its own, kept per kind: planning the attempt
 // (three searches, the first and last laps each judged on the whole attempt) and the
 // robustness check (hundreds of attempts drawn). This worker and the page stay free, and
-// the call can be stopped: a stopped worker is ended and a new one started next time.
+// the call can be stopped: a stopped worker is ended and a new one started next time. The
+// driver plan's sheet with ahead or behind (nine re-plans) is made there too, from the
+// studio's saved state.
 const solo = new Map();
 const stopSolo = new Map();
 async function runSolo(kind, call, answered, failed, cancelled) {
-  if (!solo.has(kind)) solo.set(kind, spawn());
-  const w = solo.get(kind);
-  const stopped = new Promise((resolve) => { stopSolo.set(kind, () => resolve(null)); });
+  const w = solo.get(kind) ?? spawn();
+  solo.set(kind, w);
+  let wake;
+  const stopped = new Promise((resolve) => { wake = resolve; });
+  let wasStopped = false;
+  // Stopping ends the worker at once, so that a call sent right after runs on a new one.
+  const stop = () => {
+    wasStopped = true;
+    if (solo.get(kind) === w) solo.delete(kind);
+    w.worker.terminate();
+    wake();
+    for (const p of w.pending.values()) p.reject(new Error('cancelled'));
+    w.pending.clear();
+  };
+  stopSolo.set(kind, stop);
   const answer = w.call(call).then((r) => ({ r }), (err) => ({ err }));
   const outcome = await Promise.race([answer, stopped]);
-  stopSolo.delete(kind);
-  if (!outcome) {
-    w.worker.terminate();
-    for (const p of w.pending.values()) p.reject(new Error('cancelled'));
-    if (solo.get(kind) === w) solo.delete(kind);
-    postMessage(cancelled());
-  } else if (outcome.err) postMessage(failed(msg.messageOf(outcome.err)));
+  if (stopSolo.get(kind) === stop) stopSolo.delete(kind);
+  if (wasStopped) postMessage(cancelled());
+  else if (outcome.err) postMessage(failed(msg.messageOf(outcome.err)));
   else postMessage(answered(outcome.r));
 }
 const runPlan = (m) => runSolo('plan', { type: 'plan', design: m.design, track: m.track, settings: m.settings },
   (r) => msg.attemptPlanned(r.plan, m.design), msg.attemptPlanError, msg.attemptPlanCancelled);
+const runPlanSheet = (m) => runSolo('sheet', { type: 'sheet', state: m.state },
+  (r) => msg.planSheetDone(r.html, m.state), (e) => msg.planSheetError(e, m.state), msg.planSheetCancelled);
 const runRobustness = (m) => runSolo('robustness', { type: 'robustness', design: m.design, track: m.track, form: m.form },
   (r) => msg.robustnessDone(r.view, m.design), msg.robustnessError, msg.robustnessCancelled);
 
@@ -178,10 +190,12 @@ onmessage = async (e) => {
   if (m.type === msg.MSG.CANCEL) { cancel = true; stopStudy?.(); return; }
   if (m.type === msg.MSG.CANCEL_PLAN) { stopSolo.get('plan')?.(); return; }
   if (m.type === msg.MSG.CANCEL_ROBUSTNESS) { stopSolo.get('robustness')?.(); return; }
+  if (m.type === msg.MSG.CANCEL_PLAN_SHEET) { stopSolo.get('sheet')?.(); return; }
   await ready;
   if (m.type === msg.MSG.STUDY) await runStudy(m);
   else if (m.type === msg.MSG.RUN) await runOptimiser(m);
   else if (m.type === msg.MSG.WARM) { await warmAll(m.workers); postMessage(msg.warmed()); }
   else if (m.type === msg.MSG.PLAN_ATTEMPT) await runPlan(m);
   else if (m.type === msg.MSG.ROBUSTNESS) await runRobustness(m);
+  else if (m.type === msg.MSG.PLAN_SHEET) await runPlanSheet(m);
 };

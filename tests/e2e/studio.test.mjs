@@ -444,6 +444,16 @@ test('the driver plan: the sheet in a frame, styled by plan.css under the page\'
   await page.check('#plan-ahead');
   await page.waitForFunction(() => document.getElementById('plan-frame').contentDocument?.querySelector('section.checkpoints'));
   assert.ok(await frame.locator('table.checks tbody tr').count() >= 9, 'three checkpoints, three cases each');
+  // They are made on a worker: after an edit the sheet is there at once, and the re-plans of
+  // the edited design follow.
+  await page.fill('#f-vehicle-vehicle_mass_kg', '62');
+  await page.dispatchEvent('#f-vehicle-vehicle_mass_kg', 'change');
+  await page.fill('#f-vehicle-vehicle_mass_kg', '64');
+  await page.dispatchEvent('#f-vehicle-vehicle_mass_kg', 'change');
+  assert.equal(await page.textContent('#plan-ahead-status'), 'Re-planning from the checkpoints…');
+  await page.waitForFunction(() => document.getElementById('plan-ahead-status').textContent === '' && document.getElementById('plan-frame').contentDocument?.querySelector('section.checkpoints'), null, { timeout: 60000 });
+  assert.ok(await frame.locator('table.checks tbody tr').count() >= 9);
+  assert.equal(await page.textContent('#plan-error'), '');
   assert.deepEqual(errors, []);
   await ctx.close();
 });
