@@ -107,3 +107,41 @@ fn a_share_out_of_range_is_refused_in_words() {
         );
     }
 }
+
+#[test]
+fn the_share_as_typed_is_read_in_words() {
+    use mileage_studio::robustness::parse_hold;
+    assert_eq!(parse_hold("0.95").unwrap(), 0.95);
+    assert_eq!(parse_hold(" 95 % ").unwrap(), 0.95);
+    assert_eq!(parse_hold("99.9").unwrap(), 0.999);
+    for bad in ["2", "40 %", "lots", "", "0.9999"] {
+        let e = parse_hold(bad).unwrap_err().to_string();
+        assert!(
+            e.contains("share of attempts on time") && e.contains("not a share to plan for"),
+            "{bad}: {e}"
+        );
+    }
+}
+
+#[test]
+fn the_robust_plan_is_used_in_the_studio_with_its_margin_as_one_edit() {
+    use mileage_studio::studio::attempt::AttemptStrategies;
+    use mileage_studio::studio::Studio;
+    let (d, t) = shipped("seed_urban_concept");
+    let rp = robust_plan(&d, &t, &small(), &drawn(20), 0.95, &mut run_here).unwrap();
+    let rows = rp.rows();
+    assert_eq!(rows.len(), rp.candidates.len());
+    assert!(rows[0][0].contains("(chosen)"), "{rows:?}");
+    let mut s = Studio::new(mileage_studio::design::DEFAULT_DESIGN_JSON).unwrap();
+    let strategies = AttemptStrategies {
+        first_lap_strategy: rp.plan.first_lap_strategy.clone(),
+        strategy: rp.plan.strategy.clone(),
+        last_lap_strategy: rp.plan.last_lap_strategy.clone(),
+        lap_time_margin_s: Some(7.5),
+    };
+    s.apply_attempt_plan(&serde_json::to_string(&strategies).unwrap())
+        .unwrap();
+    assert_eq!(s.design().event.lap_time_margin_s, 7.5);
+    assert_eq!(s.design().strategy, rp.plan.strategy);
+    assert_eq!(s.undo_label().as_deref(), Some("undo: use the robust plan"));
+}

@@ -1089,6 +1089,7 @@ fn a_planned_attempt_is_used_as_one_edit_and_undone() {
         first_lap_strategy: before.first_lap_strategy.clone().unwrap(),
         strategy: before.strategy.clone(),
         last_lap_strategy: Some(last.clone()),
+        lap_time_margin_s: None,
     };
     s.apply_attempt_plan(&serde_json::to_string(&plan).unwrap())
         .unwrap();

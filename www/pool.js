@@ -4,7 +4,7 @@
 // (robustnessCheck) or makes the driver plan's sheet with ahead or behind (Studio from the
 // page's saved state), each of those on a worker kept for it, for the
 // coordinating worker (worker.js), which puts the answers together in order.
-import init, { EvaluatorHandle, StudyHandle, Studio, warmUp, planAttempt, robustnessCheck } from './pkg/mileage_studio.js';
+import init, { EvaluatorHandle, StudyHandle, Studio, warmUp, planAttempt, robustnessCheck, robustPlan } from './pkg/mileage_studio.js';
 
 const ready = init();
 let evaluator = null, study = null, warm = null;
@@ -33,6 +33,8 @@ onmessage = async (e) => {
       // The driver plan's sheet with ahead or behind, for the page's saved state.
       const s = Studio.open('', m.state);
       try { postMessage({ id: m.id, html: s.driverPlanHtml(true) }); } finally { s.free(); }
+    } else if (m.type === 'robust-plan') {
+      postMessage({ id: m.id, plan: robustPlan(m.design, m.track.name, m.track.text, JSON.stringify(m.settings ?? {}), JSON.stringify(m.form ?? {}), m.hold ?? '') });
     } else if (m.type === 'robustness') {
       postMessage({ id: m.id, view: robustnessCheck(m.design, m.track.name, m.track.text, JSON.stringify(m.form ?? {})) });
     } else if (m.type === 'job') {

@@ -11,7 +11,8 @@ export const MSG = Object.freeze({
   PLAN_ATTEMPT: 'plan-attempt', // plan the whole attempt (the repeated lap, then the first and the last on the whole attempt)
   CANCEL_PLAN: 'cancel-plan', // stop planning the attempt (nothing is kept)
   ROBUSTNESS: 'robustness', // draw the design's attempt with a driver's tolerances
-  CANCEL_ROBUSTNESS: 'cancel-robustness', // stop the robustness check (nothing is kept)
+  CANCEL_ROBUSTNESS: 'cancel-robustness', // stop the robustness check or the robust plan (nothing is kept)
+  ROBUST_PLAN: 'robust-plan', // plan the attempt with the least margin that holds the time limit in a share of attempts
   PLAN_SHEET: 'plan-sheet', // the driver plan's sheet with ahead or behind, for a saved state
   CANCEL_PLAN_SHEET: 'cancel-plan-sheet', // stop making that sheet (a newer one is wanted)
   // worker → page
@@ -28,6 +29,7 @@ export const MSG = Object.freeze({
   ATTEMPT_PLAN_ERROR: 'attempt-plan-error', // planning the attempt failed
   ATTEMPT_PLAN_CANCELLED: 'attempt-plan-cancelled', // planning the attempt was stopped
   ROBUSTNESS_DONE: 'robustness-done', // the robustness check's report
+  ROBUST_PLANNED: 'robust-planned', // the robust plan: its finding, the margins tried, its strategies
   ROBUSTNESS_ERROR: 'robustness-error', // the robustness check was refused or failed
   ROBUSTNESS_CANCELLED: 'robustness-cancelled', // the robustness check was stopped
   PLAN_SHEET_DONE: 'plan-sheet-done', // the sheet (HTML) for the state it was asked for
@@ -59,7 +61,11 @@ export const attemptPlanCancelled = () => ({ type: MSG.ATTEMPT_PLAN_CANCELLED })
 
 /** Page → worker: draw `design`'s attempt on `track` with the robustness form (`form`: the fields as typed). */
 export const robustness = (design, track, form) => ({ type: MSG.ROBUSTNESS, design, track, form });
-/** Page → worker: stop the robustness check. */
+/** Page → worker: the robust plan of `design` on `track` with GA `settings`, the form's tolerances and the share on time as typed (`hold`). */
+export const robustPlan = (design, track, settings, form, hold) => ({ type: MSG.ROBUST_PLAN, design, track, settings, form, hold });
+/** Worker → page: the robust plan (`robustPlan` of the core: `{finding, rows, met, margin_s, strategies}`) for `design`. */
+export const robustPlanned = (plan, design) => ({ type: MSG.ROBUST_PLANNED, plan, design });
+/** Page → worker: stop the robustness check (or the robust plan). */
 export const cancelRobustness = () => ({ type: MSG.CANCEL_ROBUSTNESS });
 /** Worker → page: the check's report (`robustnessCheck` of the core: `{finding, rows, chart, csv}`) for `design`. */
 export const robustnessDone = (view, design) => ({ type: MSG.ROBUSTNESS_DONE, view, design });

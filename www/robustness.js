@@ -4,14 +4,14 @@
 // table and the histograms are the core's. The fields keep what was typed across reloads;
 // a field the core refuses is named in its words and keeps its text.
 import { drawRobustness, robustnessDefaults } from './pkg/mileage_studio.js';
-import { $, studio, view, onChange, download } from './state.js';
-import { MSG, robustness, cancelRobustness } from './protocol.js';
+import { $, studio, view, onChange, download, changed, messageOf } from './state.js';
+import { MSG, robustness, robustPlan, cancelRobustness } from './protocol.js';
 import { send, on } from './jobs.js';
 
 const KEY = 'mileage-studio.robustness';
-const FIELDS = ['samples', 'seed', 'switch_m', 'current_a', 'start_delay_s', 'mass_kg', 'wind_m_s'];
+const FIELDS = ['samples', 'seed', 'switch_m', 'current_a', 'start_delay_s', 'mass_kg', 'wind_m_s', 'hold'];
 const input = (f) => $(`robust-${f.replaceAll('_', '-')}`);
-const defaults = robustnessDefaults();
+const defaults = { ...robustnessDefaults(), hold: '0.95' };
 const kept = (() => { try { return JSON.parse(localStorage.getItem(KEY) ?? '{}'); } catch { return {}; } })();
 for (const f of FIELDS) input(f).value = typeof kept[f] === 'string' ? kept[f] : defaults[f];
 const form = () => Object.fromEntries(FIELDS.map((f) => [f, input(f).value]));
@@ -19,7 +19,7 @@ const keep = () => { try { localStorage.setItem(KEY, JSON.stringify(form())); } 
 for (const f of FIELDS) input(f).addEventListener('input', keep);
 
 let last = null;
-const running = (yes) => { $('robust-run').disabled = yes; $('robust-cancel').hidden = !yes; };
+const running = (yes) => { $('robust-run').disabled = yes; $('robust-plan').disabled = yes; $('robust-cancel').hidden = !yes; };
 const say = (text, cls = '') => { $('robust-finding').className = cls; $('robust-finding').textContent = text; };
 
 function show(v) {
@@ -53,4 +53,40 @@ on(MSG.ROBUSTNESS_DONE, (m) => {
 on(MSG.ROBUSTNESS_ERROR, (m) => { running(false); say(m.message, 'error'); });
 on(MSG.ROBUSTNESS_CANCELLED, () => { running(false); say('Cancelled: no attempts were kept.', 'muted'); });
 // A check of another design than the one now in the page says so.
-onChange(() => { if (last) $('robust-stale').hidden = false; });
+onChange(() => {
+  if (last) $('robust-stale').hidden = false;
+  if (planned && planned.design !== studio.designJson()) $('robust-plan-use').hidden = true;
+});
+
+// The robust plan: the attempt planned (the page's GA settings) with the least margin a lap
+// whose plan holds the time limit in the share asked of the same attempts drawn; "Use this
+// plan" writes its strategies and margin into the design as one edit.
+let planned = null;
+$('robust-plan').addEventListener('click', () => {
+  planned = null;
+  running(true);
+  $('robust-plan-use').hidden = true;
+  $('robust-plan-rows').replaceChildren();
+  say('Planning for the share on time: each margin tried is an attempt planned, then drawn…', 'muted');
+  send(robustPlan(studio.designJson(), view.track, studio.optimiserSettings(), form(), input('hold').value));
+});
+on(MSG.ROBUST_PLANNED, (m) => {
+  running(false);
+  planned = m;
+  say(m.plan.finding, m.plan.met ? '' : 'error');
+  const head = document.createElement('tr');
+  for (const h of ['margin', 'attempt as planned', 'out of time']) { const th = document.createElement('th'); th.scope = 'col'; th.textContent = h; head.append(th); }
+  $('robust-plan-rows').replaceChildren(head, ...m.plan.rows.map((r) => {
+    const tr = document.createElement('tr');
+    for (const t of r) { const td = document.createElement('td'); td.textContent = t; tr.append(td); }
+    return tr;
+  }));
+  $('robust-plan-use').hidden = !(m.plan.met && m.design === studio.designJson());
+});
+$('robust-plan-use').addEventListener('click', () => {
+  if (!planned || planned.design !== studio.designJson()) { $('robust-plan-use').hidden = true; return; }
+  try { studio.applyAttemptPlan(planned.plan.strategies); } catch (e) { say(messageOf(e), 'error'); return; }
+  planned = null;
+  $('robust-plan-use').hidden = true;
+  changed({ design: true });
+});

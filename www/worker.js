@@ -182,6 +182,8 @@ const runPlan = (m) => runSolo('plan', { type: 'plan', design: m.design, track: 
   (r) => msg.attemptPlanned(r.plan, m.design), msg.attemptPlanError, msg.attemptPlanCancelled);
 const runPlanSheet = (m) => runSolo('sheet', { type: 'sheet', state: m.state },
   (r) => msg.planSheetDone(r.html, m.state), (e) => msg.planSheetError(e, m.state), msg.planSheetCancelled);
+const runRobustPlan = (m) => runSolo('robustness', { type: 'robust-plan', design: m.design, track: m.track, settings: m.settings, form: m.form, hold: m.hold },
+  (r) => msg.robustPlanned(r.plan, m.design), msg.robustnessError, msg.robustnessCancelled);
 const runRobustness = (m) => runSolo('robustness', { type: 'robustness', design: m.design, track: m.track, form: m.form },
   (r) => msg.robustnessDone(r.view, m.design), msg.robustnessError, msg.robustnessCancelled);
 
@@ -197,5 +199,6 @@ onmessage = async (e) => {
   else if (m.type === msg.MSG.WARM) { await warmAll(m.workers); postMessage(msg.warmed()); }
   else if (m.type === msg.MSG.PLAN_ATTEMPT) await runPlan(m);
   else if (m.type === msg.MSG.ROBUSTNESS) await runRobustness(m);
+  else if (m.type === msg.MSG.ROBUST_PLAN) await runRobustPlan(m);
   else if (m.type === msg.MSG.PLAN_SHEET) await runPlanSheet(m);
 };

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 mod plan;
 mod view;
-pub use plan::{robust_plan, Candidate, RobustPlan, RESOLUTION_S};
+pub use plan::{parse_hold, robust_plan, Candidate, RobustPlan, RESOLUTION_S};
 pub use view::{histogram, Bin, RobustnessChart, RobustnessForm, RobustnessView, BINS};
 
 /// The tolerances a sample is drawn within: each is the half-width of a uniform

@@ -76,6 +76,65 @@ pub struct RobustPlan {
     pub finding: String,
 }
 
+/// The share of attempts on time as typed: a number from 0.5 to 0.999, or a percentage
+/// from 50 to 99.9 (with or without `%`); anything else refused in words.
+pub fn parse_hold(text: &str) -> Result<f64, Error> {
+    let t = text.trim();
+    let number = t.trim_end_matches('%').trim().parse::<f64>().ok();
+    // A percentage to a share, rounded to 10⁻⁹ (99.9 / 100 is 0.9990000000000001).
+    let share = number.map(|v| if v > 1.0 { (v * 1e7).round() / 1e9 } else { v });
+    share
+        .filter(|v| v.is_finite() && (0.5..=0.999).contains(v))
+        .ok_or_else(|| {
+            DesignError::invalid(
+                "the share of attempts on time",
+                format!("“{t}” is not a share to plan for: give one from 0.5 to 0.999, or 50 % to 99.9 % (0.95: 19 attempts in 20 on time)"),
+            )
+        })
+}
+
+impl RobustPlan {
+    /// Each margin tried as (margin, as planned, out of time) in words, in the order tried.
+    pub fn rows(&self) -> Vec<[String; 3]> {
+        self.candidates
+            .iter()
+            .map(|c| {
+                let m = format!(
+                    "{:.1} s a lap{}",
+                    c.margin_s,
+                    if c.margin_s == self.margin_s && self.met {
+                        " (chosen)"
+                    } else if c.margin_s == self.base_margin_s {
+                        " (the design's)"
+                    } else {
+                        ""
+                    }
+                );
+                if c.unplannable {
+                    return [
+                        m,
+                        "cannot be planned: the car cannot lap faster".into(),
+                        String::new(),
+                    ];
+                }
+                [
+                    m,
+                    format!(
+                        "{:.1} s, {:.1} {}",
+                        c.time_s, c.score, self.robustness.score_unit
+                    ),
+                    format!(
+                        "{:.1} % (95 % confidence {:.1}–{:.1} %)",
+                        100.0 * c.p_time_limit_missed,
+                        100.0 * c.p_time_limit_missed_ci95.0,
+                        100.0 * c.p_time_limit_missed_ci95.1
+                    ),
+                ]
+            })
+            .collect()
+    }
+}
+
 /// Plan the attempt of `design` on `track` so that its time limit holds in at least `hold`
 /// of the attempts drawn with `settings` (see the module doc). `ga` and `run` are the attempt
 /// planner's ([`plan_attempt`]).

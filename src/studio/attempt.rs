@@ -131,6 +131,10 @@ pub struct AttemptStrategies {
     /// The last lap's, if it has its own.
     #[serde(default)]
     pub last_lap_strategy: Option<crate::Strategy>,
+    /// The margin on every lap the plan was made with (a robust plan's), s: set with the
+    /// strategies when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lap_time_margin_s: Option<f64>,
 }
 
 impl Studio {
@@ -158,8 +162,15 @@ impl Studio {
         d.strategy = p.strategy;
         d.first_lap_strategy = Some(p.first_lap_strategy);
         d.last_lap_strategy = p.last_lap_strategy;
+        let label = match p.lap_time_margin_s {
+            Some(m) => {
+                d.event.lap_time_margin_s = m;
+                "use the robust plan"
+            }
+            None => "use the planned attempt",
+        };
         self.set_design(d)?;
-        self.record(before, "use the planned attempt");
+        self.record(before, label);
         Ok(())
     }
 }

@@ -273,7 +273,7 @@ impl Studio {
     }
 
     /// What the driver did on the logged lap the traces show, against the plan
-    /// ([`crate::plan::debrief`]): the lap's words and each thing named at its place, for the
+    /// ([`crate::plan::debrief()`]): the lap's words and each thing named at its place, for the
     /// map. `None` without a matched log, or when it cannot be read against the plan (no
     /// current: the plan sheet says why).
     pub fn debrief_marks(&self) -> Option<DebriefMarks> {

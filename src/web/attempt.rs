@@ -28,6 +28,7 @@ pub fn plan_attempt(
         first_lap_strategy: plan.first_lap_strategy.clone(),
         strategy: plan.strategy.clone(),
         last_lap_strategy: plan.last_lap_strategy.clone(),
+        lap_time_margin_s: None,
     };
     to_js(&serde_json::json!({
         "strategies": serde_json::to_string(&strategies).map_err(super::err)?,

@@ -1,5 +1,6 @@
 //! The "How sure is the plan" panel's exports (`www/robustness.js`): the form's defaults,
-//! the Monte Carlo on a worker (`robustnessCheck`) and its histograms on a canvas.
+//! the Monte Carlo on a worker (`robustnessCheck`), its histograms on a canvas, and the
+//! robust plan (`robustPlan`).
 
 use super::{canvas, err, to_js};
 use crate::robustness::{robustness, RobustnessChart, RobustnessForm};
@@ -31,6 +32,50 @@ pub fn robustness_check(
         .map_err(err)?;
     let r = robustness(&design, &track, &settings).map_err(err)?;
     to_js(&r.view())
+}
+
+/// The robust plan (`robustness::robust_plan`) of the design with the page's GA settings
+/// (JSON), the form's tolerances and the share of attempts on time as typed, on this thread
+/// (a worker calls it): `{finding, rows, met, margin_s, strategies}` (`strategies`: JSON for
+/// `Studio.applyAttemptPlan`, the margin with them), or an error in words.
+#[wasm_bindgen(js_name = robustPlan)]
+pub fn robust_plan_js(
+    design_json: &str,
+    track_name: &str,
+    track_text: &str,
+    settings_json: &str,
+    form_json: &str,
+    hold_text: &str,
+) -> Result<JsValue, JsError> {
+    let (design, track, ga) =
+        super::optimize::inputs(design_json, track_name, track_text, settings_json)?;
+    let form: RobustnessForm = serde_json::from_str(form_json).map_err(err)?;
+    let settings = form
+        .settings(design.environment.wind.gust_m_s)
+        .map_err(err)?;
+    let hold = crate::robustness::parse_hold(hold_text).map_err(err)?;
+    let rp = crate::robustness::robust_plan(
+        &design,
+        &track,
+        &ga,
+        &settings,
+        hold,
+        &mut crate::optimize::attempt::run_here,
+    )
+    .map_err(err)?;
+    let strategies = crate::studio::attempt::AttemptStrategies {
+        first_lap_strategy: rp.plan.first_lap_strategy.clone(),
+        strategy: rp.plan.strategy.clone(),
+        last_lap_strategy: rp.plan.last_lap_strategy.clone(),
+        lap_time_margin_s: Some(rp.margin_s),
+    };
+    to_js(&serde_json::json!({
+        "finding": rp.finding,
+        "rows": rp.rows(),
+        "met": rp.met,
+        "margin_s": rp.margin_s,
+        "strategies": serde_json::to_string(&strategies).map_err(err)?,
+    }))
 }
 
 /// Draw a check's histograms (`robustnessCheck`'s `chart`) on the canvas `canvas_id`.

@@ -499,6 +499,28 @@ test('how sure the plan is: the attempt drawn with the driver\'s tolerances on a
   await ctx.close();
 });
 
+test('the robust plan in the page: a share refused in words, then the seed car planned for 95 % on time keeps its margin and its plan can be used', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  await page.click('#robust-panel summary');
+  assert.equal(await page.inputValue('#robust-hold'), '0.95');
+  await page.fill('#robust-samples', '40');
+  await page.fill('#robust-hold', '2');
+  await page.click('#robust-plan');
+  await page.waitForFunction(() => document.getElementById('robust-finding').className === 'error');
+  assert.match(await page.textContent('#robust-finding'), /share of attempts on time: “2” is not a share to plan for/);
+  await page.fill('#robust-hold', '95 %');
+  await page.click('#robust-plan');
+  await page.waitForFunction(() => /no more margin is needed/.test(document.getElementById('robust-finding').textContent), null, { timeout: 180000 });
+  assert.match(await page.textContent('#robust-plan-rows'), /5\.0 s a lap \(chosen\)/);
+  assert.equal(await page.isVisible('#robust-plan-use'), true);
+  await page.click('#robust-plan-use');
+  await page.waitForFunction(() => /use the robust plan/.test(document.getElementById('undo').title + document.getElementById('undo').textContent));
+  assert.equal(await page.isVisible('#robust-plan-use'), false);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
+
 test('planning the attempt in the page: Cancel stops it, then the core\'s summary against its estimate, and "Use this plan" gives the design its own first and last laps', async () => {
   const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);
