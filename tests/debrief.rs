@@ -179,7 +179,7 @@ fn a_perturbed_drive_is_read_back_within_5_m_and_half_an_ampere() {
             .iter()
             .find(|m| m.label.starts_with("motor on"))
             .unwrap();
-        assert_eq!(on.plan_m, 560.0);
+        assert_eq!(on.plan_m, Some(560.0));
         assert!((on.position_m - 590.0).abs() <= 5.0, "{on:?}");
         assert!(on.label.ends_with("m late"), "{on:?}");
         let off = marks.iter().find(|m| m.label.starts_with("coast")).unwrap();

@@ -126,10 +126,13 @@ export function drawMap() {
   // was off, a dot where the log has it, a ring where the plan has it.
   g.font = '11px system-ui';
   for (const mk of view.debrief?.marks ?? []) {
-    const node = (m) => Math.max(0, Math.min(n - 1, Math.round(m)));
-    const [p, q] = at(node(mk.position_m)), [r, s] = at(node(mk.plan_m));
-    g.strokeStyle = '#6a1b9a'; g.lineWidth = 2;
-    g.beginPath(); g.arc(r, s, 5, 0, 2 * Math.PI); g.stroke();
+    const node = (k) => Math.max(0, Math.min(n - 1, k));
+    const [p, q] = at(node(mk.node));
+    if (mk.plan_node !== null && mk.plan_node !== undefined) {
+      const [r, s] = at(node(mk.plan_node));
+      g.strokeStyle = '#6a1b9a'; g.lineWidth = 2;
+      g.beginPath(); g.arc(r, s, 5, 0, 2 * Math.PI); g.stroke();
+    }
     g.fillStyle = '#6a1b9a'; g.beginPath(); g.arc(p, q, 4, 0, 2 * Math.PI); g.fill();
     g.fillText(mk.label, Math.max(2, Math.min(p + 7, mapSize.width - g.measureText(mk.label).width - 4)), q - 7);
   }

@@ -10,9 +10,9 @@ import { send, on } from './jobs.js';
 
 // With "Ahead or behind", the sheet without it is shown at once and the full one (nine
 // re-plans, about a second) is made on a worker from the studio's saved state; it replaces
-// the sheet only if the state is still the one it was made for. A newer request stops the
-// one under way.
-let asked = null;
+// the sheet only if it answers the latest request (every change makes a new one, which
+// stops the one under way).
+let asked = null, requests = 0;
 const show = (html) => {
   $('plan-frame').srcdoc = html;
   $('plan-frame').hidden = false;
@@ -32,22 +32,24 @@ export function showPlan() {
   }
   if ($('plan-ahead').checked) {
     if (asked !== null) send(cancelPlanSheet());
-    asked = studio.savedState();
+    asked = ++requests;
     $('plan-ahead-status').textContent = 'Re-planning from the checkpoints…';
-    send(planSheet(asked));
+    send(planSheet(studio.savedState(), asked));
   } else {
+    if (asked !== null) send(cancelPlanSheet());
+    asked = null;
     $('plan-ahead-status').textContent = '';
   }
 }
 
 on(MSG.PLAN_SHEET_DONE, (m) => {
-  if (m.state !== asked) return;
+  if (m.id !== asked) return;
   asked = null;
   $('plan-ahead-status').textContent = '';
-  if ($('plan-ahead').checked && m.state === studio.savedState()) show(m.html);
+  if ($('plan-ahead').checked) show(m.html);
 });
 on(MSG.PLAN_SHEET_ERROR, (m) => {
-  if (m.state !== asked) return;
+  if (m.id !== asked) return;
   asked = null;
   $('plan-ahead-status').textContent = m.message;
 });

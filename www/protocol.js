@@ -74,14 +74,14 @@ export const robustnessError = (message) => ({ type: MSG.ROBUSTNESS_ERROR, messa
 /** Worker → page: the check was stopped before it ended. */
 export const robustnessCancelled = () => ({ type: MSG.ROBUSTNESS_CANCELLED });
 
-/** Page → worker: the driver plan's sheet with ahead or behind for the studio's `state` (`Studio.savedState()`: design, track and log). */
-export const planSheet = (state) => ({ type: MSG.PLAN_SHEET, state });
+/** Page → worker: the driver plan's sheet with ahead or behind for the studio's `state` (`Studio.savedState()`: design, track and log), request `id`. */
+export const planSheet = (state, id) => ({ type: MSG.PLAN_SHEET, state, id });
 /** Page → worker: stop making the sheet. */
 export const cancelPlanSheet = () => ({ type: MSG.CANCEL_PLAN_SHEET });
-/** Worker → page: the sheet's HTML for `state`. */
-export const planSheetDone = (html, state) => ({ type: MSG.PLAN_SHEET_DONE, html, state });
-/** Worker → page: the sheet could not be made (`message` in words). */
-export const planSheetError = (message, state) => ({ type: MSG.PLAN_SHEET_ERROR, message, state });
+/** Worker → page: the sheet's HTML for request `id`. */
+export const planSheetDone = (html, id) => ({ type: MSG.PLAN_SHEET_DONE, html, id });
+/** Worker → page: the sheet of request `id` could not be made (`message` in words). */
+export const planSheetError = (message, id) => ({ type: MSG.PLAN_SHEET_ERROR, message, id });
 /** Worker → page: making the sheet was stopped. */
 export const planSheetCancelled = () => ({ type: MSG.PLAN_SHEET_CANCELLED });
 

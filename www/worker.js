@@ -175,13 +175,17 @@ async function runSolo(kind, call, answered, failed, cancelled) {
   const outcome = await Promise.race([answer, stopped]);
   if (stopSolo.get(kind) === stop) stopSolo.delete(kind);
   if (wasStopped) postMessage(cancelled());
-  else if (outcome.err) postMessage(failed(msg.messageOf(outcome.err)));
-  else postMessage(answered(outcome.r));
+  else if (outcome.err) {
+    // A worker whose call failed may be left in any state: the next call gets a new one.
+    if (solo.get(kind) === w) solo.delete(kind);
+    w.worker.terminate();
+    postMessage(failed(msg.messageOf(outcome.err)));
+  } else postMessage(answered(outcome.r));
 }
 const runPlan = (m) => runSolo('plan', { type: 'plan', design: m.design, track: m.track, settings: m.settings },
   (r) => msg.attemptPlanned(r.plan, m.design), msg.attemptPlanError, msg.attemptPlanCancelled);
 const runPlanSheet = (m) => runSolo('sheet', { type: 'sheet', state: m.state },
-  (r) => msg.planSheetDone(r.html, m.state), (e) => msg.planSheetError(e, m.state), msg.planSheetCancelled);
+  (r) => msg.planSheetDone(r.html, m.id), (e) => msg.planSheetError(e, m.id), msg.planSheetCancelled);
 const runRobustPlan = (m) => runSolo('robustness', { type: 'robust-plan', design: m.design, track: m.track, settings: m.settings, form: m.form, hold: m.hold },
   (r) => msg.robustPlanned(r.plan, m.design), msg.robustnessError, msg.robustnessCancelled);
 const runRobustness = (m) => runSolo('robustness', { type: 'robustness', design: m.design, track: m.track, form: m.form },
@@ -193,12 +197,14 @@ onmessage = async (e) => {
   if (m.type === msg.MSG.CANCEL_PLAN) { stopSolo.get('plan')?.(); return; }
   if (m.type === msg.MSG.CANCEL_ROBUSTNESS) { stopSolo.get('robustness')?.(); return; }
   if (m.type === msg.MSG.CANCEL_PLAN_SHEET) { stopSolo.get('sheet')?.(); return; }
+  // The long single calls run on workers of their own and need nothing of this worker's
+  // wasm: started at once, so that a cancel sent right after finds them.
+  if (m.type === msg.MSG.PLAN_ATTEMPT) { await runPlan(m); return; }
+  if (m.type === msg.MSG.ROBUSTNESS) { await runRobustness(m); return; }
+  if (m.type === msg.MSG.ROBUST_PLAN) { await runRobustPlan(m); return; }
+  if (m.type === msg.MSG.PLAN_SHEET) { await runPlanSheet(m); return; }
   await ready;
   if (m.type === msg.MSG.STUDY) await runStudy(m);
   else if (m.type === msg.MSG.RUN) await runOptimiser(m);
   else if (m.type === msg.MSG.WARM) { await warmAll(m.workers); postMessage(msg.warmed()); }
-  else if (m.type === msg.MSG.PLAN_ATTEMPT) await runPlan(m);
-  else if (m.type === msg.MSG.ROBUSTNESS) await runRobustness(m);
-  else if (m.type === msg.MSG.ROBUST_PLAN) await runRobustPlan(m);
-  else if (m.type === msg.MSG.PLAN_SHEET) await runPlanSheet(m);
 };

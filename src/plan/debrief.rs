@@ -391,8 +391,8 @@ fn lap_energy(log: &MatchedLog, lap: usize) -> Option<f64> {
 pub struct Mark {
     /// Where it happened, m from the lap line (a switch: where the log switched).
     pub position_m: f64,
-    /// Where the plan has it, m.
-    pub plan_m: f64,
+    /// Where the plan has it, m (a switch's; none for a current, which has no one place).
+    pub plan_m: Option<f64>,
     /// In words: "motor on 29 m late", "3.0 A more".
     pub label: String,
 }
@@ -408,7 +408,7 @@ impl LapDebrief {
             .filter_map(|s| match (s.logged_m, s.late_m) {
                 (Some(at), Some(d)) if d.abs() > within => Some(Mark {
                     position_m: at,
-                    plan_m: s.plan_m,
+                    plan_m: Some(s.plan_m),
                     label: format!(
                         "{} {:.0} m {}",
                         s.kind,
@@ -423,7 +423,7 @@ impl LapDebrief {
             let d = h.logged_current_a? - h.plan_current_a;
             (d.abs() > CURRENT_WITHIN_A).then(|| Mark {
                 position_m: 0.5 * (h.start_m + h.end_m),
-                plan_m: h.start_m,
+                plan_m: None,
                 label: format!("{:.1} A {}", d.abs(), if d > 0.0 { "more" } else { "less" }),
             })
         }));

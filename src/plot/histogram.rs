@@ -25,8 +25,9 @@ fn bars<DB: DrawingBackend>(
         return message(area, &format!("{title}: no attempts drawn"));
     };
     let last = bins.last().copied().unwrap_or(*first);
-    let mut x0 = first.from.min(planned);
-    let mut x1 = last.to.max(planned);
+    let planned = Some(planned).filter(|p| p.is_finite());
+    let mut x0 = planned.map_or(first.from, |p| first.from.min(p));
+    let mut x1 = planned.map_or(last.to, |p| last.to.max(p));
     if let Some(l) = limit.filter(|l| l.is_finite()) {
         x0 = x0.min(l);
         x1 = x1.max(l);
@@ -76,15 +77,19 @@ fn bars<DB: DrawingBackend>(
             .label("the time limit")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], OVER.stroke_width(2)));
     }
-    chart
-        .draw_series(DashedLineSeries::new(
-            vec![(planned, 0.0), (planned, most * 1.1)],
-            5,
-            4,
-            PALETTE[1].stroke_width(2),
-        ))?
-        .label("as planned")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], PALETTE[1].stroke_width(2)));
+    if let Some(planned) = planned {
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(planned, 0.0), (planned, most * 1.1)],
+                5,
+                4,
+                PALETTE[1].stroke_width(2),
+            ))?
+            .label("as planned")
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], PALETTE[1].stroke_width(2))
+            });
+    }
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))

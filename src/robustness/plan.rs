@@ -37,7 +37,8 @@ pub struct Candidate {
     pub energy_j: f64,
     /// See [`Candidate::time_s`].
     pub score: f64,
-    /// The share of the attempts drawn that ran out of time.
+    /// The share of the attempts drawn that ran out of time or did not finish at all (a
+    /// stall counts against the limit as much as a late finish).
     pub p_time_limit_missed: f64,
     /// Its 95 % interval.
     pub p_time_limit_missed_ci95: (f64, f64),
@@ -74,6 +75,18 @@ pub struct RobustPlan {
     pub candidates: Vec<Candidate>,
     /// The finding in words.
     pub finding: String,
+}
+
+/// The share of `r`'s attempts that ran out of time or did not finish, and its 95 % Wilson
+/// interval.
+fn missed(r: &Robustness) -> (f64, (f64, f64)) {
+    let k = r
+        .samples
+        .iter()
+        .filter(|s| s.time_limit_missed || !s.finished)
+        .count();
+    let n = r.samples.len();
+    (k as f64 / n.max(1) as f64, super::wilson(k, n))
 }
 
 /// The share of attempts on time as typed: a number from 0.5 to 0.999, or a percentage
@@ -163,9 +176,20 @@ pub fn robust_plan(
      -> Result<Option<(AttemptPlan, Robustness)>, Error> {
         let mut d = design.clone();
         d.event.lap_time_margin_s = m;
-        let plan = match plan_attempt(&d, track, ga, Some(&bound), run) {
+        let planned = plan_attempt(&d, track, ga, Some(&bound), run);
+        // Past the first candidate, a plan that misses its target, or a planner that finds
+        // none, means the car cannot lap fast enough for the margin; any other error is
+        // passed on.
+        let cannot = match &planned {
+            Ok(p) => !p.attempt.feasible,
+            Err(Error::Design(DesignError::Invalid { field, .. })) => {
+                field == "strategy" || field == "event.lap_time_limit_s"
+            }
+            Err(_) => false,
+        };
+        let plan = match planned {
             Ok(p) if p.attempt.feasible => p,
-            Ok(_) | Err(_) if !candidates.is_empty() => {
+            _ if cannot && !candidates.is_empty() => {
                 candidates.push(Candidate {
                     margin_s: m,
                     time_s: f64::NAN,
@@ -195,8 +219,8 @@ pub fn robust_plan(
             time_s: plan.attempt.total_time_s,
             energy_j: plan.attempt.energy_j,
             score: plan.attempt.score,
-            p_time_limit_missed: r.p_time_limit_missed,
-            p_time_limit_missed_ci95: r.p_time_limit_missed_ci95,
+            p_time_limit_missed: missed(&r).0,
+            p_time_limit_missed_ci95: missed(&r).1,
             unplannable: false,
         });
         Ok(Some((plan, r)))
@@ -208,17 +232,20 @@ pub fn robust_plan(
             "the attempt cannot be planned at the design's own margin",
         )
     })?;
-    let holds = |r: &Robustness| r.p_time_limit_missed <= allowed + 1e-12;
+    let holds = |r: &Robustness| missed(r).0 <= allowed + 1e-12;
     if holds(&base_r) {
         best = Some((m0, base_plan.clone(), base_r.clone()));
     }
-    // Grow the margin until a plan holds (or none can be planned), then bisect.
+    // Grow the margin until a plan holds, or until one cannot be planned (`ceiling`); then
+    // halve the interval between the widest that failed and the narrowest that held (or
+    // could not be planned).
     let mut lo = m0;
     let mut hi: Option<f64> = None;
-    let cap = (limit - 1.0).max(m0);
-    if best.is_none() {
+    let mut ceiling: Option<f64> = None;
+    let cap = limit - 1.0;
+    if best.is_none() && cap > m0 {
         let mut m = m0;
-        while candidates.len() < MAX_CANDIDATES {
+        while candidates.len() < MAX_CANDIDATES && m < cap {
             m = (2.0 * m).max(m + 2.0).min(cap);
             match try_margin(m, &mut candidates)? {
                 Some((p, r)) if holds(&r) => {
@@ -227,11 +254,26 @@ pub fn robust_plan(
                     break;
                 }
                 Some(_) => lo = m,
-                None => break,
+                None => {
+                    ceiling = Some(m);
+                    break;
+                }
             }
-            if m >= cap {
-                break;
+        }
+    }
+    // Below a margin that cannot be planned, one that can may still hold.
+    while let (None, Some(c)) = (hi, ceiling) {
+        if c - lo <= RESOLUTION_S || candidates.len() >= MAX_CANDIDATES {
+            break;
+        }
+        let m = 0.5 * (lo + c);
+        match try_margin(m, &mut candidates)? {
+            Some((p, r)) if holds(&r) => {
+                hi = Some(m);
+                best = Some((m, p, r));
             }
+            Some(_) => lo = m,
+            None => ceiling = Some(m),
         }
     }
     if let Some(mut h) = hi {
@@ -255,11 +297,12 @@ pub fn robust_plan(
         0.0
     };
     let unit = r.score_unit;
+    let (p_missed, ci) = missed(&r);
     let pct = |p: f64| format!("{:.1} %", 100.0 * p);
     let finding = if !met {
         let last = candidates.iter().rev().find(|c| !c.unplannable);
         format!(
-            "No margin makes the time limit hold in {} of the attempts drawn: the widest planned, {:.1} s a lap, still runs out of time in {}{}. Loosen the driver's tolerances, or make the car faster.",
+            "No margin makes the time limit hold in {} of the attempts drawn: the widest planned, {:.1} s a lap, still runs out of time (or does not finish) in {}{}. Loosen the driver's tolerances, or make the car faster.",
             pct(hold),
             last.map_or(m0, |c| c.margin_s),
             last.map_or("—".into(), |c| pct(c.p_time_limit_missed)),
@@ -271,19 +314,19 @@ pub fn robust_plan(
         )
     } else if margin_s == m0 {
         format!(
-            "The plan at the design's own margin of {m0:.1} s a lap already holds the time limit in {} of the attempts drawn (out of time in {}): no more margin is needed.",
+            "The plan at the design's own margin of {m0:.1} s a lap already holds the time limit in {} of the attempts drawn (out of time or not finished in {}): no more margin is needed.",
             pct(hold),
-            pct(r.p_time_limit_missed)
+            pct(p_missed)
         )
     } else {
         format!(
-            "To hold the time limit in {} of the attempts drawn, plan with {margin_s:.1} s a lap instead of {m0:.1} s ({:.0} s over the attempt): out of time in {} (95 % confidence {:.1}–{:.1} %) instead of {}, at {:.1} {unit} instead of {:.1} ({cost:+.2} % energy).",
+            "To hold the time limit in {} of the attempts drawn, plan with {margin_s:.1} s a lap instead of {m0:.1} s ({:.0} s over the attempt): out of time or not finished in {} (95 % confidence {:.1}–{:.1} %) instead of {}, at {:.1} {unit} instead of {:.1} ({cost:+.2} % energy).",
             pct(hold),
             margin_s * laps,
-            pct(r.p_time_limit_missed),
-            100.0 * r.p_time_limit_missed_ci95.0,
-            100.0 * r.p_time_limit_missed_ci95.1,
-            pct(base_r.p_time_limit_missed),
+            pct(p_missed),
+            100.0 * ci.0,
+            100.0 * ci.1,
+            pct(missed(&base_r).0),
             plan.attempt.score,
             base_plan.attempt.score
         )
@@ -297,7 +340,7 @@ pub fn robust_plan(
         base_margin_s: m0,
         base_energy_j: base_energy,
         base_score: base_plan.attempt.score,
-        base_p_time_limit_missed: base_r.p_time_limit_missed,
+        base_p_time_limit_missed: missed(&base_r).0,
         margin_cost_pct: cost,
         candidates,
         finding,

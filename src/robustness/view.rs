@@ -70,11 +70,18 @@ impl RobustnessForm {
             number("the wind tolerance", &self.wind_m_s, "m/s")?
         };
         Ok(RobustnessSettings {
-            samples: whole(
+            samples: usize::try_from(whole(
                 "the number of samples",
                 &self.samples,
                 "a whole number of attempts: give one from 1 to 100,000",
-            )? as usize,
+            )?)
+            // A count too large for the platform (wasm32) is refused, not wrapped.
+            .map_err(|_| {
+                DesignError::invalid(
+                    "the number of samples",
+                    "give a whole number from 1 to 100,000",
+                )
+            })?,
             seed: whole(
                 "the seed",
                 &self.seed,

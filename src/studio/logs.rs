@@ -21,7 +21,23 @@ pub struct DebriefMarks {
     /// The lap in words, with its number.
     pub words: String,
     /// Each thing the words name, at its place.
-    pub marks: Vec<crate::plan::debrief::Mark>,
+    pub marks: Vec<MapMark>,
+}
+
+/// A debrief mark on the map: its words, the track node where it happened and the node
+/// where the plan has it (a switch's).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MapMark {
+    /// In words: "motor on 29 m late", "3.0 A more".
+    pub label: String,
+    /// Where it happened, m, and its track node.
+    pub position_m: f64,
+    /// See [`MapMark::position_m`].
+    pub node: usize,
+    /// The plan's place, m, and its node (a switch's; none for a current).
+    pub plan_m: Option<f64>,
+    /// See [`MapMark::plan_m`].
+    pub plan_node: Option<usize>,
 }
 
 /// A logged lap held by the studio (its text, name and options are in the document: see
@@ -280,7 +296,8 @@ impl Studio {
         let Some(Ok(m)) = self.matched_log() else {
             return None;
         };
-        let db = crate::plan::debrief(&self.doc.design, &self.derived.track, m).ok()?;
+        let track = &self.derived.track;
+        let db = crate::plan::debrief(&self.doc.design, track, m).ok()?;
         let shown = m.best_lap().map(|l| l + 1);
         let l = db
             .laps
@@ -290,7 +307,17 @@ impl Studio {
         Some(DebriefMarks {
             lap: l.lap,
             words: format!("What the driver did against the plan, {}", l.words),
-            marks: l.marks(),
+            marks: l
+                .marks()
+                .into_iter()
+                .map(|m| MapMark {
+                    node: track.node_at(m.position_m),
+                    plan_node: m.plan_m.map(|p| track.node_at(p)),
+                    label: m.label,
+                    position_m: m.position_m,
+                    plan_m: m.plan_m,
+                })
+                .collect(),
         })
     }
 

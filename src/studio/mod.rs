@@ -42,7 +42,7 @@ pub use compare::{compare_at_optimum, ComparedSide, OptimumComparison};
 pub use editor::{ComponentView, FieldGroup};
 pub use history::HISTORY_LIMIT;
 pub use link::{LinkNote, Replaced, LONG_LINK_CHARS};
-pub use logs::DebriefMarks;
+pub use logs::{DebriefMarks, MapMark};
 pub use map::{
     band_colour, colour_bands, nearest_position_m, MapGuide, PlanView, MAP_ARROW_EVERY_M,
     MAP_COLOURINGS, MAP_COLOURING_UNITS, MAP_MARGIN_PX, MAP_MARK_EVERY_M, MOTORING_COLOUR,

@@ -109,6 +109,13 @@ fn run_robust_plan(
     let rp = robust_plan(&d, t, &GaSettings::default(), s, hold, &mut drive)
         .map_err(|e| e.to_string())?;
     let elapsed = started.elapsed().as_secs_f64();
+    if let (Some(p), false) = (out, rp.met) {
+        return Err(format!(
+            "{}\n{} not written: no margin planned holds the time limit in that share of the attempts",
+            rp.finding,
+            p.display()
+        ));
+    }
     if let Some(p) = out {
         d.event.lap_time_margin_s = rp.margin_s;
         rp.plan.apply_to(&mut d);
