@@ -5,28 +5,13 @@
 //! attempt goes below the estimate, the estimate's own split adds up to the target, and
 //! laps from a stop are the lap's estimate times the laps.
 
-use mileage_studio::designs::builtin_design;
+mod common;
+
+use common::{shipped, small_ga};
 use mileage_studio::optimize::attempt::{plan_attempt, run_here};
 use mileage_studio::optimize::bound::{self, BoundSettings};
-use mileage_studio::optimize::GaSettings;
 use mileage_studio::sim::Violation;
-use mileage_studio::{Design, Simulator, Track};
-
-fn shipped(id: &str) -> (Design, Track) {
-    let d = builtin_design(id).unwrap();
-    let t = Track::builtin(&d.track).unwrap();
-    (d, t)
-}
-
-/// A small search: enough to plan, small enough for CI.
-fn small() -> GaSettings {
-    GaSettings {
-        population: 24,
-        generations: 12,
-        polish_evaluations: 200,
-        ..GaSettings::default()
-    }
-}
+use mileage_studio::Simulator;
 
 #[test]
 fn the_attempt_summarised_for_the_search_adds_up_to_the_attempt() {
@@ -59,7 +44,7 @@ fn a_planned_flying_attempt_meets_its_target_and_stays_above_the_estimate() {
         let plan = plan_attempt(
             &d,
             &t,
-            &small(),
+            &small_ga(),
             Some(&BoundSettings::default()),
             &mut run_here,
         )
@@ -124,7 +109,7 @@ fn laps_from_a_stop_are_the_laps_estimate_at_the_mean_lap_time() {
     lap.event.lap_time_limit_s = sim.attempt_target_s() / n + d.event.lap_time_margin_s;
     let b = bound::solve(&mut Simulator::new(&lap, &t).unwrap(), &s).unwrap();
     assert!((ab.energy_j - n * b.energy_j).abs() < 1e-6 * ab.energy_j);
-    let plan = plan_attempt(&d, &t, &small(), Some(&s), &mut run_here).unwrap();
+    let plan = plan_attempt(&d, &t, &small_ga(), Some(&s), &mut run_here).unwrap();
     assert_eq!(plan.first_lap_strategy, plan.strategy);
     assert!(plan.last_lap_strategy.is_none());
     assert!(plan.attempt.feasible, "{:?}", plan.attempt.reasons);

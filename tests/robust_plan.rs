@@ -4,27 +4,11 @@
 //! every margin (the same seed gives the same plan), with what it costs; a plan that holds
 //! already keeps the design's margin; a share out of range is refused in words.
 
-use mileage_studio::designs::builtin_design;
+mod common;
+
+use common::{shipped, small_ga};
 use mileage_studio::optimize::attempt::run_here;
-use mileage_studio::optimize::GaSettings;
 use mileage_studio::robustness::{robust_plan, robustness, RobustnessSettings, Tolerances};
-use mileage_studio::{Design, Track};
-
-fn shipped(id: &str) -> (Design, Track) {
-    let d = builtin_design(id).unwrap();
-    let t = Track::builtin(&d.track).unwrap();
-    (d, t)
-}
-
-/// A small search: enough to plan, small enough for CI.
-fn small() -> GaSettings {
-    GaSettings {
-        population: 24,
-        generations: 12,
-        polish_evaluations: 200,
-        ..GaSettings::default()
-    }
-}
 
 fn drawn(samples: usize) -> RobustnessSettings {
     RobustnessSettings {
@@ -38,7 +22,7 @@ fn drawn(samples: usize) -> RobustnessSettings {
 fn the_least_margin_that_holds_is_chosen_on_the_same_attempts_and_costs_energy() {
     let (d, t) = shipped("battery_prototype");
     let s = drawn(80);
-    let rp = robust_plan(&d, &t, &small(), &s, 0.9, &mut run_here).unwrap();
+    let rp = robust_plan(&d, &t, &small_ga(), &s, 0.9, &mut run_here).unwrap();
     assert!(rp.met, "{}", rp.finding);
     assert!(rp.robustness.p_time_limit_missed <= 0.1 + 1e-12);
     assert!(
@@ -73,7 +57,7 @@ fn the_least_margin_that_holds_is_chosen_on_the_same_attempts_and_costs_energy()
         rp.finding
     );
     // The same seed gives the same plan.
-    let twice = robust_plan(&d, &t, &small(), &s, 0.9, &mut run_here).unwrap();
+    let twice = robust_plan(&d, &t, &small_ga(), &s, 0.9, &mut run_here).unwrap();
     assert_eq!(twice.margin_s, rp.margin_s);
     assert_eq!(twice.candidates, rp.candidates);
     assert_eq!(twice.plan.strategy, rp.plan.strategy);
@@ -82,7 +66,7 @@ fn the_least_margin_that_holds_is_chosen_on_the_same_attempts_and_costs_energy()
 #[test]
 fn a_plan_that_holds_already_keeps_the_design_margin() {
     let (d, t) = shipped("seed_urban_concept");
-    let rp = robust_plan(&d, &t, &small(), &drawn(40), 0.95, &mut run_here).unwrap();
+    let rp = robust_plan(&d, &t, &small_ga(), &drawn(40), 0.95, &mut run_here).unwrap();
     assert!(rp.met);
     assert_eq!(rp.margin_s, d.event.lap_time_margin_s);
     assert_eq!(rp.candidates.len(), 1);
@@ -98,7 +82,7 @@ fn a_plan_that_holds_already_keeps_the_design_margin() {
 fn a_share_out_of_range_is_refused_in_words() {
     let (d, t) = shipped("seed_urban_concept");
     for hold in [0.2, 1.0, f64::NAN] {
-        let e = robust_plan(&d, &t, &small(), &drawn(10), hold, &mut run_here)
+        let e = robust_plan(&d, &t, &small_ga(), &drawn(10), hold, &mut run_here)
             .unwrap_err()
             .to_string();
         assert!(
@@ -128,7 +112,7 @@ fn the_robust_plan_is_used_in_the_studio_with_its_margin_as_one_edit() {
     use mileage_studio::studio::attempt::AttemptStrategies;
     use mileage_studio::studio::Studio;
     let (d, t) = shipped("seed_urban_concept");
-    let rp = robust_plan(&d, &t, &small(), &drawn(20), 0.95, &mut run_here).unwrap();
+    let rp = robust_plan(&d, &t, &small_ga(), &drawn(20), 0.95, &mut run_here).unwrap();
     let rows = rp.rows();
     assert_eq!(rows.len(), rp.candidates.len());
     assert!(rows[0][0].contains("(chosen)"), "{rows:?}");

@@ -40,10 +40,15 @@ function poolOf(n) {
   while (pool.length < n) pool.push(spawn());
   return pool;
 }
-// A worker stopped mid-call (a cancelled study point) is replaced on the next run.
-function retire(w) {
+// End a worker at once: its calls under way are refused.
+function end(w) {
   w.worker.terminate();
   for (const p of w.pending.values()) p.reject(new Error('cancelled'));
+  w.pending.clear();
+}
+// A worker stopped mid-call (a cancelled study point) is replaced on the next run.
+function retire(w) {
+  end(w);
   pool = pool.filter((x) => x !== w);
 }
 
@@ -165,10 +170,8 @@ async function runSolo(kind, call, answered, failed, cancelled) {
   const stop = () => {
     wasStopped = true;
     if (solo.get(kind) === w) solo.delete(kind);
-    w.worker.terminate();
     wake();
-    for (const p of w.pending.values()) p.reject(new Error('cancelled'));
-    w.pending.clear();
+    end(w);
   };
   stopSolo.set(kind, stop);
   const answer = w.call(call).then((r) => ({ r }), (err) => ({ err }));
@@ -178,7 +181,7 @@ async function runSolo(kind, call, answered, failed, cancelled) {
   else if (outcome.err) {
     // A worker whose call failed may be left in any state: the next call gets a new one.
     if (solo.get(kind) === w) solo.delete(kind);
-    w.worker.terminate();
+    end(w);
     postMessage(failed(msg.messageOf(outcome.err)));
   } else postMessage(answered(outcome.r));
 }

@@ -2,8 +2,26 @@
 #![allow(dead_code)]
 
 use mileage_studio::design::Design;
+use mileage_studio::optimize::GaSettings;
 use mileage_studio::track::{Track, TrackOptions};
 use std::path::PathBuf;
+
+/// A shipped design and its built-in track.
+pub fn shipped(id: &str) -> (Design, Track) {
+    let d = mileage_studio::designs::builtin_design(id).unwrap();
+    let t = Track::builtin(&d.track).unwrap();
+    (d, t)
+}
+
+/// A small search: enough to plan an attempt, small enough for CI.
+pub fn small_ga() -> GaSettings {
+    GaSettings {
+        population: 24,
+        generations: 12,
+        polish_evaluations: 200,
+        ..GaSettings::default()
+    }
+}
 
 /// A file of the repository's `tracks/` folder, read as a user's import would.
 pub fn repo_track(name: &str) -> String {

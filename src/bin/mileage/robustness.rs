@@ -157,45 +157,11 @@ fn run_robust_plan(
     Ok(())
 }
 
+/// The report: the core's rows (the same the page shows), the histogram, the finding.
 fn print_report(r: &Robustness) {
-    let t = r.settings.tolerances;
-    println!(
-        "{} attempts drawn (seed {}): switch points ± {} m, currents ± {} A, a late start up to {} s, mass ± {} kg, wind ± {} m/s",
-        r.samples.len(),
-        r.settings.seed,
-        t.switch_m,
-        t.current_a,
-        t.start_delay_s,
-        t.mass_kg,
-        t.wind_m_s
-    );
-    println!(
-        "as planned: {:.1} s of {:.1} s, {:.1} {}",
-        r.nominal.time_s, r.time_limit_s, r.nominal.score, r.score_unit
-    );
-    let q = |v: &[f64; 5], digits: usize| {
-        v.iter()
-            .map(|x| format!("{x:.digits$}"))
-            .collect::<Vec<_>>()
-            .join(" / ")
-    };
-    println!(
-        "score {} {} (5 / 25 / 50 / 75 / 95 %)",
-        q(&r.score_quantiles, 1),
-        r.score_unit
-    );
-    println!(
-        "time  {} s (5 / 25 / 50 / 75 / 95 %)",
-        q(&r.time_quantiles, 1)
-    );
-    println!(
-        "over the time limit: {:.1} % (95 % confidence {:.1}–{:.1} %); a lap not finished: {:.1} %; any breach: {:.1} %",
-        100.0 * r.p_time_limit_missed,
-        100.0 * r.p_time_limit_missed_ci95.0,
-        100.0 * r.p_time_limit_missed_ci95.1,
-        100.0 * r.p_not_finished,
-        100.0 * r.p_invalid
-    );
+    for [what, figure] in r.rows() {
+        println!("{what}: {figure}");
+    }
     print_histogram(r);
     println!("{}", r.finding);
 }
