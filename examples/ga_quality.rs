@@ -3,7 +3,8 @@
 //! picks from `london-hybrid-4`, `london-fca-5`, `silesia-hybrid-4`, … (all by default).
 //! Prints each run's gap and the median per case. Environment: SEEDED_ONLY, POLISH,
 //! GENERATIONS, STALL (generations without gain before stopping), SECTIONS, RUNS
-//! (seed from the bound limited to as many runs of motoring as the case has sections).
+//! (seed from the bound limited to as many runs of motoring as the case has sections),
+//! DESIGN (a design file, as shipped: its own configuration and limits, case `own`).
 use mileage_studio::optimize::bound::{self, BoundSettings};
 use mileage_studio::optimize::{GaSettings, Optimizer};
 use mileage_studio::powertrain::Configuration;
@@ -17,13 +18,34 @@ fn main() {
         ("silesia-ring-2025", Some(193.0)),
     ] {
         let t = Track::builtin(track_name).expect("built in");
-        for (cfg_name, cfg) in [
-            ("hybrid", Configuration::ParallelHybrid),
-            ("fca", Configuration::FuelCellActive),
-        ] {
-            let mut d = Design::default_design();
-            d.powertrain.configuration = cfg;
-            if let Some(l) = limit {
+        // DESIGN=path.json: that design as shipped (its own configuration and limits).
+        let shipped = std::env::var("DESIGN").ok().map(|p| {
+            Design::from_json(&std::fs::read_to_string(&p).expect("design file")).expect("design")
+        });
+        let configurations: Vec<(&str, Option<Configuration>)> = if shipped.is_some() {
+            vec![("own", None)]
+        } else {
+            vec![
+                ("hybrid", Some(Configuration::ParallelHybrid)),
+                ("fca", Some(Configuration::FuelCellActive)),
+            ]
+        };
+        for (cfg_name, cfg) in configurations {
+            let mut d = shipped.clone().unwrap_or_else(Design::default_design);
+            if let Some(cfg) = cfg {
+                d.powertrain.configuration = cfg;
+                if let Some(l) = limit {
+                    d.event.lap_time_limit_s = l;
+                }
+            } else if let Some(l) = std::env::var(if track_name.starts_with("synthetic") {
+                "LIMIT_LONDON"
+            } else {
+                "LIMIT_SILESIA"
+            })
+            .ok()
+            .and_then(|v| v.parse().ok())
+            {
+                // LIMIT_LONDON=240 (say): a shipped design's lap-time limit on that track.
                 d.event.lap_time_limit_s = l;
             }
             let short = if track_name.starts_with("synthetic") {
@@ -99,7 +121,7 @@ fn main() {
                         o.step(usize::MAX);
                         let best = o.best().expect("feasible").result;
                         gaps.push(
-                            bound::gap(best.energy_j.hydrogen, b.hydrogen_j, b.approximate).gap_pct,
+                            bound::gap(best.scored_energy_j, b.hydrogen_j, b.approximate).gap_pct,
                         );
                     }
                     let mut sorted = gaps.clone();

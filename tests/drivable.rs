@@ -4,15 +4,13 @@
 //! the least, every switch point on a landmark or with none within reach, meets the lap's
 //! target and breaks no rule, and says what it costs; bad settings are refused in words.
 
-use mileage_studio::designs::builtin_design;
-use mileage_studio::optimize::drivable::{make_drivable, Drivability};
-use mileage_studio::{Design, Section, Simulator, Track};
+mod common;
 
-fn shipped(id: &str) -> (Design, Track) {
-    let d = builtin_design(id).unwrap();
-    let t = Track::builtin(&d.track).unwrap();
-    (d, t)
-}
+use common::shipped;
+use mileage_studio::optimize::drivable::{make_attempt_drivable, make_drivable, Drivability};
+use mileage_studio::studio::plan::DrivableForm;
+use mileage_studio::studio::Studio;
+use mileage_studio::{Design, Section, Simulator, Strategy, Track};
 
 /// The landmarks a driver sees: the lap line, the stops, each corner's entry, apex and
 /// exit, the 100 m boards.
@@ -28,6 +26,39 @@ fn landmarks(d: &Design, t: &Track) -> Vec<f64> {
         b += 100.0;
     }
     v
+}
+
+/// `s` has at most `dr.levels` currents, no ramps, no motoring section shorter than the
+/// least, and every switch point on a landmark or with none within reach.
+fn assert_drivable(id: &str, d: &Design, t: &Track, s: &Strategy, dr: &Drivability) {
+    let marks = landmarks(d, t);
+    let mut currents: Vec<f64> = Vec::new();
+    for sec in &s.sections {
+        if let Section::Motor {
+            start_m,
+            length_m,
+            current_a,
+            current_end_a,
+        } = *sec
+        {
+            assert!(current_end_a.is_none(), "{id}: a ramp");
+            assert!(length_m >= dr.min_section_m - 1e-9, "{id}: {length_m} m");
+            if !currents.iter().any(|c| (c - current_a).abs() < 1e-9) {
+                currents.push(current_a);
+            }
+            for x in [start_m, start_m + length_m] {
+                let nearest = marks
+                    .iter()
+                    .map(|m| (m - x).abs())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    nearest < 0.5 || nearest > dr.snap_m || x == 0.0,
+                    "{id}: a switch at {x} m is {nearest} m from a landmark"
+                );
+            }
+        }
+    }
+    assert!(currents.len() <= dr.levels, "{id}: {currents:?}");
 }
 
 #[test]
@@ -48,34 +79,7 @@ fn a_drivable_strategy_has_few_levels_switches_on_landmarks_and_meets_the_time()
             },
         ] {
             let p = make_drivable(&d, &t, &d.strategy, &dr).unwrap();
-            let mut currents: Vec<f64> = Vec::new();
-            let marks = landmarks(&d, &t);
-            for s in &p.strategy.sections {
-                if let Section::Motor {
-                    start_m,
-                    length_m,
-                    current_a,
-                    current_end_a,
-                } = *s
-                {
-                    assert!(current_end_a.is_none(), "{id}: a ramp");
-                    assert!(length_m >= dr.min_section_m - 1e-9, "{id}: {length_m} m");
-                    if !currents.iter().any(|c| (c - current_a).abs() < 1e-9) {
-                        currents.push(current_a);
-                    }
-                    for x in [start_m, start_m + length_m] {
-                        let nearest = marks
-                            .iter()
-                            .map(|m| (m - x).abs())
-                            .fold(f64::INFINITY, f64::min);
-                        assert!(
-                            nearest < 0.5 || nearest > dr.snap_m || x == 0.0,
-                            "{id}: a switch at {x} m is {nearest} m from a landmark"
-                        );
-                    }
-                }
-            }
-            assert!(currents.len() <= dr.levels, "{id}: {currents:?}");
+            assert_drivable(id, &d, &t, &p.strategy, &dr);
             // It meets the lap's target and breaks no rule.
             let sim = Simulator::new(&d, &t).unwrap();
             assert!(p.result.feasible, "{id}: {:?}", p.result.violations);
@@ -111,4 +115,101 @@ fn bad_drivability_settings_are_refused_in_words() {
         .to_string();
     assert!(e.contains("snap distance"), "{e}");
     assert!(!e.contains('_'), "{e}");
+}
+
+#[test]
+fn every_lap_plan_of_an_attempt_is_made_drivable_and_the_attempt_holds() {
+    let dr = Drivability::default();
+    for id in [
+        "seed_urban_concept",
+        "battery_prototype",
+        "battery_urban_concept",
+        "hydrogen_prototype",
+    ] {
+        let (d, t) = shipped(id);
+        let p = make_attempt_drivable(&d, &t, &dr).unwrap();
+        let flying = d.event.flying_laps;
+        // A flying design gets its own drivable lap 1 (from the grid, no ramps either).
+        assert_eq!(
+            p.first_lap_strategy.is_some(),
+            flying || d.first_lap_strategy.is_some(),
+            "{id}"
+        );
+        for s in [
+            p.first_lap_strategy.as_ref(),
+            Some(&p.strategy),
+            p.last_lap_strategy.as_ref(),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            assert_drivable(id, &d, &t, s, &dr);
+        }
+        // The attempt it drives holds, within its target, and its cost is its energies'.
+        let mut sim = Simulator::new(&d, &t).unwrap();
+        let first = p.first_lap_strategy.as_ref().unwrap_or(&p.strategy);
+        let a = sim.attempt(first, &p.strategy, p.last_lap_strategy.as_ref());
+        assert!(a.feasible, "{id}: {:?}", a.reasons);
+        assert!(
+            a.total_time_s <= p.target_s + 1e-6,
+            "{id}: {} s",
+            a.total_time_s
+        );
+        let cost = 100.0 * (p.energy_j - p.free_energy_j) / p.free_energy_j;
+        assert!((cost - p.drivability_cost_pct).abs() < 1e-9, "{id}");
+        assert!(
+            p.drivability_cost_pct < 5.0,
+            "{id}: {} %",
+            p.drivability_cost_pct
+        );
+        if flying {
+            assert!((a.energy_j - p.energy_j).abs() < 1e-6, "{id}");
+        }
+    }
+}
+
+#[test]
+fn the_page_makes_the_plan_drivable_refuses_a_bad_field_in_words_and_undo_takes_it_back() {
+    let d = mileage_studio::designs::builtin_design("battery_prototype").unwrap();
+    let mut s = Studio::new(&serde_json::to_string(&d).unwrap()).unwrap();
+    let before = s.design_json();
+    let bad = DrivableForm {
+        levels: "two".into(),
+        ..DrivableForm::defaults()
+    };
+    let e = s.drivable_plan(&bad).unwrap_err().to_string();
+    assert!(
+        e.contains("number of current levels") && e.contains("“two”"),
+        "{e}"
+    );
+    let bad = DrivableForm {
+        snap_m: "600".into(),
+        ..DrivableForm::defaults()
+    };
+    let e = s.drivable_plan(&bad).unwrap_err().to_string();
+    assert!(
+        e.contains("snap distance") && e.contains("0 to 500 m"),
+        "{e}"
+    );
+    assert!(!e.contains('_'), "{e}");
+    let v = s.drivable_plan(&DrivableForm::defaults()).unwrap();
+    assert!(v.finding.contains("At most 2 currents"), "{}", v.finding);
+    assert!(v.finding.contains("km/kWh"), "{}", v.finding);
+    assert!(v.rows.iter().any(|r| r[0] == "lap 1"), "{:?}", v.rows);
+    assert!(
+        v.rows.iter().any(|r| r[0] == "the repeated laps"),
+        "{:?}",
+        v.rows
+    );
+    // Nothing changes until it is used; then one edit that Undo takes back.
+    assert_eq!(s.design_json(), before);
+    s.apply_drivable_plan(&v.strategies).unwrap();
+    assert_eq!(
+        s.undo_label().as_deref(),
+        Some("undo: make the plan drivable")
+    );
+    assert_ne!(s.design_json(), before);
+    assert!(s.undo());
+    assert_eq!(s.design_json(), before);
+    assert!(s.apply_drivable_plan("{}").is_err());
 }

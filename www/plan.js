@@ -3,8 +3,11 @@
 // every change while it is open (not while a drag is live). The sheet, its words and its
 // numbers are the core's (Studio.driverPlanHtml); this file only shows it and prints it.
 // "Ahead or behind" adds the core's re-plans from three checkpoints (about a second, on a
-// worker); a loaded log adds what the driver did against the plan.
-import { $, studio, onChange } from './state.js';
+// worker); a loaded log adds what the driver did against the plan. "Make the plan drivable"
+// asks the core for the plan on landmarks and a few currents (Studio.drivablePlan: its
+// finding, moves and sections) and "Use the drivable plan" writes it as one edit.
+import { drivableDefaults } from './pkg/mileage_studio.js';
+import { $, studio, onChange, changed, messageOf } from './state.js';
 import { MSG, planSheet, cancelPlanSheet } from './protocol.js';
 import { send, on } from './jobs.js';
 
@@ -59,3 +62,45 @@ $('plan-panel').addEventListener('toggle', () => { if ($('plan-panel').open) sho
 $('plan-print').addEventListener('click', () => $('plan-frame').contentWindow.print());
 $('plan-ahead').addEventListener('change', () => { if ($('plan-panel').open) showPlan(); });
 onChange((what) => { if ($('plan-panel').open && !what.live) showPlan(); });
+
+// The drivable plan: the fields keep what was typed across reloads; a field the core
+// refuses is named in its words and keeps its text.
+const KEY = 'mileage-studio.drivable';
+const FIELDS = ['levels', 'snap_m', 'min_section_m'];
+const field = (f) => $(`plan-${f.replaceAll('_', '-')}`);
+const defaults = drivableDefaults();
+const kept = (() => { try { return JSON.parse(localStorage.getItem(KEY) ?? '{}'); } catch { return {}; } })();
+for (const f of FIELDS) field(f).value = typeof kept[f] === 'string' ? kept[f] : defaults[f];
+const form = () => Object.fromEntries(FIELDS.map((f) => [f, field(f).value]));
+for (const f of FIELDS) field(f).addEventListener('input', () => { try { localStorage.setItem(KEY, JSON.stringify(form())); } catch { /* storage off */ } });
+
+let drivable = null;
+const sayDrivable = (text, cls = '') => { $('plan-drivable-text').className = cls; $('plan-drivable-text').textContent = text; };
+$('plan-drivable').addEventListener('click', () => {
+  drivable = null;
+  $('plan-drivable-use').hidden = true;
+  $('plan-drivable-moves').replaceChildren();
+  $('plan-drivable-rows').replaceChildren();
+  let v;
+  try { v = studio.drivablePlan(JSON.stringify(form())); } catch (e) { sayDrivable(messageOf(e), 'error'); return; }
+  drivable = { view: v, design: studio.designJson() };
+  sayDrivable(v.finding);
+  $('plan-drivable-moves').replaceChildren(...v.moves.map((m) => { const li = document.createElement('li'); li.textContent = m; return li; }));
+  const head = document.createElement('tr');
+  for (const h of ['lap', 'from', 'to', 'the driver']) { const th = document.createElement('th'); th.scope = 'col'; th.textContent = h; head.append(th); }
+  $('plan-drivable-rows').replaceChildren(head, ...v.rows.map((r) => {
+    const tr = document.createElement('tr');
+    for (const c of r) { const td = document.createElement('td'); td.textContent = c; tr.append(td); }
+    return tr;
+  }));
+  $('plan-drivable-use').hidden = false;
+});
+$('plan-drivable-use').addEventListener('click', () => {
+  if (!drivable || drivable.design !== studio.designJson()) { $('plan-drivable-use').hidden = true; return; }
+  try { studio.applyDrivablePlan(drivable.view.strategies); } catch (e) { sayDrivable(messageOf(e), 'error'); return; }
+  drivable = null;
+  $('plan-drivable-use').hidden = true;
+  sayDrivable('The drivable plan is in the design (Undo takes it back); the sheet above follows it.', 'muted');
+  changed({ design: true });
+});
+onChange(() => { if (drivable && drivable.design !== studio.designJson()) $('plan-drivable-use').hidden = true; });

@@ -380,7 +380,8 @@ pub fn plan_text(p: &DriverPlan) -> String {
     }
     if let Some(c) = p.drivability_cost_pct {
         s.push_str(&format!(
-            "\nthis is the drivable version of the strategy: following it costs {c:+.2} % energy against the free optimum\n"
+            "\nthis is the drivable version of the strategy: {}\n",
+            crate::optimize::drivable::cost_words(c)
         ));
     }
     if !p.checkpoints.is_empty() {

@@ -1,7 +1,8 @@
 //! The attempt panel's and the driver plan's exports on [`Studio`] (`www/attempt.js`,
-//! `www/plan.js`).
+//! `www/plan.js`), the drivable plan's among them.
 
 use super::{to_js, Studio};
+use crate::studio::plan::DrivableForm;
 use wasm_bindgen::prelude::*;
 
 /// Plan the whole attempt of a design on a track with GA settings (JSON) and the DP's
@@ -62,4 +63,28 @@ impl Studio {
     pub fn driver_plan_html(&self, ahead_behind: bool) -> Result<String, JsError> {
         self.0.driver_plan_html(ahead_behind).map_err(super::err)
     }
+
+    /// The design's plan made drivable under the form's settings (`form_json`: `{levels,
+    /// snap_m, min_section_m}` as typed), not yet used: `{finding, moves, rows,
+    /// strategies}` (`strategies`: JSON for `applyDrivablePlan`), or an error in words
+    /// naming the field.
+    #[wasm_bindgen(js_name = drivablePlan)]
+    pub fn drivable_plan(&self, form_json: &str) -> Result<JsValue, JsError> {
+        let form: DrivableForm = serde_json::from_str(form_json).map_err(super::err)?;
+        to_js(&self.0.drivable_plan(&form).map_err(super::err)?)
+    }
+
+    /// Use a drivable plan's strategies in the design: one edit, undone by Undo.
+    #[wasm_bindgen(js_name = applyDrivablePlan)]
+    pub fn apply_drivable_plan(&mut self, strategies_json: &str) -> Result<(), JsError> {
+        self.0
+            .apply_drivable_plan(strategies_json)
+            .map_err(super::err)
+    }
+}
+
+/// The drivable plan's form defaults, as text (`{levels, snap_m, min_section_m}`).
+#[wasm_bindgen(js_name = drivableDefaults)]
+pub fn drivable_defaults() -> Result<JsValue, JsError> {
+    to_js(&DrivableForm::defaults())
 }

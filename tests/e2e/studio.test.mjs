@@ -521,6 +521,37 @@ test('the robust plan in the page: a share refused in words, then the seed car p
   await ctx.close();
 });
 
+test('a plan a person can follow in the page: a field refused in words and kept across a reload, then the battery Prototype\'s attempt made drivable and used as one edit', async () => {
+  const ctx = await browserOf().newContext();
+  const { page, errors } = await open(ctx);
+  await page.selectOption('#design-builtin', 'battery_prototype');
+  await page.waitForFunction(() => /km\/kWh/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
+  await page.click('#plan-panel summary');
+  assert.equal(await page.inputValue('#plan-levels'), '2');
+  await page.fill('#plan-levels', 'two');
+  await page.click('#plan-drivable');
+  await page.waitForFunction(() => document.getElementById('plan-drivable-text').className === 'error');
+  assert.match(await page.textContent('#plan-drivable-text'), /number of current levels: “two” is not a whole number/);
+  await page.reload();
+  await page.waitForFunction(() => document.getElementById('plan-levels')?.value === 'two');
+  await page.waitForFunction(() => /km\/kWh/.test(document.querySelector('#results [data-key="score"]')?.textContent ?? ''));
+  await page.click('#plan-panel summary');
+  await page.fill('#plan-levels', '2');
+  await page.click('#plan-drivable');
+  await page.waitForFunction(() => /^At most 2 currents/.test(document.getElementById('plan-drivable-text').textContent));
+  assert.match(await page.textContent('#plan-drivable-text'), /km\/kWh/);
+  const rows = await page.textContent('#plan-drivable-rows');
+  assert.match(rows, /lap 1/);
+  assert.match(rows, /the repeated laps/);
+  assert.doesNotMatch(rows, /ramp/);
+  assert.equal(await page.isVisible('#plan-drivable-use'), true);
+  await page.click('#plan-drivable-use');
+  await page.waitForFunction(() => /make the plan drivable/.test(document.getElementById('undo').title + document.getElementById('undo').textContent));
+  assert.equal(await page.isVisible('#plan-drivable-use'), false);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
+
 test('planning the attempt in the page: Cancel stops it, then the core\'s summary against its estimate, and "Use this plan" gives the design its own first and last laps', async () => {
   const ctx = await browserOf().newContext();
   const { page, errors } = await open(ctx);

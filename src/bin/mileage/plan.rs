@@ -2,7 +2,7 @@
 
 use crate::args::{Common, DrivableArgs, LogArgs};
 use crate::io::{load_design_source, load_log};
-use mileage_studio::optimize::drivable::make_drivable;
+use mileage_studio::optimize::drivable::make_attempt_drivable;
 use mileage_studio::plan::recover::{default_positions, DEFAULT_OFFSETS_S};
 use mileage_studio::plan::{debrief, debrief_text, plan, plan_html, plan_text, with_checkpoints};
 use std::path::PathBuf;
@@ -64,8 +64,14 @@ pub fn run(a: Args) -> Result<(), String> {
     let mut cost = None;
     if a.drivable {
         let dr = a.drivable_args.drivability();
-        let dp = make_drivable(&d, &t, &d.strategy, &dr).map_err(|e| e.to_string())?;
+        let dp = make_attempt_drivable(&d, &t, &dr).map_err(|e| e.to_string())?;
         d.strategy = dp.strategy;
+        if dp.first_lap_strategy.is_some() {
+            d.first_lap_strategy = dp.first_lap_strategy;
+        }
+        if dp.last_lap_strategy.is_some() {
+            d.last_lap_strategy = dp.last_lap_strategy;
+        }
         cost = Some(dp.drivability_cost_pct);
     }
     let mut p = plan(&d, &t).map_err(|e| e.to_string())?;
