@@ -196,6 +196,28 @@ fn a_perturbed_drive_is_read_back_within_5_m_and_half_an_ampere() {
             l.words
         );
     }
+    // On the speed trace the page draws (its SVG): each mark's words, the title saying what
+    // the purple lines are; against time as well as distance.
+    {
+        use mileage_studio::studio::Studio;
+        let mut st = Studio::new(&serde_json::to_string(&d).unwrap()).unwrap();
+        st.set_log_text("driver.csv", &driver_log(&d, &t, &driven, true))
+            .unwrap();
+        st.simulate();
+        let dm = st.debrief_marks().unwrap();
+        assert_eq!(dm.marks.len(), 3, "{:?}", dm.marks);
+        for x in ["position_m", "time_s"] {
+            let svg = st.traces_svg(x, 800, 400).unwrap();
+            assert!(svg.contains("purple: what the driver did"), "{x}");
+            for m in &dm.marks {
+                assert!(svg.contains(&m.label), "{x}: {}", m.label);
+            }
+        }
+        st.clear_log();
+        st.simulate();
+        let svg = st.traces_svg("position_m", 800, 400).unwrap();
+        assert!(!svg.contains("purple: what the driver did"));
+    }
     let text = debrief_text(&db);
     assert!(text.contains("what the driver did"), "{text}");
 }

@@ -167,7 +167,7 @@ fn canvases_are_sized_to_the_css_size_times_the_device_pixel_ratio() {
     let c = canvas("t-traces", 520, 314, 400);
     let mut s = Studio::new(&default_design_json()).unwrap();
     s.simulate().unwrap();
-    s.draw_traces("t-traces", "position_m").unwrap();
+    s.draw_traces("t-traces", "position_m", "").unwrap();
     // CSS width 400 px (inside the border), the authored aspect ratio, × dpr.
     assert_eq!(c.width(), (400.0 * dpr).round() as u32);
     assert_eq!(
@@ -178,7 +178,14 @@ fn canvases_are_sized_to_the_css_size_times_the_device_pixel_ratio() {
     assert_eq!(get(&f, "width").as_f64(), Some(400.0));
     assert_eq!(get(&f, "dpr").as_f64(), Some(dpr));
     // Drawing again at the same size keeps the store (no reallocation).
-    s.draw_traces("t-traces", "time_s").unwrap();
+    s.draw_traces(
+        "t-traces",
+        "time_s",
+        r#"[{"label":"motor on 30 m late","position_m":130,"plan_m":100,"node":130,"plan_node":100}]"#,
+    )
+    .unwrap();
+    // Marks the page cannot read are refused, not drawn.
+    assert!(s.draw_traces("t-traces", "time_s", "[{").is_err());
     assert_eq!(c.width(), (400.0 * dpr).round() as u32);
     // The pointer maps in CSS pixels: the plot's right edge is the lap's end.
     let n = s.trace_column("position_m").unwrap().length() as usize;

@@ -6,6 +6,7 @@
 // is matched again when the track changes and is saved with the page's state (state.js).
 import { $, studio, view, changed, onChange, messageOf, acceptFiles } from './state.js';
 import { drawMap } from './map.js';
+import { drawTraces } from './results.js';
 
 const OPTION_FIELDS = ['log-speed-unit', 'log-wheel', 'log-ticks'];
 const options = () => OPTION_FIELDS.map((id) => $(id).value);
@@ -107,8 +108,8 @@ export function showLog(what = {}) {
     const before = JSON.stringify(view.debrief ?? null);
     try { view.debrief = studio.debriefMarks(); } catch { view.debrief = null; }
     const d = view.debrief;
-    $('log-debrief').textContent = d ? `${d.words}${d.marks.length ? '; marked on the map' : ''}.` : '';
-    if (JSON.stringify(view.debrief ?? null) !== before) drawMap();
+    $('log-debrief').textContent = d ? `${d.words}${d.marks.length ? '; marked on the map and the speed trace' : ''}.` : '';
+    if (JSON.stringify(view.debrief ?? null) !== before) { drawMap(); drawTraces(); }
   }
   $('log-clear').disabled = !studio.hasLog();
   $('calibrate').disabled = !studio.hasLog();

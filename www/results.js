@@ -3,7 +3,7 @@
 // map with the lap's operating points and the energy Sankey diagram, all drawn by the
 // core (plotters) on canvases it sizes to devicePixelRatio.
 import { traceAxes } from './pkg/mileage_studio.js';
-import { $, studio, onChange, download } from './state.js';
+import { $, studio, view, onChange, download } from './state.js';
 import { drawMap, markNode, markAt } from './map.js';
 import { drawSections } from './sections.js';
 import { termLink } from './glossary.js';
@@ -57,7 +57,11 @@ export function redraw() {
 // energy); while the optimiser runs, its best so far is dashed over them.
 // With a logged lap, its speed is drawn with the simulated one (legend "simulated",
 // "logged", the difference shaded); the series drawn are kept on the canvas for tests.
-export function drawTraces() { $('traces').dataset.series = studio.drawTraces('traces', $('trace-x').value).join(','); }
+// What the driver did against the plan (the core's debrief, view.debrief) is marked on the
+// speed panel.
+export function drawTraces() {
+  $('traces').dataset.series = studio.drawTraces('traces', $('trace-x').value, JSON.stringify(view.debrief?.marks ?? [])).join(',');
+}
 $('trace-x').addEventListener('change', () => drawTraces());
 
 export function drawLapCharts() {

@@ -39,8 +39,9 @@ pub use sankey::{
 };
 pub use study::{study, study_svg, STUDY_PNG_CSS_PX, STUDY_PNG_SCALE};
 pub use traces::{
-    trace_header_px, trace_legend_layout, trace_x_at_pixel, trace_x_max, traces,
-    traces_with_baseline, traces_with_log, Columns, LOGGED_COLOUR, TRACE_LEFT_PX, TRACE_RIGHT_PX,
+    trace_header_px, trace_legend_layout, trace_x_at_pixel, trace_x_max, traces, traces_marked,
+    traces_with_baseline, traces_with_log, Columns, TraceMark, DEBRIEF_COLOUR, LOGGED_COLOUR,
+    TRACE_LEFT_PX, TRACE_RIGHT_PX,
 };
 
 use plotters::coord::Shift;

@@ -6,6 +6,7 @@ use super::sankey::label_width_px;
 use super::{message, range, PlotError, PlotResult, FONT, PALETTE};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// A line of the traces: its column, colour and legend name.
 type TraceLine = (&'static str, RGBColor, &'static str);
@@ -90,6 +91,61 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
     logged_kmh: Option<&[f64]>,
     baseline: Option<&dyn Columns>,
 ) -> Result<Vec<&'static str>, PlotError> {
+    traces_marked(root, lap, x, overlay, logged_kmh, baseline, &[])
+}
+
+/// Something the driver did against the plan, for the speed trace: where the log has it,
+/// m from the lap line, where the plan has it (none for a current held off the plan's),
+/// and a few words (the debrief's, `crate::plan::debrief`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TraceMark {
+    /// Where the log has it, m.
+    pub position_m: f64,
+    /// Where the plan has it, m.
+    #[serde(default)]
+    pub plan_m: Option<f64>,
+    /// What it is, in words.
+    pub label: String,
+}
+
+/// Colour of what the driver did against the plan (as on the map).
+pub const DEBRIEF_COLOUR: RGBColor = RGBColor(106, 27, 154);
+
+/// `position_m` on the x axis `x` of `lap` (the time there for `time_s`, interpolated
+/// between nodes).
+fn x_of(lap: &dyn Columns, x: &str, position_m: f64) -> Option<f64> {
+    if x == "position_m" {
+        return Some(position_m);
+    }
+    let (ps, xs) = (lap.get("position_m")?, lap.get(x)?);
+    let k = ps.partition_point(|p| *p < position_m);
+    match k {
+        0 => xs.first().copied(),
+        k if k >= ps.len() => xs.last().copied(),
+        k => {
+            let (p0, p1) = (ps[k - 1], ps[k]);
+            let f = if p1 > p0 {
+                (position_m - p0) / (p1 - p0)
+            } else {
+                0.0
+            };
+            Some(xs[k - 1] + f * (xs[k] - xs[k - 1]))
+        }
+    }
+}
+
+/// [`traces_with_baseline`] with what the driver did against the plan marked on the speed
+/// panel: a line where the log has each thing, a dashed one where the plan has it, and its
+/// words at the top.
+pub fn traces_marked<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    lap: &dyn Columns,
+    x: &str,
+    overlay: Option<&dyn Columns>,
+    logged_kmh: Option<&[f64]>,
+    baseline: Option<&dyn Columns>,
+    marks: &[TraceMark],
+) -> Result<Vec<&'static str>, PlotError> {
     let mut drawn = vec!["simulated"];
     root.fill(&WHITE)?;
     // Each panel: its axis (what, unit) and its lines (column, colour, legend name).
@@ -161,6 +217,11 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
         };
         let text = if k == 0 && baseline.is_some_and(|b| b.get(x).is_some()) {
             format!("{text} (faint: the pinned baseline)")
+        } else {
+            text
+        };
+        let text = if k == 0 && !marks.is_empty() {
+            format!("{text} (purple: what the driver did; dashed: the plan)")
         } else {
             text
         };
@@ -261,6 +322,37 @@ pub fn traces_with_baseline<DB: DrawingBackend>(
                     3,
                     colour.mix(0.8).stroke_width(1),
                 ))?;
+            }
+        }
+        if k == 0 {
+            for (j, m) in marks.iter().enumerate() {
+                let Some(xm) = x_of(lap, x, m.position_m).filter(|v| *v <= x_max) else {
+                    continue;
+                };
+                if let Some(xp) = m.plan_m.and_then(|p| x_of(lap, x, p)) {
+                    chart.draw_series(DashedLineSeries::new(
+                        [(xp, y0), (xp, y1)],
+                        3,
+                        3,
+                        DEBRIEF_COLOUR.mix(0.7).stroke_width(1),
+                    ))?;
+                }
+                chart.draw_series(LineSeries::new(
+                    [(xm, y0), (xm, y1)],
+                    DEBRIEF_COLOUR.stroke_width(1),
+                ))?;
+                // Words at the top, staggered over three rows so neighbours do not overlap;
+                // a mark in the right half has its words to its left.
+                let width = 6 * m.label.chars().count() as i32;
+                let dx = if xm > 0.5 * x_max { -width - 3 } else { 3 };
+                chart.plotting_area().draw(
+                    &(EmptyElement::at((xm, y1))
+                        + Text::new(
+                            m.label.clone(),
+                            (dx, 2 + 11 * (j as i32 % 3)),
+                            (FONT, 10).into_font().color(&DEBRIEF_COLOUR),
+                        )),
+                )?;
             }
         }
         let x_title = (TRACE_LEFT_PX + 4) as f64;

@@ -197,7 +197,8 @@ impl Studio {
 
     /// The last lap's traces against `x_column` as an SVG document, with the optimiser's
     /// overlay dashed and the logged speed (when a log is matched) drawn with the simulated
-    /// one (see [`crate::plot::traces_with_log`]).
+    /// one (see [`crate::plot::traces_with_log`]), what the driver did against the plan
+    /// marked on the speed panel ([`Studio::debrief_marks`]).
     pub fn traces_svg(&self, x_column: &str, width: u32, height: u32) -> Result<String, Error> {
         let t = self.trace()?;
         let overlay = self
@@ -209,18 +210,30 @@ impl Studio {
         let baseline = self
             .baseline_trace()
             .map(|b| b as &dyn crate::plot::Columns);
+        let marks: Vec<crate::plot::TraceMark> = self
+            .debrief_marks()
+            .map(|d| d.marks)
+            .unwrap_or_default()
+            .into_iter()
+            .map(|m| crate::plot::TraceMark {
+                position_m: m.position_m,
+                plan_m: m.plan_m,
+                label: m.label,
+            })
+            .collect();
         let (w, h) = (width.clamp(100, 4000), height.clamp(100, 4000));
         let mut out = String::new();
         {
             use plotters::prelude::*;
             let root = SVGBackend::with_string(&mut out, (w, h)).into_drawing_area();
-            crate::plot::traces_with_baseline(
+            crate::plot::traces_marked(
                 &root,
                 t,
                 x_column,
                 overlay,
                 logged.as_ref().map(|o| o.speed_kmh.as_slice()),
                 baseline,
+                &marks,
             )?;
             root.present().map_err(crate::plot::PlotError::from)?;
         }
