@@ -129,3 +129,60 @@ fn the_robust_plan_is_used_in_the_studio_with_its_margin_as_one_edit() {
     assert_eq!(s.design().strategy, rp.plan.strategy);
     assert_eq!(s.undo_label().as_deref(), Some("undo: use the robust plan"));
 }
+
+/// A start so late that no plannable margin holds: the margin grows until the car cannot
+/// lap fast enough for it, then the search halves the interval below that margin (a margin
+/// that can be planned may still hold there) and, when none holds, says so in words.
+#[test]
+fn below_a_margin_that_cannot_be_planned_the_search_halves_and_says_none_holds() {
+    // The seed's car under a limit of 228 s: its fastest lap on the DP's grid takes 213.4 s,
+    // so a margin past about 15 s a lap cannot be planned, while a start up to two minutes
+    // late over its 8 laps asks for about 14 s a lap.
+    let (mut d, t) = shipped("seed_urban_concept");
+    d.event.lap_time_limit_s = 228.0;
+    let s = RobustnessSettings {
+        samples: 30,
+        seed: 3,
+        tolerances: Tolerances {
+            start_delay_s: 120.0,
+            ..Tolerances::default()
+        },
+    };
+    let rp = robust_plan(&d, &t, &small_ga(), &s, 0.95, &mut run_here).unwrap();
+    assert!(!rp.met, "{}", rp.finding);
+    let c = &rp.candidates;
+    let first_out = c
+        .iter()
+        .position(|c| c.unplannable)
+        .unwrap_or_else(|| panic!("no margin too wide to plan: {c:?}"));
+    let ceiling = c[first_out].margin_s;
+    let widest_before = c[..first_out]
+        .iter()
+        .map(|c| c.margin_s)
+        .fold(f64::MIN, f64::max);
+    // After the first margin that cannot be planned, every margin tried lies between the
+    // widest planned before it and it, and at least one of them is planned.
+    let after = &c[first_out + 1..];
+    assert!(!after.is_empty(), "no halving below {ceiling} s: {c:?}");
+    for a in after {
+        assert!(
+            a.margin_s > widest_before && a.margin_s < ceiling,
+            "{} s outside {widest_before}–{ceiling} s",
+            a.margin_s
+        );
+    }
+    assert!(after.iter().any(|a| !a.unplannable), "{c:?}");
+    // None holds: every planned margin runs out of time in more than 5 % of the attempts.
+    assert!(c
+        .iter()
+        .filter(|c| !c.unplannable)
+        .all(|c| c.p_time_limit_missed > 0.05));
+    assert!(
+        rp.finding.contains("No margin makes the time limit hold")
+            && rp.finding.contains("a wider margin cannot be planned"),
+        "{}",
+        rp.finding
+    );
+    // The design's own plan is what is kept.
+    assert_eq!(rp.margin_s, d.event.lap_time_margin_s);
+}
