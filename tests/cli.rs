@@ -85,6 +85,7 @@ fn simulate_writes_a_trace_with_units() {
         "grade_pct",
         "curvature_per_m",
         "aero_n",
+        "wind_along_m_s",
         "rolling_n",
         "cornering_n",
         "tractive_n",

@@ -118,6 +118,29 @@ fn head_and_tail_wind_drag_is_the_closed_form_on_each_straight() {
         }
     }
     assert!(checked > 900, "{checked}");
+    // The trace's wind column is the wind along each step: +4 m/s out, −4 back, and its
+    // drag the recorded step's; in calm air the column is zero.
+    let traced = sim.simulate(&steady(), true);
+    let t = traced.trace.as_ref().unwrap();
+    let (wind, aero) = (
+        t.column("wind_along_m_s").unwrap(),
+        t.column("aero_n").unwrap(),
+    );
+    for (idx, along) in [(&east, w), (&west, -w)] {
+        for &i in idx {
+            assert_eq!(wind[i], along, "node {i}");
+            assert_eq!(aero[i], steps[i].step.resist.aero_n, "node {i}");
+        }
+    }
+    let mut calm = Simulator::new(&common::design(), &track).unwrap();
+    let c = calm.simulate(&steady(), true);
+    assert!(c
+        .trace
+        .unwrap()
+        .column("wind_along_m_s")
+        .unwrap()
+        .iter()
+        .all(|v| *v == 0.0));
     // The car goes faster than this wind, so its tail wind lowers the drag and its head
     // wind raises it against still air at the same speed.
     let i = east[200];

@@ -376,6 +376,7 @@ impl Simulator {
                 tc.set(C::CurvaturePerM, i, self.track.curvature_per_m[i]);
                 tc.set(C::ElevationM, i, self.track.elevation_m[i]);
                 tc.set(C::AeroN, i, r.aero_n);
+                tc.set(C::WindAlongMps, i, self.wind_along_mps(i));
                 tc.set(C::RollingN, i, r.rolling_n);
                 tc.set(C::GradeN, i, r.grade_n);
                 tc.set(C::CorneringN, i, r.cornering_n);

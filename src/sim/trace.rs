@@ -21,6 +21,9 @@ pub enum TraceColumn {
     ElevationM,
     /// Aerodynamic drag, N.
     AeroN,
+    /// The day's wind along the direction of travel, m/s (positive from behind, negative a
+    /// head wind; 0 in calm air).
+    WindAlongMps,
     /// Rolling resistance, N.
     RollingN,
     /// Grade force, N (positive uphill).
@@ -65,7 +68,7 @@ pub enum TraceColumn {
 
 impl TraceColumn {
     /// Number of columns.
-    pub const COUNT: usize = 28;
+    pub const COUNT: usize = 29;
 
     /// Every column, in order.
     pub const ALL: [TraceColumn; TraceColumn::COUNT] = [
@@ -77,6 +80,7 @@ impl TraceColumn {
         TraceColumn::CurvaturePerM,
         TraceColumn::ElevationM,
         TraceColumn::AeroN,
+        TraceColumn::WindAlongMps,
         TraceColumn::RollingN,
         TraceColumn::GradeN,
         TraceColumn::CorneringN,
@@ -110,6 +114,7 @@ impl TraceColumn {
             TraceColumn::CurvaturePerM => "curvature_per_m",
             TraceColumn::ElevationM => "elevation_m",
             TraceColumn::AeroN => "aero_n",
+            TraceColumn::WindAlongMps => "wind_along_m_s",
             TraceColumn::RollingN => "rolling_n",
             TraceColumn::GradeN => "grade_n",
             TraceColumn::CorneringN => "cornering_n",
