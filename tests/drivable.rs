@@ -150,11 +150,21 @@ fn every_lap_plan_of_an_attempt_is_made_drivable_and_the_attempt_holds() {
         let first = p.first_lap_strategy.as_ref().unwrap_or(&p.strategy);
         let a = sim.attempt(first, &p.strategy, p.last_lap_strategy.as_ref());
         assert!(a.feasible, "{id}: {:?}", a.reasons);
+        // Within the later of the attempt's target and the design's own attempt time, never
+        // past the attempt's limit.
+        let own = sim.attempt(
+            d.first_lap_strategy.as_ref().unwrap_or(&d.strategy),
+            &d.strategy,
+            d.last_lap_strategy.as_ref(),
+        );
+        let limit = own.time_limit_s;
+        let allowed = sim.attempt_target_s().max(own.total_time_s.min(limit));
         assert!(
-            a.total_time_s <= p.target_s + 1e-6,
+            a.total_time_s <= allowed + 1e-6,
             "{id}: {} s",
             a.total_time_s
         );
+        assert!(a.total_time_s <= limit, "{id}: {} s", a.total_time_s);
         let cost = 100.0 * (p.energy_j - p.free_energy_j) / p.free_energy_j;
         assert!((cost - p.drivability_cost_pct).abs() < 1e-9, "{id}");
         assert!(

@@ -69,7 +69,7 @@ const KEY = 'mileage-studio.drivable';
 const FIELDS = ['levels', 'snap_m', 'min_section_m'];
 const field = (f) => $(`plan-${f.replaceAll('_', '-')}`);
 const defaults = drivableDefaults();
-const kept = (() => { try { return JSON.parse(localStorage.getItem(KEY) ?? '{}'); } catch { return {}; } })();
+const kept = (() => { try { return JSON.parse(localStorage.getItem(KEY) ?? '{}') ?? {}; } catch { return {}; } })();
 for (const f of FIELDS) field(f).value = typeof kept[f] === 'string' ? kept[f] : defaults[f];
 const form = () => Object.fromEntries(FIELDS.map((f) => [f, field(f).value]));
 for (const f of FIELDS) field(f).addEventListener('input', () => { try { localStorage.setItem(KEY, JSON.stringify(form())); } catch { /* storage off */ } });
@@ -81,6 +81,12 @@ $('plan-drivable').addEventListener('click', () => {
   $('plan-drivable-use').hidden = true;
   $('plan-drivable-moves').replaceChildren();
   $('plan-drivable-rows').replaceChildren();
+  $('plan-drivable').disabled = true;
+  sayDrivable('Making the plan drivable…', 'muted');
+  // Let the words show before the core's search (well under a second) holds the page.
+  setTimeout(() => { $('plan-drivable').disabled = false; makeDrivable(); }, 30);
+});
+function makeDrivable() {
   let v;
   try { v = studio.drivablePlan(JSON.stringify(form())); } catch (e) { sayDrivable(messageOf(e), 'error'); return; }
   drivable = { view: v, design: studio.designJson() };
@@ -94,7 +100,7 @@ $('plan-drivable').addEventListener('click', () => {
     return tr;
   }));
   $('plan-drivable-use').hidden = false;
-});
+}
 $('plan-drivable-use').addEventListener('click', () => {
   if (!drivable || drivable.design !== studio.designJson()) { $('plan-drivable-use').hidden = true; return; }
   try { studio.applyDrivablePlan(drivable.view.strategies); } catch (e) { sayDrivable(messageOf(e), 'error'); return; }

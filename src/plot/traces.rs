@@ -118,6 +118,10 @@ fn x_of(lap: &dyn Columns, x: &str, position_m: f64) -> Option<f64> {
         return Some(position_m);
     }
     let (ps, xs) = (lap.get("position_m")?, lap.get(x)?);
+    // A place past the end of the trace (a lap that stalled) is not on it.
+    if ps.last().is_none_or(|last| position_m > *last) {
+        return None;
+    }
     let k = ps.partition_point(|p| *p < position_m);
     match k {
         0 => xs.first().copied(),
@@ -329,7 +333,11 @@ pub fn traces_marked<DB: DrawingBackend>(
                 let Some(xm) = x_of(lap, x, m.position_m).filter(|v| *v <= x_max) else {
                     continue;
                 };
-                if let Some(xp) = m.plan_m.and_then(|p| x_of(lap, x, p)) {
+                if let Some(xp) = m
+                    .plan_m
+                    .and_then(|p| x_of(lap, x, p))
+                    .filter(|v| *v <= x_max)
+                {
                     chart.draw_series(DashedLineSeries::new(
                         [(xp, y0), (xp, y1)],
                         3,

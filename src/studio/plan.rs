@@ -127,8 +127,8 @@ impl Studio {
         let p = make_attempt_drivable(d, t, &dr)?;
         let moved = match p.snapped.len() {
             0 => "no switch point had to move".to_string(),
-            1 => "1 switch point moved to a landmark".to_string(),
-            n => format!("{n} switch points moved to landmarks"),
+            1 => "1 move of a switch point".to_string(),
+            n => format!("{n} moves of switch points"),
         };
         let finding = format!(
             "At most {} current{}, switch points on a landmark within {:.0} m, no section under {:.0} m: {moved}. The attempt takes {:.1} s (its target {:.1} s) and scores {:.1} against {:.1} {}: {}.",
@@ -177,9 +177,16 @@ impl Studio {
                         start_m + length_m,
                         format!("motor on at {current_a:.1} A"),
                     ),
-                    Section::Brake { start_m } => {
-                        (start_m, t.length_m, "brake for the stop".to_string())
-                    }
+                    Section::Brake { start_m } => (
+                        start_m,
+                        d.event
+                            .stops_m
+                            .iter()
+                            .copied()
+                            .filter(|x| *x > start_m)
+                            .fold(t.length_m, f64::min),
+                        "brake for the stop".to_string(),
+                    ),
                 };
                 rows.push([
                     name.to_string(),
@@ -206,10 +213,10 @@ impl Studio {
     /// Use a drivable plan's strategies in the design (one edit, "make the plan drivable",
     /// undone by Undo); on error (a plan that no longer fits the track) nothing changes.
     pub fn apply_drivable_plan(&mut self, strategies_json: &str) -> Result<(), Error> {
-        let p: DrivableStrategies = serde_json::from_str(strategies_json).map_err(|e| {
+        let p: DrivableStrategies = serde_json::from_str(strategies_json).map_err(|_| {
             DesignError::invalid(
                 "drivable plan",
-                format!("the plan cannot be read ({e}); make it drivable again"),
+                "the plan cannot be read: make the plan drivable again".to_string(),
             )
         })?;
         for s in [

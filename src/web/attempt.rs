@@ -70,7 +70,9 @@ impl Studio {
     /// naming the field.
     #[wasm_bindgen(js_name = drivablePlan)]
     pub fn drivable_plan(&self, form_json: &str) -> Result<JsValue, JsError> {
-        let form: DrivableForm = serde_json::from_str(form_json).map_err(super::err)?;
+        let form: DrivableForm = serde_json::from_str(form_json).map_err(|_| {
+            JsError::new("The drivable plan's settings cannot be read: reload the page.")
+        })?;
         to_js(&self.0.drivable_plan(&form).map_err(super::err)?)
     }
 

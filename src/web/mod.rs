@@ -14,6 +14,7 @@ mod optimize;
 mod robustness;
 mod studio;
 mod study;
+mod traces;
 mod trust;
 
 pub use optimize::{solve_bound, OptimizerHandle};

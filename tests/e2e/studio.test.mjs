@@ -543,7 +543,7 @@ test('a plan a person can follow in the page: a field refused in words and kept 
   const rows = await page.textContent('#plan-drivable-rows');
   assert.match(rows, /lap 1/);
   assert.match(rows, /the repeated laps/);
-  assert.doesNotMatch(rows, /ramp/);
+  assert.match(rows, /motor on at \d+\.\d A/);
   assert.equal(await page.isVisible('#plan-drivable-use'), true);
   await page.click('#plan-drivable-use');
   await page.waitForFunction(() => /make the plan drivable/.test(document.getElementById('undo').title + document.getElementById('undo').textContent));

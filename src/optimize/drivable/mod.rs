@@ -26,7 +26,8 @@ pub struct DrivablePlan {
     pub strategy: Strategy,
     /// Its lap (judged at the lap-time limit).
     pub result: LapResult,
-    /// The factor every current was scaled by to meet the target again.
+    /// The factor every current of the search's last plan was scaled by to meet the target
+    /// (its levels as the snapping set them, or as the search moved them).
     pub current_scale: f64,
     /// The free strategy's scored energy, J, and the drivable one's.
     pub free_energy_j: f64,
@@ -165,17 +166,22 @@ pub fn make_attempt_drivable(
         Ok::<Strategy, Error>(s)
     };
     let flying = sim.flying_laps();
-    let first_d = lap(
-        &mut sim,
-        first,
-        LapRule {
-            start: Some(LapStart::default()),
-            budget_s: laps[0].lap_time_s,
-            time_rule: false,
-            end_kmh: if flying { laps[0].lap_end_kmh } else { 0.0 },
-        },
-        "lap 1",
-    )?;
+    // Lap 1 has a plan of its own only when the design gives it one or laps are flying.
+    let first_d = if own_first {
+        Some(lap(
+            &mut sim,
+            first,
+            LapRule {
+                start: Some(LapStart::default()),
+                budget_s: laps[0].lap_time_s,
+                time_rule: false,
+                end_kmh: if flying { laps[0].lap_end_kmh } else { 0.0 },
+            },
+            "lap 1",
+        )?)
+    } else {
+        None
+    };
     // The repeated lap's own time in the free plan: a flying lap's periodic one (the laps
     // after lap 1 settle on it), else lap 2's.
     let budget_s = if flying {
@@ -225,32 +231,42 @@ pub fn make_attempt_drivable(
         }
         _ => None,
     };
-    // The drivable attempt may take as long as the free one when that is within the
-    // attempt's limit (the cost is then at the same time), else no longer than its target.
-    let target = if free.total_time_s <= free.time_limit_s {
-        sim.attempt_target_s().max(free.total_time_s)
-    } else {
-        sim.attempt_target_s()
-    };
+    // The drivable attempt may take as long as the free one, up to the attempt's limit (the
+    // cost is then at the same time), and always as long as its target.
+    let target = sim
+        .attempt_target_s()
+        .max(free.total_time_s.min(free.time_limit_s));
     let run = |sim: &mut Simulator, g: f64| {
         let (a, b, c) = (
-            scaled(&first_d, g),
+            first_d.as_ref().map(|s| scaled(s, g)),
             scaled(&repeated_d, g),
             last_d.as_ref().map(|s| scaled(s, g)),
         );
-        let r = sim.attempt(&a, &b, c.as_ref());
+        let r = sim.attempt(a.as_ref().unwrap_or(&b), &b, c.as_ref());
         (r, a, b, c)
     };
+    let holds = |r: &crate::sim::AttemptResult| r.feasible && r.total_time_s <= target;
     // Each lap is on its own time from its free start; the laps' starts move with the laps
-    // before them, so the attempt is scaled together when it still ends late.
-    let mut g = 1.0;
-    let (mut r, mut a, mut b, mut c) = run(&mut sim, g);
-    while (r.total_time_s > target || !r.feasible) && g < 1.3 {
-        g *= 1.002;
-        (r, a, b, c) = run(&mut sim, g);
-    }
-    if r.total_time_s > target || !r.feasible {
-        let why = if r.reasons.is_empty() {
+    // before them, so when the attempt still ends late every current is raised together
+    // by the least factor up to 1.3 that makes it hold (bisection). A breach more current
+    // cannot mend is reported as the plan at its own currents has it.
+    let at_one = run(&mut sim, 1.0);
+    let (r, a, b, c) = if holds(&at_one.0) {
+        at_one
+    } else if holds(&run(&mut sim, 1.3).0) {
+        let (mut lo, mut hi) = (1.0, 1.3);
+        while hi - lo > 1e-4 {
+            let m = 0.5 * (lo + hi);
+            if holds(&run(&mut sim, m).0) {
+                hi = m;
+            } else {
+                lo = m;
+            }
+        }
+        run(&mut sim, hi)
+    } else {
+        let r = &at_one.0;
+        let why = if r.feasible || r.reasons.is_empty() {
             format!(
                 "it takes {:.1} s against the attempt's target of {target:.1} s",
                 r.total_time_s
@@ -264,9 +280,9 @@ pub fn make_attempt_drivable(
                 "the drivable attempt does not hold ({why}): allow more levels, a shorter least section or a smaller snap distance"
             ),
         ));
-    }
+    };
     Ok(DrivableAttempt {
-        first_lap_strategy: Some(a),
+        first_lap_strategy: a,
         strategy: b,
         last_lap_strategy: c,
         free_energy_j: free.energy_j,
@@ -282,13 +298,14 @@ pub fn make_attempt_drivable(
 }
 
 /// What following a drivable plan costs, in words: `cost_pct` more energy than the
-/// strategy it was made from, or less when that strategy finished earlier than it had to.
+/// strategy it was made from, or less (that strategy was not the least energy for the time
+/// the plan may take: it left time unused, or the search found better).
 pub fn cost_words(cost_pct: f64) -> String {
     if cost_pct >= 0.0 {
         format!("following it costs {cost_pct:.2} % more energy than the strategy it was made from")
     } else {
         format!(
-            "it uses {:.2} % less energy than the strategy it was made from, which finished earlier than it had to",
+            "it uses {:.2} % less energy than the strategy it was made from, which was not the least for the time it may take",
             -cost_pct
         )
     }

@@ -65,6 +65,15 @@ fn least_on_time(
     if !rule.on_time(&rule.run(sim, &scaled(base, hi), false)) {
         return None;
     }
+    // The least factor may lie below the bracket: widen it downwards while its low end is
+    // on time.
+    for _ in 0..8 {
+        if !rule.on_time(&rule.run(sim, &scaled(base, lo), false)) {
+            break;
+        }
+        hi = lo;
+        lo *= 0.8;
+    }
     while hi - lo > tol * hi {
         let m = 0.5 * (lo + hi);
         if rule.on_time(&rule.run(sim, &scaled(base, m), false)) {
@@ -128,15 +137,18 @@ const SEARCH_LAPS: usize = 2000;
 /// or the previous landmark (5 m when it is on none), a level 4 % up or down, a section to
 /// another level — each put on time again by scaling every current together, kept when
 /// the lap uses less energy and breaks no rule, until a whole round finds nothing or
-/// [`SEARCH_LAPS`] laps are spent. Returns the plan and its factor.
+/// [`SEARCH_LAPS`] laps are spent. Returns the plan, its factor and the switch points it
+/// moved, in words.
 fn refine(
     sim: &mut Simulator,
     rule: &LapRule,
     (mut base, mut f): (Strategy, f64),
     marks: &[(f64, String)],
+    stops: &[f64],
     d: &Drivability,
     l: f64,
-) -> (Strategy, f64) {
+) -> (Strategy, f64, Vec<String>) {
+    let mut said = Vec::new();
     let mut spots: Vec<f64> = marks.iter().map(|m| m.0).collect();
     spots.sort_by(f64::total_cmp);
     spots.dedup_by(|a, b| (*a - *b).abs() < 0.5);
@@ -145,7 +157,14 @@ fn refine(
         (rule.on_time(&r) && rule.breaches(&r).is_empty()).then_some(r.scored_energy_j)
     };
     let Some(mut best) = energy(sim, &base, f) else {
-        return (base, f);
+        return (base, f, said);
+    };
+    // A switch point's move in words: "then 420 m → 400 m, the 400 m board".
+    let words = |from: f64, to: f64| -> String {
+        match marks.iter().find(|m| (m.0 - to).abs() < 0.5) {
+            Some((_, name)) => format!("then {from:.0} m → {to:.0} m, {name}"),
+            None => format!("then {from:.0} m → {to:.0} m"),
+        }
     };
     let mut spent = 0usize;
     // The next spot after (`up`) or before `x`, or 5 m on when `x` is on none.
@@ -169,7 +188,8 @@ fn refine(
     loop {
         let mut improved = false;
         let n = base.sections.len();
-        let mut moves: Vec<Strategy> = Vec::new();
+        // Each move with its words when it moves a switch point.
+        let mut moves: Vec<(Strategy, Option<String>)> = Vec::new();
         let levels: Vec<f64> = {
             let mut v: Vec<f64> = base
                 .sections
@@ -198,7 +218,12 @@ fn refine(
                 Some(Section::Motor {
                     start_m, length_m, ..
                 }) => start_m + length_m,
-                Some(Section::Brake { .. }) => l,
+                // A brake section ends at the stop it brakes for.
+                Some(Section::Brake { start_m }) => stops
+                    .iter()
+                    .copied()
+                    .filter(|x| *x > start_m)
+                    .fold(l, f64::min),
                 None => 0.0,
             };
             let after = base.sections.get(k + 1).map_or(l, |s| s.start_m());
@@ -207,7 +232,14 @@ fn refine(
                 if a >= before && b <= after && b - a >= least {
                     let mut s = base.clone();
                     s.sections[k] = Section::motor(a, b - a, i);
-                    moves.push(s);
+                    let why = if a != start_m {
+                        Some(words(start_m, a))
+                    } else if b != end {
+                        Some(words(end, b))
+                    } else {
+                        None
+                    };
+                    moves.push((s, why));
                 }
             };
             let at_line = k == 0 && start_m == 0.0;
@@ -234,28 +266,32 @@ fn refine(
                             }
                         }
                     }
-                    moves.push(s);
+                    moves.push((s, None));
                 }
             }
         }
-        for m in moves {
+        // First improvement: a move kept starts the round again from the plan it made, so
+        // the moves after it build on it.
+        for (m, why) in moves {
             if spent >= SEARCH_LAPS {
-                return (base, f);
+                return (base, f, said);
             }
-            // About 13 laps: the ends of the bracket and the bisection.
-            spent += 13;
+            // About 15 laps: the ends of the bracket, the bisection and the energy.
+            spent += 15;
             let Some(fm) = least_on_time(sim, rule, &m, (0.8 * f, 1.25 * f), 2e-4) else {
                 continue;
             };
             if let Some(e) = energy(sim, &m, fm) {
                 if e < best * (1.0 - 1e-6) {
                     (base, f, best) = (m, fm, e);
+                    said.extend(why);
                     improved = true;
+                    break;
                 }
             }
         }
         if !improved {
-            return (base, f);
+            return (base, f, said);
         }
     }
 }
@@ -271,9 +307,10 @@ pub(super) fn drivable_lap(
     stops: &[f64],
 ) -> Result<(Strategy, f64, Vec<String>), Error> {
     let l = sim.track().length_m;
-    let (mut base, snapped) = shape(free, marks, d, l);
+    let (mut base, mut snapped) = shape(free, marks, d, l);
     let f = fit(sim, rule, &mut base, stops, l)?;
-    let (base, f) = refine(sim, rule, (base, f), marks, d, l);
+    let (base, f, searched) = refine(sim, rule, (base, f), marks, stops, d, l);
+    snapped.extend(searched);
     let strategy = scaled(&base, f);
     let r = rule.run(sim, &strategy, false);
     let why = rule.breaches(&r);
@@ -316,7 +353,15 @@ mod tests {
             let (mut base, _) = shape(&design.strategy, &marks, &d, l);
             let f = fit(&mut sim, &rule, &mut base, &design.event.stops_m, l).unwrap();
             let start = rule.run(&mut sim, &scaled(&base, f), false);
-            let (found, g) = refine(&mut sim, &rule, (base.clone(), f), &marks, &d, l);
+            let (found, g, _) = refine(
+                &mut sim,
+                &rule,
+                (base.clone(), f),
+                &marks,
+                &design.event.stops_m,
+                &d,
+                l,
+            );
             let end = rule.run(&mut sim, &scaled(&found, g), false);
             assert!(rule.on_time(&end) && rule.breaches(&end).is_empty(), "{id}");
             assert!(
