@@ -147,28 +147,39 @@ impl Studio {
                 message: format!("the plan cannot be read ({e}); plan the attempt again"),
             }
         })?;
-        for s in [
+        let label = match p.lap_time_margin_s {
+            Some(_) => "use the robust plan",
+            None => "use the planned attempt",
+        };
+        let strategies = [
             Some(&p.first_lap_strategy),
             Some(&p.strategy),
             p.last_lap_strategy.as_ref(),
-        ]
-        .into_iter()
-        .flatten()
-        {
+        ];
+        self.use_strategies(strategies, label, |d| {
+            d.strategy = p.strategy.clone();
+            d.first_lap_strategy = Some(p.first_lap_strategy.clone());
+            d.last_lap_strategy = p.last_lap_strategy.clone();
+            if let Some(m) = p.lap_time_margin_s {
+                d.event.lap_time_margin_s = m;
+            }
+        })
+    }
+
+    /// Check each of `strategies` against the track, then `edit` the design as one edit
+    /// labelled `label` (undone by Undo); on error nothing changes.
+    pub(super) fn use_strategies(
+        &mut self,
+        strategies: [Option<&crate::Strategy>; 3],
+        label: &str,
+        edit: impl FnOnce(&mut crate::Design),
+    ) -> Result<(), crate::Error> {
+        for s in strategies.into_iter().flatten() {
             self.derived.sim.check_strategy(s)?;
         }
         let before = self.snapshot();
         let mut d = self.doc.design.clone();
-        d.strategy = p.strategy;
-        d.first_lap_strategy = Some(p.first_lap_strategy);
-        d.last_lap_strategy = p.last_lap_strategy;
-        let label = match p.lap_time_margin_s {
-            Some(m) => {
-                d.event.lap_time_margin_s = m;
-                "use the robust plan"
-            }
-            None => "use the planned attempt",
-        };
+        edit(&mut d);
         self.set_design(d)?;
         self.record(before, label);
         Ok(())

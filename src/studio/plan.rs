@@ -6,7 +6,7 @@
 use super::Studio;
 use crate::error::{DesignError, Error};
 use crate::optimize::drivable::{cost_words, make_attempt_drivable, Drivability};
-use crate::strategy::Section;
+use crate::strategy::{next_stop, Section};
 
 impl Studio {
     /// The driver plan of the design on its track as a page (one A4 landscape sheet per
@@ -179,12 +179,7 @@ impl Studio {
                     ),
                     Section::Brake { start_m } => (
                         start_m,
-                        d.event
-                            .stops_m
-                            .iter()
-                            .copied()
-                            .filter(|x| *x > start_m)
-                            .fold(t.length_m, f64::min),
+                        next_stop(start_m, t.length_m, &d.event.stops_m),
                         "brake for the stop".to_string(),
                     ),
                 };
@@ -219,27 +214,19 @@ impl Studio {
                 "the plan cannot be read: make the plan drivable again".to_string(),
             )
         })?;
-        for s in [
+        let strategies = [
             p.first_lap_strategy.as_ref(),
             Some(&p.strategy),
             p.last_lap_strategy.as_ref(),
-        ]
-        .into_iter()
-        .flatten()
-        {
-            self.derived.sim.check_strategy(s)?;
-        }
-        let before = self.snapshot();
-        let mut d = self.doc.design.clone();
-        d.strategy = p.strategy;
-        if p.first_lap_strategy.is_some() {
-            d.first_lap_strategy = p.first_lap_strategy;
-        }
-        if p.last_lap_strategy.is_some() {
-            d.last_lap_strategy = p.last_lap_strategy;
-        }
-        self.set_design(d)?;
-        self.record(before, "make the plan drivable");
-        Ok(())
+        ];
+        self.use_strategies(strategies, "make the plan drivable", |d| {
+            d.strategy = p.strategy.clone();
+            if let Some(s) = &p.first_lap_strategy {
+                d.first_lap_strategy = Some(s.clone());
+            }
+            if let Some(s) = &p.last_lap_strategy {
+                d.last_lap_strategy = Some(s.clone());
+            }
+        })
     }
 }

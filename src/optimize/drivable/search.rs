@@ -6,7 +6,7 @@
 use super::rules::{shape, snap, Drivability};
 use crate::error::{DesignError, Error};
 use crate::sim::{LapResult, LapStart, Simulator, Violation};
-use crate::strategy::{Section, Strategy};
+use crate::strategy::{next_stop, Section, Strategy};
 
 /// How one lap of a drivable plan is run and judged.
 #[derive(Debug, Clone, Copy)]
@@ -118,11 +118,7 @@ fn fit(
         let Some(Section::Brake { start_m }) = base.sections.last_mut() else {
             break;
         };
-        let stop = stops
-            .iter()
-            .copied()
-            .filter(|x| *x > *start_m)
-            .fold(l, f64::min);
+        let stop = next_stop(*start_m, l, stops);
         let dist = (stop - *start_m) * ratio * 1.05 + 1.0;
         *start_m = (stop - dist).max(0.0).round();
     }
@@ -219,11 +215,7 @@ fn refine(
                     start_m, length_m, ..
                 }) => start_m + length_m,
                 // A brake section ends at the stop it brakes for.
-                Some(Section::Brake { start_m }) => stops
-                    .iter()
-                    .copied()
-                    .filter(|x| *x > start_m)
-                    .fold(l, f64::min),
+                Some(Section::Brake { start_m }) => next_stop(start_m, l, stops),
                 None => 0.0,
             };
             let after = base.sections.get(k + 1).map_or(l, |s| s.start_m());
