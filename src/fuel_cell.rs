@@ -188,6 +188,25 @@ impl HydrogenHull {
         uniform_lookup(&self.table, self.dp, p)
     }
 
+    /// The hull's slopes on either side of `p` (W/W): (left, right), the same inside a
+    /// segment and those of the two segments that meet at a vertex. Powers at or beyond
+    /// the range's ends take the end segment's slope on both sides.
+    pub fn slopes_at(&self, p: f64) -> (f64, f64) {
+        let n = self.slope.len();
+        if n == 0 {
+            return (0.0, 0.0);
+        }
+        // Segment j holds power_w[j] ≤ p < power_w[j + 1].
+        let j = self.power_w.partition_point(|x| *x <= p).clamp(1, n) - 1;
+        let right = self.slope[j];
+        let left = if j > 0 && p == self.power_w[j] {
+            self.slope[j - 1]
+        } else {
+            right
+        };
+        (left, right)
+    }
+
     /// The largest slope, W/W.
     pub fn max_slope(&self) -> f64 {
         self.slope.last().copied().unwrap_or(0.0)

@@ -45,6 +45,11 @@ pub struct OptimalReport {
     /// Whether the demand could be met at all (else the fuel cell runs at its rated power
     /// all lap and the store still ends below its start).
     pub feasible: bool,
+    /// Whether the certificate before the search settled the schedule: following the
+    /// demand is optimal for this lap (docs/model.md#following-the-demand-certified), so
+    /// the sort and the price search were skipped and `price` is (just above) the least
+    /// price that proves it.
+    pub followed: bool,
 }
 
 /// The two thresholds at one price.
@@ -174,6 +179,14 @@ impl StorePrice {
 pub struct Scratch {
     /// Compute the certificate [`OptimalReport::lower_bound_j`] (two more passes).
     pub certify: bool,
+    /// Always sort and search, even where following the demand is proven optimal (for the
+    /// tests and the benchmark that compare the two ways).
+    pub always_search: bool,
+    /// Laps whose schedule the certificate before the search settled, and laps that
+    /// searched the price, since these buffers were made (what the benchmark counts).
+    pub laps_followed: u64,
+    /// See [`Scratch::laps_followed`].
+    pub laps_searched: u64,
     /// Demand per step, W.
     d: Vec<f64>,
     /// Hydrogen power at the demand on the curve, W (0 outside the running range).
@@ -227,6 +240,11 @@ pub fn hybrid_optimal(
     s.active.resize(n, [0.0; 3]);
     let mut idle_t = 0.0; // total time of the steps with no demand
     let mut m = 0; // steps with demand so far
+
+    // What the certificate needs: every demand inside the running range (none negative),
+    // the least and the largest demand, and the largest hydrogen per watt at a demand
+    // (kept as a fraction, compared by cross-multiplying).
+    let mut follow = Follow::default();
     {
         let (d_out, h_out, act) = (&mut s.d[..n], &mut s.h_d[..n], &mut s.active[..n]);
         let (e_m, dt) = (&e_m[..n], &dt[..n]);
@@ -245,11 +263,36 @@ pub fn hybrid_optimal(
             } else {
                 act[m] = [d, h_d, dt[i]];
                 m += 1;
+                follow.add(d, h_d, inside);
             }
         }
     }
     s.active.truncate(m);
     let start_cost = start_cost_j.max(0.0);
+    if start_cost == 0.0 && c < 1.0 && !s.always_search {
+        if let Some(mu) = follow.price(hull, c, idle_t > 0.0) {
+            // Following the demand is optimal (see `Follow`): no sort, no search.
+            s.laps_followed += 1;
+            s.schedule.clear();
+            s.schedule
+                .extend(s.d[..n].iter().map(|&d| if d > 0.0 { d } else { 0.0 }));
+            let lower_bound_j = if s.certify {
+                dual_value(s, hull, &Thresholds::at(hull, mu, c), idle_t)
+            } else {
+                0.0
+            };
+            let report = OptimalReport {
+                price: mu,
+                lower_bound_j,
+                feasible: true,
+                followed: true,
+            };
+            let schedule = &s.schedule;
+            let flows = hybrid_run(e_m, dt, eta_d, eta_sc, fc, |i, _| schedule[i], trace);
+            return (flows, report);
+        }
+    }
+    s.laps_searched += 1;
     // With no start cost the end charge at a price can be summed from the steps sorted by
     // demand (`fast_end`); the bracket it finds is checked by two sweeps, and searched
     // again by sweeps if they disagree (as they may where the curve leaves its hull).
@@ -373,6 +416,7 @@ pub fn hybrid_optimal(
         price: hi,
         feasible,
         lower_bound_j: 0.0,
+        followed: false,
     };
     if s.certify {
         report.lower_bound_j = dual_value(s, hull, &th_hi, idle_t);
@@ -419,6 +463,72 @@ pub fn hybrid_optimal(
     let schedule = &s.schedule;
     let flows = hybrid_run(e_m, dt, eta_d, eta_sc, fc, |i, _| schedule[i], trace);
     (flows, report)
+}
+
+/// The certificate before the search (docs/model.md#following-the-demand-certified): the
+/// fuel cell following the demand step by step, the store idle, is optimal when one price
+/// `μ` makes following the demand every step's own cheapest choice on the hull. For a step
+/// of demand `d` inside the running range that asks `ȟ′₋(d) ≤ μ ≤ ȟ′₊(d)/c` (the priced
+/// cost `ȟ(p) − μσ(p, d)` falls up to `d` and rises after it) and `h(d) ≤ μ·d` (running
+/// beats off, on the curve the lap counts); for a step with no demand, `μ ≤ μ₁/c` (off beats
+/// charging at any running power, `μ₁ = min ȟ(p)/p`). The hull's slopes rise with the
+/// power, so the slope conditions of every step are those at the largest and the smallest
+/// demand. Such a `μ` exists when the largest lower end is under the least upper end; then
+/// weak duality gives that no schedule which keeps the charge uses less hydrogen on the
+/// hull, and the search would end on the same schedule.
+#[derive(Debug, Clone, Copy)]
+struct Follow {
+    /// Every demand so far lies strictly inside the running range.
+    inside: bool,
+    d_min: f64,
+    d_max: f64,
+    /// The largest hydrogen per watt at a demand so far, as (hydrogen W, demand W).
+    ratio: (f64, f64),
+}
+
+impl Default for Follow {
+    fn default() -> Follow {
+        Follow {
+            inside: true,
+            d_min: f64::INFINITY,
+            d_max: 0.0,
+            ratio: (0.0, 1.0),
+        }
+    }
+}
+
+impl Follow {
+    /// One step with a non-zero demand `d` (W), whose hydrogen power on the curve is `h_d`
+    /// (W) and which lies inside the running range or not.
+    #[inline]
+    fn add(&mut self, d: f64, h_d: f64, inside: bool) {
+        self.inside &= inside;
+        self.d_min = self.d_min.min(d);
+        self.d_max = self.d_max.max(d);
+        if h_d * self.ratio.1 > self.ratio.0 * d {
+            self.ratio = (h_d, d);
+        }
+    }
+
+    /// A price that proves following the demand optimal, if there is one (`idle`: the lap
+    /// has steps with no demand): the least such price, nudged inside the interval.
+    fn price(&self, hull: &HydrogenHull, c: f64, idle: bool) -> Option<f64> {
+        if !self.inside || self.d_max <= 0.0 || c <= 0.0 {
+            return None;
+        }
+        let low = hull
+            .slopes_at(self.d_max)
+            .0
+            .max(self.ratio.0 / self.ratio.1);
+        let mut high = hull.slopes_at(self.d_min).1 / c;
+        if idle {
+            high = high.min(hull.min_ratio() / c);
+        }
+        // A price just inside the interval, where the manager's own rule (running strictly
+        // cheaper than off, thresholds on either side of every demand) follows the demand:
+        // the price the full search ends near.
+        (low <= high).then(|| (low * (1.0 + 1e-9)).min(0.5 * (low + high)))
+    }
 }
 
 /// The end charge at thresholds `th` (J), by a sweep over the steps with demand (the idle

@@ -230,6 +230,20 @@ impl Simulator {
         &self.pt
     }
 
+    /// How the optimal energy manager settled this simulator's laps so far: (laps whose
+    /// schedule the certificate before the search proved, laps that searched the price).
+    pub fn manager_laps(&self) -> (u64, u64) {
+        let s = &self.manager_scratch;
+        (s.laps_followed, s.laps_searched)
+    }
+
+    /// Let the optimal energy manager skip its sort and search where following the demand
+    /// is proven optimal (the default), or make it always search (`false`: for the tests
+    /// and the benchmark that compare the two).
+    pub fn set_manager_certificate(&mut self, on: bool) {
+        self.manager_scratch.always_search = !on;
+    }
+
     /// The hydrogen constants.
     pub fn hydrogen_settings(&self) -> &HydrogenSettings {
         &self.h2
