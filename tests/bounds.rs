@@ -188,3 +188,32 @@ fn no_strategy_beats_the_bound_on_a_flat_oval() {
 fn no_strategy_beats_the_bound_on_a_hilly_loop() {
     both("hilly loop", &hilly_loop(1500, 6.0), 1500.0 / (22.0 / 3.6));
 }
+
+/// A search that beats the estimate gets it refined (`bound::refine_if_beaten`): the
+/// battery Prototype on the default lap at 300 s, whose first grid is too coarse for it
+/// (its GA's best of five sections used 1.41 % less than the first estimate). The refined
+/// figure is the finer grid's, below the first; a result above the estimate leaves it as
+/// it was; the words say what happened.
+#[test]
+fn an_estimate_a_search_beats_is_solved_again_on_a_finer_grid() {
+    let (mut d, _) = common::shipped("battery_prototype");
+    d.event.lap_time_limit_s = 300.0;
+    let t = Track::builtin("synthetic-london-2016").unwrap();
+    let mut sim = Simulator::new(&d, &t).unwrap();
+    let b = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
+    assert!(b.exact && b.refined_from_j.is_none());
+    let first = b.energy_j;
+    let kept = bound::refine_if_beaten(&mut sim, b.clone(), first * 1.001).unwrap();
+    assert_eq!(kept, b, "a result above the estimate leaves it as it was");
+    let fine = bound::refine_if_beaten(&mut sim, b, first * 0.99).unwrap();
+    assert_eq!(fine.refined_from_j, Some(first));
+    assert!(
+        fine.energy_j < first,
+        "{} J against {first} J",
+        fine.energy_j
+    );
+    assert_eq!(fine.settings.speed_step_mps, 0.05);
+    let words = bound::refined_text(&fine, &d.environment.hydrogen);
+    assert!(words.contains("grid twice as fine"), "{words}");
+    eprintln!("first {first:.1} J, refined {:.1} J", fine.energy_j);
+}

@@ -100,6 +100,10 @@ pub fn bound_report(
     };
     let mut sim = Simulator::new(&d, track)?;
     let b = bound::solve(&mut sim, &BoundSettings::default())?;
+    let b = match best_hydrogen_j {
+        Some(h) => bound::refine_if_beaten(&mut sim, b, h)?,
+        None => b,
+    };
     Ok(bound_report_of(&d, &b, best_hydrogen_j))
 }
 
@@ -119,6 +123,7 @@ pub fn bound_report_of(
         &d.environment.hydrogen,
     );
     let mut text = bound::bound_text(&amount, b.score, b.score_unit, b.exact, None);
+    text.push_str(&bound::refined_text(b, &d.environment.hydrogen));
     if let Some(g) = &gap {
         text.push_str(&format!(" The optimiser's best uses {}.", g.text));
     }

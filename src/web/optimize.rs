@@ -127,8 +127,10 @@ impl OptimizerHandle {
         // The design's bound, solved before the search, holds unless the motor or the
         // gear ratio was searched too (then the best's powertrain gets its own).
         if let (Some(b), Some(best)) = (&self.bound, &best) {
-            if !best.searched_gear_ratio && !best.searched_motor {
-                let h = best.result.scored_energy_j;
+            // A best below it falls to the report below, which refines the estimate.
+            let h = best.result.scored_energy_j;
+            let beaten = b.exact && h < b.energy_j;
+            if !(best.searched_gear_ratio || best.searched_motor || beaten) {
                 return to_js(&studio::bound_report_of(&self.design, b, Some(h)));
             }
         }

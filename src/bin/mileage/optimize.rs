@@ -143,6 +143,17 @@ pub fn run(a: Args) -> Result<(), String> {
         }
         other => other,
     };
+    // A best below the estimate says the grid was too coarse here: refine it.
+    let bound = match bound {
+        Some(b) if b.exact && best.result.scored_energy_j < b.energy_j => {
+            let mut sim = best.simulator(&d, &tr).map_err(|e| e.to_string())?;
+            Some(
+                bound::refine_if_beaten(&mut sim, b, best.result.scored_energy_j)
+                    .map_err(|e| e.to_string())?,
+            )
+        }
+        other => other,
+    };
     let gap = bound
         .as_ref()
         .map(|b| bound::gap(best.result.scored_energy_j, b.energy_j, b.approximate));
@@ -186,6 +197,7 @@ pub fn run(a: Args) -> Result<(), String> {
                 "lap_time_s": b.result.lap_time_s,
                 "speed_step_mps": b.settings.speed_step_mps,
                 "current_step_a": b.settings.current_step_a,
+                "refined_from_j": b.refined_from_j,
                 "floor": b.floor,
             })),
             "gap_to_bound_pct": gap.as_ref().map(|g| g.gap_pct),
@@ -216,8 +228,9 @@ pub fn run(a: Args) -> Result<(), String> {
             &d.environment.hydrogen,
         );
         println!(
-            "bound: {} The GA's best uses {}. {}",
+            "bound: {}{} The GA's best uses {}. {}",
             bound::bound_text(&amount, b.score, b.score_unit, b.exact, None),
+            bound::refined_text(b, &d.environment.hydrogen),
             g.text,
             bound::floor_text(&b.floor, &d.environment.hydrogen)
         );

@@ -161,6 +161,10 @@ pub struct Bound {
     pub settings: BoundSettings,
     /// The proven floor beside the estimate ([`floor()`]): what no valid lap can go below.
     pub floor: Floor,
+    /// When the estimate was solved again on a grid twice as fine because a strategy
+    /// used less than it ([`refine_if_beaten`]): the first grid's figure, J.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refined_from_j: Option<f64>,
 }
 
 /// How far a strategy's hydrogen is from a bound.
@@ -501,7 +505,47 @@ fn solve_in(
             ..*s
         },
         floor: floor(sim),
+        refined_from_j: None,
     })
+}
+
+/// The estimate a strategy that used `energy_j` (J, scored) is judged against: `b` itself,
+/// unless the strategy used less than it on an exact bound. Then the grid was too coarse
+/// for this car and lap (the estimate is the optimum on its grid,
+/// docs/model.md#the-dp-bound-is-an-estimate), and the DP is solved again on a grid twice
+/// as fine (half the speed step and the current step, started from `b`); the lower of the
+/// two is kept, with the first grid's figure in [`Bound::refined_from_j`]. Refining can
+/// only lower the figure, never raise it to flatter a search.
+pub fn refine_if_beaten(sim: &mut Simulator, b: Bound, energy_j: f64) -> Result<Bound, Error> {
+    if !b.exact || energy_j >= b.energy_j {
+        return Ok(b);
+    }
+    let fine_s = BoundSettings {
+        speed_step_mps: b.settings.speed_step_mps / 2.0,
+        current_step_a: b.settings.current_step_a / 2.0,
+        kinetic_credit_j_per_j: None,
+        ..b.settings
+    };
+    let mut fine = solve_from(sim, &fine_s, Some(&b))?;
+    if fine.energy_j >= b.energy_j {
+        return Ok(b);
+    }
+    fine.refined_from_j = Some(b.energy_j);
+    Ok(fine)
+}
+
+/// "It was refined from X on a grid twice as fine …": the sentence a refined estimate's
+/// text ends with, or nothing.
+pub fn refined_text(b: &Bound, h2: &crate::hydrogen::HydrogenSettings) -> String {
+    match b.refined_from_j {
+        Some(first) => format!(
+            " A strategy used less than the DP's first estimate ({}), so the DP was solved again on a grid twice as fine (speed step {:.3} m/s); this figure is that grid's, {:.2} % lower.",
+            energy_words(first, b.score_unit == "km/kWh", h2),
+            b.settings.speed_step_mps,
+            100.0 * (first - b.energy_j) / first
+        ),
+        None => String::new(),
+    }
 }
 
 /// The error for a design whose [fastest lap there can be](Simulator::fastest_lap) is
