@@ -146,6 +146,7 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
         out_of_reach: None,
         bound_km_per_m3: Some(317.1),
         gap_to_bound_pct: Some(gap),
+        bound_refined: false,
         floor_km_per_m3: None,
         seeds: Vec::new(),
         battery: false,
@@ -181,6 +182,23 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
         .any(|f| f.contains("than the least any strategy could")));
     let row = &sections.rows[1];
     assert_eq!(row[row.len() - 2], Some(7.5));
+    // A point whose bound was solved again on a finer grid (its search beat the first)
+    // is named, in every study.
+    let refined = PointResult {
+        bound_refined: true,
+        ..point("a 13:1", 0.05)
+    };
+    let named: Vec<String> = Study::from_name("sections")
+        .unwrap()
+        .table(&[point("a 12:1", 0.6), refined])
+        .findings
+        .into_iter()
+        .filter(|f| f.contains("first estimate"))
+        .collect();
+    assert_eq!(
+        named,
+        ["at 1 of them (a 13:1) the best strategy used less than the DP's first estimate, so the estimate was solved again on a grid twice as fine: the bound column there is that grid's"]
+    );
     // A point with a bound whose search found nothing is not taken for a design that
     // cannot finish.
     let unsolved = PointResult {

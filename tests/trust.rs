@@ -316,6 +316,7 @@ fn a_study_point_without_a_valid_lap_says_so() {
         out_of_reach: None,
         bound_km_per_m3: None,
         gap_to_bound_pct: None,
+        bound_refined: false,
         floor_km_per_m3: None,
         seeds: Vec::new(),
         battery: false,

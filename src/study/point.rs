@@ -63,6 +63,11 @@ pub struct PointResult {
     /// How much more hydrogen the best strategy found uses than that bound, %: how far
     /// the search ended from the least any strategy could use.
     pub gap_to_bound_pct: Option<f64>,
+    /// Whether the bound was solved again on a grid twice as fine because the point's
+    /// best used less than the first grid's figure (the bound and the gap are then the
+    /// finer grid's; docs/model.md#gap-to-the-bound).
+    #[serde(default)]
+    pub bound_refined: bool,
     /// The point's proven floor as a score, km/m³: the best any valid lap can score there
     /// (docs/model.md#the-proven-floor).
     #[serde(default)]
@@ -291,10 +296,29 @@ pub fn point_results(
         });
     }
     let best = best.map(|(_, b)| b);
-    let bound = searches
+    let mut bound = searches
         .iter()
         .find_map(|s| s.bound_hydrogen_j)
         .filter(|h| h.is_finite() && *h > 0.0);
+    // A best below the estimate says the grid is too coarse at this point: solve again
+    // on one twice as fine and keep the lower (as `bound::refine_if_beaten` does).
+    let mut bound_refined = false;
+    if let (Some(h), Some(b)) = (bound, &best) {
+        if b.result.scored_energy_j < h {
+            let mut sim = crate::Simulator::new(&point.design, track)?;
+            let fine = crate::optimize::bound::BoundSettings {
+                speed_step_mps: 0.05,
+                current_step_a: 2.5,
+                ..Default::default()
+            };
+            if let Ok(f) = crate::optimize::bound::solve(&mut sim, &fine) {
+                if f.exact && f.hydrogen_j < h {
+                    bound = Some(f.hydrogen_j);
+                    bound_refined = true;
+                }
+            }
+        }
+    }
     let gap_to_bound_pct = bound
         .zip(best.as_ref())
         .map(|(h, b)| crate::optimize::bound::gap(b.result.scored_energy_j, h, false).gap_pct);
@@ -323,6 +347,7 @@ pub fn point_results(
             }
         }),
         gap_to_bound_pct,
+        bound_refined,
         seeds,
         own,
         battery,

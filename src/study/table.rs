@@ -223,6 +223,7 @@ impl Study {
                 seeds,
             }));
             findings.extend(floor_findings(results));
+            findings.extend(refined(results));
             if self.def().search_short {
                 findings.extend(search_short(results));
             }
@@ -272,6 +273,7 @@ impl Study {
                 out_of_reach: r.out_of_reach.clone(),
                 bound_km_per_m3: r.bound_km_per_m3,
                 gap_to_bound_pct: r.gap_to_bound_pct,
+                bound_refined: r.bound_refined,
                 floor_km_per_m3: r.floor_km_per_m3,
                 seeds: Vec::new(),
                 own: r.own,
@@ -406,6 +408,23 @@ fn above_estimate(t: &Rows) -> Option<String> {
         t.rows.len(),
         t.label(worst)
     ))
+}
+
+/// The points whose DP estimate was solved again on a finer grid because their search
+/// beat the first one, in one finding (none when there are none).
+fn refined(results: &[PointResult]) -> Option<String> {
+    let names: Vec<&str> = results
+        .iter()
+        .filter(|r| r.bound_refined)
+        .map(|r| r.label.as_str())
+        .collect();
+    (!names.is_empty()).then(|| {
+        format!(
+            "at {} of them ({}) the best strategy used less than the DP's first estimate, so the estimate was solved again on a grid twice as fine: the bound column there is that grid's",
+            names.len(),
+            names.join(", ")
+        )
+    })
 }
 
 /// The findings on points where the search, not the design, sets the figure: those whose
