@@ -203,17 +203,27 @@ fn an_estimate_a_search_beats_is_solved_again_on_a_finer_grid() {
     let b = bound::solve(&mut sim, &BoundSettings::default()).unwrap();
     assert!(b.exact && b.refined_from_j.is_none());
     let first = b.energy_j;
-    let kept = bound::refine_if_beaten(&mut sim, b.clone(), first * 1.001).unwrap();
+    let kept = bound::refine_if_beaten(&mut sim, b.clone(), first * 1.001);
     assert_eq!(kept, b, "a result above the estimate leaves it as it was");
-    let fine = bound::refine_if_beaten(&mut sim, b, first * 0.99).unwrap();
+    let fine = bound::refine_if_beaten(&mut sim, b, first * 0.99);
     assert_eq!(fine.refined_from_j, Some(first));
     assert!(
         fine.energy_j < first,
         "{} J against {first} J",
         fine.energy_j
     );
+    // Half the steps the DP used: the speed's, and the current's of this 6 A motor (its
+    // first grid steps a tenth of the peak current, 0.6 A, not the settings' 5 A).
     assert_eq!(fine.settings.speed_step_mps, 0.05);
+    assert!(
+        (fine.settings.current_step_a - 0.3).abs() < 1e-12,
+        "{}",
+        fine.settings.current_step_a
+    );
     let words = bound::refined_text(&fine, &d.environment.hydrogen);
-    assert!(words.contains("grid twice as fine"), "{words}");
+    assert!(
+        words.contains("half its speed and current steps"),
+        "{words}"
+    );
     eprintln!("first {first:.1} J, refined {:.1} J", fine.energy_j);
 }

@@ -197,7 +197,7 @@ fn a_point_whose_search_ended_far_from_its_bound_is_named() {
         .collect();
     assert_eq!(
         named,
-        ["at 1 of them (a 13:1) the best strategy used less than the DP's first estimate, so the estimate was solved again on a grid twice as fine: the bound column there is that grid's"]
+        ["at 1 of them (a 13:1) the best strategy used less than the DP's first estimate, so the estimate was solved again with half its speed and current steps: their bound and gap are from that finer grid"]
     );
     // A point with a bound whose search found nothing is not taken for a design that
     // cannot finish.

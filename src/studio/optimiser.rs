@@ -53,6 +53,10 @@ pub struct BoundReport {
     pub text: String,
     /// The proven floor beside the estimate: the least any valid lap can use.
     pub floor: bound::Floor,
+    /// When the optimiser's best used less than the DP's first estimate and the DP was
+    /// solved again on a finer grid: the first grid's figure, J (this report is the finer
+    /// grid's).
+    pub refined_from_j: Option<f64>,
 }
 
 /// A design with an optimiser's result applied: its strategy, and its motor and overall
@@ -101,7 +105,7 @@ pub fn bound_report(
     let mut sim = Simulator::new(&d, track)?;
     let b = bound::solve(&mut sim, &BoundSettings::default())?;
     let b = match best_hydrogen_j {
-        Some(h) => bound::refine_if_beaten(&mut sim, b, h)?,
+        Some(h) => bound::refine_if_beaten(&mut sim, b, h),
         None => b,
     };
     Ok(bound_report_of(&d, &b, best_hydrogen_j))
@@ -137,6 +141,7 @@ pub fn bound_report_of(
         gap,
         text,
         floor: b.floor.clone(),
+        refined_from_j: b.refined_from_j,
     }
 }
 

@@ -301,17 +301,14 @@ pub fn point_results(
         .find_map(|s| s.bound_hydrogen_j)
         .filter(|h| h.is_finite() && *h > 0.0);
     // A best below the estimate says the grid is too coarse at this point: solve again
-    // on one twice as fine and keep the lower (as `bound::refine_if_beaten` does).
+    // on the grid twice as fine and keep the lower (as `bound::refine_if_beaten` does).
     let mut bound_refined = false;
     if let (Some(h), Some(b)) = (bound, &best) {
         if b.result.scored_energy_j < h {
+            use crate::optimize::bound;
             let mut sim = crate::Simulator::new(&point.design, track)?;
-            let fine = crate::optimize::bound::BoundSettings {
-                speed_step_mps: 0.05,
-                current_step_a: 2.5,
-                ..Default::default()
-            };
-            if let Ok(f) = crate::optimize::bound::solve(&mut sim, &fine) {
+            let fine = bound::finer_settings(&sim, &Default::default());
+            if let Ok(f) = bound::solve(&mut sim, &fine) {
                 if f.exact && f.hydrogen_j < h {
                     bound = Some(f.hydrogen_j);
                     bound_refined = true;

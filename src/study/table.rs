@@ -420,7 +420,7 @@ fn refined(results: &[PointResult]) -> Option<String> {
         .collect();
     (!names.is_empty()).then(|| {
         format!(
-            "at {} of them ({}) the best strategy used less than the DP's first estimate, so the estimate was solved again on a grid twice as fine: the bound column there is that grid's",
+            "at {} of them ({}) the best strategy used less than the DP's first estimate, so the estimate was solved again with half its speed and current steps: their bound and gap are from that finer grid",
             names.len(),
             names.join(", ")
         )

@@ -127,11 +127,21 @@ impl OptimizerHandle {
         // The design's bound, solved before the search, holds unless the motor or the
         // gear ratio was searched too (then the best's powertrain gets its own).
         if let (Some(b), Some(best)) = (&self.bound, &best) {
-            // A best below it falls to the report below, which refines the estimate.
-            let h = best.result.scored_energy_j;
-            let beaten = b.exact && h < b.energy_j;
-            if !(best.searched_gear_ratio || best.searched_motor || beaten) {
-                return to_js(&studio::bound_report_of(&self.design, b, Some(h)));
+            if !best.searched_gear_ratio && !best.searched_motor {
+                let h = best.result.scored_energy_j;
+                // A best below the estimate: it is solved again on a finer grid, once, and
+                // kept for the next call.
+                if b.exact && h < b.energy_j {
+                    let mut sim = crate::Simulator::new(&self.design, &self.track).map_err(err)?;
+                    self.bound = Some(crate::optimize::bound::refine_if_beaten(
+                        &mut sim,
+                        b.clone(),
+                        h,
+                    ));
+                }
+                if let Some(b) = &self.bound {
+                    return to_js(&studio::bound_report_of(&self.design, b, Some(h)));
+                }
             }
         }
         let r = studio::bound_report(

@@ -43,7 +43,7 @@ pub fn run(a: Args) -> Result<(), String> {
         println!(
             "{name:<9} dv {:.3} m/s, dI {:.2} A: {:.0} J {}{} → {:.1} {}, lap {:.1} s, λ {:.1} J/s, {} sections",
             b.settings.speed_step_mps,
-            b.settings.current_step_a,
+            bound::current_step_used(&sim, &b.settings),
             b.energy_j,
             if sim.scored_at_joulemeter() { "at the joulemeter" } else { "hydrogen" },
             if b.exact { "" } else { " (not exact: regeneration or mid-lap stops)" },

@@ -147,10 +147,11 @@ pub fn run(a: Args) -> Result<(), String> {
     let bound = match bound {
         Some(b) if b.exact && best.result.scored_energy_j < b.energy_j => {
             let mut sim = best.simulator(&d, &tr).map_err(|e| e.to_string())?;
-            Some(
-                bound::refine_if_beaten(&mut sim, b, best.result.scored_energy_j)
-                    .map_err(|e| e.to_string())?,
-            )
+            Some(bound::refine_if_beaten(
+                &mut sim,
+                b,
+                best.result.scored_energy_j,
+            ))
         }
         other => other,
     };

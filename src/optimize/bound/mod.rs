@@ -509,39 +509,60 @@ fn solve_in(
     })
 }
 
+/// The current step the DP uses with settings `s` for this simulator's motor, A: the
+/// settings' step, or a tenth of the motor's peak current where that would leave it fewer
+/// than ten levels (unless the step is held as given).
+pub fn current_step_used(sim: &Simulator, s: &BoundSettings) -> f64 {
+    if s.fixed_current_step {
+        s.current_step_a
+    } else {
+        dp::current_step_for(s.current_step_a, sim.motor().i_peak)
+    }
+}
+
+/// The grid twice as fine as `s` for this simulator's motor: half the speed step and half
+/// the current step the DP actually uses (a small motor's is a tenth of its peak current,
+/// not the settings' step), held as given; the credit of a flying lap searched again.
+pub fn finer_settings(sim: &Simulator, s: &BoundSettings) -> BoundSettings {
+    let used = current_step_used(sim, s);
+    BoundSettings {
+        speed_step_mps: s.speed_step_mps / 2.0,
+        current_step_a: used / 2.0,
+        fixed_current_step: true,
+        kinetic_credit_j_per_j: None,
+        ..*s
+    }
+}
+
 /// The estimate a strategy that used `energy_j` (J, scored) is judged against: `b` itself,
 /// unless the strategy used less than it on an exact bound. Then the grid was too coarse
 /// for this car and lap (the estimate is the optimum on its grid,
-/// docs/model.md#the-dp-bound-is-an-estimate), and the DP is solved again on a grid twice
-/// as fine (half the speed step and the current step, started from `b`); the lower of the
-/// two is kept, with the first grid's figure in [`Bound::refined_from_j`]. Refining can
-/// only lower the figure, never raise it to flatter a search.
-pub fn refine_if_beaten(sim: &mut Simulator, b: Bound, energy_j: f64) -> Result<Bound, Error> {
+/// docs/model.md#the-dp-bound-is-an-estimate), and the DP is solved again on the grid
+/// twice as fine ([`finer_settings`] of the default grid); the lower of the two is kept,
+/// with the first grid's figure in [`Bound::refined_from_j`]. Refining can only lower the
+/// figure, never raise it to flatter a search; if the finer grid cannot be solved, `b`
+/// stands.
+pub fn refine_if_beaten(sim: &mut Simulator, b: Bound, energy_j: f64) -> Bound {
     if !b.exact || energy_j >= b.energy_j {
-        return Ok(b);
+        return b;
     }
-    let fine_s = BoundSettings {
-        speed_step_mps: b.settings.speed_step_mps / 2.0,
-        current_step_a: b.settings.current_step_a / 2.0,
-        kinetic_credit_j_per_j: None,
-        ..b.settings
-    };
-    let mut fine = solve_from(sim, &fine_s, Some(&b))?;
-    if fine.energy_j >= b.energy_j {
-        return Ok(b);
+    let fine_s = finer_settings(sim, &BoundSettings::default());
+    match solve(sim, &fine_s) {
+        Ok(mut fine) if fine.energy_j < b.energy_j => {
+            fine.refined_from_j = Some(b.energy_j);
+            fine
+        }
+        _ => b,
     }
-    fine.refined_from_j = Some(b.energy_j);
-    Ok(fine)
 }
 
-/// "It was refined from X on a grid twice as fine …": the sentence a refined estimate's
-/// text ends with, or nothing.
+/// The sentence a refined estimate's text goes on with, or nothing: "The optimiser's best
+/// used less than the DP's first estimate of X, so …".
 pub fn refined_text(b: &Bound, h2: &crate::hydrogen::HydrogenSettings) -> String {
     match b.refined_from_j {
         Some(first) => format!(
-            " A strategy used less than the DP's first estimate ({}), so the DP was solved again on a grid twice as fine (speed step {:.3} m/s); this figure is that grid's, {:.2} % lower.",
+            " The best strategy found used less than the DP's first estimate of {}, so the DP was solved again with half its speed and current steps: the figure above is from that finer grid, {:.2} % lower.",
             energy_words(first, b.score_unit == "km/kWh", h2),
-            b.settings.speed_step_mps,
             100.0 * (first - b.energy_j) / first
         ),
         None => String::new(),
@@ -612,9 +633,8 @@ pub fn solve_with_refinement(
 ) -> Result<RefinedBound, Error> {
     let coarse = solve(sim, s)?;
     let fine_s = BoundSettings {
-        speed_step_mps: s.speed_step_mps / 2.0,
-        current_step_a: s.current_step_a / 2.0,
-        ..*s
+        kinetic_credit_j_per_j: s.kinetic_credit_j_per_j,
+        ..finer_settings(sim, s)
     };
     let fine = solve_from(sim, &fine_s, Some(&coarse))?;
     let err = 100.0 * (coarse.hydrogen_j - fine.hydrogen_j).abs() / fine.hydrogen_j.max(1e-9);
